@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.18)
+project(regionmill VERSION 0.1.0 LANGUAGES CXX)
+
+# Library targets: regionmill_kernel (value types, exact arithmetic),
+# regionmill_algorithms (curvature, classification), regionmill_io (readers/writers);
+# regionmill::regionmill is the umbrella that library users link.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(REGIONMILL_BUILD_TESTS "Build the Catch2 tests" ON)
+option(REGIONMILL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(REGIONMILL_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+include(GNUInstallDirs)
+
+# CGAL 5.5 is header-only; it brings GMP/MPFR for Gmpq and interval arithmetic.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.9 REQUIRED)
+
+if(REGIONMILL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Interval arithmetic changes the rounding mode: GCC must not fold or move
+# floating-point operations across it.
+set(REGIONMILL_FP_FLAGS $<$<CXX_COMPILER_ID:GNU>:-frounding-math>)
+
+function(regionmill_library name folder)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${name} ${_src})
+  add_library(regionmill::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/regionmill>)
+  target_compile_options(${name} PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${name})
+endfunction()
+
+regionmill_library(regionmill_kernel kernel)
+target_link_libraries(regionmill_kernel PUBLIC CGAL::CGAL Eigen3::Eigen)
+
+regionmill_library(regionmill_algorithms algorithms)
+target_link_libraries(regionmill_algorithms PUBLIC regionmill_kernel)
+
+regionmill_library(regionmill_io io)
+target_link_libraries(regionmill_io PUBLIC regionmill_kernel PRIVATE nlohmann_json::nlohmann_json)
+
+add_library(regionmill INTERFACE)
+add_library(regionmill::regionmill ALIAS regionmill)
+target_link_libraries(regionmill INTERFACE regionmill_kernel regionmill_algorithms regionmill_io)
+
+# The command-line program: parses, calls the libraries, reports.
+file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(regionmill_cli ${_app_src} ${CMAKE_CURRENT_SOURCE_DIR}/kernel/model.h)
+set_target_properties(regionmill_cli PROPERTIES OUTPUT_NAME regionmill)
+target_compile_options(regionmill_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(regionmill_cli PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(regionmill_cli PRIVATE regionmill nlohmann_json::nlohmann_json)
+
+# ---- install: headers, libraries, CMake package ----
+install(TARGETS regionmill_kernel regionmill_algorithms regionmill_io regionmill
+  EXPORT regionmillTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS regionmill_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(folder kernel algorithms io)
+  install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/regionmill/${folder}
+    FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(EXPORT regionmillTargets NAMESPACE regionmill::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/regionmillConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/regionmillConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/regionmillConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/regionmillConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/regionmillConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
+
+if(REGIONMILL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(REGIONMILL_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# benchmarks/*.cpp -> one Google Benchmark program each (built, not run by the tests).
+file(GLOB _b CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${_b})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE regionmill benchmark::benchmark)
+  target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
+  target_compile_definitions(${name} PRIVATE REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

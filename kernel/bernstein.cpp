@@ -1,0 +1,180 @@
+#include "kernel/bernstein.h"
+
+#include <stdexcept>
+
+#include "kernel/detail/bernstein_ops.h"
+
+namespace regionmill {
+
+const char* to_string(CoefficientSign s) {
+  switch (s) {
+    case CoefficientSign::Positive: return "positive";
+    case CoefficientSign::Negative: return "negative";
+    case CoefficientSign::Zero: return "zero";
+    case CoefficientSign::Mixed: return "mixed";
+  }
+  return "mixed";
+}
+
+namespace detail {
+
+/// Row of binomials C(n, 0..n) as T.
+template <class T>
+std::vector<T> binomial_row(int n) {
+  std::vector<T> r(static_cast<std::size_t>(n + 1));
+  for (int k = 0; k <= n; ++k) r[k] = binomial<T>(n, k);
+  return r;
+}
+
+/// One de Casteljau pass: returns left and right coefficient sequences.
+template <class T>
+std::pair<std::vector<T>, std::vector<T>> casteljau_split(std::vector<T> c, const T& t) {
+  const int n = static_cast<int>(c.size()) - 1;
+  std::vector<T> left(c.size()), right(c.size());
+  const T s = num<T>(1.0) - t;
+  left[0] = c[0];
+  right[n] = c[n];
+  for (int r = 1; r <= n; ++r) {
+    for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
+    left[r] = c[0];
+    right[n - r] = c[n - r];
+  }
+  return {std::move(left), std::move(right)};
+}
+
+template <class T>
+T casteljau_value(std::vector<T> c, const T& t) {
+  const int n = static_cast<int>(c.size()) - 1;
+  const T s = num<T>(1.0) - t;
+  for (int r = 1; r <= n; ++r)
+    for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
+  return c[0];
+}
+
+template <class T>
+CoefficientSign coefficient_sign_of(const std::vector<T>& c) {
+  bool pos = true, neg = true, zero = true;
+  for (const T& x : c) {
+    pos = pos && certainly_positive(x);
+    neg = neg && certainly_negative(x);
+    zero = zero && exactly_zero(x);
+  }
+  if (zero) return CoefficientSign::Zero;
+  if (pos) return CoefficientSign::Positive;
+  if (neg) return CoefficientSign::Negative;
+  return CoefficientSign::Mixed;
+}
+
+template std::vector<double> binomial_row<double>(int);
+template std::vector<Interval> binomial_row<Interval>(int);
+template std::vector<Exact> binomial_row<Exact>(int);
+template std::pair<std::vector<double>, std::vector<double>> casteljau_split(std::vector<double>, const double&);
+template std::pair<std::vector<Interval>, std::vector<Interval>> casteljau_split(std::vector<Interval>, const Interval&);
+template std::pair<std::vector<Exact>, std::vector<Exact>> casteljau_split(std::vector<Exact>, const Exact&);
+template double casteljau_value(std::vector<double>, const double&);
+template Interval casteljau_value(std::vector<Interval>, const Interval&);
+template Exact casteljau_value(std::vector<Exact>, const Exact&);
+template CoefficientSign coefficient_sign_of(const std::vector<double>&);
+template CoefficientSign coefficient_sign_of(const std::vector<Interval>&);
+template CoefficientSign coefficient_sign_of(const std::vector<Exact>&);
+
+}  // namespace detail
+
+template <class T>
+Bernstein<T>::Bernstein(int n) {
+  if (n < 0) throw std::invalid_argument("Bernstein: negative degree");
+  c_.assign(static_cast<std::size_t>(n + 1), num<T>(0.0));
+}
+
+template <class T>
+Bernstein<T>::Bernstein(std::vector<T> c) : c_(std::move(c)) {
+  if (c_.empty()) throw std::invalid_argument("Bernstein: no coefficients");
+}
+
+template <class T>
+T Bernstein<T>::evaluate(const T& t) const {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  return detail::casteljau_value(c_, t);
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::derivative() const {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const int n = degree();
+  if (n == 0) return Bernstein(0);
+  std::vector<T> d(static_cast<std::size_t>(n));
+  const T nn = num<T>(static_cast<double>(n));
+  for (int i = 0; i < n; ++i) d[i] = nn * (c_[i + 1] - c_[i]);
+  return Bernstein(std::move(d));
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::elevate(int m) const {
+  if (m < degree()) throw std::invalid_argument("Bernstein::elevate: target degree below degree");
+  if (m == degree()) return *this;
+  // Elevation is the product with the constant 1 written in degree m - n.
+  return multiply(*this, Bernstein(std::vector<T>(static_cast<std::size_t>(m - degree() + 1), num<T>(1.0))));
+}
+
+template <class T>
+std::pair<Bernstein<T>, Bernstein<T>> Bernstein<T>::split(const T& t) const {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  auto lr = detail::casteljau_split(c_, t);
+  return {Bernstein(std::move(lr.first)), Bernstein(std::move(lr.second))};
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::restrict(const T& a, const T& b) const {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const T one = num<T>(1.0);
+  std::vector<T> c = c_;
+  if (!exactly_zero(a)) c = detail::casteljau_split(std::move(c), a).second;
+  // On [a, 1] the point b sits at (b - a) / (1 - a).
+  if (!exactly_zero(b - one)) c = detail::casteljau_split(std::move(c), (b - a) / (one - a)).first;
+  return Bernstein(std::move(c));
+}
+
+template <class T>
+CoefficientSign Bernstein<T>::coefficient_sign() const {
+  return detail::coefficient_sign_of(c_);
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::add(const Bernstein& a, const Bernstein& b, bool subtract) {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const int n = std::max(a.degree(), b.degree());
+  const Bernstein ea = a.elevate(n), eb = b.elevate(n);
+  std::vector<T> c(static_cast<std::size_t>(n + 1));
+  for (int i = 0; i <= n; ++i) c[i] = subtract ? ea.c_[i] - eb.c_[i] : ea.c_[i] + eb.c_[i];
+  return Bernstein(std::move(c));
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::multiply(const Bernstein& a, const Bernstein& b) {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const int m = a.degree(), n = b.degree();
+  const std::vector<T> bm = detail::binomial_row<T>(m), bn = detail::binomial_row<T>(n),
+                       bmn = detail::binomial_row<T>(m + n);
+  std::vector<T> fa(a.c_.size()), fb(b.c_.size());
+  for (int i = 0; i <= m; ++i) fa[i] = bm[i] * a.c_[i];
+  for (int j = 0; j <= n; ++j) fb[j] = bn[j] * b.c_[j];
+  std::vector<T> h(static_cast<std::size_t>(m + n + 1), num<T>(0.0));
+  for (int i = 0; i <= m; ++i)
+    for (int j = 0; j <= n; ++j) h[i + j] = h[i + j] + fa[i] * fb[j];
+  for (int k = 0; k <= m + n; ++k) h[k] = h[k] / bmn[k];
+  return Bernstein(std::move(h));
+}
+
+template <class T>
+Bernstein<T> Bernstein<T>::scale(const Bernstein& a, const T& s) {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  std::vector<T> c = a.c_;
+  for (T& x : c) x = s * x;
+  return Bernstein(std::move(c));
+}
+
+template class Bernstein<double>;
+template class Bernstein<Interval>;
+template class Bernstein<Exact>;
+
+}  // namespace regionmill

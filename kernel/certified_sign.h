@@ -1,0 +1,49 @@
+#pragma once
+// Certified signs: a floating-point stage that can prove a sign, then exact
+// rational arithmetic when it cannot (CGAL's filtered-predicate pattern).
+#include <cstdint>
+
+#include "kernel/bernstein.h"
+#include "kernel/bernstein2.h"
+
+namespace regionmill {
+
+/// Which stage decided a sign.
+enum class Certificate {
+  StaticFilter,  ///< double evaluation with a forward error bound (static_filter.h)
+  Interval,      ///< interval arithmetic (CGAL::Interval_nt)
+  Exact,         ///< exact rational arithmetic (GMP)
+};
+/// "static", "interval", "exact".
+const char* to_string(Certificate c);
+/// The file-contract class of a certificate: "interval" for both floating-point
+/// enclosures (static filter and interval arithmetic), "exact" otherwise.
+const char* contract_name(Certificate c);
+
+struct CertifiedSign {
+  Sign sign;
+  Certificate certificate;
+};
+
+/// How often each stage decided.
+struct SignStats {
+  std::uint64_t static_filter = 0;
+  std::uint64_t interval = 0;
+  std::uint64_t exact = 0;
+  std::uint64_t total() const { return static_filter + interval + exact; }
+  void count(Certificate c);
+  SignStats& operator+=(const SignStats& o);
+};
+
+/// Sign of f(t) for a polynomial whose double coefficients are taken as exact
+/// rationals: interval de Casteljau, exact fallback.
+CertifiedSign certified_sign(const Bernstein<double>& f, double t);
+CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t);
+
+/// Sign of f(s, t) for a polynomial known by an interval enclosure of its
+/// coefficients and (only if that does not decide) its exact coefficients.
+/// @pre every exact coefficient lies in the matching interval
+CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact, double s,
+                             double t);
+
+}  // namespace regionmill

@@ -1,0 +1,20 @@
+#pragma once
+// Shared coefficient-sequence routines of Bernstein and Bernstein2 (instantiated
+// in bernstein.cpp for double, Interval, Exact).
+#include <utility>
+#include <vector>
+
+#include "kernel/bernstein.h"
+
+namespace regionmill::detail {
+
+template <class T>
+std::vector<T> binomial_row(int n);
+template <class T>
+std::pair<std::vector<T>, std::vector<T>> casteljau_split(std::vector<T> c, const T& t);
+template <class T>
+T casteljau_value(std::vector<T> c, const T& t);
+template <class T>
+CoefficientSign coefficient_sign_of(const std::vector<T>& c);
+
+}  // namespace regionmill::detail

@@ -1,0 +1,15 @@
+#include "kernel/model.h"
+
+namespace regionmill {
+
+Box3 Model::control_box() const {
+  Box3 b = surfaces.front().surface.control_box();
+  for (const ModelSurface& s : surfaces) {
+    const Box3 c = s.surface.control_box();
+    b.lo = b.lo.cwiseMin(c.lo);
+    b.hi = b.hi.cwiseMax(c.hi);
+  }
+  return b;
+}
+
+}  // namespace regionmill

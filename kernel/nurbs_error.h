@@ -1,0 +1,35 @@
+#pragma once
+// Typed error for invalid NURBS data: thrown by constructors, so an invalid
+// knot vector, curve or surface can never exist.
+#include <stdexcept>
+#include <string>
+
+namespace regionmill {
+
+/// What rule a NURBS definition broke.
+enum class NurbsRule {
+  Degree,          ///< degree < 1 or above kMaxDegree
+  Count,           ///< control point / weight / knot counts do not match
+  KnotOrder,       ///< knots decrease
+  KnotMultiplicity,///< a knot repeats more than degree+1 times
+  KnotClamping,    ///< end knots are not repeated degree+1 times
+  NonFinite,       ///< NaN or infinity in knots, points or weights
+  Weight,          ///< a weight is <= 0
+  Parameter,       ///< a parameter lies outside the domain
+};
+
+const char* to_string(NurbsRule rule);
+
+/// Thrown when a NURBS object would be invalid. `what()` names the rule, the
+/// index and the offending value.
+class NurbsError : public std::invalid_argument {
+ public:
+  NurbsError(NurbsRule rule, const std::string& message)
+      : std::invalid_argument(std::string(to_string(rule)) + ": " + message), rule_(rule) {}
+  NurbsRule rule() const noexcept { return rule_; }
+
+ private:
+  NurbsRule rule_;
+};
+
+}  // namespace regionmill

@@ -1,0 +1,150 @@
+#pragma once
+// Static floating-point filter: a double that carries a rigorous forward error
+// bound, the way CGAL's static filters bound an expression from the magnitudes
+// of its inputs.
+//
+// Invariant (Higham, "Accuracy and Stability", ch. 3): the computed value is
+// v = sum_i m_i (1 + theta_i) with |theta_i| <= gamma_k, k = depth(), where the
+// m_i are the monomials of the exact expression (over exact double inputs).
+// magnitude() computes sum |m_i| with the same structure, so
+//     |v - exact| <= gamma_k / (1 - gamma_k) * magnitude().
+// The invariant assumes no underflow or overflow in products and quotients;
+// FpFlagGuard detects both, and a caller whose guard trips must not trust the
+// bound (it falls back to interval arithmetic).
+//
+// Division is only allowed by a "relative" quantity: one whose monomials all
+// have the same sign (an input, a difference of two inputs, products and
+// same-signed sums of those), so that a/b keeps the monomial form.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace regionmill {
+
+class Bounded {
+ public:
+  Bounded() = default;  // uninitialised, like double
+  /// An exact input.
+  explicit Bounded(double x) : v_(x), m_(std::fabs(x)), k_(0), rel_(true) {}
+  /// a - b for exact inputs a, b: one rounding, relative error <= u.
+  static Bounded difference(double a, double b) {
+    Bounded r;
+    r.v_ = a - b;
+    r.m_ = std::fabs(r.v_);
+    r.k_ = 1;
+    r.rel_ = true;
+    return r;
+  }
+  /// A value already rounded once from an exact one (e.g. a large binomial).
+  static Bounded rounded(double x) {
+    Bounded r(x);
+    r.k_ = 1;
+    return r;
+  }
+
+  double value() const { return v_; }
+  double magnitude() const { return m_; }
+  int depth() const { return k_; }
+  bool relative() const { return rel_; }
+
+  /// Upper bound on |value() - exact value|, valid when no FP flag tripped.
+  double error_bound() const {
+    // gamma_k/(1-gamma_k) <= (k+1) u for k < 1e6, including the rounding of
+    // this product. u = 2^-52 rather than 2^-53 so that the bound also holds
+    // under a directed rounding mode left set by a caller.
+    return m_ * (static_cast<double>(k_ + 1) * 0x1p-52);
+  }
+  /// True when the sign of the exact value is certainly the sign of value().
+  bool sign_certain() const { return std::fabs(v_) > error_bound() || m_ == 0.0; }
+
+  friend Bounded operator+(const Bounded& a, const Bounded& b) {
+    Bounded r;
+    r.v_ = a.v_ + b.v_;
+    r.m_ = a.m_ + b.m_;
+    r.k_ = std::max(a.k_, b.k_) + 1;
+    r.rel_ = a.rel_ && b.rel_ && ((a.v_ >= 0 && b.v_ >= 0) || (a.v_ <= 0 && b.v_ <= 0));
+    return r;
+  }
+  friend Bounded operator-(const Bounded& a, const Bounded& b) {
+    Bounded r;
+    r.v_ = a.v_ - b.v_;
+    r.m_ = a.m_ + b.m_;
+    r.k_ = std::max(a.k_, b.k_) + 1;
+    r.rel_ = a.rel_ && b.rel_ && ((a.v_ >= 0 && b.v_ <= 0) || (a.v_ <= 0 && b.v_ >= 0));
+    return r;
+  }
+  friend Bounded operator-(const Bounded& a) {
+    Bounded r = a;
+    r.v_ = -a.v_;
+    return r;
+  }
+  friend Bounded operator*(const Bounded& a, const Bounded& b) {
+    Bounded r;
+    r.v_ = a.v_ * b.v_;
+    r.m_ = a.m_ * b.m_;
+    r.k_ = a.k_ + b.k_ + 1;
+    r.rel_ = a.rel_ && b.rel_;
+    return r;
+  }
+  /// @pre b.relative() (a programming error otherwise, not a data error).
+  friend Bounded operator/(const Bounded& a, const Bounded& b) {
+    if (!b.rel_) throw std::logic_error("Bounded: division by a quantity with cancellation");
+    Bounded r;
+    r.v_ = a.v_ / b.v_;
+    r.m_ = a.m_ / std::fabs(b.v_);
+    r.k_ = a.k_ + b.k_ + 1;
+    r.rel_ = a.rel_;
+    return r;
+  }
+  Bounded& operator+=(const Bounded& b) { return *this = *this + b; }
+  Bounded& operator-=(const Bounded& b) { return *this = *this - b; }
+  Bounded& operator*=(const Bounded& b) { return *this = *this * b; }
+
+ private:
+  // No default member initialisers: Bounded stays trivial, so the fixed-size
+  // buffers of the basis evaluation cost nothing to create.
+  double v_;
+  double m_;
+  int k_;
+  bool rel_;
+};
+
+/// Watches the floating-point underflow/overflow/invalid/divide-by-zero flags
+/// over its lifetime: `tripped()` tells whether any was raised since
+/// construction. The caller's own sticky flags are restored on destruction.
+/// Values whose bound must be trusted are passed through `touch()` first, so
+/// the compiler has computed them before the flags are read.
+class FpFlagGuard {
+ public:
+  FpFlagGuard();
+  ~FpFlagGuard();
+  FpFlagGuard(const FpFlagGuard&) = delete;
+  FpFlagGuard& operator=(const FpFlagGuard&) = delete;
+  bool tripped() const;
+  template <class... D>
+  static void touch(D&... d) {
+    (barrier(d), ...);
+  }
+
+ private:
+  static void barrier(double& d) {
+#if defined(__x86_64__) || defined(__SSE2__)
+    asm volatile("" : "+x"(d));
+#else
+    asm volatile("" : "+m"(d));
+#endif
+  }
+  unsigned saved_;
+};
+
+#if defined(__SSE2__)
+// MXCSR exception flags: IE 0x01, ZE 0x04, OE 0x08, UE 0x10 (not DE, PE).
+inline FpFlagGuard::FpFlagGuard() {
+  saved_ = __builtin_ia32_stmxcsr();
+  __builtin_ia32_ldmxcsr(saved_ & ~0x1Du);
+}
+inline FpFlagGuard::~FpFlagGuard() { __builtin_ia32_ldmxcsr(__builtin_ia32_stmxcsr() | (saved_ & 0x3Fu)); }
+inline bool FpFlagGuard::tripped() const { return (__builtin_ia32_stmxcsr() & 0x1Du) != 0; }
+#endif
+
+}  // namespace regionmill

@@ -1,0 +1,24 @@
+// Classifies a point of the unit-sphere octant built here and checks the answer.
+#include <cmath>
+#include <cstdio>
+
+#include "algorithms/point_classifier.h"
+
+int main() {
+  using namespace regionmill;
+  // Rational biquadratic octant of the unit sphere (weights 1, 1, 2 per direction).
+  const double m[3][2] = {{1, 0}, {1, 1}, {0, 1}};
+  const double wm[3] = {1, 1, 2};
+  std::vector<Vec3> pts;
+  std::vector<double> w;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      pts.emplace_back(m[i][0] * m[j][0], m[i][0] * m[j][1], m[i][1]);
+      w.push_back(wm[i] * wm[j]);
+    }
+  const NurbsSurface s(2, 2, {0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, pts, w);
+  const PointLabel l = classify_point(s, 0.25, 0.5);
+  const bool ok = (l.label == SurfaceLabel::Convex || l.label == SurfaceLabel::Concave) && std::fabs(l.K - 1.0) < 1e-9;
+  std::printf("label %s K %.17g\n", to_string(l.label), l.K);
+  return ok ? 0 : 1;
+}

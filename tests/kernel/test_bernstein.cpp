@@ -1,0 +1,105 @@
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "kernel/bernstein2.h"
+#include "test_support.h"
+
+using namespace regionmill;
+
+namespace {
+
+template <class T>
+Bernstein2<T> random_poly(std::mt19937_64& rng, int m, int n) {
+  std::vector<T> c;
+  for (int k = 0; k < (m + 1) * (n + 1); ++k) c.push_back(num<T>(test::dyadic(rng, -2, 2)));
+  return Bernstein2<T>(m, n, std::move(c));
+}
+
+Exact ex(double x) { return Exact(x); }
+
+}  // namespace
+
+TEST_CASE("Bernstein2 algebra is exact in rational arithmetic", "[kernel][bernstein][exact]") {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int m1 = trial % 4, n1 = (trial / 4) % 3, m2 = 1 + trial % 3, n2 = trial % 5;
+    const Bernstein2<Exact> f = random_poly<Exact>(rng, m1, n1), g = random_poly<Exact>(rng, m2, n2);
+    const Bernstein2<Exact> prod = f * g, sum = f + g, dif = f - g;
+    CHECK(prod.degree_u() == m1 + m2);
+    CHECK(prod.degree_v() == n1 + n2);
+    const Bernstein2<Exact> fu = f.derivative_u(), fv = f.derivative_v();
+    const Bernstein2<Exact> fe = f.elevate(m1 + 2, n1 + 1);
+    for (int k = 0; k < 10; ++k) {
+      const Exact s = ex(test::dyadic(rng, 0, 1)), t = ex(test::dyadic(rng, 0, 1));
+      const Exact fs = f.evaluate(s, t), gs = g.evaluate(s, t);
+      CHECK(prod.evaluate(s, t) == fs * gs);
+      CHECK(sum.evaluate(s, t) == fs + gs);
+      CHECK(dif.evaluate(s, t) == fs - gs);
+      CHECK(fe.evaluate(s, t) == fs);
+      // Derivative vs exact difference quotient of a polynomial: the symmetric quotient
+      // has error h^2 f'''/6, so compare through the product rule instead: (f g)_u = f_u g + f g_u.
+      CHECK((f * g).derivative_u().evaluate(s, t) == fu.evaluate(s, t) * gs + fs * g.derivative_u().evaluate(s, t));
+      CHECK((f * g).derivative_v().evaluate(s, t) == fv.evaluate(s, t) * gs + fs * g.derivative_v().evaluate(s, t));
+      // Split and restriction reparametrise exactly.
+      const Exact a = ex(test::dyadic(rng, 0, 0.5)), b = ex(test::dyadic(rng, 0.5, 1));
+      const auto su = f.split_u(a);
+      CHECK(su.first.evaluate(s, t) == f.evaluate(a * s, t));
+      CHECK(su.second.evaluate(s, t) == f.evaluate(a + (Exact(1) - a) * s, t));
+      const Bernstein2<Exact> r = f.restrict(a, b, a, b);
+      CHECK(r.evaluate(s, t) == f.evaluate(a + (b - a) * s, a + (b - a) * t));
+      CHECK(f.at_u(s).evaluate(t) == fs);
+      CHECK(f.at_v(t).evaluate(s) == fs);
+    }
+  }
+}
+
+TEST_CASE("Bernstein derivative vs finite differences in double", "[kernel][bernstein]") {
+  std::mt19937_64 rng(12);
+  const Bernstein2<double> f = random_poly<double>(rng, 5, 4);
+  const Bernstein2<double> fu = f.derivative_u(), fv = f.derivative_v();
+  for (int k = 0; k < 100; ++k) {
+    const double s = test::uniform(rng, 0.01, 0.99), t = test::uniform(rng, 0.01, 0.99), h = 1e-6;
+    CHECK((f.evaluate(s + h, t) - f.evaluate(s - h, t)) / (2 * h) == Approx(fu.evaluate(s, t)).margin(1e-7));
+    CHECK((f.evaluate(s, t + h) - f.evaluate(s, t - h)) / (2 * h) == Approx(fv.evaluate(s, t)).margin(1e-7));
+  }
+}
+
+TEST_CASE("Interval Bernstein operations enclose the exact ones", "[kernel][bernstein][interval]") {
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<double> a, b;
+    for (int k = 0; k < 16; ++k) a.push_back(test::uniform(rng, -1, 1));
+    for (int k = 0; k < 12; ++k) b.push_back(test::uniform(rng, -1, 1));
+    const Bernstein2<Interval> fi(3, 3, std::vector<Interval>(a.begin(), a.end()));
+    const Bernstein2<Interval> gi(2, 3, std::vector<Interval>(b.begin(), b.end()));
+    const Bernstein2<Exact> fe(3, 3, std::vector<Exact>(a.begin(), a.end()));
+    const Bernstein2<Exact> ge(2, 3, std::vector<Exact>(b.begin(), b.end()));
+    const Bernstein2<Interval> pi = (fi * gi - fi.elevate(5, 6)).derivative_u();
+    const Bernstein2<Exact> pe = (fe * ge - fe.elevate(5, 6)).derivative_u();
+    REQUIRE(pi.coefficients().size() == pe.coefficients().size());
+    for (std::size_t k = 0; k < pe.coefficients().size(); ++k) {
+      CHECK(Exact(pi.coefficients()[k].inf()) <= pe.coefficients()[k]);
+      CHECK(pe.coefficients()[k] <= Exact(pi.coefficients()[k].sup()));
+      CHECK(pi.coefficients()[k].sup() - pi.coefficients()[k].inf() < 1e-12);
+    }
+  }
+}
+
+TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)", "[kernel][bernstein]") {
+  const Bernstein2<Exact> pos(1, 1, {Exact(1), Exact(2), Exact(3), Exact(1, 1000)});
+  const Bernstein2<Exact> mixed(1, 1, {Exact(1), Exact(-2), Exact(3), Exact(1)});
+  CHECK(pos.coefficient_sign() == CoefficientSign::Positive);
+  CHECK((Exact(-1) * pos).coefficient_sign() == CoefficientSign::Negative);
+  CHECK(mixed.coefficient_sign() == CoefficientSign::Mixed);
+  CHECK((pos - pos).coefficient_sign() == CoefficientSign::Zero);
+  // (1 - 2s)^2 >= 0 has a coefficient -1 in degree 2; elevating/subdividing certifies
+  // positivity away from the root.
+  const Bernstein<Exact> sq(std::vector<Exact>{Exact(1), Exact(-1), Exact(1)});
+  CHECK(sq.coefficient_sign() == CoefficientSign::Mixed);
+  CHECK(sq.restrict(Exact(0), Exact(1, 4)).coefficient_sign() == CoefficientSign::Positive);
+  CHECK(sq.evaluate(Exact(1, 2)) == Exact(0));
+  const Bernstein<Interval> iv(std::vector<Interval>{Interval(-1e-300, 1e-300)});
+  CHECK(iv.coefficient_sign() == CoefficientSign::Mixed);
+  CHECK_THROWS_AS(Bernstein2<double>(2, 2, std::vector<double>(8, 1.0)), std::invalid_argument);
+  CHECK_THROWS_AS(sq.elevate(1), std::invalid_argument);
+}

@@ -1,0 +1,206 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "kernel/analytic_surfaces.h"
+#include "kernel/nurbs_error.h"
+#include "kernel/nurbs_surface.h"
+#include "test_support.h"
+
+using namespace regionmill;
+
+namespace {
+
+double max_deviation(const NurbsSurface& a, const NurbsSurface& b, std::mt19937_64& rng, int n = 400) {
+  double dev = 0;
+  for (int k = 0; k < n; ++k) {
+    const double u = test::uniform(rng, a.knots_u().front(), a.knots_u().back());
+    const double v = test::uniform(rng, a.knots_v().front(), a.knots_v().back());
+    dev = std::max(dev, (a.evaluate(u, v) - b.evaluate(u, v)).norm());
+  }
+  return dev;
+}
+
+NurbsRule rule_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const NurbsError& e) {
+    return e.rule();
+  }
+  FAIL("no NurbsError thrown");
+  return NurbsRule::Parameter;
+}
+
+}  // namespace
+
+TEST_CASE("NurbsSurface validates counts, finiteness and weights", "[kernel][surface]") {
+  const std::vector<double> k = {0, 0, 1, 1};
+  const std::vector<Vec3> pts = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 1}};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_NOTHROW(NurbsSurface(1, 1, k, k, pts));
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}); }) == NurbsRule::Count);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 1}); }) == NurbsRule::Count);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, nan, 0}, {1, 0, 0}, {1, 1, 1}}); }) ==
+        NurbsRule::NonFinite);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 0, 1}); }) == NurbsRule::Weight);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, -2, 1, 1}); }) == NurbsRule::Weight);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, nan, 1, 1}); }) == NurbsRule::NonFinite);
+  CHECK(rule_of([&] { NurbsSurface(1, 1, k, {0, 0, 2, 1}, pts); }) == NurbsRule::KnotOrder);
+  const NurbsSurface s(1, 1, k, k, pts);
+  CHECK(rule_of([&] { s.evaluate(1.5, 0.5); }) == NurbsRule::Parameter);
+  CHECK(rule_of([&] { s.evaluate(nan, 0.5); }) == NurbsRule::Parameter);
+  CHECK(rule_of([&] { s.insert_knot_u(0.0); }) == NurbsRule::Parameter);
+  CHECK(rule_of([&] { s.insert_knot_u(0.5, 2); }) == NurbsRule::KnotMultiplicity);
+  CHECK(rule_of([&] { s.bezier_patch(1, 0); }) == NurbsRule::Parameter);
+  CHECK(!s.rational());
+  CHECK(NurbsSurface(1, 1, k, k, pts, {1, 2, 1, 1}).rational());
+}
+
+TEST_CASE("Rational sphere, torus and cylinder lie on the analytic shapes", "[kernel][surface][analytic]") {
+  std::mt19937_64 rng(3);
+  const NurbsSurface sphere = analytic::sphere_octant(2.0);
+  const NurbsSurface torus = analytic::torus(2.0, 1.0);
+  const NurbsSurface cyl = analytic::cylinder(1.5, 2.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double a = test::uniform(rng, 0, 1), b = test::uniform(rng, 0, 1);
+    const Vec3 ps = sphere.evaluate(a, b);
+    CHECK(ps.norm() == Approx(2.0).epsilon(1e-14));
+    CHECK(ps.minCoeff() >= -1e-15);
+    const Vec3 pt = torus.evaluate(4 * a, 4 * b);
+    const double rho = std::hypot(pt.x(), pt.y());
+    CHECK(std::hypot(rho - 2.0, pt.z()) == Approx(1.0).epsilon(1e-14));
+    const Vec3 pc = cyl.evaluate(4 * a, b);
+    CHECK(std::hypot(pc.x(), pc.y()) == Approx(1.5).epsilon(1e-14));
+    // Outward normals.
+    const Vec3 ns = sphere.derivatives(a, b).normal();
+    if (b < 0.999) CHECK(ns.dot(ps) > 0);
+    const Vec3 nt = torus.derivatives(4 * a, 4 * b).normal();
+    CHECK(nt.dot(pt - 2.0 * Vec3(pt.x(), pt.y(), 0).normalized()) > 0);
+    CHECK(cyl.derivatives(4 * a, b).normal().dot(Vec3(pc.x(), pc.y(), 0)) > 0);
+  }
+}
+
+TEST_CASE("Surface derivatives match finite differences (rational quotient rule)", "[kernel][surface]") {
+  std::mt19937_64 rng(4);
+  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant(), analytic::cylinder()};
+  for (int t = 0; t < 6; ++t) surfaces.push_back(test::random_surface(rng, 1 + t % 4, 2 + t % 3, 3, 2, t % 2 == 1));
+  for (const NurbsSurface& s : surfaces) {
+    const KnotVector& ku = s.knots_u();
+    const KnotVector& kv = s.knots_v();
+    for (int k = 0; k < 100; ++k) {
+      const double u = test::uniform(rng, ku.front(), ku.back()), v = test::uniform(rng, kv.front(), kv.back());
+      const int su = ku.find_span(u), sv = kv.find_span(v);
+      const double h = 1e-5 * std::min(ku[su + 1] - ku[su], kv[sv + 1] - kv[sv]);
+      if (!(u - h > ku[su] && u + h < ku[su + 1] && v - h > kv[sv] && v + h < kv[sv + 1])) continue;
+      const SurfaceDerivatives d = s.derivatives(u, v);
+      const SurfaceDerivatives du_p = s.derivatives(u + h, v), du_m = s.derivatives(u - h, v);
+      const SurfaceDerivatives dv_p = s.derivatives(u, v + h), dv_m = s.derivatives(u, v - h);
+      const double scale = 1 + d.su.norm() + d.sv.norm() + d.suu.norm() + d.svv.norm() + d.suv.norm();
+      CHECK(((du_p.s - du_m.s) / (2 * h) - d.su).norm() < 1e-6 * scale);
+      CHECK(((dv_p.s - dv_m.s) / (2 * h) - d.sv).norm() < 1e-6 * scale);
+      CHECK(((du_p.su - du_m.su) / (2 * h) - d.suu).norm() < 1e-5 * scale);
+      CHECK(((dv_p.sv - dv_m.sv) / (2 * h) - d.svv).norm() < 1e-5 * scale);
+      CHECK(((dv_p.su - dv_m.su) / (2 * h) - d.suv).norm() < 1e-5 * scale);
+      CHECK(((du_p.sv - du_m.sv) / (2 * h) - d.suv).norm() < 1e-5 * scale);
+    }
+  }
+}
+
+TEST_CASE("Knot insertion and Bezier extraction leave the surface unchanged", "[kernel][surface]") {
+  std::mt19937_64 rng(5);
+  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant()};
+  for (int t = 0; t < 6; ++t) surfaces.push_back(test::random_surface(rng, 2 + t % 3, 1 + t % 4, 3, 3, t % 2 == 0, 2));
+  for (const NurbsSurface& s : surfaces) {
+    const double size = s.control_box().diagonal();
+    const double u = test::uniform(rng, 0.05, 0.95) * (s.knots_u().back() - s.knots_u().front()) + s.knots_u().front();
+    const double v = test::uniform(rng, 0.05, 0.95) * (s.knots_v().back() - s.knots_v().front()) + s.knots_v().front();
+    const NurbsSurface su = s.insert_knot_u(u, 1);
+    CHECK(su.count_u() == s.count_u() + 1);
+    CHECK(max_deviation(s, su, rng) < 1e-12 * size);
+    const NurbsSurface sv = s.insert_knot_v(v, s.degree_v());
+    CHECK(sv.count_v() == s.count_v() + s.degree_v());
+    CHECK(max_deviation(s, sv, rng) < 1e-12 * size);
+    // Every Bezier patch reproduces the surface on its box.
+    const std::vector<NurbsSurface> patches = s.bezier_patches();
+    CHECK(static_cast<int>(patches.size()) == s.patch_count());
+    double dev = 0;
+    for (const NurbsSurface& b : patches) {
+      CHECK(b.count_u() == b.degree_u() + 1);
+      CHECK(b.count_v() == b.degree_v() + 1);
+      for (int k = 0; k < 50; ++k) {
+        const double a = test::uniform(rng, b.knots_u().front(), b.knots_u().back());
+        const double c = test::uniform(rng, b.knots_v().front(), b.knots_v().back());
+        dev = std::max(dev, (b.evaluate(a, c) - s.evaluate(a, c)).norm());
+        const SurfaceDerivatives db = b.derivatives(a, c), ds = s.derivatives(a, c);
+        CHECK((db.suu - ds.suu).norm() < 1e-9 * (1 + ds.suu.norm()));
+      }
+    }
+    CHECK(dev < 1e-12 * size);
+  }
+}
+
+TEST_CASE("Iso curves are exact curves of the surface", "[kernel][surface][curve]") {
+  std::mt19937_64 rng(6);
+  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant()};
+  for (int t = 0; t < 4; ++t) surfaces.push_back(test::random_surface(rng, 3, 2, 2, 3, t % 2 == 0));
+  for (const NurbsSurface& s : surfaces) {
+    const double size = s.control_box().diagonal();
+    for (int k = 0; k < 10; ++k) {
+      const double u = test::uniform(rng, s.knots_u().front(), s.knots_u().back());
+      const double v = test::uniform(rng, s.knots_v().front(), s.knots_v().back());
+      const NurbsCurve cu = s.iso_curve_at_u(u), cv = s.iso_curve_at_v(v);
+      CHECK(cu.degree() == s.degree_v());
+      CHECK(cv.degree() == s.degree_u());
+      for (int j = 0; j < 20; ++j) {
+        const double t = test::uniform(rng, s.knots_v().front(), s.knots_v().back());
+        CHECK((cu.evaluate(t) - s.evaluate(u, t)).norm() < 1e-13 * size);
+        CHECK((cu.derivatives(t).ct - s.derivatives(u, t).sv).norm() < 1e-10 * (1 + s.derivatives(u, t).sv.norm()));
+        const double r = test::uniform(rng, s.knots_u().front(), s.knots_u().back());
+        CHECK((cv.evaluate(r) - s.evaluate(r, v)).norm() < 1e-13 * size);
+      }
+    }
+  }
+}
+
+TEST_CASE("Transforms and reversal", "[kernel][surface]") {
+  std::mt19937_64 rng(7);
+  const NurbsSurface s = test::random_surface(rng, 3, 3, 2, 2, true);
+  Mat3 a;
+  a << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Vec3 b(3, -2, 0.5);
+  const NurbsSurface t = s.transformed(a, b);
+  const NurbsSurface r = s.reversed_u();
+  for (int k = 0; k < 100; ++k) {
+    const double u = test::uniform(rng, 0, 1), v = test::uniform(rng, 0, 1);
+    CHECK((t.evaluate(u, v) - (a * s.evaluate(u, v) + b)).norm() < 1e-13);
+    CHECK((r.evaluate(1 - u, v) - s.evaluate(u, v)).norm() < 1e-13);
+    CHECK(r.derivatives(1 - u, v).normal().dot(s.derivatives(u, v).normal()) < 0);
+  }
+}
+
+TEST_CASE("NurbsCurve: circle, validation, insertion, Bezier segments", "[kernel][curve]") {
+  const std::vector<Vec3> pts = {{1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0},
+                                 {-1, -1, 0}, {0, -1, 0}, {1, -1, 0}, {1, 0, 0}};
+  const std::vector<double> w = {1, 1, 2, 1, 1, 1, 2, 1, 1};
+  const NurbsCurve c(2, {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4}, pts, w);
+  std::mt19937_64 rng(8);
+  for (int k = 0; k < 1000; ++k) {
+    const double t = test::uniform(rng, 0, 4);
+    const CurveDerivatives d = c.derivatives(t);
+    CHECK(d.c.norm() == Approx(1.0).epsilon(1e-15));
+    CHECK(std::fabs(d.c.dot(d.ct)) < 1e-13 * d.ct.norm());  // tangent orthogonal to radius
+    CHECK(d.ct.x() * d.c.y() - d.ct.y() * d.c.x() < 0);      // counter-clockwise
+  }
+  const NurbsCurve ci = c.insert_knot(1.5, 2);
+  for (const NurbsCurve& seg : ci.bezier_segments())
+    for (int k = 0; k < 20; ++k) {
+      const double t = test::uniform(rng, seg.front(), seg.back());
+      CHECK((seg.evaluate(t) - c.evaluate(t)).norm() < 1e-14);
+    }
+  CHECK(ci.bezier_segments().size() == 5);
+  CHECK_THROWS_AS(NurbsCurve(2, {0, 0, 0, 1, 1, 1}, {{0, 0, 0}, {1, 0, 0}}), NurbsError);
+  CHECK_THROWS_AS(NurbsCurve(2, {0, 0, 0, 1, 1, 1}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {1, 0, 1}), NurbsError);
+  CHECK_THROWS_AS(c.evaluate(4.5), NurbsError);
+  CHECK_THROWS_AS(c.insert_knot(1.0, 1), NurbsError);  // multiplicity 2 + 1 > degree 2
+}
