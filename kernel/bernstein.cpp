@@ -65,6 +65,19 @@ CoefficientSign coefficient_sign_of(const std::vector<T>& c) {
   return CoefficientSign::Mixed;
 }
 
+template <class T>
+std::pair<T, T> coefficient_range_of(const std::vector<T>& c) {
+  T lo = c.front(), hi = c.front();
+  for (const T& x : c) {
+    lo = lattice_min(lo, x);
+    hi = lattice_max(hi, x);
+  }
+  return {lo, hi};
+}
+
+template std::pair<double, double> coefficient_range_of(const std::vector<double>&);
+template std::pair<Interval, Interval> coefficient_range_of(const std::vector<Interval>&);
+template std::pair<Exact, Exact> coefficient_range_of(const std::vector<Exact>&);
 template std::vector<double> binomial_row<double>(int);
 template std::vector<Interval> binomial_row<Interval>(int);
 template std::vector<Exact> binomial_row<Exact>(int);
@@ -137,6 +150,11 @@ Bernstein<T> Bernstein<T>::restrict(const T& a, const T& b) const {
 template <class T>
 CoefficientSign Bernstein<T>::coefficient_sign() const {
   return detail::coefficient_sign_of(c_);
+}
+
+template <class T>
+std::pair<T, T> Bernstein<T>::coefficient_range() const {
+  return detail::coefficient_range_of(c_);
 }
 
 template <class T>

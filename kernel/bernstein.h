@@ -45,6 +45,9 @@ class Bernstein {
   /// The piece on [a, b] reparametrised to [0, 1]. @pre 0 <= a < b <= 1
   Bernstein restrict(const T& a, const T& b) const;
   CoefficientSign coefficient_sign() const;
+  /// (min, max) of the coefficients: by the convex hull property the polynomial's
+  /// values on [0, 1] lie between them (for Interval: lattice min and max).
+  std::pair<T, T> coefficient_range() const;
 
   friend Bernstein operator+(const Bernstein& a, const Bernstein& b) { return add(a, b, false); }
   friend Bernstein operator-(const Bernstein& a, const Bernstein& b) { return add(a, b, true); }

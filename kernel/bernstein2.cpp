@@ -126,6 +126,11 @@ CoefficientSign Bernstein2<T>::coefficient_sign() const {
 }
 
 template <class T>
+std::pair<T, T> Bernstein2<T>::coefficient_range() const {
+  return detail::coefficient_range_of(c_);
+}
+
+template <class T>
 Bernstein2<T> Bernstein2<T>::add(const Bernstein2& a, const Bernstein2& b, bool subtract) {
   [[maybe_unused]] RoundingGuard<T> guard;
   const int m = std::max(a.m_, b.m_), n = std::max(a.n_, b.n_);

@@ -2,6 +2,7 @@
 // Tensor-product bivariate polynomials in Bernstein form on [0,1]^2, generic in
 // the number type (explicitly instantiated for double, Interval, Exact). The
 // curvature numerators of a Bezier patch live here.
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,8 @@ class Bernstein2 {
   /// Univariate polynomial s -> f(s, t).
   Bernstein<T> at_v(const T& t) const;
   CoefficientSign coefficient_sign() const;
+  /// (min, max) of the coefficients, bounding the values on [0,1]^2.
+  std::pair<T, T> coefficient_range() const;
 
   friend Bernstein2 operator+(const Bernstein2& a, const Bernstein2& b) { return add(a, b, false); }
   friend Bernstein2 operator-(const Bernstein2& a, const Bernstein2& b) { return add(a, b, true); }
@@ -52,6 +55,11 @@ class Bernstein2 {
   int m_, n_;
   std::vector<T> c_;
 };
+
+/// Vector-valued polynomials are arrays of scalar ones; dot() and cross() of
+/// kernel/vec.h apply (the curvature numerators use them).
+template <class T>
+using Bernstein2Vec3 = std::array<Bernstein2<T>, 3>;
 
 extern template class Bernstein2<double>;
 extern template class Bernstein2<Interval>;

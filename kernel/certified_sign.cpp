@@ -57,6 +57,18 @@ CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t) {
   return {sign_of(fe.evaluate(Exact(s), Exact(t))), Certificate::Exact};
 }
 
+CertifiedSign certified_sign(const Bernstein<double>& f, double t, SignStats& stats) {
+  const CertifiedSign r = certified_sign(f, t);
+  stats.count(r.certificate);
+  return r;
+}
+
+CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, SignStats& stats) {
+  const CertifiedSign r = certified_sign(f, s, t);
+  stats.count(r.certificate);
+  return r;
+}
+
 CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact, double s,
                              double t) {
   {

@@ -36,9 +36,12 @@ struct SignStats {
 };
 
 /// Sign of f(t) for a polynomial whose double coefficients are taken as exact
-/// rationals: interval de Casteljau, exact fallback.
+/// rationals: interval de Casteljau, exact fallback. The overloads with a
+/// SignStats also count the deciding stage there.
 CertifiedSign certified_sign(const Bernstein<double>& f, double t);
 CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t);
+CertifiedSign certified_sign(const Bernstein<double>& f, double t, SignStats& stats);
+CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, SignStats& stats);
 
 /// Sign of f(s, t) for a polynomial known by an interval enclosure of its
 /// coefficients and (only if that does not decide) its exact coefficients.

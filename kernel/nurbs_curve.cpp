@@ -73,7 +73,7 @@ CurveDerivatives NurbsCurve::derivatives(double t) const {
     const int i = s - p + j;
     const Vec4 pw(weights_[i] * points_[i].x(), weights_[i] * points_[i].y(),
                   weights_[i] * points_[i].z(), weights_[i]);
-    for (int k = 0; k < 3; ++k) h[k] += b.d[k][j] * pw;
+    for (int k = 0; k < 3; ++k) h[k] += b.d(k, j) * pw;
   }
   // Quotient rule: C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2w'C' - w''C)/w.
   CurveDerivatives d;

@@ -196,7 +196,7 @@ NurbsCurve NurbsSurface::iso_curve_at_u(double u) const {
     for (int a = 0; a <= p; ++a) {
       const int i = s - p + a;
       const double w = weight(i, j);
-      h += b.d[0][a] * Vec4(w * point(i, j).x(), w * point(i, j).y(), w * point(i, j).z(), w);
+      h += b.d(0, a) * Vec4(w * point(i, j).x(), w * point(i, j).y(), w * point(i, j).z(), w);
     }
     wts[j] = h[3];
     pts[j] = h.head<3>() / h[3];
@@ -216,7 +216,7 @@ NurbsCurve NurbsSurface::iso_curve_at_v(double v) const {
     for (int c = 0; c <= q; ++c) {
       const int j = s - q + c;
       const double w = weight(i, j);
-      h += b.d[0][c] * Vec4(w * point(i, j).x(), w * point(i, j).y(), w * point(i, j).z(), w);
+      h += b.d(0, c) * Vec4(w * point(i, j).x(), w * point(i, j).y(), w * point(i, j).z(), w);
     }
     wts[i] = h[3];
     pts[i] = h.head<3>() / h[3];

@@ -12,9 +12,9 @@
 // FpFlagGuard detects both, and a caller whose guard trips must not trust the
 // bound (it falls back to interval arithmetic).
 //
-// Division is only allowed by a "relative" quantity: one whose monomials all
-// have the same sign (an input, a difference of two inputs, products and
-// same-signed sums of those), so that a/b keeps the monomial form.
+// Division is only allowed by an input or a single rounding of inputs whose
+// monomials share a sign (depth <= 1 and magnitude == |value|, e.g. a knot
+// difference): such b is b_exact (1 + delta), so a / b keeps the monomial form.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -25,14 +25,13 @@ class Bounded {
  public:
   Bounded() = default;  // uninitialised, like double
   /// An exact input.
-  explicit Bounded(double x) : v_(x), m_(std::fabs(x)), k_(0), rel_(true) {}
+  explicit Bounded(double x) : v_(x), m_(std::fabs(x)), k_(0) {}
   /// a - b for exact inputs a, b: one rounding, relative error <= u.
   static Bounded difference(double a, double b) {
     Bounded r;
     r.v_ = a - b;
     r.m_ = std::fabs(r.v_);
     r.k_ = 1;
-    r.rel_ = true;
     return r;
   }
   /// A value already rounded once from an exact one (e.g. a large binomial).
@@ -42,10 +41,23 @@ class Bounded {
     return r;
   }
 
+  /// A value computed elsewhere whose invariant the caller guarantees: the
+  /// computed value v of an exact expression whose monomials have absolute sum
+  /// m (computed with the same operations), after at most k roundings along
+  /// any monomial. Used by hand-vectorised kernels (surface_derivatives.h).
+  static Bounded from_parts(double v, double m, int k) {
+    Bounded r;
+    r.v_ = v;
+    r.m_ = m;
+    r.k_ = k;
+    return r;
+  }
+
   double value() const { return v_; }
   double magnitude() const { return m_; }
   int depth() const { return k_; }
-  bool relative() const { return rel_; }
+  /// True when division by this value keeps the error analysis valid.
+  bool relative() const { return k_ <= 1 && m_ == std::fabs(v_); }
 
   /// Upper bound on |value() - exact value|, valid when no FP flag tripped.
   double error_bound() const {
@@ -62,7 +74,6 @@ class Bounded {
     r.v_ = a.v_ + b.v_;
     r.m_ = a.m_ + b.m_;
     r.k_ = std::max(a.k_, b.k_) + 1;
-    r.rel_ = a.rel_ && b.rel_ && ((a.v_ >= 0 && b.v_ >= 0) || (a.v_ <= 0 && b.v_ <= 0));
     return r;
   }
   friend Bounded operator-(const Bounded& a, const Bounded& b) {
@@ -70,7 +81,6 @@ class Bounded {
     r.v_ = a.v_ - b.v_;
     r.m_ = a.m_ + b.m_;
     r.k_ = std::max(a.k_, b.k_) + 1;
-    r.rel_ = a.rel_ && b.rel_ && ((a.v_ >= 0 && b.v_ <= 0) || (a.v_ <= 0 && b.v_ >= 0));
     return r;
   }
   friend Bounded operator-(const Bounded& a) {
@@ -83,17 +93,15 @@ class Bounded {
     r.v_ = a.v_ * b.v_;
     r.m_ = a.m_ * b.m_;
     r.k_ = a.k_ + b.k_ + 1;
-    r.rel_ = a.rel_ && b.rel_;
     return r;
   }
   /// @pre b.relative() (a programming error otherwise, not a data error).
   friend Bounded operator/(const Bounded& a, const Bounded& b) {
-    if (!b.rel_) throw std::logic_error("Bounded: division by a quantity with cancellation");
+    if (!b.relative()) throw std::logic_error("Bounded: division by a computed quantity");
     Bounded r;
     r.v_ = a.v_ / b.v_;
     r.m_ = a.m_ / std::fabs(b.v_);
     r.k_ = a.k_ + b.k_ + 1;
-    r.rel_ = a.rel_;
     return r;
   }
   Bounded& operator+=(const Bounded& b) { return *this = *this + b; }
@@ -106,7 +114,6 @@ class Bounded {
   double v_;
   double m_;
   int k_;
-  bool rel_;
 };
 
 /// Watches the floating-point underflow/overflow/invalid/divide-by-zero flags

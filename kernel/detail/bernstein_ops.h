@@ -16,5 +16,7 @@ template <class T>
 T casteljau_value(std::vector<T> c, const T& t);
 template <class T>
 CoefficientSign coefficient_sign_of(const std::vector<T>& c);
+template <class T>
+std::pair<T, T> coefficient_range_of(const std::vector<T>& c);
 
 }  // namespace regionmill::detail

@@ -17,12 +17,12 @@ TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite d
         const BasisValues<double> b = basis_derivatives<double>(kv, s, u, 2);
         double sum = 0, d1 = 0, d2 = 0, a1 = 0, a2 = 0;
         for (int j = 0; j <= p; ++j) {
-          CHECK(b.d[0][j] >= 0.0);
-          sum += b.d[0][j];
-          d1 += b.d[1][j];
-          d2 += b.d[2][j];
-          a1 += std::fabs(b.d[1][j]);
-          a2 += std::fabs(b.d[2][j]);
+          CHECK(b.d(0, j) >= 0.0);
+          sum += b.d(0, j);
+          d1 += b.d(1, j);
+          d2 += b.d(2, j);
+          a1 += std::fabs(b.d(1, j));
+          a2 += std::fabs(b.d(2, j));
         }
         CHECK(sum == Approx(1.0).margin(1e-14));
         CHECK(std::fabs(d1) <= 1e-13 * a1);
@@ -33,11 +33,11 @@ TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite d
           const BasisValues<double> bp = basis_derivatives<double>(kv, s, u + h, 1);
           const BasisValues<double> bm = basis_derivatives<double>(kv, s, u - h, 1);
           for (int j = 0; j <= p; ++j) {
-            const double fd1 = (bp.d[0][j] - bm.d[0][j]) / (2 * h);
-            const double fd2 = (bp.d[1][j] - bm.d[1][j]) / (2 * h);
-            const double scale1 = 1 + std::fabs(b.d[1][j]), scale2 = 1 + std::fabs(b.d[2][j]);
-            CHECK(std::fabs(fd1 - b.d[1][j]) < 1e-5 * scale1 * p);
-            CHECK(std::fabs(fd2 - b.d[2][j]) < 1e-3 * scale2 * p * p);
+            const double fd1 = (bp.d(0, j) - bm.d(0, j)) / (2 * h);
+            const double fd2 = (bp.d(1, j) - bm.d(1, j)) / (2 * h);
+            const double scale1 = 1 + std::fabs(b.d(1, j)), scale2 = 1 + std::fabs(b.d(2, j));
+            CHECK(std::fabs(fd1 - b.d(1, j)) < 1e-5 * scale1 * p);
+            CHECK(std::fabs(fd2 - b.d(2, j)) < 1e-3 * scale2 * p * p);
           }
         }
       }
@@ -55,9 +55,9 @@ TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0; interva
       const BasisValues<Exact> e = basis_derivatives<Exact>(kv, s, u, 2);
       Exact sum(0), d1(0), d2(0);
       for (int j = 0; j <= p; ++j) {
-        sum += e.d[0][j];
-        d1 += e.d[1][j];
-        d2 += e.d[2][j];
+        sum += e.d(0, j);
+        d1 += e.d(1, j);
+        d2 += e.d(2, j);
       }
       CHECK(sum == Exact(1));
       CHECK(d1 == Exact(0));
@@ -67,11 +67,11 @@ TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0; interva
       const BasisValues<double> dv = basis_derivatives<double>(kv, s, u, 2);
       for (int order = 0; order < 3; ++order)
         for (int j = 0; j <= p; ++j) {
-          const Interval& x = iv.d[order][j];
-          CHECK(Exact(x.inf()) <= e.d[order][j]);
-          CHECK(e.d[order][j] <= Exact(x.sup()));
-          CHECK(std::fabs(dv.d[order][j] - CGAL::to_double(e.d[order][j])) <=
-                1e-12 * (1 + std::fabs(dv.d[order][j])));
+          const Interval& x = iv.d(order, j);
+          CHECK(Exact(x.inf()) <= e.d(order, j));
+          CHECK(e.d(order, j) <= Exact(x.sup()));
+          CHECK(std::fabs(dv.d(order, j) - CGAL::to_double(e.d(order, j))) <=
+                1e-12 * (1 + std::fabs(dv.d(order, j))));
         }
     }
   }

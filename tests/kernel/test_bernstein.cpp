@@ -85,6 +85,33 @@ TEST_CASE("Interval Bernstein operations enclose the exact ones", "[kernel][bern
   }
 }
 
+TEST_CASE("Coefficient ranges bound the polynomial (convex hull property)", "[kernel][bernstein]") {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Bernstein2<double> f = random_poly<double>(rng, 1 + trial % 5, 2 + trial % 3);
+    const auto [lo, hi] = f.coefficient_range();
+    CHECK(lo <= hi);
+    double vmin = 1e300, vmax = -1e300;
+    for (int k = 0; k < 200; ++k) {
+      const double x = f.evaluate(test::uniform(rng, 0, 1), test::uniform(rng, 0, 1));
+      vmin = std::min(vmin, x);
+      vmax = std::max(vmax, x);
+    }
+    CHECK(vmin >= lo - 1e-12);
+    CHECK(vmax <= hi + 1e-12);
+    // The corner values are coefficients, so the range is attained there.
+    CHECK((f.evaluate(0, 0) >= lo && f.evaluate(1, 1) <= hi));
+    // Subdivision tightens the range.
+    const auto [l2, h2] = f.split_u(0.5).first.split_v(0.5).first.coefficient_range();
+    CHECK(l2 >= lo);
+    CHECK(h2 <= hi);
+  }
+  const Bernstein<Interval> iv(std::vector<Interval>{Interval(1, 2), Interval(-3, 0.5), Interval(4, 5)});
+  const auto r = iv.coefficient_range();
+  CHECK(r.first.inf() == -3);
+  CHECK(r.second.sup() == 5);
+}
+
 TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)", "[kernel][bernstein]") {
   const Bernstein2<Exact> pos(1, 1, {Exact(1), Exact(2), Exact(3), Exact(1, 1000)});
   const Bernstein2<Exact> mixed(1, 1, {Exact(1), Exact(-2), Exact(3), Exact(1)});

@@ -70,11 +70,13 @@ TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags", "[kernel
   CHECK(outer.tripped());  // the inner guard put the raised flag back
 }
 
-TEST_CASE("Bounded division requires a relative denominator", "[kernel][filter]") {
+TEST_CASE("Bounded division requires an input or a single-rounding denominator", "[kernel][filter]") {
   const Bounded a(1.0), b(3.0);
-  CHECK_NOTHROW(a / (b * b + a));
-  CHECK_THROWS_AS(a / (b - a), std::logic_error);
+  CHECK_NOTHROW(a / b);
   CHECK_NOTHROW(a / Bounded::difference(3.0, 1.0));
+  CHECK_NOTHROW(a / (b + a));
+  CHECK_THROWS_AS(a / (b - a), std::logic_error);      // cancellation: not b_exact (1 + delta)
+  CHECK_THROWS_AS(a / (b * b + a), std::logic_error);  // two roundings deep
 }
 
 TEST_CASE("certified_sign of Bernstein polynomials at points", "[kernel][certified]") {
@@ -91,4 +93,11 @@ TEST_CASE("certified_sign of Bernstein polynomials at points", "[kernel][certifi
   CHECK(certified_sign(g, 0.5, 0.3).sign == Sign::Zero);
   CHECK(certified_sign(g, 0.5 + 0x1p-52, 0.3).sign == Sign::Positive);
   CHECK(certified_sign(g, 0.5 - 0x1p-53, 0.3).sign == Sign::Negative);
+  SignStats stats;
+  certified_sign(f, 0.9, stats);
+  certified_sign(f, 1.0 / 3.0, stats);
+  certified_sign(g, 0.5, 0.3, stats);
+  CHECK(stats.interval + stats.exact == 3);
+  CHECK(stats.exact >= 1);
+  CHECK(stats.total() == 3);
 }

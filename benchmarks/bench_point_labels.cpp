@@ -1,0 +1,138 @@
+// Certified point labels per second vs a plain-double evaluation of the same
+// kappa, on the 32 bicubic patches of the Utah teapot (one thread).
+//
+//   build/benchmarks/bench_point_labels            (prints the ratio at the end)
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+
+#include "algorithms/point_classifier.h"
+#include "algorithms/point_curvature.h"
+#include "io/surface_reader.h"
+
+using namespace regionmill;
+
+namespace {
+
+struct Query {
+  int surface;
+  double u, v;
+};
+
+const Model& teapot() {
+  static const Model m = read_model(std::string(REGIONMILL_SOURCE_DIR) + "/data/teapot.bpt");
+  return m;
+}
+
+const std::vector<Query>& queries() {
+  static const std::vector<Query> q = [] {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Query> out;
+    const int n = static_cast<int>(teapot().surfaces.size());
+    for (int k = 0; k < (1 << 16); ++k) out.push_back({k % n, unit(rng), unit(rng)});
+    return out;
+  }();
+  return q;
+}
+
+/// The uncertified baseline: the same numerators in double, label from their signs.
+int plain_label(const NurbsSurface& s, double u, double v) {
+  const PointNumerators<double> pn = point_numerators<double>(s, u, v);
+  if (pn.n[0] == 0 && pn.n[1] == 0 && pn.n[2] == 0) return 6;
+  if (pn.kappa < 0) return 2;
+  if (pn.kappa > 0) return pn.L < 0 ? 0 : 1;
+  return 3;
+}
+
+void BM_PlainDoubleLabel(benchmark::State& state) {
+  const Model& m = teapot();
+  const std::vector<Query>& q = queries();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & (q.size() - 1)];
+    benchmark::DoNotOptimize(plain_label(m.surfaces[x.surface].surface, x.u, x.v));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlainDoubleLabel);
+
+void BM_CertifiedLabel(benchmark::State& state) {
+  const Model& m = teapot();
+  std::vector<PointClassifier> cls;
+  for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface);
+  const std::vector<Query>& q = queries();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & (q.size() - 1)];
+    benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
+  }
+  state.SetItemsProcessed(state.iterations());
+  SignStats total;
+  for (const PointClassifier& c : cls) total += c.stats();
+  const double n = static_cast<double>(total.total());
+  state.counters["static%"] = 100.0 * total.static_filter / n;
+  state.counters["interval%"] = 100.0 * total.interval / n;
+  state.counters["exact%"] = 100.0 * total.exact / n;
+}
+BENCHMARK(BM_CertifiedLabel);
+
+void BM_IntervalOnlyKappa(benchmark::State& state) {
+  const Model& m = teapot();
+  const std::vector<Query>& q = queries();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & (q.size() - 1)];
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    benchmark::DoNotOptimize(point_numerators<Interval>(m.surfaces[x.surface].surface, x.u, x.v).kappa);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_IntervalOnlyKappa);
+
+void BM_ExactKappa(benchmark::State& state) {
+  const Model& m = teapot();
+  const std::vector<Query>& q = queries();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & (q.size() - 1)];
+    benchmark::DoNotOptimize(CGAL::sign(point_numerators<Exact>(m.surfaces[x.surface].surface, x.u, x.v).kappa));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ExactKappa);
+
+/// Console output plus a closing ratio line.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      auto it = r.counters.find("items_per_second");
+      if (it != r.counters.end()) rate_[r.benchmark_name()] = it->second.value;
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const double plain = rate_["BM_PlainDoubleLabel"], cert = rate_["BM_CertifiedLabel"];
+    if (plain > 0 && cert > 0)
+      std::printf("certified labels: %.2f M/s, plain double: %.2f M/s, ratio certified/plain = %.2f\n",
+                  cert / 1e6, plain / 1e6, cert / plain);
+  }
+
+ private:
+  std::map<std::string, double> rate_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
