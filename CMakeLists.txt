@@ -59,7 +59,7 @@ target_link_libraries(regionmill INTERFACE regionmill_kernel regionmill_algorith
 
 # The command-line program: parses, calls the libraries, reports.
 file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
-add_executable(regionmill_cli ${_app_src} ${CMAKE_CURRENT_SOURCE_DIR}/kernel/model.h)
+add_executable(regionmill_cli ${_app_src})
 set_target_properties(regionmill_cli PROPERTIES OUTPUT_NAME regionmill)
 target_compile_options(regionmill_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(regionmill_cli PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")

@@ -26,6 +26,15 @@ std::optional<Sign> proven_sign(const T& x) {
   if (exactly_zero(x)) return Sign::Zero;
   return std::nullopt;
 }
+// The static filter's bound computed once (the hot path).
+template <>
+std::optional<Sign> proven_sign(const Bounded& x) {
+  const double b = x.error_bound();
+  if (x.value() > b) return Sign::Positive;
+  if (x.value() < -b) return Sign::Negative;
+  if (x.magnitude() == 0) return Sign::Zero;
+  return std::nullopt;
+}
 
 template <class T>
 std::optional<Decision> decide(const PointNumerators<T>& pn) {

@@ -149,26 +149,34 @@ BasisValues<T> basis_derivatives(const KnotVector& kv, int span, double u, int o
 /// magnitudes m(k, j) (the absolute sums of the monomials, see static_filter.h)
 /// and one rounding depth per order. Values of order 0 have no cancellation, so
 /// their magnitude is the value itself.
+template <int N = kMaxDegree + 1>
 struct FilteredBasis {
   int degree = 0;
-  double v[3][kMaxDegree + 1];
-  double m[3][kMaxDegree + 1];
+  double v[3][N];
+  double m[3][N];
   int depth[3];
 };
+
+/// Capacity of the fixed-degree buffers: P + 1 when the degree is known.
+template <int P>
+constexpr int basis_capacity() {
+  return P >= 0 ? P + 1 : kMaxDegree + 1;
+}
 
 /// The same recursion as basis_derivatives<Bounded>, with the depths bounded in
 /// closed form: inv = 1/(t - t') has depth 2, each level adds at most 6, each
 /// derivative step at most 5 (so order 0: 6p, 1: 6p - 1, 2: 6p - 2).
 /// @pre as basis_derivatives
 template <int P = -1>
-FilteredBasis filtered_basis(const KnotVector& kv, int span, double u) {
+FilteredBasis<basis_capacity<P>()> filtered_basis(const KnotVector& kv, int span, double u) {
+  constexpr int N = basis_capacity<P>();
   const int p = P >= 0 ? P : kv.degree();
-  FilteredBasis out;
+  FilteredBasis<N> out;
   out.degree = p;
-  double inv[kMaxDegree + 1][kMaxDegree + 2];
+  double inv[N][N + 1];
   for (int r = 1; r <= p; ++r)
     for (int i = span - r + 1; i <= span; ++i) inv[r][i - (span - p)] = 1.0 / (kv[i + r] - kv[i]);
-  double cur[kMaxDegree + 1], prev[kMaxDegree + 1], lvl1[kMaxDegree + 1], lvl2[kMaxDegree + 1];
+  double cur[N], prev[N], lvl1[N], lvl2[N];
   cur[0] = lvl1[0] = lvl2[0] = 1.0;
   for (int r = 1; r <= p; ++r) {
     for (int j = 0; j < r; ++j) prev[j] = cur[j];
@@ -199,7 +207,7 @@ FilteredBasis filtered_basis(const KnotVector& kv, int span, double u) {
   for (int j = 0; j <= p; ++j) out.v[0][j] = out.m[0][j] = cur[j];
   derive(p, lvl1, lvl1, out.v[1], out.m[1]);
   if (p >= 2) {
-    double d1v[kMaxDegree + 1], d1m[kMaxDegree + 1];
+    double d1v[N], d1m[N];
     derive(p - 1, lvl2, lvl2, d1v, d1m);
     derive(p, d1v, d1m, out.v[2], out.m[2]);
   } else {

@@ -14,7 +14,10 @@ FpFlagGuard::FpFlagGuard() {
   saved_ = static_cast<unsigned>(std::fetestexcept(kWatched));
   std::feclearexcept(kWatched);
 }
-FpFlagGuard::~FpFlagGuard() { std::feraiseexcept(static_cast<int>(saved_)); }
+FpFlagGuard::~FpFlagGuard() {
+  std::feclearexcept(kWatched);
+  std::feraiseexcept(static_cast<int>(saved_));
+}
 bool FpFlagGuard::tripped() const { return std::fetestexcept(kWatched) != 0; }
 
 }  // namespace regionmill

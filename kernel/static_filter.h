@@ -118,7 +118,10 @@ class Bounded {
 
 /// Watches the floating-point underflow/overflow/invalid/divide-by-zero flags
 /// over its lifetime: `tripped()` tells whether any was raised since
-/// construction. The caller's own sticky flags are restored on destruction.
+/// construction. On destruction the caller's flags are restored exactly: what
+/// the filtered computation raised is its own business (it falls back), and the
+/// caller's raised flags survive. MXCSR is written only when the flags differ,
+/// which keeps the common path cheap.
 /// Values whose bound must be trusted are passed through `touch()` first, so
 /// the compiler has computed them before the flags are read.
 class FpFlagGuard {
@@ -148,9 +151,12 @@ class FpFlagGuard {
 // MXCSR exception flags: IE 0x01, ZE 0x04, OE 0x08, UE 0x10 (not DE, PE).
 inline FpFlagGuard::FpFlagGuard() {
   saved_ = __builtin_ia32_stmxcsr();
-  __builtin_ia32_ldmxcsr(saved_ & ~0x1Du);
+  if (saved_ & 0x1Du) __builtin_ia32_ldmxcsr(saved_ & ~0x1Du);
 }
-inline FpFlagGuard::~FpFlagGuard() { __builtin_ia32_ldmxcsr(__builtin_ia32_stmxcsr() | (saved_ & 0x3Fu)); }
+inline FpFlagGuard::~FpFlagGuard() {
+  const unsigned cur = __builtin_ia32_stmxcsr();
+  if ((cur & 0x1Du) != (saved_ & 0x1Du)) __builtin_ia32_ldmxcsr((cur & ~0x1Du) | (saved_ & 0x1Du));
+}
 inline bool FpFlagGuard::tripped() const { return (__builtin_ia32_stmxcsr() & 0x1Du) != 0; }
 #endif
 

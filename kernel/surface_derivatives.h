@@ -69,15 +69,16 @@ namespace detail {
 /// (a larger depth only loosens the bound).
 ///
 /// With T = double the same loops give the fast plain evaluation (no bounds).
-template <class T, int P, int Q>
+template <class T, int P, int Q, bool Rational>
 HomogeneousDerivatives<T> homogeneous_derivatives_fast(const NurbsSurface& surface, double u, double v) {
   static_assert(std::is_same_v<T, double> || std::is_same_v<T, Bounded>);
+  constexpr int NC = Rational ? 4 : 3;  // components summed
   const int p = P >= 0 ? P : surface.degree_u(), q = Q >= 0 ? Q : surface.degree_v();
   const int su = surface.knots_u().find_span(u);
   const int sv = surface.knots_v().find_span(v);
-  const FilteredBasis bu = filtered_basis<P>(surface.knots_u(), su, u);
-  const FilteredBasis bv = filtered_basis<Q>(surface.knots_v(), sv, v);
-  const bool rational = surface.rational();
+  const auto bu = filtered_basis<P>(surface.knots_u(), su, u);
+  const auto bv = filtered_basis<Q>(surface.knots_v(), sv, v);
+  constexpr bool rational = Rational;
   const auto& buv = bu.v;
   const auto& bvv = bv.v;
   double sum_bum[3] = {0, 0, 0}, sum_bvm[3] = {0, 0, 0};
@@ -103,12 +104,12 @@ HomogeneousDerivatives<T> homogeneous_derivatives_fast(const NurbsSurface& surfa
       } else {
         pv[0] = pt.x(), pv[1] = pt.y(), pv[2] = pt.z(), pv[3] = 1.0;
       }
-      for (int c = 0; c < 4; ++c) pmax[c] = std::max(pmax[c], std::fabs(pv[c]));
+      for (int c = 0; c < NC; ++c) pmax[c] = std::max(pmax[c], std::fabs(pv[c]));
       for (int b = 0; b < 3; ++b)
-        for (int c = 0; c < 4; ++c) rv[b][c] += bvv[b][bb] * pv[c];
+        for (int c = 0; c < NC; ++c) rv[b][c] += bvv[b][bb] * pv[c];
     }
     for (int k = 0; k < 6; ++k)
-      for (int c = 0; c < 4; ++c) hv[k][c] += buv[kA[k]][a] * rv[kB[k]][c];
+      for (int c = 0; c < NC; ++c) hv[k][c] += buv[kA[k]][a] * rv[kB[k]][c];
   }
   // Depth: control value (1 rounding if w x), product with a v basis value, q+1
   // sequential additions, product with a u basis value, p+1 additions; the
@@ -147,11 +148,14 @@ namespace detail {
 template <class T>
 HomogeneousDerivatives<T> dispatch_fast(const NurbsSurface& surface, double u, double v) {
   const int p = surface.degree_u(), q = surface.degree_v();
-  if (p == q) {
-    if (p == 3) return homogeneous_derivatives_fast<T, 3, 3>(surface, u, v);
-    if (p == 2) return homogeneous_derivatives_fast<T, 2, 2>(surface, u, v);
+  if (!surface.rational()) {
+    if (p == 3 && q == 3) return homogeneous_derivatives_fast<T, 3, 3, false>(surface, u, v);
+    if (p == 2 && q == 2) return homogeneous_derivatives_fast<T, 2, 2, false>(surface, u, v);
+    return homogeneous_derivatives_fast<T, -1, -1, false>(surface, u, v);
   }
-  return homogeneous_derivatives_fast<T, -1, -1>(surface, u, v);
+  if (p == 2 && q == 2) return homogeneous_derivatives_fast<T, 2, 2, true>(surface, u, v);
+  if (p == 3 && q == 3) return homogeneous_derivatives_fast<T, 3, 3, true>(surface, u, v);
+  return homogeneous_derivatives_fast<T, -1, -1, true>(surface, u, v);
 }
 }  // namespace detail
 

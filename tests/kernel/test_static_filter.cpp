@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <cfenv>
 #include <random>
 
 #include "kernel/certified_sign.h"
@@ -52,22 +53,36 @@ TEST_CASE("Bounded: the forward error bound holds and certified signs are right"
   CHECK(uncertain > 100);
 }
 
-TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags", "[kernel][filter]") {
+TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags exactly", "[kernel][filter]") {
   volatile double tiny = 1e-300;
-  FpFlagGuard outer;
+  std::feclearexcept(FE_ALL_EXCEPT);
   {
-    FpFlagGuard g;
-    volatile double r = tiny * tiny;  // underflows
-    (void)r;
-    CHECK(g.tripped());
+    FpFlagGuard outer;
+    {
+      FpFlagGuard g;
+      volatile double r = tiny * tiny;  // underflows
+      (void)r;
+      CHECK(g.tripped());
+    }
+    CHECK(!outer.tripped());  // what the inner computation raised stays inside it
+    {
+      FpFlagGuard g;
+      volatile double r = tiny * 2.0;
+      (void)r;
+      CHECK(!g.tripped());
+    }
   }
+  CHECK(std::fetestexcept(FE_UNDERFLOW) == 0);
+  // A flag the caller had raised survives a guard (and does not trip it).
+  volatile double r = tiny * tiny;
+  (void)r;
+  REQUIRE(std::fetestexcept(FE_UNDERFLOW) != 0);
   {
     FpFlagGuard g;
-    volatile double r = tiny * 2.0;
-    (void)r;
     CHECK(!g.tripped());
   }
-  CHECK(outer.tripped());  // the inner guard put the raised flag back
+  CHECK(std::fetestexcept(FE_UNDERFLOW) != 0);
+  std::feclearexcept(FE_ALL_EXCEPT);
 }
 
 TEST_CASE("Bounded division requires an input or a single-rounding denominator", "[kernel][filter]") {

@@ -1,0 +1,36 @@
+#pragma once
+// The CLI's commands. Each parses nothing itself (cli_args did), calls the
+// libraries, and writes its result to `out`; errors are thrown (InputError for
+// bad input, UsageError for wrong use) and turned into exit codes by main.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "apps/cli_args.h"
+
+namespace regionmill::cli {
+
+/// A command: its spec (name, arguments, options, help) and what runs it.
+struct Command {
+  CommandSpec spec;
+  /// Returns the exit status (0); `out` is stdout, `err` is for notes (never
+  /// needed for correctness, silenced by --quiet).
+  int (*run)(const ParsedArgs& args, std::ostream& out, std::ostream& err);
+};
+
+/// All commands, in the order --help lists them.
+const std::vector<Command>& commands();
+/// Options every command takes: --help, --version, --flip-normals, --quiet.
+const std::vector<OptionSpec>& common_options();
+
+/// `info SURFACE`: JSON summary of the model.
+int run_info(const ParsedArgs& args, std::ostream& out, std::ostream& err);
+/// `classify SURFACE --points CSV`: certified labels of parameter points, as CSV.
+int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err);
+/// `example NAME`: an exact analytic surface as surface JSON.
+int run_example(const ParsedArgs& args, std::ostream& out, std::ostream& err);
+
+/// The names `example` accepts, in --help order.
+const std::vector<std::string>& example_names();
+
+}  // namespace regionmill::cli

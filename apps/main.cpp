@@ -1,0 +1,125 @@
+// regionmill: the command-line program. It parses the arguments, runs one
+// command and maps the outcome to an exit status:
+//   0 success, 2 bad input or usage (message names file, place and problem),
+//   1 internal failure.
+#include <exception>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "apps/cli_args.h"
+#include "apps/commands.h"
+#include "io/input_error.h"
+
+#ifndef REGIONMILL_VERSION
+#error "REGIONMILL_VERSION must be defined by the build"
+#endif
+
+namespace regionmill::cli {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+void print_options(std::ostream& o, const std::vector<OptionSpec>& options) {
+  for (const OptionSpec& opt : options) {
+    std::string lhs = "  " + opt.name + (opt.value_name.empty() ? "" : " " + opt.value_name);
+    if (lhs.size() < 22)
+      lhs.resize(22, ' ');
+    else
+      lhs += "\n" + std::string(22, ' ');
+    // Continuation lines of the help text line up under its first line.
+    for (char ch : opt.help) lhs += ch == '\n' ? "\n" + std::string(22, ' ') : std::string(1, ch);
+    o << lhs << '\n';
+  }
+}
+
+std::string general_help() {
+  std::ostringstream o;
+  o << "regionmill " REGIONMILL_VERSION
+       " - certified curvature classification of NURBS surfaces for CAM\n\n"
+       "Usage: regionmill COMMAND [options] ARGS\n\nCommands:\n";
+  for (const Command& c : commands()) {
+    std::string name = "  " + c.spec.name;
+    name.resize(22, ' ');
+    o << name << c.spec.summary << '\n';
+  }
+  o << "\nCommon options:\n";
+  print_options(o, common_options());
+  o << "\nSurface files: .json (regionmill-surfaces), .bpt (Bezier patches).\n"
+       "Run 'regionmill COMMAND --help' for a command's arguments and options.\n"
+       "Exit status: 0 success, 2 bad input or usage, 1 internal failure.\n";
+  return o.str();
+}
+
+std::string command_help(const CommandSpec& c) {
+  std::ostringstream o;
+  o << "Usage: regionmill " << c.name;
+  for (const std::string& p : c.positionals) o << ' ' << p;
+  for (const OptionSpec& opt : c.options) o << " [" << opt.name << ' ' << opt.value_name << ']';
+  o << " [common options]\n\nregionmill " << c.name << ": " << c.summary << ".\n\n"
+    << c.description << "\n";
+  if (!c.options.empty()) {
+    o << "\nOptions:\n";
+    print_options(o, c.options);
+  }
+  o << "\nCommon options:\n";
+  print_options(o, common_options());
+  return o.str();
+}
+
+std::vector<CommandSpec> specs() {
+  std::vector<CommandSpec> s;
+  for (const Command& c : commands()) s.push_back(c.spec);
+  return s;
+}
+
+int run(int argc, const char* const* argv) {
+  const std::vector<CommandSpec> all = specs();
+  try {
+    const ParsedArgs args = parse_args(arguments(argc, argv), all, common_options());
+    if (args.has("--help")) {
+      std::cout << (args.command ? command_help(*args.command) : general_help());
+      return kExitOk;
+    }
+    if (args.has("--version")) {
+      std::cout << "regionmill " REGIONMILL_VERSION "\n";
+      return kExitOk;
+    }
+    for (const Command& c : commands())
+      if (c.spec.name == args.command->name) return c.run(args, std::cout, std::cerr);
+    return kExitInternal;  // parse_args only returns known commands
+  } catch (const UsageError& e) {
+    std::cerr << "regionmill: " << e.what() << "\n(run 'regionmill"
+              << (e.command().empty() ? "" : " " + e.command()) << " --help' for usage)\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace regionmill::cli
+
+int main(int argc, char** argv) {
+  int status = 1;
+  try {
+    status = regionmill::cli::run(argc, argv);
+    // Output goes to a pipe or file as often as to a terminal: a failed write
+    // (disk full, closed pipe) must not look like success.
+    std::cout.flush();
+    if (!std::cout) {
+      std::cerr << "regionmill: error writing standard output\n";
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "regionmill: internal error: " << e.what() << '\n';
+    return 1;
+  } catch (...) {
+    std::cerr << "regionmill: internal error (unknown exception)\n";
+    return 1;
+  }
+  return status;
+}

@@ -1,0 +1,29 @@
+#include "io/surface_reader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "io/bpt_reader.h"
+#include "io/input_error.h"
+#include "io/surface_json.h"
+
+namespace regionmill {
+
+const char* supported_surface_extensions() {
+  return ".json, .bpt";
+}
+
+Model read_model(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".json") return read_surface_json(path);
+  if (ext == ".bpt") return read_bpt(path);
+  throw InputError(path, "",
+                   (ext.empty() ? std::string("file name has no extension")
+                                : "unsupported file type '" + ext + "'") +
+                       "; supported extensions: " + supported_surface_extensions());
+}
+
+}  // namespace regionmill

@@ -1,0 +1,19 @@
+#pragma once
+// One entry point for every surface file format the project reads.
+#include <string>
+
+#include "kernel/model.h"
+
+namespace regionmill {
+
+/// The extensions read_model accepts, as ".json, .bpt" (for messages and --help).
+const char* supported_surface_extensions();
+
+/// Reads the model in `path`, choosing the reader by the extension (case-insensitive):
+/// .json (surface JSON, DESIGN 4.1) or .bpt (Bezier patches).
+/// @throws InputError with an empty place for an unsupported extension (the detail
+///         lists the supported ones) or a file that cannot be read; otherwise as the
+///         chosen reader.
+Model read_model(const std::string& path);
+
+}  // namespace regionmill

@@ -1,0 +1,112 @@
+#pragma once
+// Runs the built `regionmill` program (REGIONMILL_CLI) in a shell with
+// captured stdout, stderr and exit status.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace regionmill::test {
+
+struct CliResult {
+  int status = -1;  ///< exit status, or -1 when the program did not exit normally
+  std::string out, err;
+};
+
+/// A directory for one test binary's temporary files, removed when it goes.
+class ScratchDir {
+ public:
+  ScratchDir()
+      : path_(std::filesystem::temp_directory_path() /
+              ("regionmill_cli_test_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(file(name), std::ios::binary) << content;
+    return file(name);
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline const ScratchDir& scratch() {
+  static const ScratchDir dir;
+  return dir;
+}
+
+/// Runs `regionmill ARGS...` (each argument passed verbatim).
+inline CliResult run_cli(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string tag = std::to_string(++counter);
+  const std::string out = scratch().file("stdout" + tag), err = scratch().file("stderr" + tag);
+  std::string cmd = shell_quote(REGIONMILL_CLI);
+  for (const std::string& a : args) cmd += " " + shell_quote(a);
+  cmd += " >" + shell_quote(out) + " 2>" + shell_quote(err) + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  CliResult r;
+  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+/// A CSV with a header, parsed into rows of named fields.
+class Csv {
+ public:
+  explicit Csv(const std::string& text) {
+    std::stringstream in(text);
+    std::string line;
+    if (!std::getline(in, line)) throw std::runtime_error("empty CSV");
+    header_ = split(line);
+    while (std::getline(in, line))
+      if (!line.empty()) rows_.push_back(split(line));
+  }
+  std::size_t size() const { return rows_.size(); }
+  const std::vector<std::string>& header() const { return header_; }
+  const std::string& at(std::size_t row, const std::string& column) const {
+    for (std::size_t c = 0; c < header_.size(); ++c)
+      if (header_[c] == column) return rows_.at(row).at(c);
+    throw std::runtime_error("no column " + column);
+  }
+  double number(std::size_t row, const std::string& column) const {
+    return std::strtod(at(row, column).c_str(), nullptr);
+  }
+
+ private:
+  static std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    std::string x;
+    while (std::getline(s, x, ',')) f.push_back(x);
+    return f;
+  }
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+}  // namespace regionmill::test
