@@ -1,6 +1,7 @@
 // The commands, run as a user would: info, classify, example, and the malformed corpus.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -245,5 +246,11 @@ TEST_CASE("shipped data: reproducible from the project's code", "[apps][data]") 
   // The teapot is Newell's data, byte for byte.
   const std::string shipped = slurp(REGIONMILL_SOURCE_DIR "/data/teapot.bpt");
   CHECK(shipped.size() == 7568);
-  CHECK(shipped == slurp(REGIONMILL_SHARED_DATA "/teapot.bpt"));
+  CHECK(shipped.rfind("32\n3 3\n1.4 0.0 2.4\n", 0) == 0);
+  // Byte for byte the provenance copy, where it sits beside the clone (as in CI).
+  if (std::filesystem::exists(REGIONMILL_SHARED_DATA "/teapot.bpt")) {
+    CHECK(shipped == slurp(REGIONMILL_SHARED_DATA "/teapot.bpt"));
+  } else {
+    WARN("../shared/data not beside the source tree: teapot provenance not compared");
+  }
 }

@@ -22,7 +22,7 @@ InputError bpt_error(const std::string& text) {
 }  // namespace
 
 TEST_CASE("bpt: the Utah teapot is 32 bicubic Bezier patches", "[io][bpt]") {
-  const std::string path = REGIONMILL_SHARED_DATA "/teapot.bpt";
+  const std::string path = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";  // the shipped copy
   const Model m = read_bpt(path);
   REQUIRE(m.surfaces.size() == 32);
   for (std::size_t k = 0; k < m.surfaces.size(); ++k) {
