@@ -7,11 +7,24 @@
 
 namespace regionmill {
 
+/// A closed trimming polygon in the surface's (u, v) domain. Loops are oriented so
+/// that the trimmed face lies to their left: outer boundaries counter-clockwise,
+/// holes clockwise. The last point is not repeated.
+struct TrimLoop {
+  std::vector<Vec2> uv;
+  bool outer = true;
+};
+
 struct ModelSurface {
   std::string name;
   NurbsSurface surface;
   /// Reverse the normal n = S_u x S_v so that it points to the side the tool comes from.
   bool flip_normal = false;
+  /// Trimming loops; empty means the whole (u, v) rectangle is the face.
+  std::vector<TrimLoop> trims;
+  /// Where the surface came from, for messages and reports (e.g. "STEP #29
+  /// B_SPLINE_SURFACE_WITH_KNOTS", "IGES entity 128 at DE 17"); empty for native formats.
+  std::string origin;
 };
 
 struct Model {
