@@ -126,6 +126,38 @@ CoefficientSign Bernstein2<T>::coefficient_sign() const {
 }
 
 template <class T>
+Bernstein2<T> Bernstein2<T>::transposed() const {
+  Bernstein2 r(n_, m_);
+  for (int i = 0; i <= m_; ++i)
+    for (int j = 0; j <= n_; ++j) r(j, i) = c_[idx(i, j)];
+  return r;
+}
+
+template <class T>
+Bernstein<T> Bernstein2<T>::edge_s0() const {
+  return Bernstein<T>(std::vector<T>(c_.begin(), c_.begin() + (n_ + 1)));
+}
+
+template <class T>
+Bernstein<T> Bernstein2<T>::edge_s1() const {
+  return Bernstein<T>(std::vector<T>(c_.end() - (n_ + 1), c_.end()));
+}
+
+template <class T>
+Bernstein<T> Bernstein2<T>::edge_t0() const {
+  std::vector<T> e(static_cast<std::size_t>(m_ + 1));
+  for (int i = 0; i <= m_; ++i) e[i] = c_[idx(i, 0)];
+  return Bernstein<T>(std::move(e));
+}
+
+template <class T>
+Bernstein<T> Bernstein2<T>::edge_t1() const {
+  std::vector<T> e(static_cast<std::size_t>(m_ + 1));
+  for (int i = 0; i <= m_; ++i) e[i] = c_[idx(i, n_)];
+  return Bernstein<T>(std::move(e));
+}
+
+template <class T>
 std::pair<T, T> Bernstein2<T>::coefficient_range() const {
   return detail::coefficient_range_of(c_);
 }

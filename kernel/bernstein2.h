@@ -39,6 +39,14 @@ class Bernstein2 {
   /// Univariate polynomial s -> f(s, t).
   Bernstein<T> at_v(const T& t) const;
   CoefficientSign coefficient_sign() const;
+  /// g(t, s) = f(s, t): the roles of the two variables swapped.
+  Bernstein2 transposed() const;
+  /// Coefficients of the edge s = 0 (row 0), s = 1, t = 0 (column 0), t = 1 as
+  /// univariate polynomials (the restrictions to those edges).
+  Bernstein<T> edge_s0() const;
+  Bernstein<T> edge_s1() const;
+  Bernstein<T> edge_t0() const;
+  Bernstein<T> edge_t1() const;
   /// (min, max) of the coefficients, bounding the values on [0,1]^2.
   std::pair<T, T> coefficient_range() const;
 

@@ -1,0 +1,103 @@
+#include "kernel/bernstein_roots.h"
+
+#include <cmath>
+
+namespace regionmill {
+
+int sign_variations(const std::vector<Interval>& c) {
+  int v = 0, last = 0;
+  for (const Interval& x : c) {
+    int s = 0;
+    if (x.inf() > 0) s = 1;
+    else if (x.sup() < 0) s = -1;
+    else if (x.inf() == 0 && x.sup() == 0) s = 0;
+    else return -1;
+    if (s == 0) continue;
+    if (last != 0 && s != last) ++v;
+    last = s;
+  }
+  return v;
+}
+
+namespace {
+
+int certain_sign(const Interval& x) {
+  if (x.inf() > 0) return 1;
+  if (x.sup() < 0) return -1;
+  return 0;
+}
+
+// f on [a, b] of the original domain is `g` reparametrised to [0, 1].
+void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o, RootIsolation& out) {
+  const int v = sign_variations(g.coefficients());
+  if (v == 0) return;
+  const int n = g.degree();
+  const int s0 = certain_sign(g[0]), s1 = certain_sign(g[n]);
+  const bool z0 = g[0].inf() == 0 && g[0].sup() == 0, z1 = g[n].inf() == 0 && g[n].sup() == 0;
+  if (v == 1 && (s0 != 0 || z0) && (s1 != 0 || z1)) {
+    // One simple root in (a, b) (Descartes; a zero end coefficient is a root at that
+    // end, recorded by the caller, and does not count). The sign just right of a is
+    // that of the first non-zero coefficient.
+    int left = s0;
+    for (int i = 0; left == 0 && i <= n; ++i) left = certain_sign(g[i]);
+    out.roots.push_back({a, b, left});
+    return;
+  }
+  if (b - a < o.min_piece) {
+    out.complete = false;
+    return;
+  }
+  const double m = 0.5 * (a + b);
+  const auto halves = g.split(Interval(0.5));
+  // A root exactly at the split point: the right half's first coefficient is g(1/2).
+  isolate(halves.first, a, m, o, out);
+  const Interval gm = halves.second[0];
+  if (gm.inf() == 0 && gm.sup() == 0) {
+    out.roots.push_back({m, m, 0});
+  } else if (gm.inf() <= 0 && gm.sup() >= 0) {
+    out.complete = false;  // cannot tell whether the split point is a root
+  }
+  isolate(halves.second, m, b, o, out);
+}
+
+}  // namespace
+
+RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double width) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  if (b.lo == b.hi || b.sign_lo == 0) return b;
+  // Split points to try: the midpoint, and off-centre ones when the enclosure cannot
+  // decide there (the root is then within rounding distance of that point).
+  static constexpr double kSplits[] = {0.5, 0.375, 0.625, 0.25, 0.75};
+  while (b.hi - b.lo > width) {
+    bool moved = false;
+    for (double fr : kSplits) {
+      const double m = b.lo + fr * (b.hi - b.lo);
+      if (m <= b.lo || m >= b.hi) continue;
+      const int sm = certain_sign(f.evaluate(Interval(m)));
+      if (sm == 0) continue;
+      if (sm == b.sign_lo) b.lo = m;
+      else b.hi = m;
+      moved = true;
+      break;
+    }
+    if (!moved) break;  // undecidable everywhere tried: keep the (valid) bracket
+  }
+  return b;
+}
+
+RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& options) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  RootIsolation out;
+  const int n = f.degree();
+  // Exact zeros at the ends are roots too; straddling ends cannot be decided.
+  const Interval f0 = f[0], f1 = f[n];
+  const bool z0 = f0.inf() == 0 && f0.sup() == 0, z1 = f1.inf() == 0 && f1.sup() == 0;
+  if ((!z0 && f0.inf() <= 0 && f0.sup() >= 0) || (!z1 && f1.inf() <= 0 && f1.sup() >= 0)) out.complete = false;
+  if (z0) out.roots.push_back({0.0, 0.0, 0});
+  isolate(f, 0.0, 1.0, options, out);
+  if (z1) out.roots.push_back({1.0, 1.0, 0});
+  for (RootBracket& r : out.roots) r = refine_root(f, r, options.width);
+  return out;
+}
+
+}  // namespace regionmill

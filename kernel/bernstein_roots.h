@@ -1,0 +1,46 @@
+#pragma once
+// Certified isolation of the real roots of a univariate Bernstein polynomial on
+// [0, 1], from an interval enclosure of its coefficients (Descartes' rule of
+// signs for the Bernstein basis + de Casteljau subdivision).
+#include <vector>
+
+#include "kernel/bernstein.h"
+
+namespace regionmill {
+
+/// A closed interval [lo, hi] of [0, 1] that contains exactly one root, simple:
+/// the polynomial has certified opposite signs at lo and hi (or lo == hi is an
+/// exact zero of an exact-zero coefficient at an end of the domain).
+struct RootBracket {
+  double lo, hi;
+  int sign_lo = 0;  ///< certified sign of the polynomial at lo (0 when lo == hi is the root)
+  double mid() const { return 0.5 * (lo + hi); }
+};
+
+struct RootIsolation {
+  std::vector<RootBracket> roots;  ///< increasing, disjoint
+  /// False when some piece could not be decided (a multiple root, a root at an
+  /// end of [0, 1] whose coefficient straddles 0, or too wide enclosures): then
+  /// `roots` is incomplete and the caller must refine its domain or give up.
+  bool complete = true;
+};
+
+struct RootOptions {
+  double width = 1e-13;       ///< brackets are narrowed to this width (in [0,1] units)
+  double min_piece = 1e-10;   ///< isolation gives up on pieces narrower than this
+};
+
+/// Roots of f in [0, 1].
+/// @pre f's coefficients enclose the exact polynomial's coefficients
+RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& options = {});
+
+/// Sign variations of the coefficient sequence, or -1 when a coefficient's sign
+/// is not certain (an interval straddles 0). Zero coefficients are skipped.
+int sign_variations(const std::vector<Interval>& c);
+
+/// Narrows a bracket with certified opposite end signs (b.sign_lo at b.lo) to
+/// `width`, by bisection on interval evaluations; stops early where the
+/// evaluation cannot decide (the bracket stays valid).
+RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double width);
+
+}  // namespace regionmill
