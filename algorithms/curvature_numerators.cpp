@@ -71,6 +71,32 @@ CurvatureNumerators<T> curvature_numerators(const BezierPatch<T>& patch) {
   return out;
 }
 
+template <class T>
+Bernstein2<T> mean_curvature_numerator(const BezierPatch<T>& patch) {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const CurvatureNumerators<T> cn = curvature_numerators(patch);
+  Arr3<Bernstein2<T>> pu, pv;
+  if (!patch.rational) {
+    for (int c = 0; c < 3; ++c) {
+      const Bernstein2<T> x = component(patch, c);
+      pu[c] = x.derivative_u();
+      pv[c] = x.derivative_v();
+    }
+  } else {
+    const Bernstein2<T> w = component(patch, 3), wu = w.derivative_u(), wv = w.derivative_v();
+    for (int c = 0; c < 3; ++c) {
+      const Bernstein2<T> a = component(patch, c);
+      pu[c] = w * a.derivative_u() - wu * a;
+      pv[c] = w * a.derivative_v() - wv * a;
+    }
+  }
+  const Bernstein2<T> E = dot(pu, pu), F = dot(pu, pv), G = dot(pv, pv);
+  return cn.L * G - num<T>(2.0) * (cn.M * F) + cn.N * E;
+}
+
+template Bernstein2<Interval> mean_curvature_numerator(const BezierPatch<Interval>&);
+template Bernstein2<Exact> mean_curvature_numerator(const BezierPatch<Exact>&);
+
 template CurvatureNumerators<double> curvature_numerators(const BezierPatch<double>&);
 template CurvatureNumerators<Interval> curvature_numerators(const BezierPatch<Interval>&);
 template CurvatureNumerators<Exact> curvature_numerators(const BezierPatch<Exact>&);

@@ -32,6 +32,16 @@ extern template CurvatureNumerators<double> curvature_numerators(const BezierPat
 extern template CurvatureNumerators<Interval> curvature_numerators(const BezierPatch<Interval>&);
 extern template CurvatureNumerators<Exact> curvature_numerators(const BezierPatch<Exact>&);
 
+/// Mean-curvature numerator eta with the sign of L'G - 2M'F + N'E (E, F, G the first
+/// fundamental form): for rational patches w^8 times it, from P_u = w A_u - w_u A
+/// (= w^2 S_u, A the first three homogeneous coordinates). On a developable patch
+/// eta < 0 where the non-zero principal curvature bends away from n.
+template <class T>
+Bernstein2<T> mean_curvature_numerator(const BezierPatch<T>& patch);
+
+extern template Bernstein2<Interval> mean_curvature_numerator(const BezierPatch<Interval>&);
+extern template Bernstein2<Exact> mean_curvature_numerator(const BezierPatch<Exact>&);
+
 /// What the exact numerators say about a whole patch.
 enum class PatchShape {
   Generic,      ///< kappa is not identically zero
@@ -60,6 +70,9 @@ class PatchCurvature {
   const CurvatureNumerators<Exact>& exact() const;
   /// Decided exactly (uses exact() unless the enclosure already decides).
   PatchShape shape() const;
+  const NurbsSurface& surface() const { return *surface_; }
+  int index_u() const { return a_; }
+  int index_v() const { return b_; }
 
  private:
   std::shared_ptr<const NurbsSurface> surface_;

@@ -309,7 +309,7 @@ class Builder {
         const Bernstein<Interval> col = f.at_u(Interval(x));
         const int s0 = certain_sign(col[0]), s1 = certain_sign(col[col.degree()]);
         if (s0 == 0 || s1 == 0 || s0 == s1) return false;
-        const RootBracket r = refine_root(col, RootBracket{0.0, 1.0, s0}, 1e-13);
+        const RootBracket r = solve_root(col, RootBracket{0.0, 1.0, s0}, 1e-13);
         ys[i] = r.mid();
         es[i] = 0.5 * (r.hi - r.lo);
       }

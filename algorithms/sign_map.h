@@ -66,7 +66,7 @@ struct SignMapOptions {
   /// Smallest cell edge and band thickness, in [0,1]^2 units. Must be in [1e-12, 0.5].
   double tolerance = 1e-4;
   /// A monotone cell needing more samples than this is split instead.
-  int max_samples_per_cell = 512;
+  int max_samples_per_cell = 48;
 };
 
 struct SignMapStats {

@@ -85,6 +85,37 @@ RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double widt
   return b;
 }
 
+RootBracket solve_root(const Bernstein<Interval>& f, RootBracket b, double width) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  if (b.lo == b.hi || b.sign_lo == 0) return b;
+  const int n = f.degree();
+  std::vector<double> c(static_cast<std::size_t>(n + 1));
+  for (int i = 0; i <= n; ++i) c[i] = 0.5 * (f[i].inf() + f[i].sup());
+  const Bernstein<double> g(c);
+  const Bernstein<double> dg = g.derivative();
+  double x = 0.5 * (b.lo + b.hi);
+  for (int it = 0; it < 30; ++it) {
+    const double fx = g.evaluate(x), d = dg.evaluate(x);
+    if (!(d != 0) || !std::isfinite(fx / d)) break;
+    double nx = x - fx / d;
+    if (!(nx > b.lo && nx < b.hi)) nx = 0.5 * (b.lo + b.hi);  // keep inside the bracket
+    if (std::fabs(nx - x) <= 0.25 * width) {
+      x = nx;
+      break;
+    }
+    x = nx;
+  }
+  // Certify [x - w/2, x + w/2] (clamped to the bracket); widen a few times if needed.
+  for (double w = width; w <= 1e3 * width; w *= 8) {
+    const double lo = std::max(b.lo, x - 0.5 * w), hi = std::min(b.hi, x + 0.5 * w);
+    if (!(lo < hi)) break;
+    const int sl = lo == b.lo ? b.sign_lo : certain_sign(f.evaluate(Interval(lo)));
+    const int sh = certain_sign(f.evaluate(Interval(hi)));
+    if (sl == b.sign_lo && sh == -b.sign_lo) return RootBracket{lo, hi, b.sign_lo};
+  }
+  return refine_root(f, b, width);
+}
+
 RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& options) {
   [[maybe_unused]] RoundingGuard<Interval> guard;
   RootIsolation out;
@@ -96,7 +127,7 @@ RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& opt
   if (z0) out.roots.push_back({0.0, 0.0, 0});
   isolate(f, 0.0, 1.0, options, out);
   if (z1) out.roots.push_back({1.0, 1.0, 0});
-  for (RootBracket& r : out.roots) r = refine_root(f, r, options.width);
+  for (RootBracket& r : out.roots) r = solve_root(f, r, options.width);
   return out;
 }
 

@@ -43,4 +43,10 @@ int sign_variations(const std::vector<Interval>& c);
 /// evaluation cannot decide (the bracket stays valid).
 RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double width);
 
+/// The root of f in a bracket: Newton steps on the midpoints of the coefficients, then
+/// a certified bracket of `width` around the estimate (two interval evaluations with
+/// opposite signs); falls back to refine_root when that cannot be certified.
+/// @pre as refine_root
+RootBracket solve_root(const Bernstein<Interval>& f, RootBracket b, double width);
+
 }  // namespace regionmill

@@ -1,0 +1,480 @@
+#include "algorithms/region_map.h"
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "algorithms/curvature_numerators.h"
+#include "algorithms/surface_area.h"
+
+namespace regionmill {
+
+const char* to_string(RegionLabel l) {
+  switch (l) {
+    case RegionLabel::Convex: return "convex";
+    case RegionLabel::Concave: return "concave";
+    case RegionLabel::Saddle: return "saddle";
+    case RegionLabel::Developable: return "developable";
+    case RegionLabel::Flat: return "flat";
+    case RegionLabel::Undecided: return "undecided";
+  }
+  return "undecided";
+}
+
+namespace {
+
+using Poly = std::vector<Vec2>;
+
+/// Clips a convex polygon to the half-plane coord(axis) >= c (keep_above) or <= c.
+Poly clip(const Poly& p, int axis, double c, bool keep_above) {
+  Poly out;
+  const std::size_t n = p.size();
+  auto inside = [&](const Vec2& q) { return keep_above ? q[axis] >= c : q[axis] <= c; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = p[i];
+    const Vec2& b = p[(i + 1) % n];
+    const bool ia = inside(a), ib = inside(b);
+    if (ia) out.push_back(a);
+    if (ia != ib) {
+      const double t = (c - a[axis]) / (b[axis] - a[axis]);
+      Vec2 x = a + t * (b - a);
+      x[axis] = c;
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+double signed_area(const Poly& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2& x = p[i];
+    const Vec2& y = p[(i + 1) % p.size()];
+    a += x.x() * y.y() - x.y() * y.x();
+  }
+  return 0.5 * a;
+}
+
+double polygon_area_3d(const NurbsSurface& s, const Poly& p) {
+  if (p.size() < 3) return 0;
+  if (p.size() == 4 && p[0].y() == p[1].y() && p[2].y() == p[3].y() && p[0].x() == p[3].x() && p[1].x() == p[2].x())
+    return box_area(s, std::min(p[0].x(), p[1].x()), std::max(p[0].x(), p[1].x()), std::min(p[0].y(), p[3].y()),
+                    std::max(p[0].y(), p[3].y()));
+  // Small pieces (the curve strips) need only a low-order rule: |n| varies little there.
+  Vec2 lo = p[0], hi = p[0];
+  for (const Vec2& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const double du = s.knots_u().back() - s.knots_u().front(), dv = s.knots_v().back() - s.knots_v().front();
+  const int order = std::max((hi.x() - lo.x()) / du, (hi.y() - lo.y()) / dv) < 1.0 / 64 ? 2 : 4;
+  double a = 0;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) a += quad_area(s, {p[0], p[i], p[i + 1], p[i + 1]}, order);
+  return a;
+}
+
+Vec2 centroid(const Poly& p) {
+  Vec2 c = Vec2::Zero();
+  for (const Vec2& q : p) c += q;
+  return c / static_cast<double>(p.size());
+}
+
+/// A segment of a parabolic curve before chaining.
+struct Segment {
+  int surface;
+  Vec2 a, b;  ///< in the surface's (u, v)
+  std::string kind;
+  double band;
+};
+
+int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : (x.sup() < 0 ? -1 : 0); }
+
+class PatchWork {
+ public:
+  PatchWork(const std::shared_ptr<const NurbsSurface>& s, int si, int a, int b, bool flip, const RegionMapOptions& o,
+            RegionMap& out, std::vector<Segment>& segs)
+      : s_(*s), si_(si), a_(a), b_(b), flip_(flip), o_(o), out_(out), segs_(segs), pc_(s, a, b) {
+    du_ = pc_.u1() - pc_.u0();
+    dv_ = pc_.v1() - pc_.v0();
+  }
+
+  void run() {
+    ++out_.stats.patches;
+    const PatchShape shape = pc_.shape();
+    if (shape == PatchShape::Flat) {
+      ++out_.stats.flat_patches;
+      add_piece(box_poly(0, 1, 0, 1), RegionLabel::Flat, Certificate::Exact, false);
+      return;
+    }
+    if (shape == PatchShape::Developable) {
+      ++out_.stats.developable_patches;
+      developable();
+      return;
+    }
+    const SignMap sm = sign_map(pc_.enclosure().kappa, [this]() -> const Bernstein2<Exact>& { return pc_.exact().kappa; },
+                                SignMapOptions{o_.tolerance});
+    account(sm);
+    for (const SignCell& c : sm.cells) {
+      const Poly p = box_poly(c.box.s0, c.box.s1, c.box.t0, c.box.t1);
+      if (c.sign == SignClass::Undecided) {
+        add_piece(p, RegionLabel::Undecided, Certificate::Interval, false);
+        undecided_.push_back(c.box);
+        continue;
+      }
+      add_signed(p, c.sign == SignClass::Positive ? Sign::Positive
+                    : c.sign == SignClass::Negative ? Sign::Negative
+                                                    : Sign::Zero,
+                 c.certificate);
+    }
+    for (const CurveStrip& st : sm.strips) strip(st);
+    for (const ZeroEdge& z : sm.zero_edges) zero_edge(z);
+    singular_points();
+  }
+
+ private:
+  Vec2 uv(double s, double t) const { return Vec2(pc_.u0() + s * du_, pc_.v0() + t * dv_); }
+  Poly box_poly(double s0, double s1, double t0, double t1) const {
+    return {Vec2(s0, t0), Vec2(s1, t0), Vec2(s1, t1), Vec2(s0, t1)};
+  }
+
+  void account(const SignMap& sm) {
+    out_.stats.cells += static_cast<long>(sm.cells.size());
+    out_.stats.interval += sm.stats.cells_interval;
+    out_.stats.exact += sm.stats.cells_exact;
+    out_.stats.undecided += sm.stats.cells_undecided;
+    out_.stats.strips += sm.stats.strips;
+    out_.stats.exact_edge_proofs += sm.stats.exact_edge_proofs;
+    out_.stats.undecided_area_param += sm.area(SignClass::Undecided);
+    for (const SignCell& c : sm.cells)
+      if (c.sign == SignClass::Undecided)
+        out_.stats.largest_undecided = std::max(out_.stats.largest_undecided, std::max(c.box.s1 - c.box.s0, c.box.t1 - c.box.t0));
+  }
+
+  /// Sign of L' at a local point, certified (interval, then exact).
+  std::pair<Sign, Certificate> l_sign(const Vec2& p) {
+    if (l_patch_ == 0) {  // once: does L' have one certain sign on the whole patch?
+      const CoefficientSign cs = pc_.enclosure().L.coefficient_sign();
+      l_patch_ = cs == CoefficientSign::Positive ? 1 : (cs == CoefficientSign::Negative ? -1 : 2);
+    }
+    if (l_patch_ == 1 || l_patch_ == -1) return {sign_of(l_patch_), Certificate::Interval};
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      const Interval x = pc_.enclosure().L.evaluate(Interval(p.x()), Interval(p.y()));
+      if (certain_sign(x) != 0) return {sign_of(certain_sign(x)), Certificate::Interval};
+    }
+    const Exact e = pc_.exact().L.evaluate(Exact(p.x()), Exact(p.y()));
+    return {sign_of(e), Certificate::Exact};
+  }
+
+  /// A piece in local coordinates with the sign of kappa known.
+  void add_signed(const Poly& p, Sign kappa, Certificate c) {
+    if (p.size() < 3 || signed_area(p) <= 0) return;
+    if (kappa == Sign::Negative) return add_piece(p, RegionLabel::Saddle, c, false);
+    if (kappa == Sign::Zero) return add_piece(p, RegionLabel::Developable, Certificate::Exact, false);
+    // K > 0: L' has one sign on the (connected) piece; its centroid is inside it.
+    const auto [l, lc] = l_sign(centroid(p));
+    const bool away = (l == Sign::Negative) != flip_;
+    add_piece(p, away ? RegionLabel::Convex : RegionLabel::Concave, lc == Certificate::Exact ? lc : c, false);
+  }
+
+  void add_piece(const Poly& local, RegionLabel label, Certificate c, bool bends_away) {
+    if (local.size() < 3) return;
+    RegionPiece piece;
+    piece.surface = si_;
+    piece.patch_u = a_;
+    piece.patch_v = b_;
+    for (const Vec2& q : local) piece.uv.push_back(uv(q.x(), q.y()));
+    piece.label = label;
+    piece.certificate = c;
+    piece.bends_away = bends_away;
+    piece.area = polygon_area_3d(s_, piece.uv);
+    RegionTotals& t = out_.per_surface[static_cast<std::size_t>(si_)];
+    switch (label) {
+      case RegionLabel::Convex: t.convex += piece.area; break;
+      case RegionLabel::Concave: t.concave += piece.area; break;
+      case RegionLabel::Saddle: t.saddle += piece.area; break;
+      case RegionLabel::Developable:
+        t.developable += piece.area;
+        if (bends_away) t.developable_bends_away += piece.area;
+        break;
+      case RegionLabel::Flat: t.flat += piece.area; break;
+      case RegionLabel::Undecided: t.undecided += piece.area; break;
+    }
+    out_.pieces.push_back(std::move(piece));
+  }
+
+  void strip(const CurveStrip& st) {
+    // In (a, dependent) coordinates, then mapped to (s, t).
+    auto to_st = [&](const Vec2& q) { return st.transposed ? Vec2(q.y(), q.x()) : q; };
+    auto make = [&](Poly p) {
+      Poly r;
+      for (const Vec2& q : p) r.push_back(to_st(q));
+      if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
+      return r;
+    };
+    const Vec2 c0(st.a0, st.g0), c1(st.a1, st.g1);
+    const Vec2 dn(0, st.delta);
+    const Poly below = clip(clip({Vec2(st.a0, st.lo), Vec2(st.a1, st.lo), c1 - dn, c0 - dn}, 1, st.lo, true), 1, st.hi, false);
+    const Poly band = clip(clip({c0 - dn, c1 - dn, c1 + dn, c0 + dn}, 1, st.lo, true), 1, st.hi, false);
+    const Poly above = clip(clip({c0 + dn, c1 + dn, Vec2(st.a1, st.hi), Vec2(st.a0, st.hi)}, 1, st.lo, true), 1, st.hi, false);
+    add_signed(make(below), st.below, Certificate::Interval);
+    add_piece(make(band), RegionLabel::Undecided, Certificate::Interval, false);
+    add_signed(make(above), st.above, Certificate::Interval);
+    const auto p0 = st.start(), p1 = st.end();
+    const double scale = st.transposed ? du_ : dv_;
+    segs_.push_back({si_, uv(p0.first, p0.second), uv(p1.first, p1.second), "interior", st.delta * scale});
+  }
+
+  void zero_edge(const ZeroEdge& z) {
+    const bool on_boundary = (z.s0 == z.s1 && (z.s0 == 0 || z.s0 == 1)) || (z.t0 == z.t1 && (z.t0 == 0 || z.t0 == 1));
+    if (on_boundary && degenerate_edge(z)) {
+      // A collapsed edge shows once per factor of kappa: report it once.
+      for (const SingularPoint& q : out_.singular_points)
+        if (q.surface == si_ && q.kind == "degenerate" && q.uv == uv(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1))) return;
+      SingularPoint sp;
+      sp.surface = si_;
+      sp.uv = uv(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1));
+      sp.xyz = s_.evaluate(sp.uv.x(), sp.uv.y());
+      sp.kind = "degenerate";
+      sp.size = std::max(z.s1 - z.s0, z.t1 - z.t0);
+      out_.singular_points.push_back(sp);
+      return;
+    }
+    segs_.push_back({si_, uv(z.s0, z.t0), uv(z.s1, z.t1), on_boundary ? "boundary" : "interior", 0.0});
+  }
+
+  /// n == 0 along a patch edge (a collapsed edge), decided exactly.
+  bool degenerate_edge(const ZeroEdge& z) {
+    const CurvatureNumerators<Exact>& e = pc_.exact();
+    for (const Bernstein2<Exact>& nc : e.n) {
+      const Bernstein<Exact> edge = z.s0 == z.s1 ? (z.s0 == 0 ? nc.edge_s0() : nc.edge_s1())
+                                                 : (z.t0 == 0 ? nc.edge_t0() : nc.edge_t1());
+      if (edge.coefficient_sign() != CoefficientSign::Zero) return false;
+    }
+    return true;
+  }
+
+  /// Undecided cells, grouped by touching boxes, become singular points.
+  void singular_points() {
+    std::vector<int> group(undecided_.size(), -1);
+    int groups = 0;
+    for (std::size_t i = 0; i < undecided_.size(); ++i) {
+      if (group[i] >= 0) continue;
+      std::vector<std::size_t> stack{i};
+      group[i] = groups;
+      Box2 ext = undecided_[i];
+      while (!stack.empty()) {
+        const std::size_t k = stack.back();
+        stack.pop_back();
+        const Box2& a = undecided_[k];
+        ext = Box2{std::min(ext.s0, a.s0), std::max(ext.s1, a.s1), std::min(ext.t0, a.t0), std::max(ext.t1, a.t1)};
+        for (std::size_t j = 0; j < undecided_.size(); ++j) {
+          if (group[j] >= 0) continue;
+          const Box2& b = undecided_[j];
+          if (b.s0 <= a.s1 && a.s0 <= b.s1 && b.t0 <= a.t1 && a.t0 <= b.t1) {
+            group[j] = groups;
+            stack.push_back(j);
+          }
+        }
+      }
+      SingularPoint sp;
+      sp.surface = si_;
+      sp.uv = uv(0.5 * (ext.s0 + ext.s1), 0.5 * (ext.t0 + ext.t1));
+      sp.xyz = s_.evaluate(sp.uv.x(), sp.uv.y());
+      sp.kind = "unresolved";
+      sp.size = std::max(ext.s1 - ext.s0, ext.t1 - ext.t0);
+      out_.singular_points.push_back(sp);
+      ++groups;
+    }
+  }
+
+  void developable() {
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const Bernstein2<Interval> eta = mean_curvature_numerator(extract_bezier_patch<Interval>(s_, a_, b_));
+    std::unique_ptr<Bernstein2<Exact>> eta_exact;
+    const SignMap sm = sign_map(
+        eta,
+        [&]() -> const Bernstein2<Exact>& {
+          if (!eta_exact)
+            eta_exact = std::make_unique<Bernstein2<Exact>>(mean_curvature_numerator(extract_bezier_patch<Exact>(s_, a_, b_)));
+          return *eta_exact;
+        },
+        SignMapOptions{o_.tolerance});
+    auto label = [&](Sign eta_sign, const Poly& p, Certificate c) {
+      if (eta_sign == Sign::Zero) return add_piece(p, RegionLabel::Flat, Certificate::Exact, false);
+      const bool away = (eta_sign == Sign::Negative) != flip_;
+      add_piece(p, RegionLabel::Developable, c, away);
+    };
+    for (const SignCell& c : sm.cells) {
+      const Poly p = box_poly(c.box.s0, c.box.s1, c.box.t0, c.box.t1);
+      if (c.sign == SignClass::Undecided) {
+        add_piece(p, RegionLabel::Undecided, Certificate::Interval, false);
+        continue;
+      }
+      label(c.sign == SignClass::Positive ? Sign::Positive : c.sign == SignClass::Negative ? Sign::Negative : Sign::Zero, p,
+            c.certificate);
+    }
+    for (const CurveStrip& st : sm.strips) {
+      auto to_st = [&](const Vec2& q) { return st.transposed ? Vec2(q.y(), q.x()) : q; };
+      auto make = [&](Poly p) {
+        Poly r;
+        for (const Vec2& q : p) r.push_back(to_st(q));
+        if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
+        return r;
+      };
+      const Vec2 c0(st.a0, st.g0), c1(st.a1, st.g1), dn(0, st.delta);
+      label(st.below, make(clip(clip({Vec2(st.a0, st.lo), Vec2(st.a1, st.lo), c1 - dn, c0 - dn}, 1, st.lo, true), 1, st.hi, false)),
+            Certificate::Interval);
+      add_piece(make(clip(clip({c0 - dn, c1 - dn, c1 + dn, c0 + dn}, 1, st.lo, true), 1, st.hi, false)), RegionLabel::Undecided,
+                Certificate::Interval, false);
+      label(st.above, make(clip(clip({c0 + dn, c1 + dn, Vec2(st.a1, st.hi), Vec2(st.a0, st.hi)}, 1, st.lo, true), 1, st.hi, false)),
+            Certificate::Interval);
+    }
+  }
+
+  const NurbsSurface& s_;
+  int si_, a_, b_;
+  bool flip_;
+  const RegionMapOptions& o_;
+  RegionMap& out_;
+  std::vector<Segment>& segs_;
+  PatchCurvature pc_;
+  double du_, dv_;
+  std::vector<Box2> undecided_;
+  int l_patch_ = 0;  ///< 0 unknown, +-1 the sign of L' on the whole patch, 2 mixed
+};
+
+/// Joins segments that share end points (in 3-D, within eps) into polylines.
+void chain(const Model& model, std::vector<Segment> segs, double eps, double chord_tol, RegionMap& out) {
+  auto xyz = [&](int s, const Vec2& p) { return model.surfaces[static_cast<std::size_t>(s)].surface.evaluate(p.x(), p.y()); };
+  // Quantised keys; a point is looked up in its cell and the neighbours.
+  auto key = [&](const Vec3& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / eps)), static_cast<long long>(std::floor(p.y() / eps)),
+                                    static_cast<long long>(std::floor(p.z() / eps))};
+  };
+  std::vector<std::array<Vec3, 2>> ends(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i) ends[i] = {xyz(segs[i].surface, segs[i].a), xyz(segs[i].surface, segs[i].b)};
+  // Drop duplicates (a zero edge shared by two patches is proved by both) and points.
+  std::map<std::array<long long, 6>, std::size_t> seen;
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if ((ends[i][0] - ends[i][1]).norm() <= eps) continue;
+    auto k0 = key(ends[i][0]), k1 = key(ends[i][1]);
+    if (k1 < k0) std::swap(k0, k1);
+    const std::array<long long, 6> k{k0[0], k0[1], k0[2], k1[0], k1[1], k1[2]};
+    if (seen.emplace(k, i).second) keep.push_back(i);
+  }
+  std::map<std::array<long long, 3>, std::vector<std::pair<std::size_t, int>>> grid;
+  for (std::size_t i : keep)
+    for (int e = 0; e < 2; ++e) grid[key(ends[i][e])].push_back({i, e});
+  auto neighbours = [&](const Vec3& p, std::size_t self) {
+    std::vector<std::pair<std::size_t, int>> r;
+    const auto k = key(p);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (const auto& q : it->second)
+            if (q.first != self && (ends[q.first][q.second] - p).norm() <= eps) r.push_back(q);
+        }
+    return r;
+  };
+  std::vector<bool> used(segs.size(), false);
+  auto walk = [&](std::size_t start, int from_end) {
+    ParabolicCurve c;
+    c.kind = segs[start].kind;
+    std::size_t cur = start;
+    int entry = from_end;  // the end we entered the segment through
+    auto push = [&](int s, const Vec2& p, const Vec3& x) {
+      c.surface.push_back(s);
+      c.uv.push_back(p);
+      c.xyz.push_back(x);
+    };
+    push(segs[cur].surface, entry == 0 ? segs[cur].a : segs[cur].b, ends[cur][entry]);
+    while (true) {
+      used[cur] = true;
+      const int exit = 1 - entry;
+      const Segment& sg = segs[cur];
+      c.band = std::max(c.band, sg.band);
+      // Refine the xyz image of the uv segment to the chord tolerance.
+      const Vec2 pa = entry == 0 ? sg.a : sg.b, pb = entry == 0 ? sg.b : sg.a;
+      std::vector<Vec2> mids;
+      std::function<void(const Vec2&, const Vec2&, const Vec3&, const Vec3&, int)> refine =
+          [&](const Vec2& p, const Vec2& q, const Vec3& xp, const Vec3& xq, int depth) {
+            const Vec2 m = 0.5 * (p + q);
+            const Vec3 xm = xyz(sg.surface, m);
+            if (depth < 12 && (xm - 0.5 * (xp + xq)).norm() > chord_tol) {
+              refine(p, m, xp, xm, depth + 1);
+              push(sg.surface, m, xm);
+              refine(m, q, xm, xq, depth + 1);
+            }
+          };
+      refine(pa, pb, ends[cur][entry], ends[cur][exit], 0);
+      push(sg.surface, pb, ends[cur][exit]);
+      // Continue through an unused segment touching the exit end (only where the
+      // junction is simple: exactly one continuation).
+      std::vector<std::pair<std::size_t, int>> next;
+      for (const auto& q : neighbours(ends[cur][exit], cur))
+        if (!used[q.first]) next.push_back(q);
+      if (next.size() != 1) break;
+      cur = next[0].first;
+      entry = next[0].second;
+    }
+    c.closed = c.xyz.size() > 2 && (c.xyz.front() - c.xyz.back()).norm() <= eps;
+    for (std::size_t i = 1; i < c.xyz.size(); ++i) c.length += (c.xyz[i] - c.xyz[i - 1]).norm();
+    out.curves.push_back(std::move(c));
+  };
+  // Open chains first: start at ends with no neighbour (or a junction).
+  for (std::size_t i : keep)
+    for (int e = 0; e < 2; ++e) {
+      if (used[i]) break;
+      if (neighbours(ends[i][e], i).size() != 1) walk(i, e);
+    }
+  for (std::size_t i : keep)
+    if (!used[i]) walk(i, 0);
+}
+
+}  // namespace
+
+RegionMap compute_region_map(const Model& model, const RegionMapOptions& options) {
+  if (!(options.tolerance >= 1e-9 && options.tolerance <= 0.1))
+    throw std::invalid_argument("region map: tolerance must be in [1e-9, 0.1]");
+  if (!(options.chord_tolerance > 0 && options.chord_tolerance < 1))
+    throw std::invalid_argument("region map: chord tolerance must be in (0, 1)");
+  const auto t0 = std::chrono::steady_clock::now();
+  RegionMap out;
+  out.per_surface.resize(model.surfaces.size());
+  std::vector<Segment> segs;
+  for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
+    const ModelSurface& ms = model.surfaces[si];
+    const bool flip = ms.flip_normal != options.flip_normals;
+    const auto sp = std::make_shared<const NurbsSurface>(ms.surface);
+    for (int a = 0; a < ms.surface.knots_u().span_count(); ++a)
+      for (int b = 0; b < ms.surface.knots_v().span_count(); ++b)
+        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs).run();
+  }
+  for (const RegionTotals& t : out.per_surface) {
+    out.totals.convex += t.convex;
+    out.totals.concave += t.concave;
+    out.totals.saddle += t.saddle;
+    out.totals.developable += t.developable;
+    out.totals.developable_bends_away += t.developable_bends_away;
+    out.totals.flat += t.flat;
+    out.totals.undecided += t.undecided;
+  }
+  const double diag = model.surfaces.empty() ? 1.0 : model.control_box().diagonal();
+  chain(model, std::move(segs), 1e-9 * diag, options.chord_tolerance * diag, out);
+  // A curve ending in an unresolved singular point passes through undecided cells.
+  for (ParabolicCurve& c : out.curves)
+    for (const SingularPoint& sp : out.singular_points)
+      if (sp.kind == "unresolved" && !c.closed)
+        for (const Vec3& e : {c.xyz.front(), c.xyz.back()})
+          if ((e - sp.xyz).norm() <= 2 * sp.size * diag + 1e-9 * diag) c.topology_certified = false;
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace regionmill

@@ -1,0 +1,196 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "algorithms/point_curvature.h"
+#include "algorithms/region_map.h"
+#include "io/surface_reader.h"
+#include "kernel/analytic_surfaces.h"
+#include "test_support.h"
+
+using namespace regionmill;
+
+namespace {
+
+Model model_of(const NurbsSurface& s, bool flip = false) {
+  Model m;
+  m.surfaces.push_back(ModelSurface{"s", s, flip, {}, {}});
+  return m;
+}
+
+double fraction(const RegionMap& r, RegionLabel l) {
+  const RegionTotals& t = r.totals;
+  const double a = l == RegionLabel::Convex ? t.convex
+                   : l == RegionLabel::Concave ? t.concave
+                   : l == RegionLabel::Saddle ? t.saddle
+                   : l == RegionLabel::Developable ? t.developable
+                   : l == RegionLabel::Flat ? t.flat
+                                              : t.undecided;
+  return a / t.total();
+}
+
+/// Torus with the tube circle's start rotated by atan2(4, 3): the parabolic circles
+/// (tube angle +-90 deg) then lie inside v spans, not on knot lines.
+NurbsSurface rotated_torus(double R, double r) {
+  const std::vector<Vec2> c = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
+  const std::vector<double> w = {1, 1, 2, 1, 1, 1, 2, 1, 1};
+  const std::vector<double> k = {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4};
+  std::vector<Vec3> pts;
+  std::vector<double> ws;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = 0; j < c.size(); ++j) {
+      const Vec2 t(0.6 * c[j].x() - 0.8 * c[j].y(), 0.8 * c[j].x() + 0.6 * c[j].y());
+      const double rho = R + r * t.x();
+      pts.emplace_back(rho * c[i].x(), rho * c[i].y(), r * t.y());
+      ws.push_back(w[i] * w[j]);
+    }
+  return NurbsSurface(2, 2, k, k, pts, ws);
+}
+
+void check_torus_circles(const RegionMap& map, double R, double r, double tol) {
+  REQUIRE(map.curves.size() == 2);
+  double zs[2];
+  for (int k = 0; k < 2; ++k) {
+    const ParabolicCurve& c = map.curves[static_cast<std::size_t>(k)];
+    CHECK(c.closed);
+    CHECK(c.topology_certified);
+    CHECK(c.length == Approx(2 * M_PI * R).epsilon(1e-3));
+    double zmin = 1e9, zmax = -1e9;
+    for (const Vec3& x : c.xyz) {
+      CHECK(std::fabs(std::hypot(x.x(), x.y()) - R) <= tol);
+      zmin = std::min(zmin, x.z());
+      zmax = std::max(zmax, x.z());
+    }
+    CHECK(zmax - zmin <= 2 * tol);
+    CHECK(std::fabs(std::fabs(zmin) - r) <= tol);
+    zs[k] = zmin;
+  }
+  CHECK(zs[0] * zs[1] < 0);  // one circle at +r, one at -r
+}
+
+}  // namespace
+
+TEST_CASE("Torus: two parabolic circles, convex and saddle fractions", "[algorithms][regions]") {
+  const double R = 2, r = 1;
+  const double convex = (M_PI * R + 2 * r) / (2 * M_PI * R), saddle = (M_PI * R - 2 * r) / (2 * M_PI * R);
+  // Parabolic circles on the v knot lines: proved exactly, reported as boundary curves.
+  const RegionMap on_knots = compute_region_map(model_of(analytic::torus(R, r)), {1e-4});
+  check_torus_circles(on_knots, R, r, 1e-12);
+  CHECK(on_knots.curves[0].kind == "boundary");
+  CHECK(fraction(on_knots, RegionLabel::Convex) == Approx(convex).margin(1e-3));
+  CHECK(fraction(on_knots, RegionLabel::Saddle) == Approx(saddle).margin(1e-3));
+  CHECK(on_knots.totals.total() == Approx(4 * M_PI * M_PI * R * r).epsilon(1e-6));
+  // Circles inside the spans: traced, within 1e-6.
+  const RegionMap inside = compute_region_map(model_of(rotated_torus(R, r)), {1e-7});
+  check_torus_circles(inside, R, r, 1e-6);
+  CHECK(inside.curves[0].kind == "interior");
+  CHECK(fraction(inside, RegionLabel::Convex) == Approx(convex).margin(1e-3));
+  CHECK(fraction(inside, RegionLabel::Saddle) == Approx(saddle).margin(1e-3));
+  CHECK(fraction(inside, RegionLabel::Undecided) < 1e-5);
+  // Refining the tolerance 10x cuts the undecided area at least 5x.
+  const RegionMap coarse = compute_region_map(model_of(rotated_torus(R, r)), {1e-3});
+  const RegionMap fine = compute_region_map(model_of(rotated_torus(R, r)), {1e-4});
+  CHECK(coarse.totals.undecided > 0);
+  CHECK(fine.totals.undecided * 5 <= coarse.totals.undecided);
+}
+
+TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles", "[algorithms][regions]") {
+  const RegionMap sphere = compute_region_map(model_of(analytic::sphere_octant(2)), {1e-4});
+  CHECK(fraction(sphere, RegionLabel::Convex) == Approx(1.0));
+  CHECK(sphere.totals.total() == Approx(M_PI * 4 / 2).epsilon(1e-9));
+  CHECK(sphere.curves.empty());
+  REQUIRE(sphere.singular_points.size() == 1);  // the collapsed pole edge, n = 0
+  CHECK(sphere.singular_points[0].kind == "degenerate");
+  CHECK((sphere.singular_points[0].xyz - Vec3(0, 0, 2)).norm() < 1e-12);
+  const RegionMap inner = compute_region_map(model_of(analytic::sphere_octant(2), true), {1e-4});
+  CHECK(fraction(inner, RegionLabel::Concave) == Approx(1.0));
+  RegionMapOptions flip_all;
+  flip_all.flip_normals = true;
+  CHECK(fraction(compute_region_map(model_of(analytic::sphere_octant(2), true), flip_all), RegionLabel::Convex) ==
+        Approx(1.0));
+
+  const RegionMap cyl = compute_region_map(model_of(analytic::cylinder(1, 2)), {1e-4});
+  CHECK(fraction(cyl, RegionLabel::Developable) == Approx(1.0));
+  CHECK(cyl.totals.developable_bends_away == Approx(cyl.totals.developable));  // outward normal: bends away
+  CHECK(cyl.curves.empty());
+  const RegionMap ext = compute_region_map(model_of(analytic::extrusion({0, 1, 2, 3}, {0, 2}, {0, 1, -1, 0})), {1e-4});
+  CHECK(fraction(ext, RegionLabel::Developable) == Approx(1.0));
+  // The extrusion's profile has an inflection: it bends away on one part only.
+  CHECK(ext.totals.developable_bends_away > 0.1 * ext.totals.developable);
+  CHECK(ext.totals.developable_bends_away < 0.9 * ext.totals.developable);
+  CHECK(fraction(compute_region_map(model_of(analytic::plane()), {1e-4}), RegionLabel::Flat) == Approx(1.0));
+  const RegionMap saddle = compute_region_map(model_of(analytic::saddle()), {1e-4});
+  CHECK(fraction(saddle, RegionLabel::Saddle) == Approx(1.0));
+  CHECK(saddle.curves.empty());
+  // Monkey saddle: K < 0 except at the flat point at the origin, reported as singular.
+  const RegionMap monkey = compute_region_map(model_of(analytic::monkey_saddle()), {1e-4});
+  CHECK(fraction(monkey, RegionLabel::Saddle) > 1 - 1e-6);
+  REQUIRE(!monkey.singular_points.empty());
+  for (const SingularPoint& p : monkey.singular_points) {
+    CHECK(p.kind == "unresolved");
+    CHECK(p.xyz.norm() < 1e-3);
+  }
+}
+
+TEST_CASE("Monge patch z = x^3 + y^2: one parabolic line x = 0", "[algorithms][regions]") {
+  // Bernstein coefficients on [-2, 2] (x = -2 + 4s) are dyadic: x (-2, -2/3, ...) is not,
+  // so use x in [-1, 3]: x = -1 + 4s has coefficients (-1, 1/3, ...). Instead scale: the
+  // control net of X = 3x on [-3, 3] is integral (see monkey_saddle).
+  const double X[4] = {-3, -1, 1, 3}, X3[4] = {-27, 27, -27, 27}, Y2[4] = {9, -3, -3, 9};
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) pts.emplace_back(X[i], X[j], X3[i] + Y2[j]);
+  const NurbsSurface m(3, 3, {0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 0, 1, 1, 1, 1}, pts);
+  const RegionMap map = compute_region_map(model_of(m, true), {1e-5});
+  REQUIRE(map.curves.size() == 1);
+  CHECK(!map.curves[0].closed);
+  for (const Vec3& p : map.curves[0].xyz) CHECK(std::fabs(p.x()) < 1e-9);
+  // The image is the parabola z = y^2, y in [-3, 3]: length 2 (a/2 sqrt(1 + 4a^2) + asinh(2a)/4), a = 3.
+  CHECK(map.curves[0].length == Approx(2 * (1.5 * std::sqrt(37.0) + std::asinh(6.0) / 4)).epsilon(1e-4));
+  CHECK(fraction(map, RegionLabel::Saddle) + fraction(map, RegionLabel::Convex) + fraction(map, RegionLabel::Concave) >
+        1 - 1e-6);
+}
+
+TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points are zeros of K",
+          "[algorithms][regions][exact]") {
+  const Model teapot = read_model(REGIONMILL_SOURCE_DIR "/data/teapot.bpt");
+  RegionMapOptions o;
+  o.tolerance = 1e-5;
+  o.flip_normals = true;
+  const RegionMap map = compute_region_map(teapot, o);
+  CHECK(map.stats.undecided == 0);
+  long checked = 0;
+  for (const RegionPiece& p : map.pieces) {
+    if (p.label == RegionLabel::Undecided) continue;
+    Vec2 c = Vec2::Zero();
+    for (const Vec2& q : p.uv) c += q;
+    c /= static_cast<double>(p.uv.size());
+    const NurbsSurface& s = teapot.surfaces[static_cast<std::size_t>(p.surface)].surface;
+    const PointNumerators<Exact> e = point_numerators<Exact>(s, c.x(), c.y());
+    const int k = CGAL::sign(e.kappa), l = CGAL::sign(e.L);
+    ++checked;
+    switch (p.label) {
+      case RegionLabel::Convex: CHECK((k > 0 && l > 0)); break;  // flipped normals: L' > 0 bends away from -n
+      case RegionLabel::Concave: CHECK((k > 0 && l < 0)); break;
+      case RegionLabel::Saddle: CHECK(k < 0); break;
+      default: CHECK(false);
+    }
+  }
+  CHECK(checked > 1000);
+  // Curve vertices: kappa is tiny there compared with its size on the patch (max over a grid).
+  long vertices = 0;
+  for (const ParabolicCurve& c : map.curves)
+    for (std::size_t i = 0; i < c.uv.size(); i += 7) {
+      const NurbsSurface& s = teapot.surfaces[static_cast<std::size_t>(c.surface[i])].surface;
+      double scale = 0;
+      for (int a = 0; a <= 8; ++a)
+        for (int b = 0; b <= 8; ++b) scale = std::max(scale, std::fabs(point_numerators<double>(s, a / 8.0, b / 8.0).kappa));
+      CHECK(std::fabs(point_numerators<double>(s, c.uv[i].x(), c.uv[i].y()).kappa) <= 1e-4 * scale);
+      ++vertices;
+    }
+  CHECK(vertices > 100);
+  // 10x finer: >= 5x less undecided area.
+  o.tolerance = 1e-4;
+  const RegionMap coarse = compute_region_map(teapot, o);
+  CHECK(map.totals.undecided * 5 <= coarse.totals.undecided);
+}
