@@ -51,7 +51,7 @@ regionmill_library(regionmill_algorithms algorithms)
 target_link_libraries(regionmill_algorithms PUBLIC regionmill_kernel)
 
 regionmill_library(regionmill_io io)
-target_link_libraries(regionmill_io PUBLIC regionmill_kernel PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_algorithms PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(regionmill INTERFACE)
 add_library(regionmill::regionmill ALIAS regionmill)

@@ -11,6 +11,7 @@
 
 #include "algorithms/curvature_numerators.h"
 #include "algorithms/surface_area.h"
+#include "kernel/bernstein_roots.h"
 
 namespace regionmill {
 
@@ -89,15 +90,34 @@ struct Segment {
   double band;
 };
 
+/// kappa restricted to the four edges of a patch (s = 0, s = 1, t = 0, t = 1), for
+/// finding sign jumps across shared boundaries.
+struct PatchEdges {
+  int surface;
+  double u0, u1, v0, v1;
+  std::array<Bernstein<Interval>, 4> kappa;
+  /// Point of edge e at edge parameter x in [0, 1], in the surface's (u, v).
+  Vec2 uv(int e, double x) const {
+    switch (e) {
+      case 0: return Vec2(u0, v0 + x * (v1 - v0));
+      case 1: return Vec2(u1, v0 + x * (v1 - v0));
+      case 2: return Vec2(u0 + x * (u1 - u0), v0);
+      default: return Vec2(u0 + x * (u1 - u0), v1);
+    }
+  }
+};
+
 int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : (x.sup() < 0 ? -1 : 0); }
 
 class PatchWork {
  public:
   PatchWork(const std::shared_ptr<const NurbsSurface>& s, int si, int a, int b, bool flip, const RegionMapOptions& o,
-            RegionMap& out, std::vector<Segment>& segs)
+            RegionMap& out, std::vector<Segment>& segs, std::vector<PatchEdges>& edges)
       : s_(*s), si_(si), a_(a), b_(b), flip_(flip), o_(o), out_(out), segs_(segs), pc_(s, a, b) {
     du_ = pc_.u1() - pc_.u0();
     dv_ = pc_.v1() - pc_.v0();
+    const Bernstein2<Interval>& k = pc_.enclosure().kappa;
+    edges.push_back({si, pc_.u0(), pc_.u1(), pc_.v0(), pc_.v1(), {k.edge_s0(), k.edge_s1(), k.edge_t0(), k.edge_t1()}});
   }
 
   void run() {
@@ -346,6 +366,69 @@ class PatchWork {
   int l_patch_ = 0;  ///< 0 unknown, +-1 the sign of L' on the whole patch, 2 mixed
 };
 
+/// Sign jumps of kappa across shared patch boundaries (C0/C1 knot lines inside a
+/// surface, and boundaries shared by two surfaces): where the one-sided signs are
+/// certainly opposite and neither vanishes, the boundary piece is a discontinuity
+/// curve. Edges are matched in 3-D (end points and interior samples, same or
+/// reversed direction); edges that coincide as sets but are parametrised
+/// differently are not compared.
+void discontinuities(const Model& model, const std::vector<PatchEdges>& pe, double eps, std::vector<Segment>& segs) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  auto point = [&](std::size_t p, int e, double x) {
+    const Vec2 q = pe[p].uv(e, x);
+    return model.surfaces[static_cast<std::size_t>(pe[p].surface)].surface.evaluate(q.x(), q.y());
+  };
+  // Candidate pairs by the quantised mid point of each edge.
+  std::map<std::array<long long, 3>, std::vector<std::pair<std::size_t, int>>> mids;
+  auto key = [&](const Vec3& x) {
+    return std::array<long long, 3>{std::llround(x.x() / (64 * eps)), std::llround(x.y() / (64 * eps)), std::llround(x.z() / (64 * eps))};
+  };
+  for (std::size_t p = 0; p < pe.size(); ++p)
+    for (int e = 0; e < 4; ++e) mids[key(point(p, e, 0.5))].push_back({p, e});
+  const double samples[] = {0.0, 0.125, 0.375, 0.5, 0.625, 0.875, 1.0};
+  for (const auto& [k, list] : mids) {
+    for (std::size_t i = 0; i < list.size(); ++i)
+      for (std::size_t j = i + 1; j < list.size(); ++j) {
+        const auto [pa, ea] = list[i];
+        const auto [pb, eb] = list[j];
+        if (pa == pb) continue;
+        int dir = 0;  // +1 same direction, -1 reversed
+        for (int d : {1, -1}) {
+          bool ok = true;
+          for (double x : samples) ok = ok && (point(pa, ea, x) - point(pb, eb, d > 0 ? x : 1 - x)).norm() <= 64 * eps;
+          if (ok) dir = d;
+        }
+        if (dir == 0) continue;
+        const Bernstein<Interval>& fa = pe[pa].kappa[static_cast<std::size_t>(ea)];
+        // An edge on which one side may vanish identically is a boundary zero edge
+        // (reported as such), not a jump.
+        auto may_vanish = [](const Bernstein<Interval>& f) {
+          for (const Interval& c : f.coefficients())
+            if (c.inf() > 0 || c.sup() < 0) return false;
+          return true;
+        };
+        if (may_vanish(fa) || may_vanish(pe[pb].kappa[static_cast<std::size_t>(eb)])) continue;
+        std::vector<Interval> cb = pe[pb].kappa[static_cast<std::size_t>(eb)].coefficients();
+        if (dir < 0) std::reverse(cb.begin(), cb.end());
+        const Bernstein<Interval> fb(cb);
+        const RootIsolation ra = isolate_roots(fa), rb = isolate_roots(fb);
+        if (!ra.complete || !rb.complete) continue;
+        std::vector<double> br{0.0, 1.0};
+        for (const RootBracket& r : ra.roots) br.push_back(r.mid());
+        for (const RootBracket& r : rb.roots) br.push_back(r.mid());
+        std::sort(br.begin(), br.end());
+        for (std::size_t q = 0; q + 1 < br.size(); ++q) {
+          if (br[q + 1] - br[q] < 1e-9) continue;  // roots of both sides that are one root
+          const double m = 0.5 * (br[q] + br[q + 1]);
+          const Interval va = fa.evaluate(Interval(m)), vb = fb.evaluate(Interval(m));
+          const int sa = certain_sign(va), sb = certain_sign(vb);
+          if (sa == 0 || sb == 0 || sa == sb) continue;
+          segs.push_back({pe[pa].surface, pe[pa].uv(ea, br[q]), pe[pa].uv(ea, br[q + 1]), "discontinuity", 0.0});
+        }
+      }
+  }
+}
+
 /// Joins segments that share end points (in 3-D, within eps) into polylines.
 void chain(const Model& model, std::vector<Segment> segs, double eps, double chord_tol, RegionMap& out) {
   auto xyz = [&](int s, const Vec2& p) { return model.surfaces[static_cast<std::size_t>(s)].surface.evaluate(p.x(), p.y()); };
@@ -414,14 +497,25 @@ void chain(const Model& model, std::vector<Segment> segs, double eps, double cho
           };
       refine(pa, pb, ends[cur][entry], ends[cur][exit], 0);
       push(sg.surface, pb, ends[cur][exit]);
-      // Continue through an unused segment touching the exit end (only where the
-      // junction is simple: exactly one continuation).
+      // Continue through an unused segment touching the exit end; at a junction
+      // (several continuations: curves meeting at a patch corner, or a curve within
+      // rounding of a discontinuity edge) prefer the same kind, then the straightest.
       std::vector<std::pair<std::size_t, int>> next;
+      // Chains keep one kind: a parabolic curve that ends on a sign jump stays open.
       for (const auto& q : neighbours(ends[cur][exit], cur))
-        if (!used[q.first]) next.push_back(q);
-      if (next.size() != 1) break;
-      cur = next[0].first;
-      entry = next[0].second;
+        if (!used[q.first] && segs[q.first].kind == sg.kind) next.push_back(q);
+      if (next.empty()) break;
+      const Vec3 dir = (ends[cur][exit] - ends[cur][entry]).normalized();
+      std::size_t best = 0;
+      double best_score = -1e300;
+      for (std::size_t k = 0; k < next.size(); ++k) {
+        const auto [ns, ne] = next[k];
+        const Vec3 d = (ends[ns][1 - ne] - ends[ns][ne]).normalized();
+        const double score = (segs[ns].kind == sg.kind ? 10.0 : 0.0) + dir.dot(d);
+        if (score > best_score) best_score = score, best = k;
+      }
+      cur = next[best].first;
+      entry = next[best].second;
     }
     c.closed = c.xyz.size() > 2 && (c.xyz.front() - c.xyz.back()).norm() <= eps;
     for (std::size_t i = 1; i < c.xyz.size(); ++i) c.length += (c.xyz[i] - c.xyz[i - 1]).norm();
@@ -431,7 +525,9 @@ void chain(const Model& model, std::vector<Segment> segs, double eps, double cho
   for (std::size_t i : keep)
     for (int e = 0; e < 2; ++e) {
       if (used[i]) break;
-      if (neighbours(ends[i][e], i).size() != 1) walk(i, e);
+      std::size_t same = 0;
+      for (const auto& q : neighbours(ends[i][e], i)) same += segs[q.first].kind == segs[i].kind;
+      if (same != 1) walk(i, e);
     }
   for (std::size_t i : keep)
     if (!used[i]) walk(i, 0);
@@ -448,13 +544,14 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   RegionMap out;
   out.per_surface.resize(model.surfaces.size());
   std::vector<Segment> segs;
+  std::vector<PatchEdges> edges;
   for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
     const ModelSurface& ms = model.surfaces[si];
     const bool flip = ms.flip_normal != options.flip_normals;
     const auto sp = std::make_shared<const NurbsSurface>(ms.surface);
     for (int a = 0; a < ms.surface.knots_u().span_count(); ++a)
       for (int b = 0; b < ms.surface.knots_v().span_count(); ++b)
-        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs).run();
+        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs, edges).run();
   }
   for (const RegionTotals& t : out.per_surface) {
     out.totals.convex += t.convex;
@@ -466,6 +563,16 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     out.totals.undecided += t.undecided;
   }
   const double diag = model.surfaces.empty() ? 1.0 : model.control_box().diagonal();
+  // One singular point per place: a collapsed edge shared by several patches (the
+  // teapot lid's apex) is reported once.
+  std::vector<SingularPoint> unique;
+  for (const SingularPoint& p : out.singular_points) {
+    bool seen = false;
+    for (const SingularPoint& q : unique) seen = seen || (q.kind == p.kind && (q.xyz - p.xyz).norm() <= 1e-9 * diag);
+    if (!seen) unique.push_back(p);
+  }
+  out.singular_points = std::move(unique);
+  discontinuities(model, edges, 1e-9 * diag, segs);
   chain(model, std::move(segs), 1e-9 * diag, options.chord_tolerance * diag, out);
   // A curve ending in an unresolved singular point passes through undecided cells.
   for (ParabolicCurve& c : out.curves)

@@ -45,8 +45,8 @@ struct RegionPiece {
 /// A parabolic curve (K = 0) as a polyline.
 struct ParabolicCurve {
   /// "interior" (inside patches), "boundary" (K == 0 along a patch or knot
-  /// boundary), "discontinuity" (K changes sign across a C0/C1 knot line without
-  /// vanishing). A chained curve takes the kind of its first piece.
+  /// boundary), "discontinuity" (K changes sign across a C0/C1 knot line or a
+  /// boundary shared by two surfaces without vanishing). A chain has one kind.
   std::string kind = "interior";
   std::vector<int> surface;  ///< per vertex: the surface it lies on
   std::vector<Vec2> uv;      ///< per vertex, in that surface's (u, v)

@@ -1,13 +1,23 @@
-// `regionmill classify SURFACE --points CSV`
+// `regionmill classify SURFACE --points CSV` (certified point labels) and
+// `regionmill classify SURFACE [--tolerance T] [--out DIR]` (the region map).
 #include <charconv>
 #include <memory>
 #include <ostream>
 #include <vector>
 
+#include <cstdio>
+#include <filesystem>
+
 #include "algorithms/point_classifier.h"
+#include "algorithms/region_map.h"
 #include "apps/commands.h"
+#include "io/atomic_file.h"
+#include "io/classification_json.h"
 #include "io/input_error.h"
+#include "io/number_text.h"
 #include "io/points_csv.h"
+#include "io/polyline_obj.h"
+#include "io/regions_svg.h"
 #include "io/surface_reader.h"
 
 namespace regionmill::cli {
@@ -48,14 +58,76 @@ void check_points(const std::vector<ParamPoint>& points, const Model& model,
   }
 }
 
+std::string fixed(double x, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
+  return b;
+}
+
+/// `classify SURFACE [--tolerance T] [--out DIR]`: the region map.
+int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string& surface_path = args.positionals.at(0);
+  RegionMapOptions o;
+  if (const std::string* t = args.value("--tolerance")) {
+    const ParsedDouble d = parse_double(*t);
+    if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
+      throw UsageError("--tolerance must be a number in [1e-9, 0.1] (relative to each Bezier patch), not '" + *t + "'",
+                       "classify");
+    o.tolerance = d.value;
+  }
+  o.flip_normals = args.has("--flip-normals");
+  const bool quiet = args.has("--quiet");
+  const Model model = read_model(surface_path);
+  long patches = 0;
+  for (const ModelSurface& s : model.surfaces) patches += s.surface.patch_count();
+  if (!quiet)
+    err << "regionmill: classifying " << model.surfaces.size() << " surfaces (" << patches
+        << " Bezier patches) at tolerance " << o.tolerance << "\n";
+  const RegionMap map = compute_region_map(model, o);
+  if (const std::string* dir = args.value("--out")) {
+    std::error_code ec;
+    std::filesystem::create_directories(*dir, ec);
+    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
+    // Each file is written under a temporary name and renamed when complete.
+    write_file_atomically(*dir + "/classification.json", write_classification_json(model, map, {surface_path, o}));
+    write_file_atomically(*dir + "/regions.svg", write_regions_svg(model, map, {180, 8, surface_path}));
+    write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(map.curves));
+    if (!quiet)
+      err << "regionmill: wrote " << *dir << "/classification.json, regions.svg, parabolic.obj ("
+          << fixed(map.stats.seconds, 3) << " s)\n";
+    return 0;
+  }
+  const RegionTotals& t = map.totals;
+  const double total = t.total();
+  auto line = [&](const char* name, double a) {
+    out << "  " << name << std::string(12 - std::string(name).size(), ' ') << fixed(a, 6) << "  (" << fixed(100 * a / total, 3)
+        << " %)\n";
+  };
+  out << surface_path << ": " << model.surfaces.size() << " surfaces, area " << fixed(total, 6) << " " << model.units
+      << "^2, tolerance " << o.tolerance << "\n";
+  line("convex", t.convex);
+  line("concave", t.concave);
+  line("saddle", t.saddle);
+  line("developable", t.developable);
+  line("flat", t.flat);
+  line("undecided", t.undecided);
+  long closed = 0;
+  for (const ParabolicCurve& c : map.curves) closed += c.closed;
+  out << "  parabolic curves: " << map.curves.size() << " (" << closed << " closed); singular points: "
+      << map.singular_points.size() << "\n";
+  out << "  cells: " << map.stats.cells << " (" << map.stats.interval << " interval, " << map.stats.exact << " exact, "
+      << map.stats.undecided << " undecided), curve strips: " << map.stats.strips << ", " << fixed(map.stats.seconds, 3)
+      << " s\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string* csv_path = args.value("--points");
-  // Classifying a whole surface into a region map needs no point list; until that
-  // mode exists, --points is what makes a classify request complete.
-  if (!csv_path)
-    throw UsageError("classify needs --points CSV (the parameter points to classify)", "classify");
+  if (!csv_path) return run_region_map(args, out, err);
+  if (args.value("--out") || args.value("--tolerance"))
+    throw UsageError("--points writes CSV on standard output; --out and --tolerance belong to the region map", "classify");
   const std::string& surface_path = args.positionals.at(0);
   const Model model = read_model(surface_path);
   const std::vector<ParamPoint> points = read_points_csv(*csv_path);

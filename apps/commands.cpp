@@ -35,7 +35,9 @@ const std::vector<Command>& commands() {
         {"SURFACE"},
         {{"--points", "CSV",
           "classify the points listed in CSV: a header row naming the columns\n"
-          "surface, u, v (any order; other columns ignored), '#' lines are comments"}},
+          "surface, u, v (any order; other columns ignored), '#' lines are comments"},
+         {"--tolerance", "T", "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
+         {"--out", "DIR", "region map: write classification.json, regions.svg, parabolic.obj to DIR"}},
         "certified curvature class of surface points",
         "With --points CSV, prints one CSV row per input point on standard output:\n"
         "  surface,u,v,x,y,z,K,label,certificate\n"

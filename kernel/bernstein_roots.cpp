@@ -28,9 +28,15 @@ int certain_sign(const Interval& x) {
 }
 
 // f on [a, b] of the original domain is `g` reparametrised to [0, 1].
-void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o, RootIsolation& out) {
+void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o, RootIsolation& out, int& budget) {
   const int v = sign_variations(g.coefficients());
   if (v == 0) return;
+  // Straddling coefficients rarely get decided by subdividing a small piece further
+  // (the enclosure is too wide or f vanishes there); bound the work and say so.
+  if ((v < 0 && b - a < 1.0 / 1024) || --budget < 0) {
+    out.complete = false;
+    return;
+  }
   const int n = g.degree();
   const int s0 = certain_sign(g[0]), s1 = certain_sign(g[n]);
   const bool z0 = g[0].inf() == 0 && g[0].sup() == 0, z1 = g[n].inf() == 0 && g[n].sup() == 0;
@@ -50,14 +56,14 @@ void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions
   const double m = 0.5 * (a + b);
   const auto halves = g.split(Interval(0.5));
   // A root exactly at the split point: the right half's first coefficient is g(1/2).
-  isolate(halves.first, a, m, o, out);
+  isolate(halves.first, a, m, o, out, budget);
   const Interval gm = halves.second[0];
   if (gm.inf() == 0 && gm.sup() == 0) {
     out.roots.push_back({m, m, 0});
   } else if (gm.inf() <= 0 && gm.sup() >= 0) {
     out.complete = false;  // cannot tell whether the split point is a root
   }
-  isolate(halves.second, m, b, o, out);
+  isolate(halves.second, m, b, o, out, budget);
 }
 
 }  // namespace
@@ -125,7 +131,8 @@ RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& opt
   const bool z0 = f0.inf() == 0 && f0.sup() == 0, z1 = f1.inf() == 0 && f1.sup() == 0;
   if ((!z0 && f0.inf() <= 0 && f0.sup() >= 0) || (!z1 && f1.inf() <= 0 && f1.sup() >= 0)) out.complete = false;
   if (z0) out.roots.push_back({0.0, 0.0, 0});
-  isolate(f, 0.0, 1.0, options, out);
+  int budget = 4096;
+  isolate(f, 0.0, 1.0, options, out, budget);
   if (z1) out.roots.push_back({1.0, 1.0, 0});
   for (RootBracket& r : out.roots) r = solve_root(f, r, options.width);
   return out;

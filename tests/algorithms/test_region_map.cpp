@@ -179,7 +179,12 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
   CHECK(checked > 1000);
   // Curve vertices: kappa is tiny there compared with its size on the patch (max over a grid).
   long vertices = 0;
-  for (const ParabolicCurve& c : map.curves)
+  long discontinuities = 0;
+  for (const ParabolicCurve& c : map.curves) {
+    if (c.kind == "discontinuity") {
+      ++discontinuities;
+      continue;  // a sign jump across a C1 boundary: K does not vanish there
+    }
     for (std::size_t i = 0; i < c.uv.size(); i += 7) {
       const NurbsSurface& s = teapot.surfaces[static_cast<std::size_t>(c.surface[i])].surface;
       double scale = 0;
@@ -188,7 +193,10 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
       CHECK(std::fabs(point_numerators<double>(s, c.uv[i].x(), c.uv[i].y()).kappa) <= 1e-4 * scale);
       ++vertices;
     }
+  }
   CHECK(vertices > 100);
+  // The rim (K > 0 at its lower edge) meets the body (K < 0 just below z = 2.4) along a C1 seam.
+  CHECK(discontinuities > 0);
   // 10x finer: >= 5x less undecided area.
   o.tolerance = 1e-4;
   const RegionMap coarse = compute_region_map(teapot, o);

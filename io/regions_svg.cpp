@@ -1,0 +1,126 @@
+#include "io/regions_svg.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace regionmill {
+
+const char* region_colour(RegionLabel l, bool bends_away) {
+  switch (l) {
+    case RegionLabel::Convex: return "#4caf50";
+    case RegionLabel::Concave: return "#2196f3";
+    case RegionLabel::Saddle: return "#ff9800";
+    case RegionLabel::Developable: return bends_away ? "#ba68c8" : "#7b1fa2";
+    case RegionLabel::Flat: return "#bdbdbd";
+    case RegionLabel::Undecided: return "#e53935";
+  }
+  return "#e53935";
+}
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '&') o += "&amp;";
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", x);
+  return b;
+}
+
+}  // namespace
+
+std::string write_regions_svg(const Model& model, const RegionMap& map, const RegionsSvgOptions& o) {
+  const int n = static_cast<int>(model.surfaces.size());
+  const int cols = std::max(1, std::min(o.columns, n)), rows = (n + cols - 1) / cols;
+  const int pad = 24, head = o.title.empty() ? 0 : 28, legend = 26;
+  const int cell = o.panel + pad;
+  const int width = cols * cell + pad, height = head + rows * cell + pad + legend;
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
+    << width << " " << height << "\" font-family=\"sans-serif\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  if (!o.title.empty()) s << "<text x=\"" << pad << "\" y=\"20\" font-size=\"16\">" << esc(o.title) << "</text>\n";
+  // Panel transform: u to the right, v up, the whole (u, v) domain in the panel.
+  auto origin = [&](int i) { return std::make_pair(pad + (i % cols) * cell, head + pad + (i / cols) * cell); };
+  auto map_pt = [&](int i, const Vec2& p) {
+    const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(i)].surface;
+    const double u0 = sf.knots_u().front(), u1 = sf.knots_u().back(), v0 = sf.knots_v().front(), v1 = sf.knots_v().back();
+    const auto [x0, y0] = origin(i);
+    return std::make_pair(x0 + (p.x() - u0) / (u1 - u0) * o.panel, y0 + o.panel - (p.y() - v0) / (v1 - v0) * o.panel);
+  };
+  for (int i = 0; i < n; ++i) {
+    const auto [x0, y0] = origin(i);
+    s << "<text x=\"" << x0 << "\" y=\"" << y0 - 6 << "\" font-size=\"11\">" << i << ": "
+      << esc(model.surfaces[static_cast<std::size_t>(i)].name) << "</text>\n";
+  }
+  // A hairline stroke in the fill colour hides anti-aliasing seams between pieces.
+  s << "<g stroke-width=\"0.4\">\n";
+  for (const RegionPiece& p : map.pieces) {
+    const char* c = region_colour(p.label, p.bends_away);
+    s << "<polygon fill=\"" << c << "\" stroke=\"" << c << "\" points=\"";
+    for (const Vec2& q : p.uv) {
+      const auto [x, y] = map_pt(p.surface, q);
+      s << num(x) << "," << num(y) << " ";
+    }
+    s << "\"/>\n";
+  }
+  s << "</g>\n";
+  for (int i = 0; i < n; ++i) {
+    const auto [x0, y0] = origin(i);
+    s << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << o.panel << "\" height=\"" << o.panel
+      << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"0.5\"/>\n";
+  }
+  // Parabolic curves, thick, per surface run.
+  s << "<g fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-linejoin=\"round\">\n";
+  for (const ParabolicCurve& c : map.curves) {
+    std::size_t k = 0;
+    while (k < c.uv.size()) {
+      std::size_t e = k;
+      while (e + 1 < c.uv.size() && c.surface[e + 1] == c.surface[k]) ++e;
+      if (e > k) {
+        s << "<polyline points=\"";
+        for (std::size_t i = k; i <= e; ++i) {
+          const auto [x, y] = map_pt(c.surface[i], c.uv[i]);
+          s << num(x) << "," << num(y) << " ";
+        }
+        s << "\"/>\n";
+      }
+      k = e + 1;
+    }
+  }
+  s << "</g>\n";
+  for (const SingularPoint& p : map.singular_points) {
+    const auto [x, y] = map_pt(p.surface, p.uv);
+    s << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"3.5\" fill=\""
+      << (p.kind == "degenerate" ? "white" : "#e53935") << "\" stroke=\"black\"/>\n";
+  }
+  // Legend.
+  const char* names[] = {"convex", "concave", "saddle", "developable", "flat", "undecided"};
+  const RegionLabel labels[] = {RegionLabel::Convex, RegionLabel::Concave, RegionLabel::Saddle,
+                                RegionLabel::Developable, RegionLabel::Flat, RegionLabel::Undecided};
+  const int ly = height - legend + 4;
+  for (int k = 0; k < 6; ++k) {
+    const int lx = pad + k * 110;
+    s << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"14\" height=\"14\" fill=\"" << region_colour(labels[k], true)
+      << "\"/><text x=\"" << lx + 18 << "\" y=\"" << ly + 12 << "\" font-size=\"12\">" << names[k] << "</text>\n";
+  }
+  s << "<line x1=\"" << pad + 660 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 690 << "\" y2=\"" << ly + 7
+    << "\" stroke=\"black\" stroke-width=\"2.5\"/><text x=\"" << pad + 696 << "\" y=\"" << ly + 12
+    << "\" font-size=\"12\">parabolic (K = 0)</text>\n";
+  s << "</svg>\n";
+  return s.str();
+}
+
+}  // namespace regionmill

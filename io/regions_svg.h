@@ -1,0 +1,23 @@
+#pragma once
+// regions.svg: the parameter domain of every surface, coloured by region, with the
+// parabolic curves drawn thick and the singular points marked (the paper's
+// Figures 1 and 6, one panel per surface).
+#include <string>
+
+#include "algorithms/region_map.h"
+#include "kernel/model.h"
+
+namespace regionmill {
+
+struct RegionsSvgOptions {
+  int panel = 180;      ///< panel size in px
+  int columns = 8;      ///< panels per row
+  std::string title;    ///< printed above the panels
+};
+
+std::string write_regions_svg(const Model& model, const RegionMap& map, const RegionsSvgOptions& options = {});
+
+/// Fill colour of a label ("#rrggbb"), shared by the SVG and the later mesh/PLY colours.
+const char* region_colour(RegionLabel l, bool bends_away = false);
+
+}  // namespace regionmill
