@@ -85,6 +85,8 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   // Parabolic curves, thick, per surface run.
   s << "<g fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-linejoin=\"round\">\n";
   for (const ParabolicCurve& c : map.curves) {
+    // Sign jumps across seams are not zeros of K: dashed, dark red.
+    if (c.kind == "discontinuity") s << "<g stroke=\"#8b0000\" stroke-dasharray=\"5,3\">\n";
     std::size_t k = 0;
     while (k < c.uv.size()) {
       std::size_t e = k;
@@ -99,6 +101,7 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
       }
       k = e + 1;
     }
+    if (c.kind == "discontinuity") s << "</g>\n";
   }
   s << "</g>\n";
   for (const SingularPoint& p : map.singular_points) {
@@ -119,6 +122,9 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   s << "<line x1=\"" << pad + 660 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 690 << "\" y2=\"" << ly + 7
     << "\" stroke=\"black\" stroke-width=\"2.5\"/><text x=\"" << pad + 696 << "\" y=\"" << ly + 12
     << "\" font-size=\"12\">parabolic (K = 0)</text>\n";
+  s << "<line x1=\"" << pad + 820 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 850 << "\" y2=\"" << ly + 7
+    << "\" stroke=\"#8b0000\" stroke-width=\"2.5\" stroke-dasharray=\"5,3\"/><text x=\"" << pad + 856 << "\" y=\"" << ly + 12
+    << "\" font-size=\"12\">K changes sign across a seam</text>\n";
   s << "</svg>\n";
   return s.str();
 }

@@ -132,6 +132,20 @@ TEST_CASE("Sign map: zero edges are proved exactly and factored out", "[algorith
   CHECK(mz.area(SignClass::Zero) == Approx(1.0));
 }
 
+TEST_CASE("Sign map: cells the intervals cannot decide are decided exactly", "[algorithms][signmap][exact]") {
+  // One coefficient is 10^-400: positive, but its double enclosure is [0, 2^-1074].
+  Exact tiny(1);
+  for (int k = 0; k < 400; ++k) tiny /= Exact(10);
+  const E2 f(2, 2, {Exact(1), Exact(2), Exact(1), Exact(3), tiny, Exact(1), Exact(1), Exact(2), Exact(5)});
+  const Bernstein2<Interval> fi = enclose(f);
+  CHECK(fi.coefficient_sign() == CoefficientSign::Mixed);
+  const SignMap m = sign_map(fi, [&f]() -> const E2& { return f; }, SignMapOptions{1e-3});
+  CHECK(m.stats.cells_exact >= 1);
+  CHECK(m.area(SignClass::Positive) == Approx(1.0));
+  REQUIRE(!m.cells.empty());
+  CHECK(m.cells.front().certificate == Certificate::Exact);
+}
+
 TEST_CASE("Sign map: random polynomials never contradict exact evaluation", "[algorithms][signmap][exact]") {
   std::mt19937_64 rng(64);
   for (int trial = 0; trial < 12; ++trial) {
