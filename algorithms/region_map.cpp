@@ -82,6 +82,25 @@ Vec2 centroid(const Poly& p) {
   return c / static_cast<double>(p.size());
 }
 
+/// The three parts of a curve strip in the patch's local (s, t), counter-clockwise and
+/// clipped to the strip's cell: below the band, the band, above the band.
+struct StripPolygons {
+  Poly below, band, above;
+};
+
+StripPolygons strip_polygons(const CurveStrip& st) {
+  // Built in (graph variable, dependent variable) coordinates, then mapped to (s, t).
+  auto make = [&](const Poly& p) {
+    Poly r;
+    for (const Vec2& q : clip(clip(p, 1, st.lo, true), 1, st.hi, false)) r.push_back(st.transposed ? Vec2(q.y(), q.x()) : q);
+    if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
+    return r;
+  };
+  const Vec2 c0(st.a0, st.g0), c1(st.a1, st.g1), dn(0, st.delta);
+  return {make({Vec2(st.a0, st.lo), Vec2(st.a1, st.lo), c1 - dn, c0 - dn}), make({c0 - dn, c1 - dn, c1 + dn, c0 + dn}),
+          make({c0 + dn, c1 + dn, Vec2(st.a1, st.hi), Vec2(st.a0, st.hi)})};
+}
+
 /// A segment of a parabolic curve before chaining.
 struct Segment {
   int surface;
@@ -226,25 +245,23 @@ class PatchWork {
   }
 
   void strip(const CurveStrip& st) {
-    // In (a, dependent) coordinates, then mapped to (s, t).
-    auto to_st = [&](const Vec2& q) { return st.transposed ? Vec2(q.y(), q.x()) : q; };
-    auto make = [&](Poly p) {
-      Poly r;
-      for (const Vec2& q : p) r.push_back(to_st(q));
-      if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
-      return r;
-    };
-    const Vec2 c0(st.a0, st.g0), c1(st.a1, st.g1);
-    const Vec2 dn(0, st.delta);
-    const Poly below = clip(clip({Vec2(st.a0, st.lo), Vec2(st.a1, st.lo), c1 - dn, c0 - dn}, 1, st.lo, true), 1, st.hi, false);
-    const Poly band = clip(clip({c0 - dn, c1 - dn, c1 + dn, c0 + dn}, 1, st.lo, true), 1, st.hi, false);
-    const Poly above = clip(clip({c0 + dn, c1 + dn, Vec2(st.a1, st.hi), Vec2(st.a0, st.hi)}, 1, st.lo, true), 1, st.hi, false);
-    add_signed(make(below), st.below, Certificate::Interval);
-    add_piece(make(band), RegionLabel::Undecided, Certificate::Interval, false);
-    add_signed(make(above), st.above, Certificate::Interval);
+    const StripPolygons sp = strip_polygons(st);
+    add_signed(sp.below, st.below, Certificate::Interval);
+    add_piece(sp.band, RegionLabel::Undecided, Certificate::Interval, false);
+    add_signed(sp.above, st.above, Certificate::Interval);
     const auto p0 = st.start(), p1 = st.end();
     const double scale = st.transposed ? du_ : dv_;
     segs_.push_back({si_, uv(p0.first, p0.second), uv(p1.first, p1.second), "interior", st.delta * scale});
+  }
+
+  void add_singular(double s, double t, const char* kind, double size) {
+    SingularPoint sp;
+    sp.surface = si_;
+    sp.uv = uv(s, t);
+    sp.xyz = s_.evaluate(sp.uv.x(), sp.uv.y());
+    sp.kind = kind;
+    sp.size = size;
+    out_.singular_points.push_back(sp);
   }
 
   void zero_edge(const ZeroEdge& z) {
@@ -253,13 +270,7 @@ class PatchWork {
       // A collapsed edge shows once per factor of kappa: report it once.
       for (const SingularPoint& q : out_.singular_points)
         if (q.surface == si_ && q.kind == "degenerate" && q.uv == uv(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1))) return;
-      SingularPoint sp;
-      sp.surface = si_;
-      sp.uv = uv(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1));
-      sp.xyz = s_.evaluate(sp.uv.x(), sp.uv.y());
-      sp.kind = "degenerate";
-      sp.size = std::max(z.s1 - z.s0, z.t1 - z.t0);
-      out_.singular_points.push_back(sp);
+      add_singular(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1), "degenerate", std::max(z.s1 - z.s0, z.t1 - z.t0));
       return;
     }
     segs_.push_back({si_, uv(z.s0, z.t0), uv(z.s1, z.t1), on_boundary ? "boundary" : "interior", 0.0});
@@ -299,13 +310,7 @@ class PatchWork {
           }
         }
       }
-      SingularPoint sp;
-      sp.surface = si_;
-      sp.uv = uv(0.5 * (ext.s0 + ext.s1), 0.5 * (ext.t0 + ext.t1));
-      sp.xyz = s_.evaluate(sp.uv.x(), sp.uv.y());
-      sp.kind = "unresolved";
-      sp.size = std::max(ext.s1 - ext.s0, ext.t1 - ext.t0);
-      out_.singular_points.push_back(sp);
+      add_singular(0.5 * (ext.s0 + ext.s1), 0.5 * (ext.t0 + ext.t1), "unresolved", std::max(ext.s1 - ext.s0, ext.t1 - ext.t0));
       ++groups;
     }
   }
@@ -337,20 +342,10 @@ class PatchWork {
             c.certificate);
     }
     for (const CurveStrip& st : sm.strips) {
-      auto to_st = [&](const Vec2& q) { return st.transposed ? Vec2(q.y(), q.x()) : q; };
-      auto make = [&](Poly p) {
-        Poly r;
-        for (const Vec2& q : p) r.push_back(to_st(q));
-        if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
-        return r;
-      };
-      const Vec2 c0(st.a0, st.g0), c1(st.a1, st.g1), dn(0, st.delta);
-      label(st.below, make(clip(clip({Vec2(st.a0, st.lo), Vec2(st.a1, st.lo), c1 - dn, c0 - dn}, 1, st.lo, true), 1, st.hi, false)),
-            Certificate::Interval);
-      add_piece(make(clip(clip({c0 - dn, c1 - dn, c1 + dn, c0 + dn}, 1, st.lo, true), 1, st.hi, false)), RegionLabel::Undecided,
-                Certificate::Interval, false);
-      label(st.above, make(clip(clip({c0 + dn, c1 + dn, Vec2(st.a1, st.hi), Vec2(st.a0, st.hi)}, 1, st.lo, true), 1, st.hi, false)),
-            Certificate::Interval);
+      const StripPolygons sp = strip_polygons(st);
+      label(st.below, sp.below, Certificate::Interval);
+      add_piece(sp.band, RegionLabel::Undecided, Certificate::Interval, false);
+      label(st.above, sp.above, Certificate::Interval);
     }
   }
 
