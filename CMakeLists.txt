@@ -24,6 +24,25 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 
+# OpenCASCADE reads STEP, IGES and BREP; only io/cad_reader.cpp includes it, and
+# regionmill_io links it privately. DataExchange's targets refer to Visualization
+# and ApplicationFramework ones, so those components must be found too. OCCT's
+# config appends its own build's compile definitions to the calling directory;
+# they are not ours, so the directory's definitions are put back afterwards.
+# (Its version file only accepts an exact version, hence the check by hand.)
+set(REGIONMILL_OCCT_COMPONENTS FoundationClasses ModelingData ModelingAlgorithms
+  Visualization ApplicationFramework DataExchange)
+get_directory_property(_regionmill_defs COMPILE_DEFINITIONS)
+find_package(OpenCASCADE REQUIRED COMPONENTS ${REGIONMILL_OCCT_COMPONENTS})
+set_directory_properties(PROPERTIES COMPILE_DEFINITIONS "${_regionmill_defs}")
+if(OpenCASCADE_VERSION VERSION_LESS 7.6)
+  message(FATAL_ERROR "regionmill needs OpenCASCADE 7.6 or later (found ${OpenCASCADE_VERSION})")
+endif()
+# The sample parts of Debian's occt-misc, beside OCCT's resources (tests, benchmarks).
+get_filename_component(REGIONMILL_OCCT_DATA "${OpenCASCADE_RESOURCE_DIR}/../data" ABSOLUTE)
+set(REGIONMILL_OCCT_LIBRARIES TKSTEP TKIGES TKXSBase TKShHealing TKTopAlgo TKGeomAlgo TKBRep
+  TKGeomBase TKG3d TKG2d TKMath TKernel)
+
 if(REGIONMILL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -51,7 +70,11 @@ regionmill_library(regionmill_algorithms algorithms)
 target_link_libraries(regionmill_algorithms PUBLIC regionmill_kernel)
 
 regionmill_library(regionmill_io io)
-target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_algorithms PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_algorithms
+  PRIVATE nlohmann_json::nlohmann_json ${REGIONMILL_OCCT_LIBRARIES})
+# OCCT's imported targets carry no include directory; SYSTEM keeps its headers'
+# warnings out of ours.
+target_include_directories(regionmill_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 
 add_library(regionmill INTERFACE)
 add_library(regionmill::regionmill ALIAS regionmill)
@@ -79,6 +102,7 @@ endforeach()
 install(EXPORT regionmillTargets NAMESPACE regionmill::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
 include(CMakePackageConfigHelpers)
+string(REPLACE ";" " " REGIONMILL_OCCT_COMPONENTS_TEXT "${REGIONMILL_OCCT_COMPONENTS}")
 configure_package_config_file(cmake/regionmillConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/regionmillConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)

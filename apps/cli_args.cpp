@@ -1,6 +1,7 @@
 #include "apps/cli_args.h"
 
 #include <algorithm>
+#include <charconv>
 #include <utility>
 
 namespace regionmill::cli {
@@ -112,6 +113,64 @@ std::vector<std::string> arguments(int argc, const char* const* argv) {
   for (int k = 1; k < argc; ++k)
     if (argv[k] != nullptr) a.emplace_back(argv[k]);
   return a;
+}
+
+namespace {
+
+/// A face index: decimal digits only, at most 9 of them (no file has a billion faces,
+/// and the bound keeps every index and count exact).
+bool face_index(std::string_view text, std::size_t& out) {
+  if (text.empty() || text.size() > 9) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  const std::from_chars_result r = std::from_chars(text.data(), text.data() + text.size(), out);
+  return r.ec == std::errc() && r.ptr == text.data() + text.size();
+}
+
+}  // namespace
+
+std::vector<FaceRange> parse_face_list(std::string_view text, const std::string& command) {
+  std::vector<FaceRange> ranges;
+  if (text.empty()) throw UsageError("--faces needs a list of face indices, e.g. 0,3,5-9", command);
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::size_t dash = item.find('-');
+    FaceRange r;
+    const bool ok = dash == std::string_view::npos
+                        ? face_index(item, r.first) && face_index(item, r.last)
+                        : face_index(item.substr(0, dash), r.first) &&
+                              face_index(item.substr(dash + 1), r.last);
+    if (!ok)
+      throw UsageError("--faces: " + (item.empty() ? std::string("empty item") : quote(item)) +
+                           " is not a face index or range (a list looks like 0,3,5-9)",
+                       command);
+    if (r.last < r.first)
+      throw UsageError("--faces: range " + quote(item) + " runs backwards", command);
+    ranges.push_back(r);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return ranges;
+}
+
+std::vector<std::size_t> select_faces(const std::vector<FaceRange>& ranges, std::size_t count,
+                                      const std::string& file, const std::string& command) {
+  std::vector<std::size_t> out;
+  for (const FaceRange& r : ranges) {
+    if (r.last >= count)
+      throw UsageError("--faces: face " + std::to_string(r.last) + " does not exist (" + file +
+                           " has " + std::to_string(count) +
+                           (count == 1 ? " face, index 0)"
+                                       : " faces, indices 0.." + std::to_string(count - 1) + ")"),
+                       command);
+    for (std::size_t k = r.first; k <= r.last; ++k) out.push_back(k);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace regionmill::cli

@@ -68,4 +68,21 @@ ParsedArgs parse_args(const std::vector<std::string>& args,
 /// argv[1 .. argc-1] as strings; tolerates argc <= 0 and null entries (skipped).
 std::vector<std::string> arguments(int argc, const char* const* argv);
 
+/// One item of a face list: the inclusive index range [first, last].
+struct FaceRange {
+  std::size_t first = 0, last = 0;
+};
+
+/// Parses a --faces LIST: comma-separated face indices and inclusive ranges, e.g.
+/// "0,3,5-9". Indices are decimal, without signs or blanks.
+/// @throws UsageError (for `command`) naming the item that is empty, not an index,
+///         too large, or a range that runs backwards.
+std::vector<FaceRange> parse_face_list(std::string_view text, const std::string& command);
+
+/// The distinct indices the ranges name, ascending (the model's own order).
+/// @param count how many faces the file has
+/// @throws UsageError when an index is >= count (the message names `file` and count).
+std::vector<std::size_t> select_faces(const std::vector<FaceRange>& ranges, std::size_t count,
+                                      const std::string& file, const std::string& command);
+
 }  // namespace regionmill::cli

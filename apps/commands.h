@@ -7,8 +7,30 @@
 #include <vector>
 
 #include "apps/cli_args.h"
+#include "io/cad_reader.h"
+#include "kernel/model.h"
 
 namespace regionmill::cli {
+
+/// The model a command works on: the file's surfaces, or the faces --faces selects,
+/// each with its index in the file (outputs show that index, never a renumbering).
+struct LoadedModel {
+  Model model;                             ///< the selected surfaces, in file order
+  std::vector<std::size_t> index;          ///< index[k]: file index of model.surfaces[k]
+  std::size_t file_count = 0;              ///< surfaces (faces) in the file
+  const std::string* selection = nullptr;  ///< the --faces text, if given
+  /// For STEP/IGES/BREP files: what the reader knows per selected face (cad[k]
+  /// describes model.surfaces[k]); empty for the native formats.
+  std::vector<CadFace> cad;
+};
+
+/// Reads SURFACE (the first positional) and applies --faces.
+/// @throws InputError from the reader; UsageError for a bad --faces list or an index
+///         the file does not have.
+LoadedModel load_model(const ParsedArgs& args);
+
+/// The --faces option, for every command that reads a surface file.
+OptionSpec faces_option();
 
 /// A command: its spec (name, arguments, options, help) and what runs it.
 struct Command {

@@ -1,10 +1,10 @@
-// `regionmill info SURFACE`
+// `regionmill info SURFACE [--faces LIST]`
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "apps/commands.h"
-#include "io/surface_reader.h"
+#include "io/trim_loops.h"
 
 namespace regionmill::cli {
 
@@ -49,36 +49,65 @@ json box_json(const Box3& b) {
   return {{"min", {b.lo.x(), b.lo.y(), b.lo.z()}}, {"max", {b.hi.x(), b.hi.y(), b.hi.z()}}};
 }
 
+/// How model parameters relate to OCCT's (CAD faces only).
+std::string parameters_text(const CadFace& f) {
+  if (f.u.identity() && f.v.identity()) return "occt";
+  // The reader's file comment (io/cad_reader.h) gives the map.
+  return std::string(f.u.identity()   ? "v"
+                     : f.v.identity() ? "u"
+                                      : "u, v") +
+         ": rational arcs, OCCT's angle at the knots";
+}
+
 }  // namespace
 
 int run_info(const ParsedArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::string& path = args.positionals.at(0);
-  const Model model = read_model(path);
+  const LoadedModel loaded = load_model(args);
+  const Model& model = loaded.model;
   const bool flip_all = args.has("--flip-normals");
   json surfaces = json::array();
   for (std::size_t i = 0; i < model.surfaces.size(); ++i) {
     const ModelSurface& ms = model.surfaces[i];
     const NurbsSurface& s = ms.surface;
-    surfaces.push_back({
-        {"index", i},
+    json j = {
+        // The index in the file, also under --faces: it is what points CSVs name.
+        {"index", loaded.index[i]},
         {"name", ms.name},
-        {"degree", {s.degree_u(), s.degree_v()}},
-        {"control_points", {s.count_u(), s.count_v()}},
-        {"knots", {s.knots_u().size(), s.knots_v().size()}},
-        {"rational", s.rational()},
-        {"bezier_patches", {s.knots_u().span_count(), s.knots_v().span_count()}},
-        // The normal the rest of the program will use, --flip-normals included.
-        {"flip_normal", ms.flip_normal != flip_all},
-        {"control_box", box_json(s.control_box())},
-    });
+    };
+    if (!ms.origin.empty()) j["origin"] = ms.origin;
+    if (!loaded.cad.empty()) {
+      const CadFace& f = loaded.cad[i];
+      j["type"] = f.occt_type;
+      j["converted"] = f.converted;
+      j["parameters"] = parameters_text(f);
+    }
+    j["degree"] = {s.degree_u(), s.degree_v()};
+    j["control_points"] = {s.count_u(), s.count_v()};
+    j["knots"] = {s.knots_u().size(), s.knots_v().size()};
+    j["rational"] = s.rational();
+    j["bezier_patches"] = {s.knots_u().span_count(), s.knots_v().span_count()};
+    // The normal the rest of the program will use, --flip-normals included.
+    j["flip_normal"] = ms.flip_normal != flip_all;
+    j["domain"] = {{s.knots_u().front(), s.knots_u().back()},
+                   {s.knots_v().front(), s.knots_v().back()}};
+    j["trimmed"] = !ms.trims.empty();
+    j["trim_loops"] = ms.trims.size();
+    // Area of the trimmed (u, v) domain, from the trim polygons (the whole domain
+    // when untrimmed): what a (u, v) sampling of the face covers.
+    j["uv_area"] = trimmed_uv_area(ms);
+    j["control_box"] = box_json(s.control_box());
+    surfaces.push_back(std::move(j));
   }
-  const json summary = {
+  json summary = {
       {"file", path},
       {"units", model.units},
-      {"surface_count", model.surfaces.size()},
-      {"surfaces", std::move(surfaces)},
-      {"control_box", box_json(model.control_box())},
+      // Surfaces in the file; "surfaces" lists the selected ones.
+      {"surface_count", loaded.file_count},
   };
+  if (loaded.selection) summary["faces"] = *loaded.selection;
+  summary["surfaces"] = std::move(surfaces);
+  summary["control_box"] = box_json(model.control_box());
   std::string text;
   pretty(summary, text, 0);
   out << text << '\n';

@@ -47,7 +47,9 @@ std::string general_help() {
   }
   o << "\nCommon options:\n";
   print_options(o, common_options());
-  o << "\nSurface files: .json (regionmill-surfaces), .bpt (Bezier patches).\n"
+  o << "\nSurface files: .json (regionmill-surfaces), .bpt (Bezier patches), and through\n"
+       "OpenCASCADE .step/.stp, .iges/.igs, .brep (surface k = face k in OCCT's order;\n"
+       "--faces LIST picks faces).\n"
        "Run 'regionmill COMMAND --help' for a command's arguments and options.\n"
        "Exit status: 0 success, 2 bad input or usage, 1 internal failure.\n";
   return o.str();

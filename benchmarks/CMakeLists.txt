@@ -8,3 +8,10 @@ foreach(src ${_b})
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
   target_compile_definitions(${name} PRIVATE REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The side-by-side with OCCT's own curvature evaluates OCCT directly.
+if(TARGET bench_occt_curvature)
+  target_link_libraries(bench_occt_curvature PRIVATE ${REGIONMILL_OCCT_LIBRARIES})
+  target_include_directories(bench_occt_curvature SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_compile_definitions(bench_occt_curvature PRIVATE
+    REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}")
+endif()

@@ -5,13 +5,14 @@
 #include <filesystem>
 
 #include "io/bpt_reader.h"
+#include "io/cad_reader.h"
 #include "io/input_error.h"
 #include "io/surface_json.h"
 
 namespace regionmill {
 
 const char* supported_surface_extensions() {
-  return ".json, .bpt";
+  return ".json, .bpt, .step, .stp, .iges, .igs, .brep";
 }
 
 Model read_model(const std::string& path) {
@@ -20,6 +21,7 @@ Model read_model(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".json") return read_surface_json(path);
   if (ext == ".bpt") return read_bpt(path);
+  if (const std::optional<CadFormat> cad = cad_format_for_path(path)) return read_cad(path, *cad);
   throw InputError(path, "",
                    (ext.empty() ? std::string("file name has no extension")
                                 : "unsupported file type '" + ext + "'") +

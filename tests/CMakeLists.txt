@@ -5,21 +5,39 @@ include(Catch)
 add_library(regionmill_catch_main OBJECT catch_main.cpp)
 target_link_libraries(regionmill_catch_main PUBLIC Catch2::Catch2)
 
+# One test program: Catch2 main, the libraries, the data paths, ctest discovery.
+function(regionmill_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:regionmill_catch_main>)
+  target_link_libraries(${name} PRIVATE regionmill Catch2::Catch2 nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
+  target_compile_definitions(${name} PRIVATE
+    REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    REGIONMILL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}"
+    REGIONMILL_CLI="$<TARGET_FILE:regionmill_cli>")
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
 # tests/<folder>/*.cpp -> test_<folder>, mirroring the source folders.
 foreach(folder kernel algorithms io apps)
   file(GLOB _t CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  # tests/io/test_cad_*.cpp check the CAD reader against OCCT itself: they include
+  # OCCT and go into their own program, so the other io tests build without it.
+  list(FILTER _t EXCLUDE REGEX "/test_cad_[^/]*\\.cpp$")
   if(_t)
-    add_executable(test_${folder} ${_t} $<TARGET_OBJECTS:regionmill_catch_main>)
-    target_link_libraries(test_${folder} PRIVATE regionmill Catch2::Catch2 nlohmann_json::nlohmann_json)
-    target_include_directories(test_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(test_${folder} PRIVATE ${REGIONMILL_FP_FLAGS})
-    target_compile_definitions(test_${folder} PRIVATE
-      REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      REGIONMILL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-      REGIONMILL_CLI="$<TARGET_FILE:regionmill_cli>")
-    catch_discover_tests(test_${folder} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    regionmill_test(test_${folder} ${_t})
   endif()
 endforeach()
+
+file(GLOB _cad_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cad_*.cpp)
+if(_cad_tests)
+  regionmill_test(test_cad ${_cad_tests})
+  # TKPrim: the tests build solids from OCCT's primitives.
+  target_link_libraries(test_cad PRIVATE ${REGIONMILL_OCCT_LIBRARIES} TKPrim)
+  target_include_directories(test_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  add_dependencies(test_cad regionmill_cli)
+endif()
 if(TARGET test_apps)
   add_dependencies(test_apps regionmill_cli)
 endif()

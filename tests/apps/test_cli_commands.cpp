@@ -203,9 +203,12 @@ TEST_CASE("cli: missing and unsupported files exit 2", "[apps][malformed]") {
   CHECK(missing.status == 2);
   CHECK(missing.err ==
         "regionmill: /nonexistent/model.json: cannot open: No such file or directory\n");
-  const CliResult step = run_cli({"info", REGIONMILL_SHARED_DATA "/linkrods.step"});
-  CHECK(step.status == 2);
-  CHECK_THAT(step.err, Catch::Contains("supported extensions: .json, .bpt"));
+  const std::string mesh = scratch().write("part.obj", "v 0 0 0\n");
+  const CliResult obj = run_cli({"info", mesh});
+  CHECK(obj.status == 2);
+  CHECK_THAT(obj.err, Catch::Contains("unsupported file type '.obj'"));
+  CHECK_THAT(obj.err,
+             Catch::Contains("supported extensions: .json, .bpt, .step, .stp, .iges, .igs, .brep"));
   const CliResult csv = run_cli({"classify", kOctant, "--points", "/nonexistent/p.csv"});
   CHECK(csv.status == 2);
   CHECK_THAT(csv.err, Catch::StartsWith("regionmill: /nonexistent/p.csv: cannot open"));

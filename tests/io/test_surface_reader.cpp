@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "io/input_error.h"
 #include "io/surface_json.h"
@@ -43,14 +44,36 @@ TEST_CASE("read_model dispatches on the extension", "[io][reader]") {
     std::ofstream(upper) << write_surface_json(m);
   }
   CHECK(read_model(upper).surfaces[0].name == "saddle");
+
+  // The CAD formats, any case: STEP, IGES, BREP through OpenCASCADE; surface k is face k.
+  const std::string occt = REGIONMILL_OCCT_DATA;
+  const std::vector<std::pair<std::string, std::string>> cad = {
+      {occt + "/step/screw.step", "SCREW.STP"},
+      {occt + "/step/screw.step", "screw.Step"},
+      {occt + "/iges/hammer.iges", "HAMMER.IGS"},
+      {occt + "/iges/hammer.iges", "hammer.IGES"},
+      {occt + "/occ/hammer.brep", "HAMMER.BREP"}};
+  for (const auto& [from, name] : cad) {
+    INFO(name);
+    const std::string to = (dir / name).string();
+    std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+    const Model m = read_model(to);
+    REQUIRE(!m.surfaces.empty());
+    CHECK(m.surfaces[0].name == "face 0");
+    CHECK_THAT(m.surfaces[0].origin, Catch::Contains("face 0"));
+    CHECK(m.units == "mm");
+  }
+  CHECK(read_model(occt + "/iges/hammer.iges").surfaces.size() == 45);
   std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("read_model: unsupported, missing and unreadable files", "[io][reader]") {
-  const InputError ext = read_error(REGIONMILL_SHARED_DATA "/linkrods.step");
+  const InputError ext = read_error("/some/where/part.stl");
   CHECK(ext.place().empty());
-  CHECK_THAT(ext.detail(), Catch::Contains("'.step'"));
-  CHECK_THAT(ext.detail(), Catch::Contains(".json, .bpt"));
+  CHECK_THAT(ext.detail(), Catch::Contains("'.stl'"));
+  CHECK_THAT(ext.detail(), Catch::Contains(".json, .bpt, .step, .stp, .iges, .igs, .brep"));
+  CHECK(std::string(supported_surface_extensions()) ==
+        ".json, .bpt, .step, .stp, .iges, .igs, .brep");
 
   const InputError none = read_error("no_extension");
   CHECK_THAT(none.detail(), Catch::Contains("no extension"));

@@ -1,0 +1,182 @@
+// `regionmill mesh SURFACE [--chordal T] [--out DIR]`.
+#include "apps/mesh.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+
+#include "algorithms/region_map.h"
+#include "algorithms/tessellation.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/mesh_ply.h"
+#include "io/number_text.h"
+#include "io/polyline_obj.h"
+#include "io/surface_reader.h"
+
+namespace regionmill::cli {
+namespace {
+
+bool strictly_inside(const std::vector<Vec2>& poly, const Vec2& p) {
+  double size = 0;
+  for (const Vec2& q : poly) size = std::max(size, (q - poly[0]).norm());
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i], w = p - poly[i];
+    if (e.x() * w.y() - e.y() * w.x() <= 1e-9 * size * e.norm()) return false;
+  }
+  return true;
+}
+
+// Mesh vertices strictly inside certified convex / concave / saddle pieces, and how many
+// of them carry another label (0 unless something is wrong: both labels are certified).
+std::pair<long, long> label_check(const TaggedMesh& tm, const RegionMap& map) {
+  const Mesh& m = tm.mesh;
+  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
+  const auto vs = m.property_map<Mesh::Vertex_index, SurfaceLabel>("v:sign").first;
+  std::vector<std::vector<Mesh::Vertex_index>> by_surface;
+  for (const Mesh::Vertex_index v : m.vertices()) {
+    const std::size_t s = static_cast<std::size_t>(vuv[v].surface);
+    if (by_surface.size() <= s) by_surface.resize(s + 1);
+    by_surface[s].push_back(v);
+  }
+  long checked = 0, contradictions = 0;
+  for (const RegionPiece& p : map.pieces) {
+    SurfaceLabel want;
+    if (p.label == RegionLabel::Convex)
+      want = SurfaceLabel::Convex;
+    else if (p.label == RegionLabel::Concave)
+      want = SurfaceLabel::Concave;
+    else if (p.label == RegionLabel::Saddle)
+      want = SurfaceLabel::Saddle;
+    else
+      continue;
+    if (static_cast<std::size_t>(p.surface) >= by_surface.size()) continue;
+    Vec2 lo = p.uv[0], hi = p.uv[0];
+    for (const Vec2& q : p.uv) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    for (const Mesh::Vertex_index v : by_surface[static_cast<std::size_t>(p.surface)]) {
+      const Vec2 q(vuv[v].u, vuv[v].v);
+      if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any() ||
+          !strictly_inside(p.uv, q))
+        continue;
+      ++checked;
+      contradictions += vs[v] != want;
+    }
+  }
+  return {checked, contradictions};
+}
+
+double point_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+// Largest distance from a mesh polyline vertex to the symbolic curves, sign jumps across
+// C1 seams included (the mesh's K-sign boundaries contain those too): one-sided Hausdorff,
+// vertices only; brute force, fine for the few thousand vertices involved.
+double mesh_to_symbolic(const TaggedMesh& tm, const RegionMap& map) {
+  double worst = 0;
+  for (const MeshPolyline& pl : tm.parabolic) {
+    for (const Vec3& p : pl.xyz) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const ParabolicCurve& c : map.curves) {
+        for (std::size_t i = 0; i + 1 < c.xyz.size(); ++i)
+          best = std::min(best, point_segment(p, c.xyz[i], c.xyz[i + 1]));
+        if (c.closed && c.xyz.size() > 2)
+          best = std::min(best, point_segment(p, c.xyz.back(), c.xyz.front()));
+      }
+      if (std::isfinite(best)) worst = std::max(worst, best);
+    }
+  }
+  return worst;
+}
+
+nlohmann::json areas(const RegionTotals& t) {
+  return {{"convex", t.convex}, {"concave", t.concave},
+          {"saddle", t.saddle}, {"developable", t.developable},
+          {"flat", t.flat},     {"undecided", t.undecided},
+          {"total", t.total()}};
+}
+
+}  // namespace
+
+int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string& surface_path = args.positionals.at(0);
+  TessellationOptions o;
+  if (const std::string* t = args.value("--chordal")) {
+    const ParsedDouble d = parse_double(*t);
+    if (d.status != NumberStatus::Ok || !(d.value >= 1e-7 && d.value <= 0.1))
+      throw UsageError(
+          "--chordal must be a number in [1e-7, 0.1] (relative to the model's box diagonal), not "
+          "'" +
+              *t + "'",
+          "mesh");
+    o.chordal_relative = d.value;
+  }
+  o.flip_normals = args.has("--flip-normals");
+  const bool quiet = args.has("--quiet");
+  const Model model = read_model(surface_path);
+  const TaggedMesh tm = tessellate(model, o);
+  RegionMapOptions ro;
+  ro.flip_normals = o.flip_normals;
+  const RegionMap map = compute_region_map(model, ro);
+  const RegionTotals ma = mesh_region_areas(tm);
+  const auto [checked, contradictions] = label_check(tm, map);
+  const double hausdorff = mesh_to_symbolic(tm, map);
+  if (const std::string* dir = args.value("--out")) {
+    std::error_code ec;
+    std::filesystem::create_directories(*dir, ec);
+    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
+    std::vector<ParabolicCurve> curves;
+    for (const MeshPolyline& pl : tm.parabolic) {
+      ParabolicCurve c;
+      c.surface = pl.surface;
+      c.uv = pl.uv;
+      c.xyz = pl.xyz;
+      c.closed = pl.closed;
+      for (std::size_t i = 0; i + 1 < pl.xyz.size(); ++i)
+        c.length += (pl.xyz[i + 1] - pl.xyz[i]).norm();
+      if (pl.closed && pl.xyz.size() > 2) c.length += (pl.xyz.front() - pl.xyz.back()).norm();
+      curves.push_back(std::move(c));
+    }
+    const nlohmann::json j = {
+        {"surface_file", surface_path},
+        {"chordal", tm.chordal},
+        {"chordal_relative", o.chordal_relative},
+        {"vertices", tm.mesh.number_of_vertices()},
+        {"faces", tm.mesh.number_of_faces()},
+        {"parabolic_polylines", tm.parabolic.size()},
+        {"crossings_inserted", tm.stats.crossings},
+        {"areas", {{"mesh", areas(ma)}, {"symbolic", areas(map.totals)}}},
+        {"cross_check",
+         {{"vertices_in_certified_cells", checked},
+          {"label_contradictions", contradictions},
+          {"parabolic_mesh_to_symbolic_max_distance", hausdorff}}},
+        {"timing",
+         {{"tessellation_seconds", tm.stats.seconds}, {"region_map_seconds", map.stats.seconds}}}};
+    write_file_atomically(*dir + "/mesh.ply", write_mesh_ply(tm));
+    write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(curves));
+    write_file_atomically(*dir + "/mesh.json", j.dump(2) + "\n");
+    if (!quiet) err << "regionmill: wrote " << *dir << "/mesh.ply, parabolic.obj, mesh.json\n";
+    return 0;
+  }
+  out << surface_path << ": " << tm.mesh.number_of_vertices() << " vertices, "
+      << tm.mesh.number_of_faces() << " faces, chordal " << tm.chordal << ", "
+      << tm.parabolic.size() << " parabolic polylines\n";
+  out << "  mesh areas: convex " << ma.convex << ", concave " << ma.concave << ", saddle "
+      << ma.saddle << "; symbolic: convex " << map.totals.convex << ", concave "
+      << map.totals.concave << ", saddle " << map.totals.saddle << "\n";
+  out << "  cross-check: " << checked << " vertices in certified cells, " << contradictions
+      << " contradictions; parabolic mesh-to-symbolic distance " << hausdorff << "\n";
+  return 0;
+}
+
+}  // namespace regionmill::cli

@@ -1,0 +1,21 @@
+#pragma once
+// `regionmill mesh SURFACE [--chordal T] [--out DIR]`: the tagged mesh (issue 4).
+// Registered in the command table by commands.cpp (owned elsewhere); this header only
+// declares the runner, with the signature every command has.
+#include <iosfwd>
+
+#include "apps/cli_args.h"
+
+namespace regionmill::cli {
+
+/// Tessellates SURFACE (chordal tolerance --chordal T, relative to the control-box
+/// diagonal, default 1e-3), tags and splits it along K = 0, computes the symbolic
+/// region map for the cross-check, and prints a summary; with --out DIR writes
+/// mesh.ply, parabolic.obj (the mesh's parabolic polylines) and mesh.json (counts,
+/// region areas from the mesh and from the symbolic solver, cross-check figures).
+/// Honours --flip-normals and --quiet.
+/// @throws UsageError for a bad --chordal; InputError from the reader or for an
+///         output folder that cannot be created.
+int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err);
+
+}  // namespace regionmill::cli

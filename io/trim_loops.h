@@ -1,0 +1,27 @@
+#pragma once
+// Plane geometry of trimming loops in a surface's (u, v) domain: areas and
+// point containment. Kept beside the CAD reader that produces trims; nothing
+// here depends on OpenCASCADE.
+#include <vector>
+
+#include "kernel/model.h"
+
+namespace regionmill {
+
+/// Shoelace area of the closed polygon: > 0 counter-clockwise, < 0 clockwise.
+double signed_area(const std::vector<Vec2>& polygon);
+
+/// Area of the trimmed (u, v) domain: the sum of the loops' signed areas (outer
+/// loops are counter-clockwise, holes clockwise), or the area of the whole
+/// parameter rectangle when the surface has no trims.
+double trimmed_uv_area(const ModelSurface& surface);
+
+/// Winding number of the loops around `uv` (points on an edge count as whichever
+/// side rounding puts them; callers that care keep away from the boundary).
+int winding_number(const std::vector<TrimLoop>& loops, const Vec2& uv);
+
+/// True when (u, v) lies in the trimmed face: inside the parameter rectangle and,
+/// for a trimmed surface, with a positive winding number of its loops.
+bool inside_trims(const ModelSurface& surface, const Vec2& uv);
+
+}  // namespace regionmill

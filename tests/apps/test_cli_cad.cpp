@@ -1,0 +1,178 @@
+// The CLI on CAD files: info's per-face summary and --faces for every command.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "io/surface_reader.h"
+#include "io/trim_loops.h"
+
+using namespace regionmill;
+using namespace regionmill::test;
+using nlohmann::json;
+
+namespace {
+
+const std::string kLinkrods = REGIONMILL_OCCT_DATA "/step/linkrods.step";
+const std::string kHammer = REGIONMILL_OCCT_DATA "/iges/hammer.iges";
+
+}  // namespace
+
+TEST_CASE("cli info: a STEP part lists every face with its type and trims", "[apps][info][cad]") {
+  const CliResult r = run_cli({"info", kLinkrods});
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  const json j = json::parse(r.out);
+  CHECK(j["surface_count"] == 37);
+  CHECK(j["units"] == "mm");
+  CHECK_FALSE(j.contains("faces"));
+  REQUIRE(j["surfaces"].size() == 37);
+  const Model m = read_model(kLinkrods);
+  std::map<std::string, int> types;
+  for (std::size_t k = 0; k < 37; ++k) {
+    const json& s = j["surfaces"][k];
+    INFO(s.dump());
+    CHECK(s["index"] == k);
+    CHECK(s["name"] == "face " + std::to_string(k));
+    CHECK_THAT(s["origin"].get<std::string>(),
+               Catch::StartsWith("STEP face " + std::to_string(k) + " (#"));
+    ++types[s["type"].get<std::string>()];
+    CHECK(s["trimmed"] == true);
+    CHECK(s["trim_loops"].get<std::size_t>() == m.surfaces[k].trims.size());
+    // The trimmed area: positive, at most the parameter rectangle, and the reader's.
+    const double area = s["uv_area"].get<double>();
+    const json& dom = s["domain"];
+    const double box = (dom[0][1].get<double>() - dom[0][0].get<double>()) *
+                       (dom[1][1].get<double>() - dom[1][0].get<double>());
+    CHECK(area > 0);
+    CHECK(area <= box * (1 + 1e-12));
+    CHECK(area == Approx(trimmed_uv_area(m.surfaces[k])).epsilon(1e-12));
+    // B-spline faces keep OCCT's parameters; angles of analytic ones do not.
+    const bool angular =
+        s["type"] == "Geom_CylindricalSurface" || s["type"] == "Geom_ToroidalSurface";
+    CHECK((s["parameters"] == "occt") == !angular);
+    CHECK(s["converted"] == (s["type"] != "Geom_BSplineSurface"));
+  }
+  // SOURCES.md: 18 B-spline faces, 6 planes, 4 cylinders, 9 tori.
+  CHECK(types == std::map<std::string, int>{{"Geom_BSplineSurface", 18},
+                                            {"Geom_Plane", 6},
+                                            {"Geom_CylindricalSurface", 4},
+                                            {"Geom_ToroidalSurface", 9}});
+  // The degrees of the B-spline faces (SOURCES.md): (3,1)x2, (6,3)x4, (6,8)x6, (6,10)x6.
+  std::map<std::pair<int, int>, int> degrees;
+  for (const json& s : j["surfaces"])
+    if (s["type"] == "Geom_BSplineSurface")
+      ++degrees[{s["degree"][0].get<int>(), s["degree"][1].get<int>()}];
+  CHECK(degrees ==
+        std::map<std::pair<int, int>, int>{{{3, 1}, 2}, {{6, 3}, 4}, {{6, 8}, 6}, {{6, 10}, 6}});
+}
+
+TEST_CASE("cli info --faces: the selected faces, with their file indices", "[apps][info][cad]") {
+  const CliResult all = run_cli({"info", kLinkrods});
+  const CliResult r = run_cli({"info", kLinkrods, "--faces", "9,0,3,5-8,7"});
+  REQUIRE(r.status == 0);
+  const json j = json::parse(r.out), a = json::parse(all.out);
+  CHECK(j["faces"] == "9,0,3,5-8,7");
+  CHECK(j["surface_count"] == 37);
+  std::vector<int> idx;
+  for (const json& s : j["surfaces"]) idx.push_back(s["index"].get<int>());
+  // File order, each face once.
+  CHECK(idx == std::vector<int>{0, 3, 5, 6, 7, 8, 9});
+  for (const json& s : j["surfaces"]) CHECK(s == a["surfaces"][s["index"].get<std::size_t>()]);
+  // The box is the selected faces'.
+  for (int c = 0; c < 3; ++c) {
+    double lo = 1e300;
+    for (const json& s : j["surfaces"]) lo = std::min(lo, s["control_box"]["min"][c].get<double>());
+    CHECK(j["control_box"]["min"][c] == lo);
+  }
+  // Native formats take it too.
+  const json t =
+      json::parse(run_cli({"info", REGIONMILL_SOURCE_DIR "/data/teapot.bpt", "--faces", "31"}).out);
+  REQUIRE(t["surfaces"].size() == 1);
+  CHECK(t["surfaces"][0]["index"] == 31);
+  CHECK(t["surfaces"][0]["name"] == "patch 31");
+  CHECK(t["surfaces"][0]["trimmed"] == false);
+  CHECK(t["surfaces"][0]["uv_area"] == 1.0);
+}
+
+TEST_CASE("cli --faces: bad lists and missing faces exit 2", "[apps][cad][malformed]") {
+  struct Case {
+    std::string list, message;
+  };
+  const std::vector<Case> cases = {
+      {"", "--faces needs a list"},
+      {"1,,2", "--faces: empty item is not a face index"},
+      {"a", "--faces: 'a' is not a face index or range"},
+      {"-3", "'-3' is not a face index"},
+      {"+3", "'+3' is not a face index"},
+      {"1-", "'1-' is not a face index"},
+      {"0-3-5", "'0-3-5' is not a face index"},
+      {"9-5", "range '9-5' runs backwards"},
+      {"99999999999", "is not a face index"},
+      {"37", "face 37 does not exist (" + kLinkrods + " has 37 faces, indices 0..36)"},
+      {"0-1000", "face 1000 does not exist"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.list);
+    const CliResult r = run_cli({"info", kLinkrods, "--faces", c.list});
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK_THAT(r.err, Catch::Contains(c.message));
+    CHECK_THAT(r.err, Catch::Contains("regionmill info --help"));
+  }
+  CHECK(run_cli({"example", "torus", "--faces", "0"}).status == 2);  // no model there
+}
+
+TEST_CASE("cli classify: CAD faces by index; --faces restricts the rows", "[apps][classify][cad]") {
+  const Model m = read_model(kHammer);
+  // Three points per face at the middle of the face's trimmed domain's box.
+  std::string csv = "surface,u,v\n";
+  std::vector<Vec3> expect;
+  for (int k : {0, 7, 44}) {
+    const NurbsSurface& s = m.surfaces[static_cast<std::size_t>(k)].surface;
+    for (double f : {0.3, 0.5, 0.7}) {
+      const double u = s.knots_u().front() + f * (s.knots_u().back() - s.knots_u().front());
+      const double v = s.knots_v().front() + f * (s.knots_v().back() - s.knots_v().front());
+      char line[128];
+      std::snprintf(line, sizeof line, "%d,%.17g,%.17g\n", k, u, v);
+      csv += line;
+      expect.push_back(s.evaluate(u, v));
+    }
+  }
+  const std::string points = scratch().write("hammer_points.csv", csv);
+  const CliResult r = run_cli({"classify", kHammer, "--points", points, "--quiet"});
+  REQUIRE(r.status == 0);
+  const Csv out(r.out);
+  REQUIRE(out.size() == 9);
+  for (std::size_t i = 0; i < 9; ++i) {
+    CHECK(out.at(i, "surface") == std::to_string(i < 3 ? 0 : i < 6 ? 7 : 44));
+    const Vec3 x(out.number(i, "x"), out.number(i, "y"), out.number(i, "z"));
+    CHECK((x - expect[i]).norm() <= 1e-9 * m.control_box().diagonal());
+  }
+  // The same rows with --faces naming their faces: the same output.
+  const CliResult sel =
+      run_cli({"classify", kHammer, "--points", points, "--quiet", "--faces", "0,7,40-44"});
+  REQUIRE(sel.status == 0);
+  CHECK(sel.out == r.out);
+  // A row on a face that is not selected is an error naming the row.
+  const CliResult bad = run_cli({"classify", kHammer, "--points", points, "--faces", "0,44"});
+  CHECK(bad.status == 2);
+  CHECK(bad.out.empty());
+  CHECK_THAT(bad.err,
+             Catch::StartsWith("regionmill: " + points +
+                               ": line 5: surface 7 is not among the faces --faces 0,44 selects"));
+  // The list is checked against the file too.
+  const CliResult missing = run_cli({"classify", kHammer, "--points", points, "--faces", "0-45"});
+  CHECK(missing.status == 2);
+  CHECK_THAT(missing.err, Catch::Contains("face 45 does not exist"));
+}
+
+TEST_CASE("cli: --help names the CAD formats and --faces", "[apps][cad]") {
+  const CliResult g = run_cli({"--help"});
+  CHECK_THAT(g.out, Catch::Contains(".step/.stp, .iges/.igs, .brep"));
+  for (const char* c : {"info", "classify"}) {
+    const CliResult h = run_cli({c, "--help"});
+    CHECK(h.status == 0);
+    CHECK_THAT(h.out, Catch::Contains("--faces LIST"));
+  }
+}
