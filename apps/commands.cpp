@@ -1,5 +1,7 @@
 #include "apps/commands.h"
 
+#include "apps/mesh.h"
+
 #include <algorithm>
 #include <ostream>
 
@@ -127,6 +129,17 @@ const std::vector<Command>& commands() {
             join(example_names(), ", ") +
             "\nWith --flip-normals the surface is written with flip_normal true."},
        run_example},
+      {{"mesh",
+        {"SURFACE"},
+        {{"--chordal", "T", "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
+         {"--out", "DIR", "write mesh.ply, parabolic.obj and mesh.json to DIR"}},
+        "tagged triangle mesh, split along the parabolic curves",
+        "Tessellates SURFACE into a triangle mesh (CGAL Surface_mesh) with certified\n"
+        "curvature labels per vertex and one region per face, split along K = 0, and\n"
+        "cross-checks it against the symbolic region map. Prints a summary, or with\n"
+        "--out DIR writes mesh.ply (per-face region colour, per-vertex K), parabolic.obj\n"
+        "and mesh.json."},
+       run_mesh},
   };
   return table;
 }
