@@ -16,7 +16,13 @@ function(regionmill_test name)
     REGIONMILL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}"
     REGIONMILL_CLI="$<TARGET_FILE:regionmill_cli>")
-  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(REGIONMILL_SANITIZE)
+    # The tests read STEP/IGES in-process and through the CLI, which inherits this.
+    catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_occt.supp:print_suppressions=0")
+  else()
+    catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
 endfunction()
 
 # tests/<folder>/*.cpp -> test_<folder>, mirroring the source folders.
