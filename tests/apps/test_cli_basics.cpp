@@ -56,7 +56,7 @@ TEST_CASE("cli: usage errors exit 2 and say what is wrong", "[apps]") {
       {{"--frobnicate=3", "info", octant}, "unknown option '--frobnicate'"},
       {{"info", "-x", octant}, "unknown option '-x'"},
       {{"info", octant, "--points", "p.csv"}, "unknown option '--points'"},
-      {{"mesh", octant}, "unknown command 'mesh'"},
+      {{"polish", octant}, "unknown command 'polish'"},
       {{"info"}, "missing argument SURFACE"},
       {{"info", octant, "extra"}, "unexpected argument 'extra'"},
       {{"classify", octant, "--points"}, "option --points needs a value (CSV)"},
