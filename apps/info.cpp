@@ -4,7 +4,7 @@
 #include <ostream>
 
 #include "apps/commands.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 
 namespace regionmill::cli {
 

@@ -28,7 +28,7 @@
 
 #include "algorithms/point_classifier.h"
 #include "io/cad_reader.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 
 using namespace regionmill;
 

@@ -86,7 +86,7 @@
 #include <utility>
 
 #include "io/input_error.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 #include "kernel/nurbs_error.h"
 
 namespace regionmill {

@@ -5,7 +5,7 @@
 
 #include "cli_runner.h"
 #include "io/surface_reader.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 
 using namespace regionmill;
 using namespace regionmill::test;

@@ -26,7 +26,7 @@
 #include "cad_oracle.h"
 #include "io/cad_reader.h"
 #include "io/surface_reader.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 
 using namespace regionmill;
 using namespace regionmill::test;

@@ -52,7 +52,7 @@
 #include "io/cad_reader.h"
 #include "io/input_error.h"
 #include "io/surface_reader.h"
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
 #include "test_support.h"
 
 using namespace regionmill;

@@ -1,7 +1,6 @@
 #pragma once
-// Plane geometry of trimming loops in a surface's (u, v) domain: areas and
-// point containment. Kept beside the CAD reader that produces trims; nothing
-// here depends on OpenCASCADE.
+// Plane geometry of trimming loops in a surface's (u, v) domain: areas, point
+// containment and iso-line clipping (the CAD reader, the planner and info use it).
 #include <vector>
 
 #include "kernel/model.h"
@@ -23,5 +22,15 @@ int winding_number(const std::vector<TrimLoop>& loops, const Vec2& uv);
 /// True when (u, v) lies in the trimmed face: inside the parameter rectangle and,
 /// for a trimmed surface, with a positive winding number of its loops.
 bool inside_trims(const ModelSurface& surface, const Vec2& uv);
+
+}  // namespace regionmill
+
+namespace regionmill {
+
+/// The parts of the iso line (direction 'u': v = iso, running u in [lo, hi]; 'v': u = iso)
+/// that lie in the trimmed face, as increasing running-parameter intervals [a, b].
+/// Without trims: {[lo, hi]}. Crossings with the loop edges are computed in double.
+std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface, char direction,
+                                                     double iso, double lo, double hi);
 
 }  // namespace regionmill

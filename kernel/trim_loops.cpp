@@ -1,4 +1,6 @@
-#include "io/trim_loops.h"
+#include "kernel/trim_loops.h"
+
+#include <algorithm>
 
 namespace regionmill {
 
@@ -48,6 +50,44 @@ int winding_number(const std::vector<TrimLoop>& loops, const Vec2& p) {
 bool inside_trims(const ModelSurface& surface, const Vec2& uv) {
   if (!surface.surface.contains(uv.x(), uv.y())) return false;
   return surface.trims.empty() || winding_number(surface.trims, uv) > 0;
+}
+
+}  // namespace regionmill
+
+namespace regionmill {
+
+std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface, char direction,
+                                                     double iso, double lo, double hi) {
+  if (surface.trims.empty() || !(lo < hi)) return {{lo, hi}};
+  const int run = direction == 'u' ? 0 : 1, fixed = 1 - run;
+  std::vector<double> cuts{lo, hi};
+  for (const TrimLoop& loop : surface.trims) {
+    const std::size_t n = loop.uv.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = loop.uv[i];
+      const Vec2& b = loop.uv[(i + 1) % n];
+      const double da = a[fixed] - iso, db = b[fixed] - iso;
+      if ((da < 0 && db < 0) || (da > 0 && db > 0) || da == db) continue;
+      const double t = da / (da - db);
+      const double x = a[run] + t * (b[run] - a[run]);
+      if (x > lo && x < hi) cuts.push_back(x);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const double a = cuts[k], b = cuts[k + 1];
+    if (!(b > a)) continue;
+    Vec2 mid;
+    mid[run] = 0.5 * (a + b);
+    mid[fixed] = iso;
+    if (!inside_trims(surface, mid)) continue;
+    if (!out.empty() && out.back().second == a)
+      out.back().second = b;
+    else
+      out.emplace_back(a, b);
+  }
+  return out;
 }
 
 }  // namespace regionmill

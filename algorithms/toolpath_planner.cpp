@@ -1,0 +1,739 @@
+#include "algorithms/toolpath_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "algorithms/curvature_numerators.h"
+#include "algorithms/gouge_classifier.h"
+#include "algorithms/iso_curve.h"
+#include "algorithms/point_classifier.h"
+#include "algorithms/tessellation.h"
+#include "kernel/bernstein_roots.h"
+#include "kernel/trim_loops.h"
+
+namespace regionmill {
+
+const char* to_string(MillStrategy s) {
+  return s == MillStrategy::Paper ? "paper" : s == MillStrategy::Adaptive ? "adaptive" : "ball-only";
+}
+const char* to_string(GougeCheck g) { return g == GougeCheck::Paper ? "paper" : "strict"; }
+const char* to_string(BallAxis a) { return a == BallAxis::Normal ? "normal" : "z"; }
+
+double ball_stepover(double rho, double h, double kappa) {
+  const double k = std::isnan(kappa) ? std::numeric_limits<double>::infinity() : std::max(0.0, kappa);
+  if (std::isinf(k)) return 0;
+  const double r_eff = 1 / (1 / rho + k);
+  if (h >= r_eff) return 2 * r_eff;
+  return 2 * std::sqrt(2 * r_eff * h - h * h);
+}
+
+double flat_stepover(double r, double h, double kappa, double cap) {
+  const double top = cap * 2 * r;
+  if (std::isnan(kappa) || std::isinf(kappa)) return 0;
+  if (kappa <= 0) return top;
+  return std::min(std::sqrt(8 * h / kappa), top);
+}
+
+namespace {
+
+using Segments = std::vector<std::array<Vec3, 2>>;
+using Intervals = std::vector<ParamInterval>;
+
+void push_merged(Intervals& v, double lo, double hi) {
+  if (!v.empty() && v.back().hi >= lo)
+    v.back().hi = std::max(v.back().hi, hi);
+  else
+    v.push_back({lo, hi});
+}
+
+/// An iso curve (or the part of one that Elber-Cohen refinement inserted).
+struct IsoPiece {
+  double iso;
+  Intervals ranges;
+};
+
+/// A piece of an iso curve with one tool.
+struct ToolPiece {
+  double lo, hi;
+  ToolKind tool;
+  PassReason reason;
+};
+
+struct SurfaceContext {
+  const ModelSurface* ms;
+  std::shared_ptr<const NurbsSurface> surface;
+  bool flip;
+  SurfaceBernstein sb;
+  PointClassifier classifier;
+  std::vector<std::unique_ptr<PatchCurvature>> curvature;          // a * nv + b, lazily
+  std::vector<std::optional<Bernstein2<Interval>>> mean_curvature;  // lazily
+  SurfaceContext(const ModelSurface& m, bool flip_all)
+      : ms(&m),
+        surface(std::make_shared<const NurbsSurface>(m.surface)),
+        flip(m.flip_normal != flip_all),
+        sb(surface),
+        classifier(surface, flip) {
+    const std::size_t n = static_cast<std::size_t>(sb.spans('u') * sb.spans('v'));
+    curvature.resize(n);
+    mean_curvature.resize(n);
+  }
+  const PatchCurvature& patch_curvature(int a, int b) {
+    auto& p = curvature[static_cast<std::size_t>(a * sb.spans('v') + b)];
+    if (!p) p = std::make_unique<PatchCurvature>(surface, a, b);
+    return *p;
+  }
+  // Sign of the mean-curvature numerator (flipped as the normal): -1 bends away.
+  int mean_sign(int a, int b, double s, double t) {
+    auto& e = mean_curvature[static_cast<std::size_t>(a * sb.spans('v') + b)];
+    if (!e) e = mean_curvature_numerator(extract_bezier_patch<Interval>(*surface, a, b));
+    Interval x;
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      x = e->evaluate(Interval(s), Interval(t));
+    }
+    const int sg = certainly_positive(x) ? 1 : certainly_negative(x) ? -1 : 0;
+    return flip ? -sg : sg;
+  }
+};
+
+class Planner {
+ public:
+  Planner(const Model& model, const MillOptions& o, const std::vector<std::size_t>& index)
+      : model_(model), o_(o), index_(index) {}
+
+  MillResult run();
+
+ private:
+  // ---- step-over ----
+  double allowed_stepover(SurfaceContext& c, char d, int run_span, double x0, double x1, double ia,
+                          double ib, bool adaptive) const;
+  bool strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
+                   const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
+                   bool adaptive, Intervals& out) const;
+  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive, long& floor_hits) const;
+  // ---- split, trim, sample ----
+  std::vector<ToolPiece> split_piece(SurfaceContext& c, char d, double iso, double lo, double hi,
+                                     long& undecided) const;
+  Intervals aabb_near(SurfaceContext& c, char d, double iso, double lo, double hi,
+                      const GougeClassifier& tree) const;
+  Vec3 unit_normal(SurfaceContext& c, char d, double iso, double t, double lo, double hi) const;
+  Pass sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const;
+  Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
+
+  const Model& model_;
+  MillOptions o_;
+  std::vector<std::size_t> index_;
+  double rho_ = 0, chordal_ = 0;
+  Segments segments_;
+  std::unique_ptr<GougeClassifier> tree_, strict_tree_;
+};
+
+// ---------------------------------------------------------------- step-over
+
+double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, double x1, double ia,
+                                 double ib, bool adaptive) const {
+  const char other = d == 'u' ? 'v' : 'u';
+  const std::vector<double>& ob = c.sb.breaks(other);
+  double sigma = std::numeric_limits<double>::infinity();
+  const int k0 = c.sb.span_of(other, ia), k1 = c.sb.span_of(other, ib);
+  for (int k = std::min(k0, k1); k <= std::max(k0, k1); ++k) {
+    const double b0 = ob[static_cast<std::size_t>(k)], b1 = ob[static_cast<std::size_t>(k + 1)];
+    const double y0a = std::max(ia, b0), y1a = std::min(ib, b1);
+    if (!(y1a >= y0a)) continue;
+    // Local box, widened by a few ulps so that rounding of the map cannot shrink it.
+    const double y0 = std::max(0.0, (y0a - b0) / (b1 - b0) - 1e-15);
+    const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
+    const BoxBounds bb = d == 'u' ? c.sb.box_bounds(j, k, x0, x1, y0, y1, c.flip)
+                                  : c.sb.box_bounds(k, j, y0, y1, x0, x1, c.flip);
+    double s = ball_stepover(rho_, o_.scallop, bb.bend_away_max);
+    if (adaptive && bb.certainly_convex) {
+      // The flat end cuts this strip only if every point of it is at least r from R.
+      Vec3 lo, hi;
+      for (int q = 0; q < 3; ++q) {
+        lo[q] = bb.position[static_cast<std::size_t>(q)].inf();
+        hi[q] = bb.position[static_cast<std::size_t>(q)].sup();
+      }
+      const Vec3 centre = 0.5 * (lo + hi);
+      const double half = 0.5 * (hi - lo).norm();
+      const bool far =
+          !tree_ || !tree_->closer_than(centre, o_.tool_radius * (1 + 1e-9) + half * (1 + 1e-9));
+      if (far && (!strict_tree_ || !strict_tree_->closer_than(centre, o_.tool_radius + half)))
+        s = std::max(s, flat_stepover(o_.tool_radius, o_.scallop, bb.bend_away_max, o_.flat_stepover_cap));
+    }
+    sigma = std::min(sigma, s);
+  }
+  return sigma;
+}
+
+// D(s) = ||X_a w_b - X_b w_a||^2 - sigma^2 w_a^2 w_b^2 on [lo, hi] (local to span j):
+// every coefficient <= 0 proves the two curves closer than sigma there.
+bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
+                          const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
+                          bool adaptive, Intervals& out) const {
+  const double sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive);
+  CoefficientSign sign;
+  {
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
+    HomogeneousCurve a, b;
+    for (std::size_t k = 0; k < 4; ++k) {
+      a[k] = ca[k].restrict(l, h);
+      b[k] = cb[k].restrict(l, h);
+    }
+    Bernstein<Interval> dist(0);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Bernstein<Interval> diff = a[k] * b[3] - b[k] * a[3];
+      dist = k == 0 ? diff * diff : dist + diff * diff;
+    }
+    const Bernstein<Interval> ww = a[3] * b[3];
+    const Interval s2 = Interval(sigma) * Interval(sigma);
+    const Bernstein<Interval> f = dist - s2 * (ww * ww);
+    const auto [mn, mx] = f.coefficient_range();
+    sign = mx.sup() <= 0 ? CoefficientSign::Negative
+                         : mn.inf() > 0 ? CoefficientSign::Positive : CoefficientSign::Mixed;
+  }
+  if (sign == CoefficientSign::Negative) return false;
+  const std::vector<double>& rb = c.sb.breaks(d);
+  const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+  if (sign == CoefficientSign::Positive || hi - lo <= o_.min_subrange) {
+    push_merged(out, g0 + lo * (g1 - g0), hi >= 1 ? g1 : g0 + hi * (g1 - g0));
+    return true;
+  }
+  const double mid = 0.5 * (lo + hi);
+  const bool l = strip_needs(c, d, j, ca, cb, lo, mid, ia, ib, adaptive, out);
+  const bool r = strip_needs(c, d, j, ca, cb, mid, hi, ia, ib, adaptive, out);
+  return l || r;
+}
+
+std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adaptive,
+                                          long& floor_hits) const {
+  const char other = d == 'u' ? 'v' : 'u';
+  const std::vector<double>& rb = c.sb.breaks(d);
+  const std::vector<double>& ob = c.sb.breaks(other);
+  const double i0 = ob.front(), i1 = ob.back();
+  const double min_gap = o_.min_iso_gap * (i1 - i0);
+  std::vector<IsoPiece> out{{i0, {{rb.front(), rb.back()}}}, {i1, {{rb.front(), rb.back()}}}};
+  // Work list of strips (ia, ib, running ranges where the strip is not yet fine).
+  struct Strip {
+    double ia, ib;
+    Intervals ranges;
+  };
+  std::vector<Strip> work{{i0, i1, {{rb.front(), rb.back()}}}};
+  while (!work.empty()) {
+    Strip s = std::move(work.back());
+    work.pop_back();
+    Intervals need;
+    for (const ParamInterval& r : s.ranges) {
+      for (int j = c.sb.span_of(d, r.lo); j < c.sb.spans(d); ++j) {
+        const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+        if (g0 >= r.hi) break;
+        const double lo = std::max(0.0, (std::max(r.lo, g0) - g0) / (g1 - g0));
+        const double hi = std::min(1.0, (std::min(r.hi, g1) - g0) / (g1 - g0));
+        if (!(hi > lo)) continue;
+        const HomogeneousCurve ca = c.sb.iso_span(d, s.ia, j), cb = c.sb.iso_span(d, s.ib, j);
+        strip_needs(c, d, j, ca, cb, lo, hi, s.ia, s.ib, adaptive, need);
+      }
+    }
+    if (need.empty()) continue;
+    if (s.ib - s.ia <= min_gap) {
+      ++floor_hits;
+      continue;
+    }
+    const double im = 0.5 * (s.ia + s.ib);
+    out.push_back({im, need});
+    work.push_back({s.ia, im, need});
+    work.push_back({im, s.ib, std::move(need)});
+  }
+  std::sort(out.begin(), out.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.iso < b.iso; });
+  return out;
+}
+
+// ---------------------------------------------------------------- split at kappa roots
+
+ToolPiece piece_for(SurfaceLabel l, int mean_sign, double lo, double hi) {
+  switch (l) {
+    case SurfaceLabel::Convex: return {lo, hi, ToolKind::Flat, PassReason::Convex};
+    case SurfaceLabel::Concave: return {lo, hi, ToolKind::Ball, PassReason::Concave};
+    case SurfaceLabel::Saddle: return {lo, hi, ToolKind::Ball, PassReason::Saddle};
+    case SurfaceLabel::Parabolic: return {lo, hi, ToolKind::Ball, PassReason::Parabolic};
+    case SurfaceLabel::Developable:
+      // The flat end may cut where the non-zero principal curvature bends away.
+      return {lo, hi, mean_sign < 0 ? ToolKind::Flat : ToolKind::Ball, PassReason::Developable};
+    case SurfaceLabel::Flat: return {lo, hi, ToolKind::Flat, PassReason::Flat};
+    case SurfaceLabel::Degenerate: return {lo, hi, ToolKind::Ball, PassReason::Undecided};
+  }
+  return {lo, hi, ToolKind::Ball, PassReason::Undecided};
+}
+
+std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double iso, double lo,
+                                            double hi, long& undecided) const {
+  const char other = d == 'u' ? 'v' : 'u';
+  const std::vector<double>& rb = c.sb.breaks(d);
+  const std::vector<double>& ob = c.sb.breaks(other);
+  const int k = c.sb.span_of(other, iso);
+  const double o0 = ob[static_cast<std::size_t>(k)], o1 = ob[static_cast<std::size_t>(k + 1)];
+  std::vector<ToolPiece> out;
+  auto add = [&](ToolPiece p) {
+    if (!(p.hi > p.lo)) return;
+    if (!out.empty() && out.back().tool == p.tool && out.back().reason == p.reason &&
+        out.back().hi == p.lo)
+      out.back().hi = p.hi;
+    else
+      out.push_back(p);
+  };
+  for (int j = c.sb.span_of(d, lo); j < c.sb.spans(d); ++j) {
+    const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+    if (g0 >= hi) break;
+    const double a = std::max(lo, g0), b = std::min(hi, g1);
+    if (!(b > a)) continue;
+    const int pa = d == 'u' ? j : k, pb = d == 'u' ? k : j;
+    const PatchCurvature& pc = c.patch_curvature(pa, pb);
+    auto label_at = [&](double t0, double t1) {
+      const double t = 0.5 * (t0 + t1);
+      const Vec2 q = uv(d, iso, t);
+      const PointLabel pl = c.classifier.classify(q.x(), q.y());
+      int ms = 0;
+      if (pl.label == SurfaceLabel::Developable) {
+        const double s = (q.x() - pc.u0()) / (pc.u1() - pc.u0()), tt = (q.y() - pc.v0()) / (pc.v1() - pc.v0());
+        ms = c.mean_sign(pa, pb, s, tt);
+      }
+      return piece_for(pl.label, ms, t0, t1);
+    };
+    const PatchShape shape = c.classifier.patch_shape(pa, pb);
+    if (shape != PatchShape::Generic) {
+      add(label_at(a, b));
+      continue;
+    }
+    RootIsolation roots;
+    const double la = (a - g0) / (g1 - g0), lb = (b - g0) / (g1 - g0);
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      const Interval t = local_parameter(iso, o0, o1);
+      const Bernstein<Interval> kr =
+          d == 'u' ? pc.enclosure().kappa.at_v(t) : pc.enclosure().kappa.at_u(t);
+      const Bernstein<Interval> piece = kr.restrict(Interval(la), Interval(lb));
+      roots = isolate_roots(piece);
+    }
+    if (!roots.complete) {
+      // Either kappa vanishes along the whole iso curve (it lies on the parabolic set,
+      // e.g. the teapot rim), or the enclosure cannot separate the roots: decide exactly.
+      const Exact te = (Exact(iso) - Exact(o0)) / (Exact(o1) - Exact(o0));
+      const Bernstein<Exact> ke = d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
+      if (ke.coefficient_sign() == CoefficientSign::Zero) {
+        add({a, b, ToolKind::Ball, PassReason::Parabolic});
+      } else {
+        ++undecided;
+        add({a, b, ToolKind::Ball, PassReason::Undecided});
+      }
+      continue;
+    }
+    double prev = a;
+    for (const RootBracket& r : roots.roots) {
+      const double x = a + r.mid() * (b - a);
+      if (x > prev) add(label_at(prev, x));
+      prev = std::max(prev, x);
+    }
+    if (b > prev) add(label_at(prev, b));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- trimming (AABB side)
+
+Intervals Planner::aabb_near(SurfaceContext& c, char d, double iso, double lo, double hi,
+                             const GougeClassifier& tree) const {
+  // Samples dense enough that a gouge interval of CL length r/4 cannot hide between two.
+  auto point = [&](double t) {
+    const Vec2 q = uv(d, iso, t);
+    return c.surface->evaluate(q.x(), q.y());
+  };
+  double length = 0;
+  {
+    Vec3 prev = point(lo);
+    for (int k = 1; k <= 32; ++k) {
+      const Vec3 p = point(lo + (hi - lo) * k / 32.0);
+      length += (p - prev).norm();
+      prev = p;
+    }
+  }
+  const int n = std::clamp(static_cast<int>(std::ceil(8 * length / o_.tool_radius)), 16, 20000);
+  auto near = [&](double t) { return tree.closer_than(point(t), o_.tool_radius); };
+  auto boundary = [&](double a, double b, bool near_a) {
+    while (b - a > o_.trim_resolution) {
+      const double m = 0.5 * (a + b);
+      if (m <= a || m >= b) break;
+      (near(m) == near_a ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+  };
+  Intervals out;
+  double t_prev = lo;
+  bool n_prev = near(lo);
+  double start = lo;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k == n ? hi : lo + (hi - lo) * k / n;
+    const bool nt = near(t);
+    if (nt != n_prev) {
+      const double x = boundary(t_prev, t, n_prev);
+      if (n_prev) push_merged(out, start, x);
+      start = x;
+    }
+    t_prev = t;
+    n_prev = nt;
+  }
+  if (n_prev) push_merged(out, start, hi);
+  return out;
+}
+
+// ---------------------------------------------------------------- CL points
+
+Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, double lo,
+                          double hi) const {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const Vec2 q = uv(d, iso, t);
+    const Vec3 n = c.surface->derivatives(q.x(), q.y()).normal();
+    const double l = n.norm();
+    if (l > 0 && std::isfinite(l)) return (c.flip ? -n : n) / l;
+    // n = 0 (a collapsed edge): the limit from inside the piece.
+    t = t + (0.5 * (lo + hi) - t) * 1e-6 * std::pow(10.0, attempt);
+  }
+  return Vec3::UnitZ();
+}
+
+Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const {
+  Pass pass;
+  pass.surface = surface_file;
+  pass.tool = p.tool;
+  pass.reason = p.reason;
+  pass.direction = d;
+  pass.iso = iso;
+  pass.t0 = p.lo;
+  pass.t1 = p.hi;
+  const bool flat = p.tool == ToolKind::Flat;
+  struct Sample {
+    double t;
+    Vec3 cc;
+    ClPoint cl;
+  };
+  auto at = [&](double t) {
+    const Vec2 q = uv(d, iso, t);
+    Sample s{t, c.surface->evaluate(q.x(), q.y()), {}};
+    const Vec3 n = unit_normal(c, d, iso, t, p.lo, p.hi);
+    if (flat || o_.ball_axis == BallAxis::Normal) {
+      s.cl.tip = s.cc;  // flat: the disk's centre on S; ball along n: centre - rho n = S
+      s.cl.axis = n;
+    } else {
+      s.cl.axis = Vec3::UnitZ();
+      s.cl.tip = s.cc + rho_ * n - rho_ * s.cl.axis;
+    }
+    return s;
+  };
+  std::vector<Sample> pts{at(p.lo)};
+  // Recursive bisection: the chord between two CL points stays within chordal of the
+  // CL curve's midpoint, and the axis turns by at most max_axis_step.
+  std::vector<std::pair<Sample, int>> stack{{at(p.hi), 0}};
+  const int min_depth = 2, max_depth = 24;
+  while (!stack.empty()) {
+    const Sample& a = pts.back();
+    auto [b, depth] = stack.back();
+    const Sample m = at(0.5 * (a.t + b.t));
+    const Vec3 chord = b.cl.tip - a.cl.tip;
+    const double l2 = chord.squaredNorm();
+    const double s = l2 > 0 ? std::clamp((m.cl.tip - a.cl.tip).dot(chord) / l2, 0.0, 1.0) : 0.0;
+    const double dev = (m.cl.tip - (a.cl.tip + s * chord)).norm();
+    const Vec3 cc_chord = b.cc - a.cc;
+    const double dev_cc = (m.cc - 0.5 * (a.cc + b.cc)).norm();
+    (void)cc_chord;
+    const double angle = std::acos(std::clamp(a.cl.axis.dot(b.cl.axis), -1.0, 1.0));
+    const bool fine = depth >= min_depth && dev <= chordal_ && dev_cc <= chordal_ &&
+                      angle <= o_.max_axis_step;
+    if (fine || depth >= max_depth) {
+      pts.push_back(b);
+      stack.pop_back();
+    } else {
+      stack.back().second = depth + 1;
+      stack.push_back({m, depth + 1});
+    }
+  }
+  for (const Sample& s : pts) {
+    pass.uv.push_back(uv(d, iso, s.t));
+    pass.cc.push_back(s.cc);
+    pass.cl.push_back(s.cl);
+  }
+  return pass;
+}
+
+// ---------------------------------------------------------------- the run
+
+MillResult Planner::run() {
+  const auto start = std::chrono::steady_clock::now();
+  if (model_.surfaces.empty()) throw std::invalid_argument("plan_toolpath: empty model");
+  if (!(o_.tool_radius > 0) || !std::isfinite(o_.tool_radius))
+    throw std::invalid_argument("plan_toolpath: tool radius must be > 0");
+  rho_ = o_.ball_radius > 0 ? o_.ball_radius : o_.tool_radius;
+  if (!std::isfinite(rho_)) throw std::invalid_argument("plan_toolpath: ball radius must be finite");
+  if (!(o_.scallop > 0) || !(o_.scallop < rho_))
+    throw std::invalid_argument("plan_toolpath: scallop height must be > 0 and < the ball radius");
+  if (o_.direction != 'u' && o_.direction != 'v' && o_.direction != 'a')
+    throw std::invalid_argument("plan_toolpath: direction must be u, v or auto");
+  if (!(o_.flat_stepover_cap > 0 && o_.flat_stepover_cap <= 1))
+    throw std::invalid_argument("plan_toolpath: flat_stepover_cap must be in (0, 1]");
+  if (!(o_.min_iso_gap > 0 && o_.min_iso_gap < 0.5) || !(o_.min_subrange > 0 && o_.min_subrange < 1))
+    throw std::invalid_argument("plan_toolpath: min_iso_gap / min_subrange out of range");
+  if (!(o_.feed_flat > 0) || !(o_.feed_ball > 0))
+    throw std::invalid_argument("plan_toolpath: feeds must be > 0");
+  if (!index_.empty() && index_.size() != model_.surfaces.size())
+    throw std::invalid_argument("plan_toolpath: one file index per surface");
+  chordal_ = o_.chordal > 0 ? o_.chordal : 0.5 * o_.scallop;
+
+  MillResult res;
+  res.chordal = chordal_;
+  const Box3 box = model_.control_box();
+  const double diag = box.diagonal();
+  res.toolpath.units = model_.units;
+  res.toolpath.flat = {ToolKind::Flat, o_.tool_radius, 1};
+  res.toolpath.ball = {ToolKind::Ball, rho_, 2};
+  res.toolpath.safe_centre = 0.5 * (box.lo + box.hi);
+  res.toolpath.safe_radius = 0.5 * diag + (o_.clearance > 0 ? o_.clearance : 0.05 * diag) + rho_;
+
+  // The parabolic set R: the region map's curves (every kind: each bounds a region)
+  // and its unresolved singular points, as segments in 3-D.
+  RegionMapOptions ro;
+  ro.tolerance = o_.region_tolerance;
+  ro.flip_normals = o_.flip_normals;
+  res.regions = compute_region_map(model_, ro);
+  for (const ParabolicCurve& pc : res.regions.curves) {
+    const std::size_t n = pc.xyz.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) segments_.push_back({pc.xyz[i], pc.xyz[i + 1]});
+    if (pc.closed && n > 2) segments_.push_back({pc.xyz[n - 1], pc.xyz[0]});
+    if (n == 1) segments_.push_back({pc.xyz[0], pc.xyz[0]});
+  }
+  for (const SingularPoint& sp : res.regions.singular_points) segments_.push_back({sp.xyz, sp.xyz});
+  res.gouge.segments = static_cast<long>(segments_.size());
+  if (!segments_.empty()) tree_ = std::make_unique<GougeClassifier>(segments_);
+  if (o_.gouge_check == GougeCheck::Strict) {
+    TessellationOptions to;
+    to.flip_normals = o_.flip_normals;
+    std::vector<std::array<Vec3, 3>> tris = concave_saddle_triangles(tessellate(model_, to));
+    if (!tris.empty()) strict_tree_ = std::make_unique<GougeClassifier>(Segments{}, std::move(tris));
+  }
+
+  std::vector<Pass> flat_passes, ball_passes;
+  const bool adaptive = o_.strategy == MillStrategy::Adaptive;
+  for (std::size_t si = 0; si < model_.surfaces.size(); ++si) {
+    const int file = static_cast<int>(index_.empty() ? si : index_[si]);
+    SurfaceContext c(model_.surfaces[si], o_.flip_normals);
+    // Direction: the one with fewer passes (iso curves) under this strategy.
+    char d = o_.direction;
+    long floor_hits = 0;
+    std::vector<IsoPiece> curves;
+    if (d == 'a') {
+      long fu = 0, fv = 0;
+      std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu), cv = iso_curves(c, 'v', adaptive, fv);
+      if (cv.size() < cu.size()) {
+        d = 'v', curves = std::move(cv), floor_hits = fv;
+      } else {
+        d = 'u', curves = std::move(cu), floor_hits = fu;
+      }
+    } else {
+      curves = iso_curves(c, d, adaptive, floor_hits);
+    }
+    res.directions.push_back(d);
+    res.summary.iso_gap_floor_hits += floor_hits;
+    res.summary.iso_curves += static_cast<long>(curves.size());
+    // The ball-only toolpath of the same h, for the comparison (the same curves as
+    // paper and ball-only; adaptive has its own).
+    std::vector<IsoPiece> ball_only_curves;
+    if (adaptive) {
+      long ignored = 0;
+      ball_only_curves = iso_curves(c, d, false, ignored);
+    }
+    const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
+    res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
+    for (const IsoPiece& ip : bo)
+      for (const ParamInterval& r : ip.ranges)
+        for (const auto& [a, b] : clip_iso_line(*c.ms, d, ip.iso, r.lo, r.hi)) {
+          ToolPiece tp{a, b, ToolKind::Ball, PassReason::Convex};
+          res.summary.ball_only_length += sample(c, d, ip.iso, tp, file).length();
+        }
+
+    // Zig-zag: every other iso value runs backwards.
+    int parity = 0;
+    for (const IsoPiece& ip : curves) {
+      std::vector<ToolPiece> pieces;
+      for (const ParamInterval& r : ip.ranges)
+        for (const auto& [a, b] : clip_iso_line(*c.ms, d, ip.iso, r.lo, r.hi))
+          for (const ToolPiece& tp : split_piece(c, d, ip.iso, a, b, res.summary.undecided_pieces))
+            pieces.push_back(tp);
+      std::vector<ToolPiece> final_pieces;
+      for (ToolPiece tp : pieces) {
+        if (o_.strategy == MillStrategy::BallOnly) tp.tool = ToolKind::Ball;
+        if (tp.tool != ToolKind::Flat) {
+          final_pieces.push_back(tp);
+          continue;
+        }
+        // Local-gouge trimming: symbolic and AABB, cross-checked; the union moves to ball.
+        ++res.gouge.flat_pieces_checked;
+        Intervals near;
+        if (!segments_.empty()) {
+          Intervals sym;
+          for (int j = c.sb.span_of(d, tp.lo); j < c.sb.spans(d); ++j) {
+            const std::vector<double>& rb = c.sb.breaks(d);
+            const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+            if (g0 >= tp.hi) break;
+            const double a = std::max(tp.lo, g0), b = std::min(tp.hi, g1);
+            if (!(b > a)) continue;
+            ProximityOptions po;
+            po.resolution = o_.trim_resolution;
+            const ProximityResult pr =
+                near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b, segments_, o_.tool_radius, po);
+            res.gouge.symbolic_unresolved += pr.unresolved;
+            for (const ParamInterval& x : pr.near) push_merged(sym, x.lo, x.hi);
+          }
+          const Intervals ab = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *tree_);
+          for (const ParamInterval& x : sym) res.gouge.symbolic.push_back({file, d, ip.iso, x.lo, x.hi});
+          for (const ParamInterval& x : ab) res.gouge.aabb.push_back({file, d, ip.iso, x.lo, x.hi});
+          // Cross-check: match intervals by overlap.
+          std::vector<bool> used(ab.size(), false);
+          for (const ParamInterval& x : sym) {
+            bool found = false;
+            for (std::size_t k = 0; k < ab.size(); ++k)
+              if (ab[k].hi >= x.lo && ab[k].lo <= x.hi) {
+                found = true;
+                used[k] = true;
+                const double diff = std::max(std::abs(ab[k].lo - x.lo), std::abs(ab[k].hi - x.hi));
+                res.cross_check.max_boundary_difference =
+                    std::max(res.cross_check.max_boundary_difference, diff);
+                ++res.cross_check.matched;
+              }
+            if (!found) ++res.cross_check.symbolic_only;
+          }
+          for (bool u : used) res.cross_check.aabb_only += !u;
+          Intervals all = sym;
+          all.insert(all.end(), ab.begin(), ab.end());
+          std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
+          for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
+        }
+        if (strict_tree_) {
+          const Intervals st = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *strict_tree_);
+          for (const ParamInterval& x : st) res.gouge.strict.push_back({file, d, ip.iso, x.lo, x.hi});
+          Intervals all = near;
+          all.insert(all.end(), st.begin(), st.end());
+          std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
+          near.clear();
+          for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
+        }
+        double at = tp.lo;
+        for (const ParamInterval& x : near) {
+          const double a = std::max(tp.lo, x.lo), b = std::min(tp.hi, x.hi);
+          if (!(b > a)) continue;
+          if (a > at) final_pieces.push_back({at, a, tp.tool, tp.reason});
+          final_pieces.push_back({a, b, ToolKind::Ball, PassReason::NearParabolic});
+          at = b;
+        }
+        if (tp.hi > at) final_pieces.push_back({at, tp.hi, tp.tool, tp.reason});
+      }
+      // Merge neighbours with one tool and reason; then sample and order.
+      std::vector<ToolPiece> merged;
+      for (const ToolPiece& tp : final_pieces) {
+        if (!merged.empty() && merged.back().tool == tp.tool && merged.back().reason == tp.reason &&
+            merged.back().hi == tp.lo)
+          merged.back().hi = tp.hi;
+        else
+          merged.push_back(tp);
+      }
+      std::vector<Pass> flat_here, ball_here;
+      for (const ToolPiece& tp : merged) {
+        Pass pass = sample(c, d, ip.iso, tp, file);
+        if (tp.tool == ToolKind::Flat) {
+          flat_here.push_back(std::move(pass));
+          continue;
+        }
+        if (o_.ball_axis == BallAxis::Z) {
+          // 3-axis: the ball reaches a point only where the normal points up.
+          Pass reach = pass, cur = pass;
+          cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
+          bool up_prev = true;
+          auto flush = [&](bool up) {
+            if (cur.cl.size() >= 2 || (!up && !cur.cc.empty())) {
+              if (up) {
+                cur.t0 = d == 'u' ? cur.uv.front().x() : cur.uv.front().y();
+                cur.t1 = d == 'u' ? cur.uv.back().x() : cur.uv.back().y();
+                ball_here.push_back(cur);
+              } else {
+                Pass u = cur;
+                u.reason = PassReason::Unreachable;
+                u.cl.clear();
+                res.unreachable.push_back(u);
+              }
+            }
+            cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
+          };
+          for (std::size_t k = 0; k < reach.cc.size(); ++k) {
+            const Vec2 q = reach.uv[k];
+            const double t = d == 'u' ? q.x() : q.y();
+            const bool up = unit_normal(c, d, ip.iso, t, tp.lo, tp.hi).z() > 1e-9;
+            if (k > 0 && up != up_prev) flush(up_prev);
+            cur.uv.push_back(reach.uv[k]);
+            cur.cc.push_back(reach.cc[k]);
+            cur.cl.push_back(reach.cl[k]);
+            up_prev = up;
+          }
+          flush(up_prev);
+          continue;
+        }
+        ball_here.push_back(std::move(pass));
+      }
+      if (parity % 2 == 1) {
+        for (auto* group : {&flat_here, &ball_here}) {
+          std::reverse(group->begin(), group->end());
+          for (Pass& p : *group) {
+            std::reverse(p.uv.begin(), p.uv.end());
+            std::reverse(p.cc.begin(), p.cc.end());
+            std::reverse(p.cl.begin(), p.cl.end());
+            std::swap(p.t0, p.t1);
+          }
+        }
+      }
+      ++parity;
+      for (Pass& p : flat_here) flat_passes.push_back(std::move(p));
+      for (Pass& p : ball_here) ball_passes.push_back(std::move(p));
+    }
+  }
+  for (const Pass& p : flat_passes) {
+    res.summary.flat_length += p.length();
+    ++res.summary.flat_passes;
+  }
+  for (const Pass& p : ball_passes) {
+    res.summary.ball_length += p.length();
+    ++res.summary.ball_passes;
+  }
+  res.summary.unreachable_passes = static_cast<long>(res.unreachable.size());
+  for (const TrimInterval& t : res.gouge.symbolic) (void)t;
+  res.toolpath.passes = std::move(flat_passes);
+  for (Pass& p : ball_passes) res.toolpath.passes.push_back(std::move(p));
+  for (const Pass& p : res.toolpath.passes)
+    if (p.reason == PassReason::NearParabolic) res.gouge.length_moved += p.length();
+  res.summary.flat_time = res.summary.flat_length / o_.feed_flat;
+  res.summary.ball_time = res.summary.ball_length / o_.feed_ball;
+  res.summary.ball_only_time = res.summary.ball_only_length / o_.feed_ball;
+  res.cross_check.agree = res.cross_check.symbolic_only == 0 && res.cross_check.aabb_only == 0 &&
+                          res.cross_check.max_boundary_difference <= res.cross_check.tolerance;
+  res.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace
+
+MillResult plan_toolpath(const Model& model, const MillOptions& options,
+                         const std::vector<std::size_t>& file_index) {
+  return Planner(model, options, file_index).run();
+}
+
+}  // namespace regionmill
