@@ -1,0 +1,77 @@
+#include "io/apt_writer.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "io/number_text.h"
+
+namespace regionmill {
+
+namespace {
+
+std::string apt_units(const std::string& u) {
+  if (u == "mm") return "MM";
+  if (u == "inch" || u == "in") return "INCHES";
+  throw std::invalid_argument("write_apt: units must be mm or inch, not '" + u + "'");
+}
+
+std::string upper(std::string s) {
+  for (char& c : s)
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  return s;
+}
+
+}  // namespace
+
+std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const AptOptions& o) {
+  for (char c : o.partno)
+    if (c < 0x20 || c > 0x7e)
+      throw std::invalid_argument("write_apt: partno must be printable ASCII");
+  std::ostringstream s;
+  s << "PARTNO/" << o.partno << "\n"
+    << "UNITS/" << apt_units(tp.units) << "\n"
+    << "MULTAX/ON\n";
+  auto xyz = [&](const Vec3& v) {
+    return format_double(v.x()) + "," + format_double(v.y()) + "," + format_double(v.z());
+  };
+  bool loaded = false;
+  double feed = -1;  // the FEDRAT in force; none yet
+  int pass = -1;
+  for (const Move& m : moves) {
+    if (m.kind == MoveKind::ToolChange) {
+      const Tool& t = m.tool_kind == ToolKind::Flat ? tp.flat : tp.ball;
+      const double corner = t.kind == ToolKind::Ball ? t.radius : 0.0;
+      if (o.comments)
+        s << "PPRINT/TOOL " << t.number << " " << upper(to_string(t.kind)) << " END\n";
+      s << "CUTTER/" << format_double(2 * t.radius) << "," << format_double(corner) << "\n"
+        << "LOADTL/" << m.tool << "\n";
+      loaded = true;
+      feed = -1;  // a new tool starts without a feed
+      continue;
+    }
+    if (!loaded)
+      throw std::invalid_argument("write_apt: a move comes before the first tool change");
+    if (m.pass >= 0 && m.pass != pass) {
+      if (static_cast<std::size_t>(m.pass) >= tp.passes.size())
+        throw std::invalid_argument("write_apt: move refers to pass " + std::to_string(m.pass) +
+                                    " of " + std::to_string(tp.passes.size()));
+      pass = m.pass;
+      const Pass& p = tp.passes[static_cast<std::size_t>(pass)];
+      if (o.comments)
+        s << "PPRINT/PASS " << pass << " SURFACE " << p.surface << " " << upper(to_string(p.tool))
+          << " " << upper(to_string(p.reason)) << " ALONG "
+          << (p.direction == 'u' ? "U AT V=" : "V AT U=") << format_double(p.iso) << "\n";
+    }
+    if (m.kind == MoveKind::Rapid || m.kind == MoveKind::Retract) {
+      s << "RAPID\n";  // applies to the next motion only
+    } else if (m.feed != feed) {
+      s << "FEDRAT/" << format_double(m.feed) << "\n";
+      feed = m.feed;
+    }
+    s << "GOTO/" << xyz(m.tip) << "," << xyz(m.axis) << "\n";
+  }
+  s << "END\nFINI\n";
+  return s.str();
+}
+
+}  // namespace regionmill
