@@ -1,4 +1,4 @@
-// `regionmill mesh SURFACE [--chordal T] [--out DIR]`.
+// `regionmill mesh SURFACE [--chordal T] [--format F] [--out DIR]`.
 #include "apps/mesh.h"
 
 #include <nlohmann/json.hpp>
@@ -7,13 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <ostream>
 
 #include "algorithms/region_map.h"
 #include "algorithms/tessellation.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
-#include "io/mesh_ply.h"
+#include "io/mesh_export.h"
 #include "io/number_text.h"
 #include "io/polyline_obj.h"
 #include "io/surface_reader.h"
@@ -121,6 +122,17 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           "mesh");
     o.chordal_relative = d.value;
   }
+  MeshFormat format = MeshFormat::Ply;
+  if (const std::string* f = args.value("--format")) {
+    const std::optional<MeshFormat> parsed = parse_mesh_format(*f);
+    if (!parsed)
+      throw UsageError(
+          std::string("--format must be one of ") + mesh_format_names() + ", not '" + *f + "'",
+          "mesh");
+    format = *parsed;
+    // Only --out writes files; a silently ignored --format would hide a mistake.
+    if (!args.value("--out")) throw UsageError("--format needs --out DIR", "mesh");
+  }
   o.flip_normals = args.has("--flip-normals");
   const bool quiet = args.has("--quiet");
   const Model model = read_model(surface_path);
@@ -147,8 +159,11 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       if (pl.closed && pl.xyz.size() > 2) c.length += (pl.xyz.front() - pl.xyz.back()).norm();
       curves.push_back(std::move(c));
     }
+    const std::string mesh_name = std::string("mesh.") + file_extension(format);
     const nlohmann::json j = {
         {"surface_file", surface_path},
+        {"mesh_file", mesh_name},
+        {"mesh_format", to_string(format)},
         {"chordal", tm.chordal},
         {"chordal_relative", o.chordal_relative},
         {"vertices", tm.mesh.number_of_vertices()},
@@ -162,10 +177,11 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           {"parabolic_mesh_to_symbolic_max_distance", hausdorff}}},
         {"timing",
          {{"tessellation_seconds", tm.stats.seconds}, {"region_map_seconds", map.stats.seconds}}}};
-    write_file_atomically(*dir + "/mesh.ply", write_mesh_ply(tm));
+    write_mesh_file(*dir + "/" + mesh_name, tm, format);
     write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(curves));
     write_file_atomically(*dir + "/mesh.json", j.dump(2) + "\n");
-    if (!quiet) err << "regionmill: wrote " << *dir << "/mesh.ply, parabolic.obj, mesh.json\n";
+    if (!quiet)
+      err << "regionmill: wrote " << *dir << "/" << mesh_name << ", parabolic.obj, mesh.json\n";
     return 0;
   }
   out << surface_path << ": " << tm.mesh.number_of_vertices() << " vertices, "

@@ -1,5 +1,5 @@
 #pragma once
-// `regionmill mesh SURFACE [--chordal T] [--out DIR]`: the tagged mesh (issue 4).
+// `regionmill mesh SURFACE [--chordal T] [--format F] [--out DIR]`: the tagged mesh (issue 4).
 // Registered in the command table by commands.cpp (owned elsewhere); this header only
 // declares the runner, with the signature every command has.
 #include <iosfwd>
@@ -11,11 +11,12 @@ namespace regionmill::cli {
 /// Tessellates SURFACE (chordal tolerance --chordal T, relative to the control-box
 /// diagonal, default 1e-3), tags and splits it along K = 0, computes the symbolic
 /// region map for the cross-check, and prints a summary; with --out DIR writes
-/// mesh.ply, parabolic.obj (the mesh's parabolic polylines) and mesh.json (counts,
-/// region areas from the mesh and from the symbolic solver, cross-check figures).
-/// Honours --flip-normals and --quiet.
-/// @throws UsageError for a bad --chordal; InputError from the reader or for an
-///         output folder that cannot be created.
+/// mesh.EXT in the --format F (ply, the default: ASCII PLY; ply-binary; off; obj:
+/// io/mesh_export.h), parabolic.obj (the mesh's parabolic polylines) and mesh.json
+/// (counts, the mesh file and format, region areas from the mesh and from the symbolic
+/// solver, cross-check figures), each written atomically. Honours --flip-normals and --quiet.
+/// @throws UsageError for a bad --chordal or --format; InputError from the reader or for
+///         an output folder that cannot be created.
 int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace regionmill::cli

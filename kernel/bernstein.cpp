@@ -21,6 +21,24 @@ namespace detail {
 /// Row of binomials C(n, 0..n) as T.
 template <class T>
 std::vector<T> binomial_row(int n) {
+  // Rows up to 56 are exact in double (C(56, 28) < 2^53): a table built once by
+  // Pascal's rule (integer sums below 2^53 are exact), instead of GMP per call.
+  constexpr int kTable = 56;
+  if (n >= 0 && n <= kTable) {
+    static const std::vector<std::vector<double>> table = [] {
+      std::vector<std::vector<double>> t(kTable + 1);
+      t[0] = {1.0};
+      for (int m = 1; m <= kTable; ++m) {
+        t[m].assign(static_cast<std::size_t>(m + 1), 1.0);
+        for (int k = 1; k < m; ++k) t[m][k] = t[m - 1][k - 1] + t[m - 1][k];
+      }
+      return t;
+    }();
+    const std::vector<double>& row = table[static_cast<std::size_t>(n)];
+    std::vector<T> r(row.size());
+    for (std::size_t k = 0; k < row.size(); ++k) r[k] = num<T>(row[k]);
+    return r;
+  }
   std::vector<T> r(static_cast<std::size_t>(n + 1));
   for (int k = 0; k <= n; ++k) r[k] = binomial<T>(n, k);
   return r;

@@ -48,6 +48,15 @@ if(TARGET test_apps)
   add_dependencies(test_apps regionmill_cli)
 endif()
 
+# tests/examples: runs the programs of examples/ and checks what they print.
+if(REGIONMILL_BUILD_EXAMPLES)
+  regionmill_test(test_examples ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_examples.cpp)
+  add_dependencies(test_examples mesh_from_nurbs gouge_points)
+  target_compile_definitions(test_examples PRIVATE
+    REGIONMILL_EXAMPLE_MESH_FROM_NURBS="$<TARGET_FILE:mesh_from_nurbs>"
+    REGIONMILL_EXAMPLE_GOUGE_POINTS="$<TARGET_FILE:gouge_points>")
+endif()
+
 # An outside project built against the installed CMake package.
 add_test(NAME package.find_package_consumer
   COMMAND ${CMAKE_COMMAND}
