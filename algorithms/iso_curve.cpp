@@ -124,6 +124,7 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   const Interval kmax = -H + CGAL::sqrt(disc);
   out.bend_away_max = kmax.sup();
   out.certainly_convex = K.inf() > 0 && L.sup() < 0;
+  out.possibly_convex = K.sup() > 0 && L.inf() < 0;
   return out;
 }
 

@@ -25,6 +25,8 @@ struct BoxBounds {
   double bend_away_max = 0;
   /// K > 0 and L' < 0 (flipped as the normal is) everywhere in the box.
   bool certainly_convex = false;
+  /// K > 0 and L' < 0 somewhere in the box is not excluded.
+  bool possibly_convex = true;
 };
 
 /// The Bezier patches of one surface in interval homogeneous Bernstein form, computed

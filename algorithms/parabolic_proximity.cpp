@@ -97,10 +97,23 @@ struct Solver {
     for (int k : cand) {
       const auto& seg = (*segments)[static_cast<std::size_t>(k)];
       if (box_segment_gap(box, seg) > r * (1 + 1e-12)) continue;
+      // Cheap certain gouge: the whole box lies within r of one point of the segment.
+      const double w = witness(curve, seg);
+      const Vec3 x = seg[0] + w * (seg[1] - seg[0]);
+      double far = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = std::max(std::abs(box.lo[k] - x[k]), std::abs(box.hi[k] - x[k]));
+        far += e * e;
+      }
+      if (std::sqrt(far) * (1 + 1e-12) + 1e-300 < r) {
+        add_near(lo, hi);
+        return;
+      }
+      // The boxes cannot decide: the Bernstein coefficients of Q on the piece can.
       const Bernstein2<Interval> q = gouge_polynomial(curve, seg, r);
       if (q.coefficient_sign() == CoefficientSign::Positive) continue;  // clear on the piece
       // Certain gouge on the whole piece: Q(s, w*) < 0 for every s at one witness w*.
-      if (q.at_v(Interval(witness(curve, seg))).coefficient_sign() == CoefficientSign::Negative) {
+      if (q.at_v(Interval(w)).coefficient_sign() == CoefficientSign::Negative) {
         add_near(lo, hi);
         return;
       }

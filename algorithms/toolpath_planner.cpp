@@ -112,7 +112,7 @@ class Planner {
  private:
   // ---- step-over ----
   double allowed_stepover(SurfaceContext& c, char d, int run_span, double x0, double x1, double ia,
-                          double ib, bool adaptive) const;
+                          double ib, bool adaptive, bool* could_be_flat = nullptr) const;
   bool strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
                    const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
                    bool adaptive, Intervals& out) const;
@@ -126,8 +126,11 @@ class Planner {
   Pass sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const;
   Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
 
+  double sampled_bend_away(SurfaceContext& c, double u, double v) const;
+
   const Model& model_;
   MillOptions o_;
+  mutable long sampled_boxes_ = 0;
   std::vector<std::size_t> index_;
   double rho_ = 0, chordal_ = 0;
   Segments segments_;
@@ -137,7 +140,8 @@ class Planner {
 // ---------------------------------------------------------------- step-over
 
 double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, double x1, double ia,
-                                 double ib, bool adaptive) const {
+                                 double ib, bool adaptive, bool* could_be_flat) const {
+  if (could_be_flat) *could_be_flat = false;
   const char other = d == 'u' ? 'v' : 'u';
   const std::vector<double>& ob = c.sb.breaks(other);
   double sigma = std::numeric_limits<double>::infinity();
@@ -151,24 +155,78 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
     const BoxBounds bb = d == 'u' ? c.sb.box_bounds(j, k, x0, x1, y0, y1, c.flip)
                                   : c.sb.box_bounds(k, j, y0, y1, x0, x1, c.flip);
-    double s = ball_stepover(rho_, o_.scallop, bb.bend_away_max);
+    double kmax = bb.bend_away_max;
+    if (std::isinf(kmax)) {
+      // n may vanish in the box (a collapsed edge, a pole): no interval bound. Sample
+      // the curvature where n != 0 and double it; counted, and said in the report.
+      const std::vector<double>& rb = c.sb.breaks(d);
+      const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+      kmax = 0;
+      for (int p = 0; p <= 4; ++p)
+        for (int q = 0; q <= 4; ++q) {
+          const double t = g0 + (x0 + (x1 - x0) * p / 4) * (g1 - g0);
+          const double w = b0 + (y0 + (y1 - y0) * q / 4) * (b1 - b0);
+          const Vec2 pt = uv(d, w, t);
+          kmax = std::max(kmax, sampled_bend_away(c, pt.x(), pt.y()));
+        }
+      kmax *= 2;
+      ++sampled_boxes_;
+    }
+    double s = ball_stepover(rho_, o_.scallop, kmax);
+    Vec3 lo, hi;
+    for (int q = 0; q < 3; ++q) {
+      lo[q] = bb.position[static_cast<std::size_t>(q)].inf();
+      hi[q] = bb.position[static_cast<std::size_t>(q)].sup();
+    }
+    const Vec3 centre = 0.5 * (lo + hi);
+    const double half = 0.5 * (hi - lo).norm();
+    if (could_be_flat && adaptive && bb.possibly_convex &&
+        !(tree_ && half < o_.tool_radius && tree_->closer_than(centre, o_.tool_radius - half)))
+      *could_be_flat = true;
     if (adaptive && bb.certainly_convex) {
       // The flat end cuts this strip only if every point of it is at least r from R.
-      Vec3 lo, hi;
-      for (int q = 0; q < 3; ++q) {
-        lo[q] = bb.position[static_cast<std::size_t>(q)].inf();
-        hi[q] = bb.position[static_cast<std::size_t>(q)].sup();
-      }
-      const Vec3 centre = 0.5 * (lo + hi);
-      const double half = 0.5 * (hi - lo).norm();
       const bool far =
           !tree_ || !tree_->closer_than(centre, o_.tool_radius * (1 + 1e-9) + half * (1 + 1e-9));
       if (far && (!strict_tree_ || !strict_tree_->closer_than(centre, o_.tool_radius + half)))
-        s = std::max(s, flat_stepover(o_.tool_radius, o_.scallop, bb.bend_away_max, o_.flat_stepover_cap));
+        s = std::max(s, flat_stepover(o_.tool_radius, o_.scallop, kmax, o_.flat_stepover_cap));
     }
     sigma = std::min(sigma, s);
   }
   return sigma;
+}
+
+double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
+  const SurfaceDerivatives sd = c.surface->derivatives(u, v);
+  Vec3 n = sd.normal();
+  const double l = n.norm();
+  if (!(l > 0) || !std::isfinite(l)) return 0;
+  n /= (c.flip ? -l : l);
+  const double E = sd.su.dot(sd.su), F = sd.su.dot(sd.sv), G = sd.sv.dot(sd.sv);
+  const double L = sd.suu.dot(n), M = sd.suv.dot(n), N = sd.svv.dot(n);
+  const double det = E * G - F * F;
+  if (!(det > 0)) return 0;
+  const double K = (L * N - M * M) / det, H = (L * G - 2 * M * F + N * E) / (2 * det);
+  return -H + std::sqrt(std::max(0.0, H * H - K));
+}
+
+// Lower end of the coefficient range of D with step-over sigma (> 0: D > 0 everywhere).
+double f_plus_range(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi,
+                    double sigma) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
+  HomogeneousCurve a, b;
+  for (std::size_t k = 0; k < 4; ++k) {
+    a[k] = ca[k].restrict(l, h);
+    b[k] = cb[k].restrict(l, h);
+  }
+  Bernstein<Interval> dist(0);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Bernstein<Interval> diff = a[k] * b[3] - b[k] * a[3];
+    dist = k == 0 ? diff * diff : dist + diff * diff;
+  }
+  const Bernstein<Interval> ww = a[3] * b[3];
+  const Bernstein<Interval> f = dist - (Interval(sigma) * Interval(sigma)) * (ww * ww);
+  return f.coefficient_range().first.inf();
 }
 
 // D(s) = ||X_a w_b - X_b w_a||^2 - sigma^2 w_a^2 w_b^2 on [lo, hi] (local to span j):
@@ -176,8 +234,9 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
 bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
                           const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
                           bool adaptive, Intervals& out) const {
-  const double sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive);
   CoefficientSign sign;
+  double sigma = 0;
+  bool could_be_flat = false;
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
@@ -191,6 +250,9 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCur
       const Bernstein<Interval> diff = a[k] * b[3] - b[k] * a[3];
       dist = k == 0 ? diff * diff : dist + diff * diff;
     }
+    // Curves that coincide here (a closed surface's seam, a collapsed edge) need nothing.
+    if (dist.coefficient_range().second.sup() <= 0) return false;
+    sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive, &could_be_flat);
     const Bernstein<Interval> ww = a[3] * b[3];
     const Interval s2 = Interval(sigma) * Interval(sigma);
     const Bernstein<Interval> f = dist - s2 * (ww * ww);
@@ -201,6 +263,13 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCur
   if (sign == CoefficientSign::Negative) return false;
   const std::vector<double>& rb = c.sb.breaks(d);
   const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+  if (sign == CoefficientSign::Positive && could_be_flat && hi - lo > 8 * o_.min_subrange) {
+    // Too far apart for this box's step-over; but smaller boxes may be the flat end's,
+    // whose step-over is wider. Only if even the widest flat step-over fails is this final.
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const double top = o_.flat_stepover_cap * 2 * o_.tool_radius;
+    if (!(f_plus_range(ca, cb, lo, hi, top) > 0)) sign = CoefficientSign::Mixed;
+  }
   if (sign == CoefficientSign::Positive || hi - lo <= o_.min_subrange) {
     push_merged(out, g0 + lo * (g1 - g0), hi >= 1 ? g1 : g0 + hi * (g1 - g0));
     return true;
@@ -218,13 +287,19 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
   const std::vector<double>& ob = c.sb.breaks(other);
   const double i0 = ob.front(), i1 = ob.back();
   const double min_gap = o_.min_iso_gap * (i1 - i0);
-  std::vector<IsoPiece> out{{i0, {{rb.front(), rb.back()}}}, {i1, {{rb.front(), rb.back()}}}};
-  // Work list of strips (ia, ib, running ranges where the strip is not yet fine).
+  // The boundary curves and the curves on the knot lines between Bezier spans start
+  // the refinement: on a closed surface the two boundary curves coincide, and patch-
+  // aligned strips keep the curvature bounds tight.
+  std::vector<IsoPiece> out;
   struct Strip {
     double ia, ib;
     Intervals ranges;
   };
-  std::vector<Strip> work{{i0, i1, {{rb.front(), rb.back()}}}};
+  std::vector<Strip> work;
+  for (std::size_t k = 0; k < ob.size(); ++k) {
+    out.push_back({ob[k], {{rb.front(), rb.back()}}});
+    if (k + 1 < ob.size()) work.push_back({ob[k], ob[k + 1], {{rb.front(), rb.back()}}});
+  }
   while (!work.empty()) {
     Strip s = std::move(work.back());
     work.pop_back();
@@ -251,6 +326,15 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
     work.push_back({im, s.ib, std::move(need)});
   }
   std::sort(out.begin(), out.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.iso < b.iso; });
+  // A closed surface: the last boundary curve is the first one again; cut it once.
+  bool same = out.size() > 2;
+  const double scale = c.surface->control_box().diagonal();
+  for (int k = 0; k <= 16 && same; ++k) {
+    const double t = rb.front() + (rb.back() - rb.front()) * k / 16.0;
+    const Vec2 a = uv(d, i0, t), b = uv(d, i1, t);
+    same = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <= 1e-12 * scale;
+  }
+  if (same) out.pop_back();
   return out;
 }
 
@@ -438,7 +522,7 @@ Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, 
   // Recursive bisection: the chord between two CL points stays within chordal of the
   // CL curve's midpoint, and the axis turns by at most max_axis_step.
   std::vector<std::pair<Sample, int>> stack{{at(p.hi), 0}};
-  const int min_depth = 2, max_depth = 24;
+  const int min_depth = 2, max_depth = 16;
   while (!stack.empty()) {
     const Sample& a = pts.back();
     auto [b, depth] = stack.back();
@@ -514,7 +598,11 @@ MillResult Planner::run() {
     if (pc.closed && n > 2) segments_.push_back({pc.xyz[n - 1], pc.xyz[0]});
     if (n == 1) segments_.push_back({pc.xyz[0], pc.xyz[0]});
   }
-  for (const SingularPoint& sp : res.regions.singular_points) segments_.push_back({sp.xyz, sp.xyz});
+  // Unresolved points (undecided cells) may hide a parabolic piece: they count as R.
+  // Degenerate ones (n = 0 on a collapsed edge, e.g. a sphere's pole) are artefacts of
+  // the parametrisation, not of the shape.
+  for (const SingularPoint& sp : res.regions.singular_points)
+    if (sp.kind != "degenerate") segments_.push_back({sp.xyz, sp.xyz});
   res.gouge.segments = static_cast<long>(segments_.size());
   if (!segments_.empty()) tree_ = std::make_unique<GougeClassifier>(segments_);
   if (o_.gouge_check == GougeCheck::Strict) {
@@ -725,6 +813,7 @@ MillResult Planner::run() {
   res.summary.ball_only_time = res.summary.ball_only_length / o_.feed_ball;
   res.cross_check.agree = res.cross_check.symbolic_only == 0 && res.cross_check.aabb_only == 0 &&
                           res.cross_check.max_boundary_difference <= res.cross_check.tolerance;
+  res.summary.sampled_curvature_boxes = sampled_boxes_;
   res.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

@@ -102,6 +102,9 @@ struct MillSummary {
   long iso_curves = 0, ball_only_iso_curves = 0;
   long undecided_pieces = 0;  ///< pieces whose sign could not be certified (ball end)
   long iso_gap_floor_hits = 0;  ///< strips that reached min_iso_gap
+  /// Step-over boxes where n may vanish (collapsed edges): no interval curvature bound,
+  /// the curvature was sampled (5 x 5 points, doubled) instead.
+  long sampled_curvature_boxes = 0;
   double seconds = 0;
   double total_length() const { return flat_length + ball_length; }
 };

@@ -1,6 +1,8 @@
 #include "apps/commands.h"
 
 #include "apps/mesh.h"
+#include "apps/mill.h"
+#include "apps/verify.h"
 
 #include <algorithm>
 #include <ostream>
@@ -132,14 +134,69 @@ const std::vector<Command>& commands() {
       {{"mesh",
         {"SURFACE"},
         {{"--chordal", "T", "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
-         {"--out", "DIR", "write mesh.ply, parabolic.obj and mesh.json to DIR"}},
+         {"--format", "F",
+          "mesh file format with --out: ply (default, ASCII), ply-binary, off (CGAL,\n"
+          "face colours), obj (CGAL, geometry only)"},
+         {"--out", "DIR", "write mesh.ply (or .off/.obj), parabolic.obj and mesh.json to DIR"}},
         "tagged triangle mesh, split along the parabolic curves",
         "Tessellates SURFACE into a triangle mesh (CGAL Surface_mesh) with certified\n"
         "curvature labels per vertex and one region per face, split along K = 0, and\n"
         "cross-checks it against the symbolic region map. Prints a summary, or with\n"
-        "--out DIR writes mesh.ply (per-face region colour, per-vertex K), parabolic.obj\n"
-        "and mesh.json."},
+        "--out DIR writes mesh.ply (per-face region colour and index, per-vertex K;\n"
+        "binary with --format ply-binary; mesh.off or mesh.obj with --format off|obj),\n"
+        "parabolic.obj and mesh.json, each file atomically."},
        run_mesh},
+      {{"mill",
+        {"SURFACE"},
+        {{"--tool-radius", "R", "flat-end radius r, model units (required)"},
+         {"--ball-radius", "RHO", "ball-end radius, model units (default: R)"},
+         {"--scallop", "H", "largest scallop height, model units (required, < RHO)"},
+         {"--strategy", "S", "adaptive (default: flat-end strips get their wider step-over),\n"
+                             "paper (ball step-over everywhere, then F = P ∩ X) or ball-only"},
+         {"--gouge-check", "G", "paper (default: flat end >= r from the parabolic curves) or\n"
+                                "strict (also >= r from every concave/saddle mesh face)"},
+         {"--ball-axis", "A", "normal (default, 5-axis) or z (3-axis; unreachable pieces reported)"},
+         {"--direction", "D", "u, v or auto (default: per surface the one with fewer passes)"},
+         {"--feed-flat", "F", "flat-end feed, model units per minute (default 1000)"},
+         {"--feed-ball", "F", "ball-end feed, model units per minute (default 1000)"},
+         {"--chordal", "T", "CL point spacing: chord error, model units (default H/2)"},
+         {"--tolerance", "T", "region map resolution relative to each Bezier patch (default 1e-4)"},
+         {"--out", "DIR", "write toolpath.apt, toolpath.ngc, report.json, toolpath.svg to DIR"},
+         {"--machine", "M", "G-code kinematics: xyz (3-axis; default when every axis is +z) or\n"
+                           "ac-table (A about X, then C about Z, table-table; default otherwise)"},
+         {"--c-axis", "X,Y", "ac-table: where the C axis crosses z = 0 (default 0,0)"},
+         {"--a-axis", "Y,Z", "ac-table: where the A axis crosses x = 0 (default 0,0)"},
+         {"--a-limits", "MIN,MAX", "ac-table: A travel in degrees (default -120,120)"},
+         faces_option()},
+        "toolpath: flat end on convex regions, ball end elsewhere",
+        "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"
+        "certified roots of K, gives convex pieces farther than R from every parabolic\n"
+        "curve to the flat end (held along the normal) and the rest to the ball end, and\n"
+        "prints lengths and times next to the ball-only toolpath's. The local-gouge\n"
+        "trimming is computed symbolically and with the AABB tree; both are reported."},
+       run_mill},
+      {{"verify",
+        {"SURFACE"},
+        {{"--toolpath", "FILE", "the report.json of 'regionmill mill' to check (required)"},
+         {"--scallop", "H", "allowed scallop height (default: the report's parameters.scallop)"},
+         {"--gouge-tolerance", "T", "allowed gouge depth (default h / 2)"},
+         {"--samples", "N", "about N surface samples in all (default: --density)"},
+         {"--density", "D", "samples across each strip between passes (default 6)"},
+         {"--tool-length", "L", "gouge check: the tool solid ends L above its tip\n"
+                                "(default: unbounded, up to the model's box)"},
+         {"--json", "", "print the result as JSON"}},
+        "independent scallop and gouge check of a toolpath",
+        "Checks the toolpath in --toolpath FILE (report.json of 'regionmill mill') against\n"
+        "SURFACE without the planner's code: the faces, tools, flip_normals and scallop\n"
+        "height h come from the report. Samples the milled faces densely (trims honoured)\n"
+        "and measures at each sample the scallop: the distance along the normal to the\n"
+        "swept tool solids (ball: spheres and holder; flat end: cylinders), samples with no\n"
+        "tool within 10 h being uncovered; and for every tool position the depth to which\n"
+        "the surface (a fine mesh of every face, AABB tree) enters the tool solid. Prints\n"
+        "max/p99 scallop, uncovered fraction and max gouge depth with where they are.\n"
+        "Exit status: 0 when scallop <= h, no sample is uncovered and gouge <= tolerance;\n"
+        "3 when the check fails; 2 on bad input."},
+       run_verify},
   };
   return table;
 }

@@ -1,0 +1,151 @@
+// `regionmill mill`: parse, plan, link, write.
+#include "apps/mill.h"
+
+#include <filesystem>
+#include <ostream>
+
+#include "algorithms/toolpath_linking.h"
+#include "algorithms/toolpath_planner.h"
+#include "apps/commands.h"
+#include "io/apt_writer.h"
+#include "io/atomic_file.h"
+#include "io/gcode_writer.h"
+#include "io/input_error.h"
+#include "io/number_text.h"
+#include "io/toolpath_json.h"
+#include "io/toolpath_svg.h"
+
+namespace regionmill::cli {
+namespace {
+
+double positive(const ParsedArgs& args, const char* option, double fallback, bool required) {
+  const std::string* t = args.value(option);
+  if (!t) {
+    if (required) throw UsageError(std::string(option) + " is required", "mill");
+    return fallback;
+  }
+  const ParsedDouble d = parse_double(*t);
+  if (d.status != NumberStatus::Ok || !(d.value > 0))
+    throw UsageError(std::string(option) + " must be a positive number (model units), not '" + *t + "'",
+                     "mill");
+  return d.value;
+}
+
+template <class E>
+E choice(const ParsedArgs& args, const char* option, E fallback,
+         std::initializer_list<std::pair<const char*, E>> names) {
+  const std::string* t = args.value(option);
+  if (!t) return fallback;
+  std::string list;
+  for (const auto& [n, e] : names) {
+    if (*t == n) return e;
+    list += (list.empty() ? "" : ", ") + std::string(n);
+  }
+  throw UsageError(std::string(option) + " must be one of " + list + ", not '" + *t + "'", "mill");
+}
+
+// "X,Y" as two finite numbers.
+Vec2 pair_option(const ParsedArgs& args, const char* option, Vec2 fallback) {
+  const std::string* t = args.value(option);
+  if (!t) return fallback;
+  const std::size_t comma = t->find(',');
+  if (comma != std::string::npos) {
+    const ParsedDouble a = parse_double(t->substr(0, comma)), b = parse_double(t->substr(comma + 1));
+    if (a.status == NumberStatus::Ok && b.status == NumberStatus::Ok) return Vec2(a.value, b.value);
+  }
+  throw UsageError(std::string(option) + " must be two numbers 'A,B', not '" + *t + "'", "mill");
+}
+
+bool all_vertical(const Toolpath& tp) {
+  for (const Pass& p : tp.passes)
+    for (const ClPoint& c : p.cl)
+      if (c.axis != Vec3::UnitZ()) return false;
+  return true;
+}
+
+}  // namespace
+
+int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  MillOptions o;
+  o.tool_radius = positive(args, "--tool-radius", 0, true);
+  o.ball_radius = positive(args, "--ball-radius", o.tool_radius, false);
+  o.scallop = positive(args, "--scallop", 0, true);
+  if (!(o.scallop < o.ball_radius))
+    throw UsageError("--scallop must be smaller than the ball radius", "mill");
+  o.strategy = choice(args, "--strategy", MillStrategy::Adaptive,
+                      {{"adaptive", MillStrategy::Adaptive},
+                       {"paper", MillStrategy::Paper},
+                       {"ball-only", MillStrategy::BallOnly}});
+  o.gouge_check = choice(args, "--gouge-check", GougeCheck::Paper,
+                         {{"paper", GougeCheck::Paper}, {"strict", GougeCheck::Strict}});
+  o.ball_axis = choice(args, "--ball-axis", BallAxis::Normal, {{"normal", BallAxis::Normal}, {"z", BallAxis::Z}});
+  o.direction = choice(args, "--direction", 'a', {{"auto", 'a'}, {"u", 'u'}, {"v", 'v'}});
+  o.feed_flat = positive(args, "--feed-flat", o.feed_flat, false);
+  o.feed_ball = positive(args, "--feed-ball", o.feed_ball, false);
+  o.chordal = positive(args, "--chordal", 0.5 * o.scallop, false);
+  if (const std::string* t = args.value("--tolerance")) {
+    const ParsedDouble d = parse_double(*t);
+    if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
+      throw UsageError("--tolerance must be a number in [1e-9, 0.1], not '" + *t + "'", "mill");
+    o.region_tolerance = d.value;
+  }
+  o.flip_normals = args.has("--flip-normals");
+  const bool quiet = args.has("--quiet");
+
+  const LoadedModel m = load_model(args);
+  if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
+  const MillResult r = plan_toolpath(m.model, o, m.index);
+  const MillSummary& s = r.summary;
+  if (const std::string* dir = args.value("--out")) {
+    std::error_code ec;
+    std::filesystem::create_directories(*dir, ec);
+    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
+    const std::filesystem::path d(*dir);
+    // Machine: 3-axis G-code when every axis is +z (ball-axis z and no flat end), else the
+    // A/C table-table kinematics (io/gcode_writer.h) with the pivots given here.
+    GcodeOptions g;
+    const std::string machine = choice<std::string>(
+        args, "--machine", all_vertical(r.toolpath) ? "xyz" : "ac-table",
+        {{"xyz", "xyz"}, {"ac-table", "ac-table"}});
+    g.kinematics = machine;
+    g.ac.c_axis = pair_option(args, "--c-axis", g.ac.c_axis);
+    g.ac.a_axis = pair_option(args, "--a-axis", g.ac.a_axis);
+    const Vec2 limits = pair_option(args, "--a-limits", Vec2(g.ac.a_min, g.ac.a_max));
+    g.ac.a_min = limits.x(), g.ac.a_max = limits.y();
+    if (machine == "xyz" && !all_vertical(r.toolpath))
+      throw UsageError("--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
+                       "--strategy ball-only, or --machine ac-table",
+                       "mill");
+    LinkOptions lo;
+    lo.feed_flat = o.feed_flat;
+    lo.feed_ball = o.feed_ball;
+    const std::vector<Move> moves = link_toolpath(r.toolpath, lo);
+    ToolpathReportInfo info{args.positionals.at(0), m.index, o};
+    // Everything is generated before anything is written: a failure leaves no new file.
+    const std::string apt = write_apt(r.toolpath, moves);
+    const std::string ngc = write_gcode(r.toolpath, moves, g);
+    const std::string svg =
+        write_toolpath_svg(r.toolpath, toolpath_svg_panels(m.model), toolpath_svg_background(r.regions));
+    const std::string report = write_toolpath_json(r, info);
+    write_file_atomically((d / "toolpath.apt").string(), apt);
+    write_file_atomically((d / "toolpath.ngc").string(), ngc);
+    write_file_atomically((d / "toolpath.svg").string(), svg);
+    write_file_atomically((d / "report.json").string(), report);
+  }
+  const double total = s.total_length();
+  out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";
+  if (s.unreachable_passes) out << ", " << s.unreachable_passes << " unreachable (not emitted)";
+  out << "\nlength: flat " << format_double(s.flat_length) << ", ball " << format_double(s.ball_length)
+      << ", total " << format_double(total) << " " << m.model.units << "\n"
+      << "ball-only length: " << format_double(s.ball_only_length) << "; ratio "
+      << format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0) << "\n"
+      << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
+      << format_double(s.ball_only_time) << " min)\n"
+      << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / " << r.gouge.aabb.size()
+      << " AABB intervals, max boundary difference " << format_double(r.cross_check.max_boundary_difference)
+      << (r.cross_check.agree ? " (agree)" : " (DISAGREE)") << "\n";
+  if (!quiet) err << "mill: done in " << format_double(s.seconds) << " s\n";
+  return 0;
+}
+
+}  // namespace regionmill::cli

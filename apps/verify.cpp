@@ -1,0 +1,150 @@
+// `regionmill verify SURFACE --toolpath DIR/report.json`.
+#include "apps/verify.h"
+
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <sstream>
+
+#include "algorithms/toolpath_check.h"
+#include "apps/commands.h"
+#include "io/input_error.h"
+#include "io/number_text.h"
+#include "io/toolpath_report_reader.h"
+
+namespace regionmill::cli {
+namespace {
+
+double positive_option(const ParsedArgs& args, const char* name, double lo, double hi) {
+  const std::string* t = args.value(name);
+  const ParsedDouble d = parse_double(*t);
+  if (d.status != NumberStatus::Ok || !(d.value >= lo && d.value <= hi) || !(d.value > 0))
+    throw UsageError(std::string(name) + " must be a number > 0 (at most " + format_double(hi) +
+                         "), not '" + *t + "'",
+                     "verify");
+  return d.value;
+}
+
+nlohmann::json spot(const SurfaceSpot& s) {
+  if (s.surface < 0) return nullptr;
+  return {{"surface", s.surface},
+          {"u", s.u},
+          {"v", s.v},
+          {"xyz", {s.point.x(), s.point.y(), s.point.z()}}};
+}
+
+}  // namespace
+
+int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string* report_path = args.value("--toolpath");
+  if (!report_path) throw UsageError("verify needs --toolpath DIR/report.json", "verify");
+  ToolpathCheckOptions o;
+  if (args.value("--scallop")) o.scallop = positive_option(args, "--scallop", 0, 1e300);
+  if (args.value("--gouge-tolerance"))
+    o.gouge_tolerance = positive_option(args, "--gouge-tolerance", 0, 1e300);
+  if (args.value("--samples")) {
+    const ParsedInteger n = parse_integer(*args.value("--samples"));
+    if (n.status != NumberStatus::Ok || n.value < 100 || n.value > 100'000'000)
+      throw UsageError(
+          "--samples must be an integer in [100, 1e8], not '" + *args.value("--samples") + "'",
+          "verify");
+    o.target_samples = static_cast<long>(n.value);
+    o.max_samples = std::max(o.max_samples, o.target_samples);
+  }
+  if (args.value("--density")) o.samples_per_stepover = positive_option(args, "--density", 0, 1000);
+  if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
+  o.flip_normals = args.has("--flip-normals");
+  // The report is read first: a bad report is cheaper to find than a large model.
+  const ToolpathReport report = read_toolpath_report(*report_path);
+  const LoadedModel m = load_model(args);
+  const int count = static_cast<int>(m.model.surfaces.size());
+  for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
+    if (report.toolpath.passes[i].surface >= count)
+      throw InputError(*report_path, "passes[" + std::to_string(i) + "].surface",
+                       "surface " + std::to_string(report.toolpath.passes[i].surface) +
+                           " is not in " + args.positionals.at(0) + " (" + std::to_string(count) +
+                           " surfaces)");
+  for (int f : report.toolpath.faces)
+    if (f >= count)
+      throw InputError(*report_path, "faces",
+                       "face " + std::to_string(f) + " is not in " + args.positionals.at(0) + " (" +
+                           std::to_string(count) + " surfaces)");
+  if (!args.has("--quiet"))
+    err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
+        << args.positionals.at(0) << "\n";
+  const ToolpathCheckResult r = check_toolpath(m.model, report.toolpath, o);
+  const bool pass = r.passed();
+  if (args.has("--json")) {
+    const nlohmann::json j = {
+        {"passed", pass},
+        {"scallop",
+         {{"limit", r.scallop_limit},
+          {"max", r.max_scallop},
+          {"p99", r.p99_scallop},
+          {"mean", r.mean_scallop},
+          {"max_at", spot(r.max_scallop_at)},
+          {"over_limit", r.over_limit},
+          {"ok", r.scallop_ok()}}},
+        {"coverage",
+         {{"samples", r.samples},
+          {"boundary_samples", r.boundary_samples},
+          {"uncovered", r.uncovered},
+          {"uncovered_boundary", r.uncovered_boundary},
+          {"uncovered_fraction", r.uncovered_fraction},
+          {"first_uncovered_at", spot(r.first_uncovered_at)},
+          {"skipped_trimmed", r.skipped_trimmed},
+          {"skipped_degenerate", r.skipped_degenerate},
+          {"sample_spacing", r.sample_spacing},
+          {"search_radius", r.search_radius}}},
+        {"gouge",
+         {{"tolerance", r.gouge_tolerance},
+          {"max_depth", r.max_gouge},
+          {"gouging_positions", r.gouging_positions},
+          {"tool_positions", r.tool_positions},
+          {"max_at", r.max_gouge_at.pass < 0 ? nlohmann::json(nullptr)
+                                             : nlohmann::json{{"pass", r.max_gouge_at.pass},
+                                                              {"point", r.max_gouge_at.point},
+                                                              {"fraction", r.max_gouge_at.fraction},
+                                                              {"surface", r.max_gouge_at.surface},
+                                                              {"xyz",
+                                                               {r.max_gouge_at.point_xyz.x(),
+                                                                r.max_gouge_at.point_xyz.y(),
+                                                                r.max_gouge_at.point_xyz.z()}}}},
+          {"mesh_triangles", r.mesh_triangles},
+          {"mesh_chordal", r.mesh_chordal},
+          {"ok", r.gouge_ok()}}},
+        {"move_error", r.move_error},
+        {"swept_pieces", r.primitives},
+        {"unreachable_passes", report.unreachable},
+        {"seconds",
+         {{"total", r.seconds},
+          {"scallop", r.seconds_scallop},
+          {"mesh", r.seconds_mesh},
+          {"gouge", r.seconds_gouge}}}};
+    out << j.dump(2) << "\n";
+  } else {
+    std::ostringstream s;
+    s << (pass ? "PASS" : "FAIL") << ": " << args.positionals.at(0) << " with " << *report_path
+      << "\n";
+    s << "  scallop: max " << r.max_scallop << ", p99 " << r.p99_scallop << " (limit h "
+      << r.scallop_limit << "; " << r.over_limit << " samples above)";
+    if (r.max_scallop_at.surface >= 0)
+      s << " at surface " << r.max_scallop_at.surface << " (u, v) = (" << r.max_scallop_at.u << ", "
+        << r.max_scallop_at.v << ")";
+    s << "\n  coverage: " << r.samples << " samples (spacing " << r.sample_spacing
+      << "), uncovered " << r.uncovered << " (fraction " << r.uncovered_fraction << ", "
+      << r.uncovered_boundary << " on the domain boundary)\n";
+    s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
+      << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
+      << r.tool_positions << " tool positions";
+    if (r.max_gouge_at.pass >= 0 && r.max_gouge > 0)
+      s << "; deepest at pass " << r.max_gouge_at.pass << " point " << r.max_gouge_at.point;
+    s << "\n";
+    if (report.unreachable > 0)
+      s << "  note: the report lists " << report.unreachable << " unreachable passes\n";
+    out << s.str();
+  }
+  return pass ? 0 : kExitCheckFailed;
+}
+
+}  // namespace regionmill::cli

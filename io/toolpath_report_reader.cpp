@@ -1,0 +1,189 @@
+#include "io/toolpath_report_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "io/input_error.h"
+#include "io/text_file.h"
+
+namespace regionmill {
+namespace {
+
+using nlohmann::json;
+
+std::string at_index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+std::string at_key(const std::string& path, const char* key) {
+  return path.empty() ? std::string(key) : path + "." + key;
+}
+
+/// Checks the DOM against what verify needs, naming the JSON path of each problem.
+class ReportReader {
+ public:
+  explicit ReportReader(const std::string& file) : file_(file) {}
+
+  [[noreturn]] void fail(const std::string& place, const std::string& detail) const {
+    throw InputError(file_, place, detail);
+  }
+
+  const json& member(const json& obj, const std::string& path, const char* key) const {
+    const auto it = obj.find(key);
+    if (it == obj.end())
+      fail(path.empty() ? "top level" : path, std::string("missing \"") + key + "\"");
+    return *it;
+  }
+  const json& object(const json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, "expected an object");
+    return j;
+  }
+  const json& array(const json& j, const std::string& path) const {
+    if (!j.is_array()) fail(path, "expected an array");
+    return j;
+  }
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "expected a number");
+    const double x = j.get<double>();
+    if (!std::isfinite(x)) fail(path, "expected a finite number");
+    return x;
+  }
+  double positive(const json& j, const std::string& path) const {
+    const double x = number(j, path);
+    if (!(x > 0)) fail(path, "expected a number > 0, not " + j.dump());
+    return x;
+  }
+  long long index(const json& j, const std::string& path) const {
+    if (!j.is_number_integer() && !j.is_number_unsigned()) fail(path, "expected an integer index");
+    const long long x = j.get<long long>();
+    if (x < 0 || x > 1'000'000'000) fail(path, "index out of range: " + j.dump());
+    return x;
+  }
+  std::string text(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "expected a string");
+    return j.get<std::string>();
+  }
+
+  Tool tool(const json& tools, const char* name, ToolKind kind) const {
+    const std::string path = at_key("tools", name);
+    const json& t = object(tools.at(name), path);
+    Tool out;
+    out.kind = kind;
+    out.radius = positive(member(t, path, "radius"), at_key(path, "radius"));
+    if (const auto it = t.find("type"); it != t.end() && text(*it, at_key(path, "type")) != name)
+      fail(at_key(path, "type"), std::string("expected \"") + name + "\"");
+    if (const auto it = t.find("number"); it != t.end())
+      out.number = static_cast<int>(index(*it, at_key(path, "number")));
+    return out;
+  }
+
+  ToolpathReport read(const json& root) const {
+    object(root, "");
+    ToolpathReport r;
+    const json& format = member(root, "", "format");
+    if (text(format, "format") != "regionmill-toolpath")
+      fail("format", "expected \"regionmill-toolpath\", not " + format.dump());
+    const json& version = member(root, "", "version");
+    if (!version.is_number_integer() || version.get<long long>() != 1)
+      fail("version", "expected 1 (the version this program reads), not " + version.dump());
+    if (const auto it = root.find("surface_file"); it != root.end())
+      r.surface_file = text(*it, "surface_file");
+    if (const auto it = root.find("units"); it != root.end()) r.units = text(*it, "units");
+    ToolpathDescription& tp = r.toolpath;
+    if (const auto it = root.find("flip_normals"); it != root.end()) {
+      if (!it->is_boolean()) fail("flip_normals", "expected true or false");
+      tp.flip_normals = it->get<bool>();
+    }
+    if (const auto it = root.find("faces"); it != root.end()) {
+      array(*it, "faces");
+      for (std::size_t i = 0; i < it->size(); ++i)
+        tp.faces.push_back(static_cast<int>(index((*it)[i], at_index("faces", i))));
+      std::sort(tp.faces.begin(), tp.faces.end());
+      tp.faces.erase(std::unique(tp.faces.begin(), tp.faces.end()), tp.faces.end());
+    }
+    const json& tools = object(member(root, "", "tools"), "tools");
+    if (tools.contains("flat")) {
+      tp.has_flat = true;
+      tp.flat = tool(tools, "flat", ToolKind::Flat);
+    }
+    if (tools.contains("ball")) {
+      tp.has_ball = true;
+      tp.ball = tool(tools, "ball", ToolKind::Ball);
+    }
+    if (!tp.has_flat && !tp.has_ball) fail("tools", "expected a \"flat\" or a \"ball\" tool");
+    const json& parameters = object(member(root, "", "parameters"), "parameters");
+    tp.scallop = positive(member(parameters, "parameters", "scallop"), "parameters.scallop");
+    const json& passes = array(member(root, "", "passes"), "passes");
+    for (std::size_t i = 0; i < passes.size(); ++i) {
+      const std::string path = at_index("passes", i);
+      const json& p = object(passes[i], path);
+      CheckPass pass;
+      pass.surface = static_cast<int>(index(member(p, path, "surface"), at_key(path, "surface")));
+      const std::string t = text(member(p, path, "tool"), at_key(path, "tool"));
+      if (t == "flat")
+        pass.tool = ToolKind::Flat;
+      else if (t == "ball")
+        pass.tool = ToolKind::Ball;
+      else
+        fail(at_key(path, "tool"), "expected \"flat\" or \"ball\", not \"" + t + "\"");
+      if ((pass.tool == ToolKind::Flat && !tp.has_flat) ||
+          (pass.tool == ToolKind::Ball && !tp.has_ball))
+        fail(at_key(path, "tool"), "\"" + t + "\" is not among \"tools\"");
+      const std::string clpath = at_key(path, "cl");
+      const json& cl = array(member(p, path, "cl"), clpath);
+      for (std::size_t k = 0; k < cl.size(); ++k) {
+        const std::string rowpath = at_index(clpath, k);
+        const json& row = array(cl[k], rowpath);
+        if (row.size() != 6)
+          fail(rowpath,
+               "expected [x, y, z, i, j, k] (6 numbers), not " + std::to_string(row.size()));
+        double x[6];
+        for (std::size_t c = 0; c < 6; ++c) x[c] = number(row[c], at_index(rowpath, c));
+        ClPoint q;
+        q.tip = Vec3(x[0], x[1], x[2]);
+        const Vec3 a(x[3], x[4], x[5]);
+        const double n = a.norm();
+        if (!(n > 1e-9)) fail(rowpath, "the tool axis (i, j, k) has zero length");
+        q.axis = a / n;
+        pass.cl.push_back(q);
+      }
+      tp.passes.push_back(std::move(pass));
+    }
+    if (const auto it = root.find("unreachable"); it != root.end())
+      r.unreachable = array(*it, "unreachable").size();
+    return r;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+ToolpathReport parse_toolpath_report(const std::string& text, const std::string& file) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // Position of the byte where parsing stopped, as line and column.
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    const long line =
+        1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+    const std::size_t nl = text.rfind('\n', at == 0 ? 0 : at - 1);
+    const long column = static_cast<long>(nl == std::string::npos || at == 0 ? at + 1 : at - nl);
+    std::string what = e.what();
+    const std::size_t colon = what.find(": ", what.find("column "));
+    throw InputError(
+        file, line_column_place(line, column),
+        "not valid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  } catch (const json::exception& e) {
+    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
+  }
+  return ReportReader(file).read(root);
+}
+
+ToolpathReport read_toolpath_report(const std::string& path) {
+  return parse_toolpath_report(read_text_file(path), path);
+}
+
+}  // namespace regionmill

@@ -1,0 +1,144 @@
+// `regionmill verify` through the program: exit 0 / 3 / 2, the summary and --json.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_runner.h"
+
+using namespace regionmill::test;
+
+namespace {
+
+/// report.json of ball passes along x over `regionmill example plane` (z = 0 on [0, 3]^2),
+/// radius rho, step-over 3 / n; pass `skip` left out.
+std::string plane_report(double rho, int n, double h, int skip = -1) {
+  nlohmann::json passes = nlohmann::json::array();
+  for (int k = 0; k <= n; ++k) {
+    if (k == skip) continue;
+    nlohmann::json cl = nlohmann::json::array();
+    for (int i = 0; i <= 30; ++i) cl.push_back({0.1 * i, 3.0 * k / n, 0.0, 0.0, 0.0, 1.0});
+    passes.push_back({{"surface", 0},
+                      {"tool", "ball"},
+                      {"reason", "flat"},
+                      {"direction", "u"},
+                      {"iso", 3.0 * k / n},
+                      {"cl", cl}});
+  }
+  const nlohmann::json j = {
+      {"format", "regionmill-toolpath"},
+      {"version", 1},
+      {"surface_file", "plane.json"},
+      {"units", "mm"},
+      {"flip_normals", false},
+      {"faces", {0}},
+      {"tools", {{"ball", {{"type", "ball"}, {"radius", rho}, {"number", 2}}}}},
+      {"parameters", {{"scallop", h}, {"strategy", "ball-only"}}},
+      {"passes", passes}};
+  return j.dump(1);
+}
+
+}  // namespace
+
+TEST_CASE("cli: verify passes a complete toolpath and fails one with a pass missing",
+          "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_plane.json", ex.out);
+  const double rho = 0.5, h = 0.012;  // step-over 0.2: crest rho - sqrt(rho^2 - 0.01) = 0.0101
+  const std::string good = scratch().write("verify_good.json", plane_report(rho, 15, h));
+
+  const CliResult ok = run_cli({"verify", surface, "--toolpath", good, "--quiet"});
+  INFO(ok.out << ok.err);
+  CHECK(ok.status == 0);
+  CHECK(ok.out.rfind("PASS", 0) == 0);
+  CHECK(ok.out.find("scallop: max") != std::string::npos);
+  CHECK(ok.err.empty());
+
+  const CliResult js = run_cli({"verify", surface, "--toolpath", good, "--json", "--quiet"});
+  REQUIRE(js.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(js.out);
+  CHECK(j["passed"].get<bool>());
+  const double exact = rho - std::sqrt(rho * rho - 0.01);
+  CHECK(j["scallop"]["max"].get<double>() <= exact + 1e-12);
+  CHECK(j["scallop"]["max"].get<double>() > 0.8 * exact);
+  CHECK(j["scallop"]["limit"].get<double>() == h);
+  CHECK(j["coverage"]["uncovered"].get<long>() == 0);
+  CHECK(j["gouge"]["max_depth"].get<double>() < 1e-12);
+  CHECK(j["gouge"]["tolerance"].get<double>() == Approx(h / 2));
+
+  // --scallop below the crest: exit 3.
+  CHECK(run_cli({"verify", surface, "--toolpath", good, "--scallop", "0.005", "--quiet"}).status ==
+        3);
+  // --samples sets the sample count.
+  const CliResult few =
+      run_cli({"verify", surface, "--toolpath", good, "--samples", "2000", "--json", "--quiet"});
+  REQUIRE(few.status == 0);
+  const long n = nlohmann::json::parse(few.out)["coverage"]["samples"].get<long>();
+  CHECK(n > 1000);
+  CHECK(n < 4000);
+
+  // A missing pass: the strip is twice as wide, its crest above h: exit 3.
+  const std::string gap = scratch().write("verify_gap.json", plane_report(rho, 15, h, 7));
+  const CliResult bad = run_cli({"verify", surface, "--toolpath", gap, "--quiet"});
+  CHECK(bad.status == 3);
+  CHECK(bad.out.rfind("FAIL", 0) == 0);
+  // A toolpath lifted away from the part: everything uncovered, exit 3.
+  std::string lifted = plane_report(rho, 15, h);
+  nlohmann::json l = nlohmann::json::parse(lifted);
+  for (auto& p : l["passes"])
+    for (auto& c : p["cl"]) c[2] = 2.0;
+  const CliResult up = run_cli({"verify", surface, "--toolpath",
+                                scratch().write("verify_up.json", l.dump()), "--json", "--quiet"});
+  CHECK(up.status == 3);
+  CHECK(nlohmann::json::parse(up.out)["coverage"]["uncovered_fraction"].get<double>() == 1.0);
+}
+
+TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_plane2.json", ex.out);
+  const std::string broken = scratch().write(
+      "verify_broken.json", "{\"format\": \"regionmill-toolpath\",\n \"version\": 1,,}");
+  const CliResult a = run_cli({"verify", surface, "--toolpath", broken});
+  CHECK(a.status == 2);
+  CHECK(a.err.find("verify_broken.json") != std::string::npos);
+  CHECK(a.err.find("line 2") != std::string::npos);
+
+  // Content errors name the JSON path.
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["passes"][1]["cl"][2] = {1, 2, 3};
+  const std::string shortrow = scratch().write("verify_row.json", j.dump());
+  const CliResult b = run_cli({"verify", surface, "--toolpath", shortrow});
+  CHECK(b.status == 2);
+  CHECK(b.err.find("verify_row.json") != std::string::npos);
+  CHECK(b.err.find("passes[1].cl[2]") != std::string::npos);
+
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["passes"][0]["surface"] = 4;  // the plane file has one surface
+  const CliResult c =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_surf.json", j.dump())});
+  CHECK(c.status == 2);
+  CHECK(c.err.find("passes[0].surface") != std::string::npos);
+
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["format"] = "something-else";
+  CHECK(run_cli({"verify", surface, "--toolpath", scratch().write("verify_fmt.json", j.dump())})
+            .status == 2);
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["parameters"].erase("scallop");
+  const CliResult d =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_h.json", j.dump())});
+  CHECK(d.status == 2);
+  CHECK(d.err.find("scallop") != std::string::npos);
+
+  CHECK(run_cli({"verify", surface, "--toolpath", scratch().file("does_not_exist.json")}).status ==
+        2);
+  CHECK(run_cli({"verify", surface}).status == 2);  // --toolpath is required
+  const std::string good = scratch().write("verify_ok.json", plane_report(0.5, 15, 0.012));
+  CHECK(run_cli({"verify", surface, "--toolpath", good, "--scallop", "-1"}).status == 2);
+  CHECK(run_cli({"verify", surface, "--toolpath", good, "--samples", "many"}).status == 2);
+  const CliResult help = run_cli({"verify", "--help"});
+  CHECK(help.status == 0);
+  CHECK(help.out.find("3 when the check fails") != std::string::npos);
+}
