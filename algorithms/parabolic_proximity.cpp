@@ -26,17 +26,6 @@ Box hull_box(const HomogeneousCurve& c) {
   return b;
 }
 
-double box_segment_gap(const Box& b, const std::array<Vec3, 2>& s) {
-  // Distance between the curve box and the segment's box: a lower bound of the distance.
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double lo = std::min(s[0][k], s[1][k]), hi = std::max(s[0][k], s[1][k]);
-    const double g = std::max({0.0, lo - b.hi[k], b.lo[k] - hi});
-    d2 += g * g;
-  }
-  return std::sqrt(d2);
-}
-
 // Q(s, w) = sum_k (X_k(s) - w_c(s) R_k(w))^2 - r^2 w_c(s)^2, degree (2n, 2).
 Bernstein2<Interval> gouge_polynomial(const HomogeneousCurve& c, const std::array<Vec3, 2>& seg,
                                       double r) {
@@ -62,20 +51,6 @@ Bernstein2<Interval> gouge_polynomial(const HomogeneousCurve& c, const std::arra
   return q - r2 * (wc * wc);
 }
 
-// Closest parameter on the segment to the curve's midpoint (a good witness w*).
-double witness(const HomogeneousCurve& c, const std::array<Vec3, 2>& seg) {
-  Vec3 x;
-  {
-    [[maybe_unused]] RoundingGuard<Interval> guard;
-    const Interval h(0.5);
-    const Interval w = c[3].evaluate(h);
-    for (int k = 0; k < 3; ++k) x[k] = CGAL::to_double(c[static_cast<std::size_t>(k)].evaluate(h) / w);
-  }
-  const Vec3 d = seg[1] - seg[0];
-  const double l2 = d.squaredNorm();
-  return l2 > 0 ? std::clamp((x - seg[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
-}
-
 struct Solver {
   double t_lo, t_hi, r;
   const std::vector<std::array<Vec3, 2>>* segments;
@@ -93,29 +68,43 @@ struct Solver {
   void run(const HomogeneousCurve& curve, double lo, double hi, std::vector<int> cand) {
     ++out.boxes;
     const Box box = hull_box(curve);
+    // Every point of the piece lies in the box, so within e of the midpoint m: the
+    // distance to a segment is d(m) +- e. Rounding of m and d is covered by `pad`.
+    Vec3 m;
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      const Interval h(0.5);
+      const Interval w = curve[3].evaluate(h);
+      for (int k = 0; k < 3; ++k) m[k] = CGAL::to_double(curve[static_cast<std::size_t>(k)].evaluate(h) / w);
+    }
+    double e = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double a = std::max(std::abs(box.lo[k] - m[k]), std::abs(box.hi[k] - m[k]));
+      e += a * a;
+    }
+    e = std::sqrt(e) * (1 + 1e-12);
+    const double pad = 1e-12 * (r + m.norm());
     std::vector<int> keep;
     for (int k : cand) {
       const auto& seg = (*segments)[static_cast<std::size_t>(k)];
-      if (box_segment_gap(box, seg) > r * (1 + 1e-12)) continue;
-      // Cheap certain gouge: the whole box lies within r of one point of the segment.
-      const double w = witness(curve, seg);
-      const Vec3 x = seg[0] + w * (seg[1] - seg[0]);
-      double far = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double e = std::max(std::abs(box.lo[k] - x[k]), std::abs(box.hi[k] - x[k]));
-        far += e * e;
-      }
-      if (std::sqrt(far) * (1 + 1e-12) + 1e-300 < r) {
+      const Vec3 d = seg[1] - seg[0];
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0 ? std::clamp((m - seg[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
+      const double dm = (m - (seg[0] + t * d)).norm();
+      if (dm - e - pad >= r) continue;  // clear on the whole piece
+      if (dm + e + pad < r) {           // the whole piece within r of one segment point
         add_near(lo, hi);
         return;
       }
-      // The boxes cannot decide: the Bernstein coefficients of Q on the piece can.
-      const Bernstein2<Interval> q = gouge_polynomial(curve, seg, r);
-      if (q.coefficient_sign() == CoefficientSign::Positive) continue;  // clear on the piece
-      // Certain gouge on the whole piece: Q(s, w*) < 0 for every s at one witness w*.
-      if (q.at_v(Interval(w)).coefficient_sign() == CoefficientSign::Negative) {
-        add_near(lo, hi);
-        return;
+      // Small pieces: the Bernstein coefficients of Q decide what the distance
+      // bounds cannot (a convex-hull bound of the exact squared distance).
+      if (e < r / 8) {
+        const Bernstein2<Interval> q = gouge_polynomial(curve, seg, r);
+        if (q.coefficient_sign() == CoefficientSign::Positive) continue;
+        if (q.at_v(Interval(t)).coefficient_sign() == CoefficientSign::Negative) {
+          add_near(lo, hi);
+          return;
+        }
       }
       keep.push_back(k);
     }

@@ -132,7 +132,7 @@ class Planner {
   MillOptions o_;
   mutable long sampled_boxes_ = 0;
   std::vector<std::size_t> index_;
-  double rho_ = 0, chordal_ = 0;
+  double rho_ = 0, chordal_ = 0, h_cusp_ = 0;
   Segments segments_;
   std::unique_ptr<GougeClassifier> tree_, strict_tree_;
 };
@@ -172,7 +172,7 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
       kmax *= 2;
       ++sampled_boxes_;
     }
-    double s = ball_stepover(rho_, o_.scallop, kmax);
+    double s = ball_stepover(rho_, h_cusp_, kmax);
     Vec3 lo, hi;
     for (int q = 0; q < 3; ++q) {
       lo[q] = bb.position[static_cast<std::size_t>(q)].inf();
@@ -188,7 +188,7 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
       const bool far =
           !tree_ || !tree_->closer_than(centre, o_.tool_radius * (1 + 1e-9) + half * (1 + 1e-9));
       if (far && (!strict_tree_ || !strict_tree_->closer_than(centre, o_.tool_radius + half)))
-        s = std::max(s, flat_stepover(o_.tool_radius, o_.scallop, kmax, o_.flat_stepover_cap));
+        s = std::max(s, flat_stepover(o_.tool_radius, h_cusp_, kmax, o_.flat_stepover_cap));
     }
     sigma = std::min(sigma, s);
   }
@@ -408,14 +408,38 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       // Either kappa vanishes along the whole iso curve (it lies on the parabolic set,
       // e.g. the teapot rim), or the enclosure cannot separate the roots: decide exactly.
       const Exact te = (Exact(iso) - Exact(o0)) / (Exact(o1) - Exact(o0));
-      const Bernstein<Exact> ke = d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
+      const Bernstein<Exact> full = d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
+      const Bernstein<Exact> ke = full.restrict(Exact(la), Exact(lb));
       if (ke.coefficient_sign() == CoefficientSign::Zero) {
         add({a, b, ToolKind::Ball, PassReason::Parabolic});
-      } else {
+        continue;
+      }
+      // Roots at the piece's ends (kappa = 0 where n = 0 on a collapsed edge) defeat
+      // the interval isolation: divide them out exactly, f = s^a (1-s)^b g, and isolate g.
+      std::vector<Exact> cf = ke.coefficients();
+      while (cf.size() > 1 && CGAL::sign(cf.back()) == CGAL::ZERO) {
+        const int n = static_cast<int>(cf.size()) - 1;
+        std::vector<Exact> g(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) g[static_cast<std::size_t>(i)] = cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(n - i);
+        cf = std::move(g);
+      }
+      while (cf.size() > 1 && CGAL::sign(cf.front()) == CGAL::ZERO) {
+        const int n = static_cast<int>(cf.size()) - 1;
+        std::vector<Exact> g(static_cast<std::size_t>(n));
+        for (int i = 1; i <= n; ++i) g[static_cast<std::size_t>(i - 1)] = cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(i);
+        cf = std::move(g);
+      }
+      std::vector<Interval> ci(cf.size());
+      for (std::size_t i = 0; i < cf.size(); ++i) {
+        const auto [l, h] = CGAL::to_interval(cf[i]);
+        ci[i] = Interval(l, h);
+      }
+      roots = isolate_roots(Bernstein<Interval>(std::move(ci)));
+      if (!roots.complete) {
         ++undecided;
         add({a, b, ToolKind::Ball, PassReason::Undecided});
+        continue;
       }
-      continue;
     }
     double prev = a;
     for (const RootBracket& r : roots.roots) {
@@ -485,7 +509,7 @@ Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, doubl
     const double l = n.norm();
     if (l > 0 && std::isfinite(l)) return (c.flip ? -n : n) / l;
     // n = 0 (a collapsed edge): the limit from inside the piece.
-    t = t + (0.5 * (lo + hi) - t) * 1e-6 * std::pow(10.0, attempt);
+    t = t + (0.5 * (lo + hi) - t) * 1e-10 * std::pow(10.0, attempt);
   }
   return Vec3::UnitZ();
 }
@@ -574,7 +598,11 @@ MillResult Planner::run() {
     throw std::invalid_argument("plan_toolpath: feeds must be > 0");
   if (!index_.empty() && index_.size() != model_.surfaces.size())
     throw std::invalid_argument("plan_toolpath: one file index per surface");
-  chordal_ = o_.chordal > 0 ? o_.chordal : 0.5 * o_.scallop;
+  chordal_ = o_.chordal > 0 ? o_.chordal : 0.1 * o_.scallop;
+  if (!(chordal_ < o_.scallop)) throw std::invalid_argument("plan_toolpath: chordal must be < scallop");
+  // The chord error along a pass lifts the tool off the surface by up to `chordal`
+  // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
+  h_cusp_ = o_.scallop - chordal_;
 
   MillResult res;
   res.chordal = chordal_;
@@ -739,6 +767,13 @@ MillResult Planner::run() {
       std::vector<Pass> flat_here, ball_here;
       for (const ToolPiece& tp : merged) {
         Pass pass = sample(c, d, ip.iso, tp, file);
+        // A collapsed iso curve (a pole, an apex) is one point: nothing to cut.
+        double cc_length = 0;
+        for (std::size_t k = 1; k < pass.cc.size(); ++k) cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
+        if (cc_length <= 1e-12 * diag) {
+          ++res.summary.collapsed_pieces;
+          continue;
+        }
         if (tp.tool == ToolKind::Flat) {
           flat_here.push_back(std::move(pass));
           continue;

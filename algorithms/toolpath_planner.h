@@ -43,7 +43,8 @@ struct MillOptions {
   /// direction with fewer passes).
   char direction = 'a';
   /// Largest distance between the CL path's polyline and the exact CL curve, and
-  /// between the CC polyline and the surface curve; 0 means scallop / 2.
+  /// between the CC polyline and the surface curve; 0 means scallop / 10. It comes out
+  /// of the scallop budget: the step-over is planned for cusps of scallop - chordal.
   double chordal = 0;
   /// The flat end's step-over never exceeds flat_stepover_cap * 2 r: the disks of
   /// neighbouring passes must overlap to leave no uncut ridge between them.
@@ -101,6 +102,7 @@ struct MillSummary {
   double flat_time = 0, ball_time = 0, ball_only_time = 0;  ///< minutes
   long iso_curves = 0, ball_only_iso_curves = 0;
   long undecided_pieces = 0;  ///< pieces whose sign could not be certified (ball end)
+  long collapsed_pieces = 0;  ///< iso-curve pieces that are one point (poles): not emitted
   long iso_gap_floor_hits = 0;  ///< strips that reached min_iso_gap
   /// Step-over boxes where n may vanish (collapsed edges): no interval curvature bound,
   /// the curvature was sampled (5 x 5 points, doubled) instead.

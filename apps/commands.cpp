@@ -159,14 +159,15 @@ const std::vector<Command>& commands() {
          {"--direction", "D", "u, v or auto (default: per surface the one with fewer passes)"},
          {"--feed-flat", "F", "flat-end feed, model units per minute (default 1000)"},
          {"--feed-ball", "F", "ball-end feed, model units per minute (default 1000)"},
-         {"--chordal", "T", "CL point spacing: chord error, model units (default H/2)"},
+         {"--chordal", "T", "CL point spacing: chord error, model units (default H/10; taken\n"
+                             "out of the scallop budget)"},
          {"--tolerance", "T", "region map resolution relative to each Bezier patch (default 1e-4)"},
          {"--out", "DIR", "write toolpath.apt, toolpath.ngc, report.json, toolpath.svg to DIR"},
          {"--machine", "M", "G-code kinematics: xyz (3-axis; default when every axis is +z) or\n"
                            "ac-table (A about X, then C about Z, table-table; default otherwise)"},
          {"--c-axis", "X,Y", "ac-table: where the C axis crosses z = 0 (default 0,0)"},
          {"--a-axis", "Y,Z", "ac-table: where the A axis crosses x = 0 (default 0,0)"},
-         {"--a-limits", "MIN,MAX", "ac-table: A travel in degrees (default -120,120)"},
+         {"--a-limits", "MIN,MAX", "ac-table: A travel in degrees (default -180,180)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
         "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"

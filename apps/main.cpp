@@ -2,6 +2,8 @@
 // command and maps the outcome to an exit status:
 //   0 success, 2 bad input or usage (message names file, place and problem),
 //   1 internal failure.
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <sstream>
@@ -9,7 +11,9 @@
 
 #include "apps/cli_args.h"
 #include "apps/commands.h"
+#include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/number_text.h"
 
 #ifndef REGIONMILL_VERSION
 #error "REGIONMILL_VERSION must be defined by the build"
@@ -77,9 +81,25 @@ std::vector<CommandSpec> specs() {
   return s;
 }
 
+/// REGIONMILL_MAX_OUTPUT_MB: the largest output file, in MiB (README, "Bad input, limits and fuzzing").
+/// An environment variable rather than an option, so that every command and every
+/// script calling them honours it without each command knowing about it.
+void apply_output_limit() {
+  const char* env = std::getenv("REGIONMILL_MAX_OUTPUT_MB");
+  if (env == nullptr || *env == '\0') return;
+  const ParsedInteger mb = parse_integer(env);
+  // 2^40 MiB = 1 EiB: anything larger is a typo, and the product stays within 64 bits.
+  if (mb.status != NumberStatus::Ok || mb.value < 1 || mb.value > (1LL << 40))
+    throw UsageError("REGIONMILL_MAX_OUTPUT_MB must be a whole number of MiB >= 1, not '" +
+                         std::string(env).substr(0, 60) + "'",
+                     "");
+  set_max_output_bytes(static_cast<std::uint64_t>(mb.value) << 20);
+}
+
 int run(int argc, const char* const* argv) {
   const std::vector<CommandSpec> all = specs();
   try {
+    apply_output_limit();
     const ParsedArgs args = parse_args(arguments(argc, argv), all, common_options());
     if (args.has("--help")) {
       std::cout << (args.command ? command_help(*args.command) : general_help());
@@ -99,6 +119,11 @@ int run(int argc, const char* const* argv) {
   } catch (const InputError& e) {
     std::cerr << "regionmill: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const OutputLimitError& e) {
+    // Asked-for detail, not a fault: the user can coarsen the settings or raise the limit.
+    std::cerr << "regionmill: " << e.what() << " (coarsen the settings, or set "
+              << "REGIONMILL_MAX_OUTPUT_MB, now " << (e.limit() >> 20) << ")\n";
+    return kExitBadInput;
   }
 }
 
@@ -106,6 +131,8 @@ int run(int argc, const char* const* argv) {
 }  // namespace regionmill::cli
 
 int main(int argc, char** argv) {
+  // Ctrl-C or a kill during a write must not leave DIR/file.tmp.PID behind.
+  regionmill::install_interrupt_cleanup();
   int status = 1;
   try {
     status = regionmill::cli::run(argc, argv);

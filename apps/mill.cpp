@@ -82,7 +82,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.direction = choice(args, "--direction", 'a', {{"auto", 'a'}, {"u", 'u'}, {"v", 'v'}});
   o.feed_flat = positive(args, "--feed-flat", o.feed_flat, false);
   o.feed_ball = positive(args, "--feed-ball", o.feed_ball, false);
-  o.chordal = positive(args, "--chordal", 0.5 * o.scallop, false);
+  o.chordal = positive(args, "--chordal", 0.1 * o.scallop, false);
+  if (!(o.chordal < o.scallop)) throw UsageError("--chordal must be smaller than --scallop", "mill");
   if (const std::string* t = args.value("--tolerance")) {
     const ParsedDouble d = parse_double(*t);
     if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
@@ -110,7 +111,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     g.kinematics = machine;
     g.ac.c_axis = pair_option(args, "--c-axis", g.ac.c_axis);
     g.ac.a_axis = pair_option(args, "--a-axis", g.ac.a_axis);
-    const Vec2 limits = pair_option(args, "--a-limits", Vec2(g.ac.a_min, g.ac.a_max));
+    // A generic table-table machine: A may turn the part fully over (a teapot's base
+    // normals point down); a real machine's travel is given with --a-limits.
+    const Vec2 limits = pair_option(args, "--a-limits", Vec2(-180, 180));
     g.ac.a_min = limits.x(), g.ac.a_max = limits.y();
     if (machine == "xyz" && !all_vertical(r.toolpath))
       throw UsageError("--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
@@ -123,7 +126,13 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     ToolpathReportInfo info{args.positionals.at(0), m.index, o};
     // Everything is generated before anything is written: a failure leaves no new file.
     const std::string apt = write_apt(r.toolpath, moves);
-    const std::string ngc = write_gcode(r.toolpath, moves, g);
+    std::string ngc;
+    try {
+      ngc = write_gcode(r.toolpath, moves, g);
+    } catch (const std::invalid_argument& e) {
+      // The toolpath is fine; this machine cannot reach it.
+      throw UsageError(std::string("the G-code machine cannot follow the toolpath: ") + e.what(), "mill");
+    }
     const std::string svg =
         write_toolpath_svg(r.toolpath, toolpath_svg_panels(m.model), toolpath_svg_background(r.regions));
     const std::string report = write_toolpath_json(r, info);

@@ -243,6 +243,11 @@ class SchemaReader {
                               std::to_string(q) + " - 1";
 
     const std::string cpath = key_path(path, "control_points");
+    // Before anything is reserved: a few kB of knots can ask for gigabytes of points.
+    if (nu * nv > static_cast<std::size_t>(kMaxControlPoints))
+      fail(cpath, "too many control points: nu x nv = " + std::to_string(nu) + " x " +
+                      std::to_string(nv) + " = " + std::to_string(nu * nv) + " (at most " +
+                      std::to_string(kMaxControlPoints) + ")");
     const json& cp = array_of(*member(s, path, "control_points", true), cpath, nu, why_u);
     std::vector<Vec3> points;
     points.reserve(nu * nv);

@@ -93,6 +93,7 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"ratio_to_ball_only", s.ball_only_length > 0 ? total / s.ball_only_length : 0.0},
       {"time", {{"flat", s.flat_time}, {"ball", s.ball_time}, {"total", time}, {"ball_only", s.ball_only_time}}},
       {"undecided_pieces", s.undecided_pieces},
+      {"collapsed_pieces", s.collapsed_pieces},
       {"iso_gap_floor_hits", s.iso_gap_floor_hits},
       {"sampled_curvature_boxes", s.sampled_curvature_boxes},
       {"seconds", s.seconds}};

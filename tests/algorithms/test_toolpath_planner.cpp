@@ -1,0 +1,179 @@
+// The planner (issue 5) on analytic surfaces: tool assignment against the analytic
+// curvature, the flat end's distance to the analytic parabolic circles, CL geometry,
+// strategies' lengths, symbolic vs AABB trimming, and the step-over formulas.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "algorithms/parabolic_proximity.h"
+#include "algorithms/toolpath_planner.h"
+#include "kernel/analytic_surfaces.h"
+
+using namespace regionmill;
+
+namespace {
+
+Model model_of(NurbsSurface s, const char* name) {
+  Model m;
+  m.surfaces.push_back(ModelSurface{name, std::move(s), false, {}, ""});
+  return m;
+}
+
+MillOptions options(double r, double h, MillStrategy s = MillStrategy::Adaptive) {
+  MillOptions o;
+  o.tool_radius = r;
+  o.scallop = h;
+  o.strategy = s;
+  return o;
+}
+
+// Distance from p to the torus's parabolic circles (radius R in the planes z = +-r).
+double to_parabolic_circles(const Vec3& p, double R, double r) {
+  const double rho = std::hypot(p.x(), p.y());
+  return std::min(std::hypot(rho - R, p.z() - r), std::hypot(rho - R, p.z() + r));
+}
+
+}  // namespace
+
+TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end capped", "[toolpath]") {
+  const double rho = 2, h = 0.01;
+  // On a plane the scallop of a ball is rho - sqrt(rho^2 - s^2/4): invert it.
+  const double s = ball_stepover(rho, h, 0);
+  CHECK(rho - std::sqrt(rho * rho - s * s / 4) == Approx(h).epsilon(1e-12));
+  CHECK(ball_stepover(rho, h, -5) == s);  // concave: conservative, the plane's
+  CHECK(ball_stepover(rho, h, 1) < s);
+  CHECK(ball_stepover(rho, h, INFINITY) == 0);
+  // Flat end on a convex surface of curvature k: h = k s^2 / 8, at most cap * 2 r.
+  CHECK(flat_stepover(10, h, 0.5, 0.9) == Approx(std::sqrt(8 * h / 0.5)));
+  CHECK(flat_stepover(0.1, h, 0.5, 0.9) == Approx(0.18));
+  CHECK(flat_stepover(1, h, 0, 0.9) == Approx(1.8));
+  // The flat end's step-over is wider than the ball's on every convex point.
+  for (double k : {0.01, 0.1, 1.0, 10.0}) CHECK(flat_stepover(5, 1e-3, k, 0.9) > ball_stepover(5, 1e-3, k));
+}
+
+TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic interval", "[toolpath]") {
+  // The plane's iso curve v = 1/2 is the line y = 1/2 (x = u); a segment parallel to it
+  // at height d above gives near = [a - sqrt(r^2 - d^2), b + sqrt(r^2 - d^2)] clipped.
+  const NurbsSurface plane = analytic::plane();
+  const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(plane));
+  const Vec3 p = plane.evaluate(0.0, 0.5), q = plane.evaluate(1.0, 0.5);
+  REQUIRE(std::abs(q.x() - p.x()) > 0);
+  const HomogeneousCurve c = sb.iso_span('u', 0.5, 0);
+  const double r = 0.125, d = 0.0625;
+  // A segment over x in [0.375, 0.5] (relative to the line), lifted by d along z.
+  const Vec3 dir = (q - p) / (q - p).norm();
+  const Vec3 up = Vec3::UnitZ();
+  const std::array<Vec3, 2> seg{p + 0.375 * (q - p) + d * up, p + 0.5 * (q - p) + d * up};
+  const ProximityResult res = near_intervals(c, 0, 1, 0, 1, {seg}, r);
+  REQUIRE(res.near.size() == 1);
+  const double half = std::sqrt(r * r - d * d) / (q - p).norm();
+  CHECK(res.near[0].lo == Approx(0.375 - half).margin(1e-9));
+  CHECK(res.near[0].hi == Approx(0.5 + half).margin(1e-9));
+  (void)dir;
+  // Farther than r: nothing.
+  const std::array<Vec3, 2> far{seg[0] + 0.2 * up, seg[1] + 0.2 * up};
+  CHECK(near_intervals(c, 0, 1, 0, 1, {far}, r).near.empty());
+}
+
+TEST_CASE("Symbolic point query agrees with the exact squared distance on random points", "[toolpath]") {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> k(-64, 64);
+  const std::array<Vec3, 2> seg{Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  int decided = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(k(rng) / 32.0, k(rng) / 32.0, k(rng) / 32.0);
+    const double r = 0.75;
+    // Exact: dyadic inputs, so these doubles are exact.
+    const double t = std::clamp(p.x(), 0.0, 1.0);
+    const double d2 = (p - Vec3(t, 0, 0)).squaredNorm();
+    const int got = symbolic_point_closer(p, r, seg);
+    if (got == 0) continue;
+    ++decided;
+    CHECK((got > 0) == (d2 < r * r));
+  }
+  CHECK(decided > 1900);
+}
+
+TEST_CASE("Torus: flat end only on the convex side, at least r from the parabolic circles", "[toolpath]") {
+  const double R = 2, rr = 1, r = 0.3, h = 0.01;
+  const Model m = model_of(analytic::torus(R, rr), "torus");
+  const MillResult res = plan_toolpath(m, options(r, h));
+  REQUIRE(res.summary.flat_passes > 0);
+  REQUIRE(res.summary.ball_passes > 0);
+  long flat_points = 0;
+  for (const Pass& p : res.toolpath.passes) {
+    REQUIRE(p.cc.size() == p.cl.size());
+    REQUIRE(p.cc.size() >= 2);
+    for (std::size_t k = 0; k < p.cc.size(); ++k) {
+      const Vec3& s = p.cc[k];
+      // The analytic outward normal of the torus at s.
+      const double rho = std::hypot(s.x(), s.y());
+      const Vec3 centre(R * s.x() / rho, R * s.y() / rho, 0);
+      const Vec3 n = (s - centre).normalized();
+      CHECK((p.cl[k].axis - n).norm() < 1e-9);
+      if (p.tool == ToolKind::Flat) {
+        ++flat_points;
+        CHECK(rho > R);  // convex side
+        CHECK(to_parabolic_circles(s, R, rr) >= r * (1 - 1e-9));
+        CHECK((p.cl[k].tip - s).norm() < 1e-12);
+      } else {
+        // Ball along the normal: centre S + rho n, tip = centre - rho axis = S.
+        const Vec3 c = s + res.toolpath.ball.radius * n;
+        CHECK((c - res.toolpath.ball.radius * p.cl[k].axis - p.cl[k].tip).norm() < 1e-9);
+      }
+    }
+  }
+  CHECK(flat_points > 100);
+  // Every flat piece's symbolic and AABB trimming intervals agree to 1e-8.
+  CHECK(res.cross_check.symbolic_only == 0);
+  CHECK(res.cross_check.aabb_only == 0);
+  CHECK(res.cross_check.max_boundary_difference <= 1e-8);
+  CHECK(res.cross_check.matched > 0);
+  CHECK(res.cross_check.agree);
+}
+
+TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times follow", "[toolpath]") {
+  const Model m = model_of(analytic::torus(2, 1), "torus");
+  MillOptions o = options(0.3, 0.01, MillStrategy::Paper);
+  o.direction = 'u';
+  o.feed_flat = 2000;
+  o.feed_ball = 1000;
+  const MillResult paper = plan_toolpath(m, o);
+  o.strategy = MillStrategy::BallOnly;
+  const MillResult ball = plan_toolpath(m, o);
+  o.strategy = MillStrategy::Adaptive;
+  const MillResult adaptive = plan_toolpath(m, o);
+  const double lp = paper.summary.total_length(), lb = ball.summary.total_length(),
+               la = adaptive.summary.total_length();
+  CHECK(lp == Approx(lb).epsilon(1e-6));
+  CHECK(paper.summary.ball_only_length == Approx(lb).epsilon(1e-6));
+  CHECK(adaptive.summary.ball_only_length == Approx(lb).epsilon(1e-6));
+  CHECK(la < 0.95 * lp);
+  CHECK(ball.summary.flat_passes == 0);
+  const double ta = adaptive.summary.flat_time + adaptive.summary.ball_time;
+  const double tp = paper.summary.flat_time + paper.summary.ball_time;
+  CHECK(ta < tp);
+  CHECK(tp < ball.summary.ball_time);
+}
+
+TEST_CASE("Sphere: all flat; saddle z = x^2 - y^2: all ball", "[toolpath]") {
+  const MillResult sphere = plan_toolpath(model_of(analytic::sphere_octant(5), "sphere"), options(0.5, 0.01));
+  CHECK(sphere.summary.ball_passes == 0);
+  CHECK(sphere.summary.flat_passes > 0);
+  for (const Pass& p : sphere.toolpath.passes)
+    for (std::size_t k = 0; k < p.cc.size(); ++k)
+      if (p.cc[k].norm() > 0) CHECK((p.cl[k].axis - p.cc[k] / 5).norm() < 1e-9);
+  const MillResult saddle = plan_toolpath(model_of(analytic::saddle(), "saddle"), options(0.2, 0.005));
+  CHECK(saddle.summary.flat_passes == 0);
+  CHECK(saddle.summary.ball_passes > 0);
+  for (const Pass& p : saddle.toolpath.passes) CHECK(p.reason == PassReason::Saddle);
+}
+
+TEST_CASE("Planner options are validated", "[toolpath]") {
+  const Model m = model_of(analytic::plane(), "plane");
+  CHECK_THROWS_AS(plan_toolpath(m, options(0, 0.01)), std::invalid_argument);
+  CHECK_THROWS_AS(plan_toolpath(m, options(1, 0)), std::invalid_argument);
+  CHECK_THROWS_AS(plan_toolpath(m, options(1, 2)), std::invalid_argument);  // h >= rho
+  CHECK_THROWS_AS(plan_toolpath(Model{}, options(1, 0.01)), std::invalid_argument);
+}
