@@ -133,7 +133,8 @@ const std::vector<Command>& commands() {
        run_example},
       {{"mesh",
         {"SURFACE"},
-        {{"--chordal", "T", "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
+        {{"--tool-radius", "R", "gouge cross-check radius, model units (default 2 % of the box diagonal)"},
+         {"--chordal", "T", "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
          {"--format", "F",
           "mesh file format with --out: ply (default, ASCII), ply-binary, off (CGAL,\n"
           "face colours), obj (CGAL, geometry only)"},

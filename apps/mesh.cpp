@@ -10,6 +10,7 @@
 #include <optional>
 #include <ostream>
 
+#include "algorithms/gouge_cross_check.h"
 #include "algorithms/region_map.h"
 #include "algorithms/tessellation.h"
 #include "io/atomic_file.h"
@@ -143,6 +144,26 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const RegionTotals ma = mesh_region_areas(tm);
   const auto [checked, contradictions] = label_check(tm, map);
   const double hausdorff = mesh_to_symbolic(tm, map);
+  // Gouge cross-check (c) on mesh vertices (every k-th, at most 4000), at the radius
+  // --tool-radius or 2 % of the control-box diagonal.
+  double radius = 0.02 * model.control_box().diagonal();
+  if (const std::string* t = args.value("--tool-radius")) {
+    const ParsedDouble d = parse_double(*t);
+    if (d.status != NumberStatus::Ok || !(d.value > 0))
+      throw UsageError("--tool-radius must be a positive number (model units), not '" + *t + "'", "mesh");
+    radius = d.value;
+  }
+  std::vector<Vec3> probe;
+  {
+    const std::size_t n = tm.mesh.number_of_vertices(), step = std::max<std::size_t>(1, n / 4000);
+    std::size_t k = 0;
+    for (const Mesh::Vertex_index v : tm.mesh.vertices())
+      if (k++ % step == 0) {
+        const MeshPoint& p = tm.mesh.point(v);
+        probe.emplace_back(p.x(), p.y(), p.z());
+      }
+  }
+  const GougeCrossCheck gc = cross_check_gouge(tm, map, probe, radius);
   if (const std::string* dir = args.value("--out")) {
     std::error_code ec;
     std::filesystem::create_directories(*dir, ec);
@@ -174,7 +195,17 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"cross_check",
          {{"vertices_in_certified_cells", checked},
           {"label_contradictions", contradictions},
-          {"parabolic_mesh_to_symbolic_max_distance", hausdorff}}},
+          {"parabolic_mesh_to_symbolic_max_distance", hausdorff},
+          {"gouge",
+           {{"radius", gc.radius},
+            {"points", gc.points},
+            {"agree", gc.agree},
+            {"disagree", gc.disagree},
+            {"band", gc.band},
+            {"band_mesh_to_symbolic", gc.mesh_to_symbolic},
+            {"band_symbolic_to_mesh", gc.symbolic_to_mesh},
+            {"disagreements_outside_band", gc.outside_band},
+            {"symbolic_undecided", gc.symbolic_undecided}}}}},
         {"timing",
          {{"tessellation_seconds", tm.stats.seconds}, {"region_map_seconds", map.stats.seconds}}}};
     write_mesh_file(*dir + "/" + mesh_name, tm, format);
@@ -192,6 +223,9 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << map.totals.concave << ", saddle " << map.totals.saddle << "\n";
   out << "  cross-check: " << checked << " vertices in certified cells, " << contradictions
       << " contradictions; parabolic mesh-to-symbolic distance " << hausdorff << "\n";
+  out << "  gouge (r = " << gc.radius << "): AABB on the mesh polylines vs symbolic on the region "
+      << "map, " << gc.agree << " of " << gc.points << " points agree, " << gc.disagree
+      << " disagree (" << gc.outside_band << " outside the band " << gc.band << ")\n";
   return 0;
 }
 
