@@ -12,6 +12,7 @@ const char* to_string(NurbsRule rule) {
     case NurbsRule::NonFinite: return "non-finite value";
     case NurbsRule::Weight: return "non-positive weight";
     case NurbsRule::Parameter: return "parameter outside the domain";
+    case NurbsRule::Size: return "too many control points";
   }
   return "invalid NURBS";
 }

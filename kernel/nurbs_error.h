@@ -6,6 +6,11 @@
 
 namespace regionmill {
 
+/// Most control points one curve or surface may have. A larger net is a corrupt or
+/// hostile file rather than a model (a 3162 x 3162 net already holds 10^7 points, about
+/// 320 MB with weights), and the bound keeps every index i * count_v + j within an int.
+constexpr long long kMaxControlPoints = 10'000'000;
+
 /// What rule a NURBS definition broke.
 enum class NurbsRule {
   Degree,          ///< degree < 1 or above kMaxDegree
@@ -16,6 +21,7 @@ enum class NurbsRule {
   NonFinite,       ///< NaN or infinity in knots, points or weights
   Weight,          ///< a weight is <= 0
   Parameter,       ///< a parameter lies outside the domain
+  Size,            ///< more than kMaxControlPoints control points
 };
 
 const char* to_string(NurbsRule rule);

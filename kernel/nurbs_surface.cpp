@@ -49,6 +49,12 @@ NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<V
     : ku_(std::move(knots_u)), kv_(std::move(knots_v)), points_(std::move(points)),
       weights_(std::move(weights)) {
   const std::size_t n = static_cast<std::size_t>(ku_.count()) * static_cast<std::size_t>(kv_.count());
+  // Before the counts: a reader that trusts the knots would allocate n points.
+  if (n > static_cast<std::size_t>(kMaxControlPoints))
+    throw NurbsError(NurbsRule::Size, std::to_string(ku_.count()) + " x " +
+                                          std::to_string(kv_.count()) + " = " + std::to_string(n) +
+                                          " control points (at most " +
+                                          std::to_string(kMaxControlPoints) + ")");
   if (points_.size() != n)
     throw NurbsError(NurbsRule::Count, std::to_string(points_.size()) + " control points, knots need " +
                                            std::to_string(ku_.count()) + " x " +
