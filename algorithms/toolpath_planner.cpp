@@ -43,6 +43,8 @@ double flat_stepover(double r, double h, double kappa, double cap) {
 namespace {
 
 using Segments = std::vector<std::array<Vec3, 2>>;
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 using Intervals = std::vector<ParamInterval>;
 
 void push_merged(Intervals& v, double lo, double hi) {
@@ -73,6 +75,8 @@ struct SurfaceContext {
   PointClassifier classifier;
   std::vector<std::unique_ptr<PatchCurvature>> curvature;          // a * nv + b, lazily
   std::vector<std::optional<Bernstein2<Interval>>> mean_curvature;  // lazily
+  static constexpr int kGrid = 32;
+  std::vector<std::vector<std::optional<BoxBounds>>> cells;  // per patch, kGrid^2, lazily
   SurfaceContext(const ModelSurface& m, bool flip_all)
       : ms(&m),
         surface(std::make_shared<const NurbsSurface>(m.surface)),
@@ -82,6 +86,7 @@ struct SurfaceContext {
     const std::size_t n = static_cast<std::size_t>(sb.spans('u') * sb.spans('v'));
     curvature.resize(n);
     mean_curvature.resize(n);
+    cells.resize(n);
   }
   const PatchCurvature& patch_curvature(int a, int b) {
     auto& p = curvature[static_cast<std::size_t>(a * sb.spans('v') + b)];
@@ -127,6 +132,7 @@ class Planner {
   Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
 
   double sampled_bend_away(SurfaceContext& c, double u, double v) const;
+  BoxBounds cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0, double t1) const;
 
   const Model& model_;
   MillOptions o_;
@@ -153,25 +159,8 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     // Local box, widened by a few ulps so that rounding of the map cannot shrink it.
     const double y0 = std::max(0.0, (y0a - b0) / (b1 - b0) - 1e-15);
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
-    const BoxBounds bb = d == 'u' ? c.sb.box_bounds(j, k, x0, x1, y0, y1, c.flip)
-                                  : c.sb.box_bounds(k, j, y0, y1, x0, x1, c.flip);
-    double kmax = bb.bend_away_max;
-    if (std::isinf(kmax)) {
-      // n may vanish in the box (a collapsed edge, a pole): no interval bound. Sample
-      // the curvature where n != 0 and double it; counted, and said in the report.
-      const std::vector<double>& rb = c.sb.breaks(d);
-      const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
-      kmax = 0;
-      for (int p = 0; p <= 4; ++p)
-        for (int q = 0; q <= 4; ++q) {
-          const double t = g0 + (x0 + (x1 - x0) * p / 4) * (g1 - g0);
-          const double w = b0 + (y0 + (y1 - y0) * q / 4) * (b1 - b0);
-          const Vec2 pt = uv(d, w, t);
-          kmax = std::max(kmax, sampled_bend_away(c, pt.x(), pt.y()));
-        }
-      kmax *= 2;
-      ++sampled_boxes_;
-    }
+    const BoxBounds bb = d == 'u' ? cell_bounds(c, j, k, x0, x1, y0, y1) : cell_bounds(c, k, j, y0, y1, x0, x1);
+    const double kmax = bb.bend_away_max;
     double s = ball_stepover(rho_, h_cusp_, kmax);
     Vec3 lo, hi;
     for (int q = 0; q < 3; ++q) {
@@ -195,11 +184,64 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
   return sigma;
 }
 
+// Bounds over a local box of patch (a, b) from a lazily computed 32 x 32 grid of cells:
+// the union of the cells that meet the box (conservative: they contain it), so that
+// each cell's interval evaluation is done once however many strips ask.
+BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0,
+                               double t1) const {
+  constexpr int G = SurfaceContext::kGrid;
+  auto& cells = c.cells[static_cast<std::size_t>(a * c.sb.spans('v') + b)];
+  if (cells.empty()) cells.resize(G * G);
+  const int i0 = std::clamp(static_cast<int>(std::floor(s0 * G)), 0, G - 1);
+  const int i1 = std::clamp(static_cast<int>(std::ceil(s1 * G)) - 1, i0, G - 1);
+  const int j0 = std::clamp(static_cast<int>(std::floor(t0 * G)), 0, G - 1);
+  const int j1 = std::clamp(static_cast<int>(std::ceil(t1 * G)) - 1, j0, G - 1);
+  BoxBounds out;
+  out.certainly_convex = true;
+  out.possibly_convex = false;
+  out.bend_away_max = -std::numeric_limits<double>::infinity();
+  bool first = true;
+  for (int i = i0; i <= i1; ++i)
+    for (int j = j0; j <= j1; ++j) {
+      std::optional<BoxBounds>& cell = cells[static_cast<std::size_t>(i * G + j)];
+      if (!cell) {
+        BoxBounds bb = c.sb.box_bounds(a, b, double(i) / G, double(i + 1) / G, double(j) / G,
+                                       double(j + 1) / G, c.flip);
+        if (!std::isfinite(bb.bend_away_max)) {
+          // n may vanish in the cell (a collapsed edge, a pole): no interval bound.
+          // Sample the curvature where n != 0 and double it; counted, and reported.
+          const std::vector<double>& bu = c.sb.breaks('u');
+          const std::vector<double>& bv = c.sb.breaks('v');
+          const double u0 = bu[static_cast<std::size_t>(a)], u1 = bu[static_cast<std::size_t>(a + 1)];
+          const double v0 = bv[static_cast<std::size_t>(b)], v1 = bv[static_cast<std::size_t>(b + 1)];
+          double k = 0;
+          for (int p = 0; p <= 4; ++p)
+            for (int q = 0; q <= 4; ++q)
+              k = std::max(k, sampled_bend_away(c, u0 + (i + p / 4.0) / G * (u1 - u0),
+                                                v0 + (j + q / 4.0) / G * (v1 - v0)));
+          bb.bend_away_max = 2 * k;
+          ++sampled_boxes_;
+        }
+        cell = bb;
+      }
+      out.bend_away_max = std::max(out.bend_away_max, cell->bend_away_max);
+      out.certainly_convex = out.certainly_convex && cell->certainly_convex;
+      out.possibly_convex = out.possibly_convex || cell->possibly_convex;
+      for (std::size_t q = 0; q < 3; ++q)
+        out.position[q] = first ? cell->position[q]
+                                : Interval(std::min(out.position[q].inf(), cell->position[q].inf()),
+                                           std::max(out.position[q].sup(), cell->position[q].sup()));
+      first = false;
+    }
+  return out;
+}
+
 double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
   const SurfaceDerivatives sd = c.surface->derivatives(u, v);
   Vec3 n = sd.normal();
   const double l = n.norm();
-  if (!(l > 0) || !std::isfinite(l)) return 0;
+  // Next to a collapsed edge n is tiny and the curvature formula meaningless: skip.
+  if (!(l > 1e-9 * (sd.su.squaredNorm() + sd.sv.squaredNorm())) || !std::isfinite(l)) return 0;
   n /= (c.flip ? -l : l);
   const double E = sd.su.dot(sd.su), F = sd.su.dot(sd.sv), G = sd.sv.dot(sd.sv);
   const double L = sd.suu.dot(n), M = sd.suv.dot(n), N = sd.svv.dot(n);
@@ -619,7 +661,9 @@ MillResult Planner::run() {
   RegionMapOptions ro;
   ro.tolerance = o_.region_tolerance;
   ro.flip_normals = o_.flip_normals;
+  auto t_phase = Clock::now();
   res.regions = compute_region_map(model_, ro);
+  res.summary.seconds_region_map = since(t_phase);
   for (const ParabolicCurve& pc : res.regions.curves) {
     const std::size_t n = pc.xyz.size();
     for (std::size_t i = 0; i + 1 < n; ++i) segments_.push_back({pc.xyz[i], pc.xyz[i + 1]});
@@ -646,6 +690,7 @@ MillResult Planner::run() {
     const int file = static_cast<int>(index_.empty() ? si : index_[si]);
     SurfaceContext c(model_.surfaces[si], o_.flip_normals);
     // Direction: the one with fewer passes (iso curves) under this strategy.
+    t_phase = Clock::now();
     char d = o_.direction;
     long floor_hits = 0;
     std::vector<IsoPiece> curves;
@@ -670,6 +715,8 @@ MillResult Planner::run() {
       long ignored = 0;
       ball_only_curves = iso_curves(c, d, false, ignored);
     }
+    res.summary.seconds_iso_curves += since(t_phase);
+    t_phase = Clock::now();
     const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
     res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
     for (const IsoPiece& ip : bo)
@@ -679,14 +726,18 @@ MillResult Planner::run() {
           res.summary.ball_only_length += sample(c, d, ip.iso, tp, file).length();
         }
 
+    res.summary.seconds_ball_only += since(t_phase);
     // Zig-zag: every other iso value runs backwards.
     int parity = 0;
     for (const IsoPiece& ip : curves) {
+      t_phase = Clock::now();
       std::vector<ToolPiece> pieces;
       for (const ParamInterval& r : ip.ranges)
         for (const auto& [a, b] : clip_iso_line(*c.ms, d, ip.iso, r.lo, r.hi))
           for (const ToolPiece& tp : split_piece(c, d, ip.iso, a, b, res.summary.undecided_pieces))
             pieces.push_back(tp);
+      res.summary.seconds_split += since(t_phase);
+      t_phase = Clock::now();
       std::vector<ToolPiece> final_pieces;
       for (ToolPiece tp : pieces) {
         if (o_.strategy == MillStrategy::BallOnly) tp.tool = ToolKind::Ball;
@@ -755,6 +806,8 @@ MillResult Planner::run() {
         }
         if (tp.hi > at) final_pieces.push_back({at, tp.hi, tp.tool, tp.reason});
       }
+      res.summary.seconds_trimming += since(t_phase);
+      t_phase = Clock::now();
       // Merge neighbours with one tool and reason; then sample and order.
       std::vector<ToolPiece> merged;
       for (const ToolPiece& tp : final_pieces) {
@@ -825,6 +878,7 @@ MillResult Planner::run() {
         }
       }
       ++parity;
+      res.summary.seconds_sampling += since(t_phase);
       for (Pass& p : flat_here) flat_passes.push_back(std::move(p));
       for (Pass& p : ball_here) ball_passes.push_back(std::move(p));
     }

@@ -108,6 +108,11 @@ struct MillSummary {
   /// the curvature was sampled (5 x 5 points, doubled) instead.
   long sampled_curvature_boxes = 0;
   double seconds = 0;
+  /// Where the time went: region map, iso curves (incl. the auto direction's second
+  /// try and the ball-only curves), ball-only length, splitting at kappa roots, gouge
+  /// trimming (symbolic + AABB), CL sampling and ordering.
+  double seconds_region_map = 0, seconds_iso_curves = 0, seconds_ball_only = 0, seconds_split = 0,
+         seconds_trimming = 0, seconds_sampling = 0;
   double total_length() const { return flat_length + ball_length; }
 };
 

@@ -96,7 +96,14 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"collapsed_pieces", s.collapsed_pieces},
       {"iso_gap_floor_hits", s.iso_gap_floor_hits},
       {"sampled_curvature_boxes", s.sampled_curvature_boxes},
-      {"seconds", s.seconds}};
+      {"seconds", s.seconds},
+      {"seconds_by_phase",
+       {{"region_map", s.seconds_region_map},
+        {"iso_curves", s.seconds_iso_curves},
+        {"ball_only_length", s.seconds_ball_only},
+        {"split", s.seconds_split},
+        {"trimming", s.seconds_trimming},
+        {"sampling", s.seconds_sampling}}}};
   const GougeReport& g = r.gouge;
   j["gouge"] = ordered{{"check", to_string(o.gouge_check)},
                        {"tool_radius", r.toolpath.flat.radius},
