@@ -824,7 +824,25 @@ MillResult Planner::run() {
         double cc_length = 0;
         for (std::size_t k = 1; k < pass.cc.size(); ++k) cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
         if (cc_length <= 1e-12 * diag) {
+          // A collapsed iso curve (a pole, an apex) is one point, but it must be cut: the
+          // next curve may be a step-over away. Its label is the limit from inside the
+          // surface (n = 0 on the point itself): classify a point just off it.
           ++res.summary.collapsed_pieces;
+          const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+          const double inward = ip.iso + (0.5 * (ob.front() + ob.back()) - ip.iso) * 1e-6;
+          long ignored = 0;
+          const std::vector<ToolPiece> near_pole =
+              split_piece(c, d, inward, tp.lo, tp.hi, ignored);
+          ToolPiece keep = tp;
+          if (near_pole.size() == 1 && o_.strategy != MillStrategy::BallOnly) {
+            keep.tool = near_pole.front().tool;
+            keep.reason = near_pole.front().reason;
+          }
+          if (keep.tool == ToolKind::Flat && tree_ && tree_->closer_than(pass.cc.front(), o_.tool_radius))
+            keep = {tp.lo, tp.hi, ToolKind::Ball, PassReason::NearParabolic};
+          Pass point = sample(c, d, ip.iso, keep, file);
+          point.uv.resize(1), point.cc.resize(1), point.cl.resize(1);
+          (keep.tool == ToolKind::Flat ? flat_here : ball_here).push_back(std::move(point));
           continue;
         }
         if (tp.tool == ToolKind::Flat) {

@@ -102,7 +102,7 @@ struct MillSummary {
   double flat_time = 0, ball_time = 0, ball_only_time = 0;  ///< minutes
   long iso_curves = 0, ball_only_iso_curves = 0;
   long undecided_pieces = 0;  ///< pieces whose sign could not be certified (ball end)
-  long collapsed_pieces = 0;  ///< iso-curve pieces that are one point (poles): not emitted
+  long collapsed_pieces = 0;  ///< iso-curve pieces that are one point (poles): one CL point each
   long iso_gap_floor_hits = 0;  ///< strips that reached min_iso_gap
   /// Step-over boxes where n may vanish (collapsed edges): no interval curvature bound,
   /// the curvature was sampled (5 x 5 points, doubled) instead.
