@@ -25,7 +25,8 @@ void BM_ClassifyTeapot(benchmark::State& state) {
   RegionMap last;
   for (auto _ : state) {
     last = compute_region_map(teapot(), o);
-    benchmark::DoNotOptimize(last.totals.convex);
+    double sink = last.totals.convex;  // a copy (see bench_mill.cpp)
+    benchmark::DoNotOptimize(sink);
   }
   const RegionStats& s = last.stats;
   const double decided = static_cast<double>(s.interval + s.exact);
