@@ -1,0 +1,128 @@
+// `regionmill mill` end to end on the Monge patch z = -x^3 - y^2 on [-1, 1]^2 (upward
+// normal: convex for x > 0, saddle for x < 0, parabolic line x = 0): every output is
+// written, `verify` (independent of the planner) passes for the paper and adaptive
+// strategies, adaptive is shorter than paper = ball-only, the flat end stays r away from
+// x = 0, and LinuxCNC's rs274 runs the G-code.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+using namespace regionmill::test;
+
+namespace {
+
+// Bernstein coefficients of x^3 (cubic, x = -1 + 2t) and y^2 (quadratic, y = -1 + 2s)
+// from their blossoms: (-1, 1, -1, 1) and (1, -1, 1).
+std::string monge_json() {
+  const double cx[4] = {-1, 1, -1, 1}, cy[3] = {1, -1, 1};
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < 3; ++j) row.push_back({-1 + 2.0 * i / 3, -1.0 + j, -cx[i] - cy[j]});
+    rows.push_back(row);
+  }
+  const nlohmann::json j = {{"format", "regionmill-surfaces"},
+                            {"version", 1},
+                            {"units", "mm"},
+                            {"surfaces",
+                             {{{"name", "monge"},
+                               {"degree", {3, 2}},
+                               {"knots_u", {0, 0, 0, 0, 1, 1, 1, 1}},
+                               {"knots_v", {0, 0, 0, 1, 1, 1}},
+                               {"control_points", rows}}}}};
+  return j.dump(1);
+}
+
+nlohmann::json mill(const std::string& surface, const std::string& dir, const std::string& strategy) {
+  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
+                               strategy, "--feed-flat", "2000", "--feed-ball", "1000", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"report.json", "toolpath.apt", "toolpath.ngc", "toolpath.svg"})
+    CHECK(std::filesystem::exists(dir + "/" + f));
+  return nlohmann::json::parse(slurp(dir + "/report.json"));
+}
+
+}  // namespace
+
+TEST_CASE("cli: mill + verify on a convex/saddle Monge patch; adaptive < paper = ball-only",
+          "[apps][mill]") {
+  const std::string surface = scratch().write("monge.json", monge_json());
+  const nlohmann::json paper = mill(surface, scratch().file("mill-paper"), "paper");
+  const nlohmann::json adaptive = mill(surface, scratch().file("mill-adaptive"), "adaptive");
+  const nlohmann::json ball = mill(surface, scratch().file("mill-ball"), "ball-only");
+  const double lp = paper["summary"]["length"]["total"], la = adaptive["summary"]["length"]["total"],
+               lb = ball["summary"]["length"]["total"];
+  // The same curves; the splits at kappa roots and trims add CL vertices (chords ~ arcs).
+  CHECK(lp == Approx(lb).epsilon(1e-5));
+  CHECK(la < lp);
+  CHECK(double(adaptive["summary"]["time"]["total"]) < double(paper["summary"]["time"]["total"]));
+  CHECK(double(paper["summary"]["time"]["total"]) < double(ball["summary"]["time"]["total"]));
+  CHECK(bool(adaptive["cross_check"]["agree"]));
+  // Flat end: convex side only (x > 0), at least r = 0.1 from the parabolic line x = 0.
+  long flat = 0;
+  for (const auto& p : adaptive["passes"]) {
+    if (p["tool"] != "flat") continue;
+    for (const auto& c : p["cc"]) {
+      ++flat;
+      CHECK(double(c[0]) >= 0.1 * (1 - 1e-9));
+    }
+  }
+  CHECK(flat > 100);
+  for (const char* s : {"mill-paper", "mill-adaptive"}) {
+    const CliResult v = run_cli({"verify", surface, "--toolpath", scratch().file(s) + "/report.json", "--quiet"});
+    INFO(v.out << v.err);
+    CHECK(v.status == 0);
+  }
+}
+
+TEST_CASE("cli: mill's G-code runs through LinuxCNC rs274", "[apps][mill][rs274]") {
+  const char* env = std::getenv("REGIONMILL_RS274");
+  std::string rs274 = env ? env : "";
+  if (rs274.empty())
+    for (const char* d : {"/usr/bin/rs274", "/usr/local/bin/rs274"})
+      if (std::filesystem::exists(d)) rs274 = d;
+  if (rs274.empty()) {
+    REQUIRE(std::getenv("CI") == nullptr);  // CI installs linuxcnc-uspace
+    WARN("SKIPPED: rs274 not found (install linuxcnc-uspace)");
+    return;
+  }
+  const std::string surface = scratch().write("monge-rs.json", monge_json());
+  mill(surface, scratch().file("mill-rs"), "adaptive");
+  const std::string tools = scratch().write("tools.tbl", "T1 P1 Z0 D0.2\nT2 P2 Z0 D0.2\n");
+  const std::string canon = scratch().file("canon.txt"), errs = scratch().file("rs274.err");
+  const int status = std::system((shell_quote(rs274) + " -t " + shell_quote(tools) + " -g " +
+                                  shell_quote(scratch().file("mill-rs") + "/toolpath.ngc") + " " +
+                                  shell_quote(canon) + " 2> " + shell_quote(errs))
+                                     .c_str());
+  INFO(slurp(errs));
+  CHECK(status == 0);
+  CHECK(slurp(canon).find("STRAIGHT_FEED") != std::string::npos);
+}
+
+TEST_CASE("cli: mill --ball-axis z writes 3-axis G-code and vertical axes", "[apps][mill]") {
+  const std::string surface = scratch().write("monge-z.json", monge_json());
+  const std::string dir = scratch().file("mill-z");
+  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
+                               "ball-only", "--ball-axis", "z", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+  long points = 0;
+  for (const auto& p : j["passes"])
+    for (const auto& c : p["cl"]) {
+      ++points;
+      CHECK(double(c[5]) == 1.0);
+    }
+  CHECK(points > 100);
+  const std::string ngc = slurp(dir + "/toolpath.ngc");
+  CHECK(ngc.find(" A") == std::string::npos);  // 3-axis: no rotary words
+  const CliResult v = run_cli({"verify", surface, "--toolpath", dir + "/report.json", "--quiet"});
+  INFO(v.out << v.err);
+  CHECK(v.status == 0);
+}
