@@ -617,8 +617,9 @@ SurfaceStats surface_stats(const NurbsSurface& s) {
   std::vector<SurfaceDerivatives> d(static_cast<std::size_t>(gu * gv));
   for (int i = 0; i < gu; ++i)
     for (int j = 0; j < gv; ++j) {
-      const double u = st.u0 + (st.u1 - st.u0) * i / (gu - 1),
-                   v = st.v0 + (st.v1 - st.v0) * j / (gv - 1);
+      // Clamped: u0 + (u1 - u0) * 1 can round past u1 (a Ventilator face did).
+      const double u = std::min(st.u1, st.u0 + (st.u1 - st.u0) * i / (gu - 1)),
+                   v = std::min(st.v1, st.v0 + (st.v1 - st.v0) * j / (gv - 1));
       const SurfaceDerivatives& x = d[static_cast<std::size_t>(i * gv + j)] = s.derivatives(u, v);
       st.muu = std::max(st.muu, x.suu.norm());
       st.muv = std::max(st.muv, x.suv.norm());
