@@ -30,7 +30,8 @@ double one_sided(const Segments& from, const Segments& to) {
   double worst = 0;
   if (to.empty()) return from.empty() ? 0 : std::numeric_limits<double>::infinity();
   for (const auto& s : from)
-    for (const Vec3& p : {s[0], Vec3(0.5 * (s[0] + s[1])), s[1]}) worst = std::max(worst, distance_to(p, to));
+    for (const Vec3& p : {s[0], Vec3(0.5 * (s[0] + s[1])), s[1]})
+      worst = std::max(worst, distance_to(p, to));
   return worst;
 }
 
@@ -48,7 +49,8 @@ Segments symbolic_segments(const RegionMap& map) {
 
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r) {
-  if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("cross_check_gouge: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r))
+    throw std::invalid_argument("cross_check_gouge: r must be > 0");
   GougeCrossCheck out;
   out.radius = r;
   const Segments ms = parabolic_segments(mesh), ss = symbolic_segments(map);

@@ -15,9 +15,15 @@ Interval hull(const Bernstein2<Interval>& f) {
 }
 
 using I3 = std::array<Interval, 3>;
-I3 sub(const I3& a, const I3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-I3 scale(const I3& a, const Interval& s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-I3 divide(const I3& a, const Interval& s) { return {a[0] / s, a[1] / s, a[2] / s}; }
+I3 sub(const I3& a, const I3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+I3 scale(const I3& a, const Interval& s) {
+  return {a[0] * s, a[1] * s, a[2] * s};
+}
+I3 divide(const I3& a, const Interval& s) {
+  return {a[0] / s, a[1] / s, a[2] / s};
+}
 
 }  // namespace
 
@@ -63,10 +69,12 @@ HomogeneousCurve SurfaceBernstein::iso_span(char direction, double iso, int span
   const char other = direction == 'u' ? 'v' : 'u';
   const int k = span_of(other, iso);
   const std::vector<double>& b = breaks(other);
-  const Interval t = local_parameter(iso, b[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k + 1)]);
+  const Interval t =
+      local_parameter(iso, b[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k + 1)]);
   const auto& comps = direction == 'u' ? patch(span, k) : patch(k, span);
   HomogeneousCurve out;
-  for (std::size_t c = 0; c < 4; ++c) out[c] = direction == 'u' ? comps[c].at_v(t) : comps[c].at_u(t);
+  for (std::size_t c = 0; c < 4; ++c)
+    out[c] = direction == 'u' ? comps[c].at_v(t) : comps[c].at_u(t);
   return out;
 }
 

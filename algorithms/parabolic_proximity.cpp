@@ -37,7 +37,8 @@ Bernstein2<Interval> gouge_polynomial(const HomogeneousCurve& c, const std::arra
     std::vector<Interval> y(static_cast<std::size_t>((n + 1) * 2));
     for (int i = 0; i <= n; ++i) {
       y[static_cast<std::size_t>(2 * i)] = c[static_cast<std::size_t>(k)][i] - c[3][i] * seg[0][k];
-      y[static_cast<std::size_t>(2 * i + 1)] = c[static_cast<std::size_t>(k)][i] - c[3][i] * seg[1][k];
+      y[static_cast<std::size_t>(2 * i + 1)] =
+          c[static_cast<std::size_t>(k)][i] - c[3][i] * seg[1][k];
     }
     const Bernstein2<Interval> yk(n, 1, std::move(y));
     const Bernstein2<Interval> sq = yk * yk;
@@ -75,7 +76,8 @@ struct Solver {
       [[maybe_unused]] RoundingGuard<Interval> guard;
       const Interval h(0.5);
       const Interval w = curve[3].evaluate(h);
-      for (int k = 0; k < 3; ++k) m[k] = CGAL::to_double(curve[static_cast<std::size_t>(k)].evaluate(h) / w);
+      for (int k = 0; k < 3; ++k)
+        m[k] = CGAL::to_double(curve[static_cast<std::size_t>(k)].evaluate(h) / w);
     }
     double e = 0;
     for (int k = 0; k < 3; ++k) {
@@ -133,8 +135,8 @@ struct Solver {
 }  // namespace
 
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
-                               double b, const std::vector<std::array<Vec3, 2>>& segments,
-                               double r, const ProximityOptions& options) {
+                               double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
+                               const ProximityOptions& options) {
   if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("near_intervals: r must be > 0");
   if (!(t_lo <= a && a < b && b <= t_hi))
     throw std::invalid_argument("near_intervals: [a, b] must lie in [t_lo, t_hi]");
@@ -161,7 +163,8 @@ int symbolic_point_closer(const Vec3& p, double r, const std::array<Vec3, 2>& se
     pb[static_cast<std::size_t>(k)] = Interval(p[k]) - seg[1][k];
   }
   const Interval r2 = Interval(r) * Interval(r);
-  Bernstein<Interval> q(std::vector<Interval>{dot(pa, pa) - r2, dot(pa, pb) - r2, dot(pb, pb) - r2});
+  Bernstein<Interval> q(
+      std::vector<Interval>{dot(pa, pa) - r2, dot(pa, pb) - r2, dot(pb, pb) - r2});
   // Q is a convex quadratic in w: subdivide until the coefficients decide.
   std::vector<Bernstein<Interval>> stack{q};
   int undecided = 0;

@@ -34,8 +34,8 @@ struct ProximityResult {
 /// [t_lo, t_hi]) comes closer than r to some segment, restricted to [a, b].
 /// @pre t_lo <= a < b <= t_hi, r > 0
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
-                               double b, const std::vector<std::array<Vec3, 2>>& segments,
-                               double r, const ProximityOptions& options = {});
+                               double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
+                               const ProximityOptions& options = {});
 
 /// Is p closer than r to segment [A, B]? +1 certainly (squared distance < r^2), -1
 /// certainly not (>= r^2 up to rounding enclosed in intervals: an exact tie is -1 only

@@ -2,19 +2,30 @@
 
 namespace regionmill {
 
-const char* to_string(ToolKind k) { return k == ToolKind::Flat ? "flat" : "ball"; }
+const char* to_string(ToolKind k) {
+  return k == ToolKind::Flat ? "flat" : "ball";
+}
 
 const char* to_string(PassReason r) {
   switch (r) {
-    case PassReason::Convex: return "convex";
-    case PassReason::Concave: return "concave";
-    case PassReason::Saddle: return "saddle";
-    case PassReason::NearParabolic: return "near-parabolic";
-    case PassReason::Developable: return "developable";
-    case PassReason::Flat: return "flat";
-    case PassReason::Parabolic: return "parabolic";
-    case PassReason::Undecided: return "undecided";
-    case PassReason::Unreachable: return "unreachable";
+    case PassReason::Convex:
+      return "convex";
+    case PassReason::Concave:
+      return "concave";
+    case PassReason::Saddle:
+      return "saddle";
+    case PassReason::NearParabolic:
+      return "near-parabolic";
+    case PassReason::Developable:
+      return "developable";
+    case PassReason::Flat:
+      return "flat";
+    case PassReason::Parabolic:
+      return "parabolic";
+    case PassReason::Undecided:
+      return "undecided";
+    case PassReason::Unreachable:
+      return "unreachable";
   }
   return "undecided";
 }

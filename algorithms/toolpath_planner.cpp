@@ -20,13 +20,20 @@
 namespace regionmill {
 
 const char* to_string(MillStrategy s) {
-  return s == MillStrategy::Paper ? "paper" : s == MillStrategy::Adaptive ? "adaptive" : "ball-only";
+  return s == MillStrategy::Paper      ? "paper"
+         : s == MillStrategy::Adaptive ? "adaptive"
+                                       : "ball-only";
 }
-const char* to_string(GougeCheck g) { return g == GougeCheck::Paper ? "paper" : "strict"; }
-const char* to_string(BallAxis a) { return a == BallAxis::Normal ? "normal" : "z"; }
+const char* to_string(GougeCheck g) {
+  return g == GougeCheck::Paper ? "paper" : "strict";
+}
+const char* to_string(BallAxis a) {
+  return a == BallAxis::Normal ? "normal" : "z";
+}
 
 double ball_stepover(double rho, double h, double kappa) {
-  const double k = std::isnan(kappa) ? std::numeric_limits<double>::infinity() : std::max(0.0, kappa);
+  const double k =
+      std::isnan(kappa) ? std::numeric_limits<double>::infinity() : std::max(0.0, kappa);
   if (std::isinf(k)) return 0;
   const double r_eff = 1 / (1 / rho + k);
   if (h >= r_eff) return 2 * r_eff;
@@ -44,7 +51,9 @@ namespace {
 
 using Segments = std::vector<std::array<Vec3, 2>>;
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 using Intervals = std::vector<ParamInterval>;
 
 void push_merged(Intervals& v, double lo, double hi) {
@@ -73,7 +82,7 @@ struct SurfaceContext {
   bool flip;
   SurfaceBernstein sb;
   PointClassifier classifier;
-  std::vector<std::unique_ptr<PatchCurvature>> curvature;          // a * nv + b, lazily
+  std::vector<std::unique_ptr<PatchCurvature>> curvature;           // a * nv + b, lazily
   std::vector<std::optional<Bernstein2<Interval>>> mean_curvature;  // lazily
   static constexpr int kGrid = 32;
   std::vector<std::vector<std::optional<BoxBounds>>> cells;  // per patch, kGrid^2, lazily
@@ -121,7 +130,8 @@ class Planner {
   bool strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
                    const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
                    bool adaptive, Intervals& out) const;
-  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive, long& floor_hits) const;
+  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive,
+                                   long& floor_hits) const;
   // ---- split, trim, sample ----
   std::vector<ToolPiece> split_piece(SurfaceContext& c, char d, double iso, double lo, double hi,
                                      long& undecided) const;
@@ -132,7 +142,8 @@ class Planner {
   Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
 
   double sampled_bend_away(SurfaceContext& c, double u, double v) const;
-  BoxBounds cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0, double t1) const;
+  BoxBounds cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0,
+                        double t1) const;
 
   const Model& model_;
   MillOptions o_;
@@ -159,7 +170,8 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     // Local box, widened by a few ulps so that rounding of the map cannot shrink it.
     const double y0 = std::max(0.0, (y0a - b0) / (b1 - b0) - 1e-15);
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
-    const BoxBounds bb = d == 'u' ? cell_bounds(c, j, k, x0, x1, y0, y1) : cell_bounds(c, k, j, y0, y1, x0, x1);
+    const BoxBounds bb =
+        d == 'u' ? cell_bounds(c, j, k, x0, x1, y0, y1) : cell_bounds(c, k, j, y0, y1, x0, x1);
     const double kmax = bb.bend_away_max;
     double s = ball_stepover(rho_, h_cusp_, kmax);
     Vec3 lo, hi;
@@ -212,8 +224,10 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
           // Sample the curvature where n != 0 and double it; counted, and reported.
           const std::vector<double>& bu = c.sb.breaks('u');
           const std::vector<double>& bv = c.sb.breaks('v');
-          const double u0 = bu[static_cast<std::size_t>(a)], u1 = bu[static_cast<std::size_t>(a + 1)];
-          const double v0 = bv[static_cast<std::size_t>(b)], v1 = bv[static_cast<std::size_t>(b + 1)];
+          const double u0 = bu[static_cast<std::size_t>(a)],
+                       u1 = bu[static_cast<std::size_t>(a + 1)];
+          const double v0 = bv[static_cast<std::size_t>(b)],
+                       v1 = bv[static_cast<std::size_t>(b + 1)];
           double k = 0;
           for (int p = 0; p <= 4; ++p)
             for (int q = 0; q <= 4; ++q)
@@ -228,9 +242,10 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
       out.certainly_convex = out.certainly_convex && cell->certainly_convex;
       out.possibly_convex = out.possibly_convex || cell->possibly_convex;
       for (std::size_t q = 0; q < 3; ++q)
-        out.position[q] = first ? cell->position[q]
-                                : Interval(std::min(out.position[q].inf(), cell->position[q].inf()),
-                                           std::max(out.position[q].sup(), cell->position[q].sup()));
+        out.position[q] = first
+                              ? cell->position[q]
+                              : Interval(std::min(out.position[q].inf(), cell->position[q].inf()),
+                                         std::max(out.position[q].sup(), cell->position[q].sup()));
       first = false;
     }
   return out;
@@ -299,8 +314,9 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCur
     const Interval s2 = Interval(sigma) * Interval(sigma);
     const Bernstein<Interval> f = dist - s2 * (ww * ww);
     const auto [mn, mx] = f.coefficient_range();
-    sign = mx.sup() <= 0 ? CoefficientSign::Negative
-                         : mn.inf() > 0 ? CoefficientSign::Positive : CoefficientSign::Mixed;
+    sign = mx.sup() <= 0  ? CoefficientSign::Negative
+           : mn.inf() > 0 ? CoefficientSign::Positive
+                          : CoefficientSign::Mixed;
   }
   if (sign == CoefficientSign::Negative) return false;
   const std::vector<double>& rb = c.sb.breaks(d);
@@ -367,14 +383,16 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
     work.push_back({s.ia, im, need});
     work.push_back({im, s.ib, std::move(need)});
   }
-  std::sort(out.begin(), out.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.iso < b.iso; });
+  std::sort(out.begin(), out.end(),
+            [](const IsoPiece& a, const IsoPiece& b) { return a.iso < b.iso; });
   // A closed surface: the last boundary curve is the first one again; cut it once.
   bool same = out.size() > 2;
   const double scale = c.surface->control_box().diagonal();
   for (int k = 0; k <= 16 && same; ++k) {
     const double t = rb.front() + (rb.back() - rb.front()) * k / 16.0;
     const Vec2 a = uv(d, i0, t), b = uv(d, i1, t);
-    same = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <= 1e-12 * scale;
+    same = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <=
+           1e-12 * scale;
   }
   if (same) out.pop_back();
   return out;
@@ -384,15 +402,21 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
 
 ToolPiece piece_for(SurfaceLabel l, int mean_sign, double lo, double hi) {
   switch (l) {
-    case SurfaceLabel::Convex: return {lo, hi, ToolKind::Flat, PassReason::Convex};
-    case SurfaceLabel::Concave: return {lo, hi, ToolKind::Ball, PassReason::Concave};
-    case SurfaceLabel::Saddle: return {lo, hi, ToolKind::Ball, PassReason::Saddle};
-    case SurfaceLabel::Parabolic: return {lo, hi, ToolKind::Ball, PassReason::Parabolic};
+    case SurfaceLabel::Convex:
+      return {lo, hi, ToolKind::Flat, PassReason::Convex};
+    case SurfaceLabel::Concave:
+      return {lo, hi, ToolKind::Ball, PassReason::Concave};
+    case SurfaceLabel::Saddle:
+      return {lo, hi, ToolKind::Ball, PassReason::Saddle};
+    case SurfaceLabel::Parabolic:
+      return {lo, hi, ToolKind::Ball, PassReason::Parabolic};
     case SurfaceLabel::Developable:
       // The flat end may cut where the non-zero principal curvature bends away.
       return {lo, hi, mean_sign < 0 ? ToolKind::Flat : ToolKind::Ball, PassReason::Developable};
-    case SurfaceLabel::Flat: return {lo, hi, ToolKind::Flat, PassReason::Flat};
-    case SurfaceLabel::Degenerate: return {lo, hi, ToolKind::Ball, PassReason::Undecided};
+    case SurfaceLabel::Flat:
+      return {lo, hi, ToolKind::Flat, PassReason::Flat};
+    case SurfaceLabel::Degenerate:
+      return {lo, hi, ToolKind::Ball, PassReason::Undecided};
   }
   return {lo, hi, ToolKind::Ball, PassReason::Undecided};
 }
@@ -426,7 +450,8 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       const PointLabel pl = c.classifier.classify(q.x(), q.y());
       int ms = 0;
       if (pl.label == SurfaceLabel::Developable) {
-        const double s = (q.x() - pc.u0()) / (pc.u1() - pc.u0()), tt = (q.y() - pc.v0()) / (pc.v1() - pc.v0());
+        const double s = (q.x() - pc.u0()) / (pc.u1() - pc.u0()),
+                     tt = (q.y() - pc.v0()) / (pc.v1() - pc.v0());
         ms = c.mean_sign(pa, pb, s, tt);
       }
       return piece_for(pl.label, ms, t0, t1);
@@ -450,7 +475,8 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       // Either kappa vanishes along the whole iso curve (it lies on the parabolic set,
       // e.g. the teapot rim), or the enclosure cannot separate the roots: decide exactly.
       const Exact te = (Exact(iso) - Exact(o0)) / (Exact(o1) - Exact(o0));
-      const Bernstein<Exact> full = d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
+      const Bernstein<Exact> full =
+          d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
       const Bernstein<Exact> ke = full.restrict(Exact(la), Exact(lb));
       if (ke.coefficient_sign() == CoefficientSign::Zero) {
         add({a, b, ToolKind::Ball, PassReason::Parabolic});
@@ -462,13 +488,17 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       while (cf.size() > 1 && CGAL::sign(cf.back()) == CGAL::ZERO) {
         const int n = static_cast<int>(cf.size()) - 1;
         std::vector<Exact> g(static_cast<std::size_t>(n));
-        for (int i = 0; i < n; ++i) g[static_cast<std::size_t>(i)] = cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(n - i);
+        for (int i = 0; i < n; ++i)
+          g[static_cast<std::size_t>(i)] =
+              cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(n - i);
         cf = std::move(g);
       }
       while (cf.size() > 1 && CGAL::sign(cf.front()) == CGAL::ZERO) {
         const int n = static_cast<int>(cf.size()) - 1;
         std::vector<Exact> g(static_cast<std::size_t>(n));
-        for (int i = 1; i <= n; ++i) g[static_cast<std::size_t>(i - 1)] = cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(i);
+        for (int i = 1; i <= n; ++i)
+          g[static_cast<std::size_t>(i - 1)] =
+              cf[static_cast<std::size_t>(i)] * Exact(n) / Exact(i);
         cf = std::move(g);
       }
       std::vector<Interval> ci(cf.size());
@@ -556,7 +586,8 @@ Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, doubl
   return Vec3::UnitZ();
 }
 
-Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const {
+Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p,
+                     int surface_file) const {
   Pass pass;
   pass.surface = surface_file;
   pass.tool = p.tool;
@@ -601,8 +632,8 @@ Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, 
     const double dev_cc = (m.cc - 0.5 * (a.cc + b.cc)).norm();
     (void)cc_chord;
     const double angle = std::acos(std::clamp(a.cl.axis.dot(b.cl.axis), -1.0, 1.0));
-    const bool fine = depth >= min_depth && dev <= chordal_ && dev_cc <= chordal_ &&
-                      angle <= o_.max_axis_step;
+    const bool fine =
+        depth >= min_depth && dev <= chordal_ && dev_cc <= chordal_ && angle <= o_.max_axis_step;
     if (fine || depth >= max_depth) {
       pts.push_back(b);
       stack.pop_back();
@@ -627,21 +658,24 @@ MillResult Planner::run() {
   if (!(o_.tool_radius > 0) || !std::isfinite(o_.tool_radius))
     throw std::invalid_argument("plan_toolpath: tool radius must be > 0");
   rho_ = o_.ball_radius > 0 ? o_.ball_radius : o_.tool_radius;
-  if (!std::isfinite(rho_)) throw std::invalid_argument("plan_toolpath: ball radius must be finite");
+  if (!std::isfinite(rho_))
+    throw std::invalid_argument("plan_toolpath: ball radius must be finite");
   if (!(o_.scallop > 0) || !(o_.scallop < rho_))
     throw std::invalid_argument("plan_toolpath: scallop height must be > 0 and < the ball radius");
   if (o_.direction != 'u' && o_.direction != 'v' && o_.direction != 'a')
     throw std::invalid_argument("plan_toolpath: direction must be u, v or auto");
   if (!(o_.flat_stepover_cap > 0 && o_.flat_stepover_cap <= 1))
     throw std::invalid_argument("plan_toolpath: flat_stepover_cap must be in (0, 1]");
-  if (!(o_.min_iso_gap > 0 && o_.min_iso_gap < 0.5) || !(o_.min_subrange > 0 && o_.min_subrange < 1))
+  if (!(o_.min_iso_gap > 0 && o_.min_iso_gap < 0.5) ||
+      !(o_.min_subrange > 0 && o_.min_subrange < 1))
     throw std::invalid_argument("plan_toolpath: min_iso_gap / min_subrange out of range");
   if (!(o_.feed_flat > 0) || !(o_.feed_ball > 0))
     throw std::invalid_argument("plan_toolpath: feeds must be > 0");
   if (!index_.empty() && index_.size() != model_.surfaces.size())
     throw std::invalid_argument("plan_toolpath: one file index per surface");
   chordal_ = o_.chordal > 0 ? o_.chordal : 0.1 * o_.scallop;
-  if (!(chordal_ < o_.scallop)) throw std::invalid_argument("plan_toolpath: chordal must be < scallop");
+  if (!(chordal_ < o_.scallop))
+    throw std::invalid_argument("plan_toolpath: chordal must be < scallop");
   // The chord error along a pass lifts the tool off the surface by up to `chordal`
   // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
   h_cusp_ = o_.scallop - chordal_;
@@ -681,7 +715,8 @@ MillResult Planner::run() {
     TessellationOptions to;
     to.flip_normals = o_.flip_normals;
     std::vector<std::array<Vec3, 3>> tris = concave_saddle_triangles(tessellate(model_, to));
-    if (!tris.empty()) strict_tree_ = std::make_unique<GougeClassifier>(Segments{}, std::move(tris));
+    if (!tris.empty())
+      strict_tree_ = std::make_unique<GougeClassifier>(Segments{}, std::move(tris));
   }
 
   std::vector<Pass> flat_passes, ball_passes;
@@ -696,7 +731,8 @@ MillResult Planner::run() {
     std::vector<IsoPiece> curves;
     if (d == 'a') {
       long fu = 0, fv = 0;
-      std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu), cv = iso_curves(c, 'v', adaptive, fv);
+      std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu),
+                            cv = iso_curves(c, 'v', adaptive, fv);
       if (cv.size() < cu.size()) {
         d = 'v', curves = std::move(cv), floor_hits = fv;
       } else {
@@ -752,19 +788,21 @@ MillResult Planner::run() {
           Intervals sym;
           for (int j = c.sb.span_of(d, tp.lo); j < c.sb.spans(d); ++j) {
             const std::vector<double>& rb = c.sb.breaks(d);
-            const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+            const double g0 = rb[static_cast<std::size_t>(j)],
+                         g1 = rb[static_cast<std::size_t>(j + 1)];
             if (g0 >= tp.hi) break;
             const double a = std::max(tp.lo, g0), b = std::min(tp.hi, g1);
             if (!(b > a)) continue;
             ProximityOptions po;
             po.resolution = o_.trim_resolution;
-            const ProximityResult pr =
-                near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b, segments_, o_.tool_radius, po);
+            const ProximityResult pr = near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b,
+                                                      segments_, o_.tool_radius, po);
             res.gouge.symbolic_unresolved += pr.unresolved;
             for (const ParamInterval& x : pr.near) push_merged(sym, x.lo, x.hi);
           }
           const Intervals ab = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *tree_);
-          for (const ParamInterval& x : sym) res.gouge.symbolic.push_back({file, d, ip.iso, x.lo, x.hi});
+          for (const ParamInterval& x : sym)
+            res.gouge.symbolic.push_back({file, d, ip.iso, x.lo, x.hi});
           for (const ParamInterval& x : ab) res.gouge.aabb.push_back({file, d, ip.iso, x.lo, x.hi});
           // Cross-check: match intervals by overlap.
           std::vector<bool> used(ab.size(), false);
@@ -789,7 +827,8 @@ MillResult Planner::run() {
         }
         if (strict_tree_) {
           const Intervals st = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *strict_tree_);
-          for (const ParamInterval& x : st) res.gouge.strict.push_back({file, d, ip.iso, x.lo, x.hi});
+          for (const ParamInterval& x : st)
+            res.gouge.strict.push_back({file, d, ip.iso, x.lo, x.hi});
           Intervals all = near;
           all.insert(all.end(), st.begin(), st.end());
           std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
@@ -822,7 +861,8 @@ MillResult Planner::run() {
         Pass pass = sample(c, d, ip.iso, tp, file);
         // A collapsed iso curve (a pole, an apex) is one point: nothing to cut.
         double cc_length = 0;
-        for (std::size_t k = 1; k < pass.cc.size(); ++k) cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
+        for (std::size_t k = 1; k < pass.cc.size(); ++k)
+          cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
         if (cc_length <= 1e-12 * diag) {
           // A collapsed iso curve (a pole, an apex) is one point, but it must be cut: the
           // next curve may be a step-over away. Its label is the limit from inside the
@@ -831,14 +871,14 @@ MillResult Planner::run() {
           const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
           const double inward = ip.iso + (0.5 * (ob.front() + ob.back()) - ip.iso) * 1e-6;
           long ignored = 0;
-          const std::vector<ToolPiece> near_pole =
-              split_piece(c, d, inward, tp.lo, tp.hi, ignored);
+          const std::vector<ToolPiece> near_pole = split_piece(c, d, inward, tp.lo, tp.hi, ignored);
           ToolPiece keep = tp;
           if (near_pole.size() == 1 && o_.strategy != MillStrategy::BallOnly) {
             keep.tool = near_pole.front().tool;
             keep.reason = near_pole.front().reason;
           }
-          if (keep.tool == ToolKind::Flat && tree_ && tree_->closer_than(pass.cc.front(), o_.tool_radius))
+          if (keep.tool == ToolKind::Flat && tree_ &&
+              tree_->closer_than(pass.cc.front(), o_.tool_radius))
             keep = {tp.lo, tp.hi, ToolKind::Ball, PassReason::NearParabolic};
           Pass point = sample(c, d, ip.iso, keep, file);
           point.uv.resize(1), point.cc.resize(1), point.cl.resize(1);
@@ -921,7 +961,8 @@ MillResult Planner::run() {
   res.cross_check.agree = res.cross_check.symbolic_only == 0 && res.cross_check.aabb_only == 0 &&
                           res.cross_check.max_boundary_difference <= res.cross_check.tolerance;
   res.summary.sampled_curvature_boxes = sampled_boxes_;
-  res.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
 

@@ -87,12 +87,12 @@ struct GougeReport {
 };
 
 struct CrossCheck {
-  long matched = 0;                   ///< intervals found by both
-  long symbolic_only = 0;             ///< found only symbolically (too narrow for the samples)
-  long aabb_only = 0;                 ///< found only by the AABB path
-  double max_boundary_difference = 0; ///< in the running parameter, over matched intervals
-  double tolerance = 1e-8;            ///< the agreement asked for
-  bool agree = true;                  ///< every interval matched within tolerance
+  long matched = 0;                    ///< intervals found by both
+  long symbolic_only = 0;              ///< found only symbolically (too narrow for the samples)
+  long aabb_only = 0;                  ///< found only by the AABB path
+  double max_boundary_difference = 0;  ///< in the running parameter, over matched intervals
+  double tolerance = 1e-8;             ///< the agreement asked for
+  bool agree = true;                   ///< every interval matched within tolerance
 };
 
 struct MillSummary {
@@ -101,8 +101,8 @@ struct MillSummary {
   double ball_only_length = 0;  ///< the ball-only strategy's length at the same h
   double flat_time = 0, ball_time = 0, ball_only_time = 0;  ///< minutes
   long iso_curves = 0, ball_only_iso_curves = 0;
-  long undecided_pieces = 0;  ///< pieces whose sign could not be certified (ball end)
-  long collapsed_pieces = 0;  ///< iso-curve pieces that are one point (poles): one CL point each
+  long undecided_pieces = 0;    ///< pieces whose sign could not be certified (ball end)
+  long collapsed_pieces = 0;    ///< iso-curve pieces that are one point (poles): one CL point each
   long iso_gap_floor_hits = 0;  ///< strips that reached min_iso_gap
   /// Step-over boxes where n may vanish (collapsed edges): no interval curvature bound,
   /// the curvature was sampled (5 x 5 points, doubled) instead.

@@ -26,8 +26,8 @@ double positive(const ParsedArgs& args, const char* option, double fallback, boo
   }
   const ParsedDouble d = parse_double(*t);
   if (d.status != NumberStatus::Ok || !(d.value > 0))
-    throw UsageError(std::string(option) + " must be a positive number (model units), not '" + *t + "'",
-                     "mill");
+    throw UsageError(
+        std::string(option) + " must be a positive number (model units), not '" + *t + "'", "mill");
   return d.value;
 }
 
@@ -50,7 +50,8 @@ Vec2 pair_option(const ParsedArgs& args, const char* option, Vec2 fallback) {
   if (!t) return fallback;
   const std::size_t comma = t->find(',');
   if (comma != std::string::npos) {
-    const ParsedDouble a = parse_double(t->substr(0, comma)), b = parse_double(t->substr(comma + 1));
+    const ParsedDouble a = parse_double(t->substr(0, comma)),
+                       b = parse_double(t->substr(comma + 1));
     if (a.status == NumberStatus::Ok && b.status == NumberStatus::Ok) return Vec2(a.value, b.value);
   }
   throw UsageError(std::string(option) + " must be two numbers 'A,B', not '" + *t + "'", "mill");
@@ -78,12 +79,14 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                        {"ball-only", MillStrategy::BallOnly}});
   o.gouge_check = choice(args, "--gouge-check", GougeCheck::Paper,
                          {{"paper", GougeCheck::Paper}, {"strict", GougeCheck::Strict}});
-  o.ball_axis = choice(args, "--ball-axis", BallAxis::Normal, {{"normal", BallAxis::Normal}, {"z", BallAxis::Z}});
+  o.ball_axis = choice(args, "--ball-axis", BallAxis::Normal,
+                       {{"normal", BallAxis::Normal}, {"z", BallAxis::Z}});
   o.direction = choice(args, "--direction", 'a', {{"auto", 'a'}, {"u", 'u'}, {"v", 'v'}});
   o.feed_flat = positive(args, "--feed-flat", o.feed_flat, false);
   o.feed_ball = positive(args, "--feed-ball", o.feed_ball, false);
   o.chordal = positive(args, "--chordal", 0.1 * o.scallop, false);
-  if (!(o.chordal < o.scallop)) throw UsageError("--chordal must be smaller than --scallop", "mill");
+  if (!(o.chordal < o.scallop))
+    throw UsageError("--chordal must be smaller than --scallop", "mill");
   if (const std::string* t = args.value("--tolerance")) {
     const ParsedDouble d = parse_double(*t);
     if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
@@ -105,9 +108,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     // Machine: 3-axis G-code when every axis is +z (ball-axis z and no flat end), else the
     // A/C table-table kinematics (io/gcode_writer.h) with the pivots given here.
     GcodeOptions g;
-    const std::string machine = choice<std::string>(
-        args, "--machine", all_vertical(r.toolpath) ? "xyz" : "ac-table",
-        {{"xyz", "xyz"}, {"ac-table", "ac-table"}});
+    const std::string machine =
+        choice<std::string>(args, "--machine", all_vertical(r.toolpath) ? "xyz" : "ac-table",
+                            {{"xyz", "xyz"}, {"ac-table", "ac-table"}});
     g.kinematics = machine;
     g.ac.c_axis = pair_option(args, "--c-axis", g.ac.c_axis);
     g.ac.a_axis = pair_option(args, "--a-axis", g.ac.a_axis);
@@ -116,9 +119,10 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const Vec2 limits = pair_option(args, "--a-limits", Vec2(-180, 180));
     g.ac.a_min = limits.x(), g.ac.a_max = limits.y();
     if (machine == "xyz" && !all_vertical(r.toolpath))
-      throw UsageError("--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
-                       "--strategy ball-only, or --machine ac-table",
-                       "mill");
+      throw UsageError(
+          "--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
+          "--strategy ball-only, or --machine ac-table",
+          "mill");
     LinkOptions lo;
     lo.feed_flat = o.feed_flat;
     lo.feed_ball = o.feed_ball;
@@ -131,10 +135,11 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       ngc = write_gcode(r.toolpath, moves, g);
     } catch (const std::invalid_argument& e) {
       // The toolpath is fine; this machine cannot reach it.
-      throw UsageError(std::string("the G-code machine cannot follow the toolpath: ") + e.what(), "mill");
+      throw UsageError(std::string("the G-code machine cannot follow the toolpath: ") + e.what(),
+                       "mill");
     }
-    const std::string svg =
-        write_toolpath_svg(r.toolpath, toolpath_svg_panels(m.model), toolpath_svg_background(r.regions));
+    const std::string svg = write_toolpath_svg(r.toolpath, toolpath_svg_panels(m.model),
+                                               toolpath_svg_background(r.regions));
     const std::string report = write_toolpath_json(r, info);
     write_file_atomically((d / "toolpath.apt").string(), apt);
     write_file_atomically((d / "toolpath.ngc").string(), ngc);
@@ -144,14 +149,16 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const double total = s.total_length();
   out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";
   if (s.unreachable_passes) out << ", " << s.unreachable_passes << " unreachable (not emitted)";
-  out << "\nlength: flat " << format_double(s.flat_length) << ", ball " << format_double(s.ball_length)
-      << ", total " << format_double(total) << " " << m.model.units << "\n"
+  out << "\nlength: flat " << format_double(s.flat_length) << ", ball "
+      << format_double(s.ball_length) << ", total " << format_double(total) << " " << m.model.units
+      << "\n"
       << "ball-only length: " << format_double(s.ball_only_length) << "; ratio "
       << format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0) << "\n"
       << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
       << format_double(s.ball_only_time) << " min)\n"
       << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / " << r.gouge.aabb.size()
-      << " AABB intervals, max boundary difference " << format_double(r.cross_check.max_boundary_difference)
+      << " AABB intervals, max boundary difference "
+      << format_double(r.cross_check.max_boundary_difference)
       << (r.cross_check.agree ? " (agree)" : " (DISAGREE)") << "\n";
   if (!quiet) err << "mill: done in " << format_double(s.seconds) << " s\n";
   return 0;

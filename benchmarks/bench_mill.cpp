@@ -26,7 +26,7 @@ void BM_MillTeapot(benchmark::State& state) {
   MillOptions o;
   o.tool_radius = 0.02 * size;
   o.scallop = size * (state.range(0) == 3 ? 1e-3 : 1e-4);
-  o.strategy = state.range(1) == 0 ? MillStrategy::Adaptive
+  o.strategy = state.range(1) == 0   ? MillStrategy::Adaptive
                : state.range(1) == 1 ? MillStrategy::Paper
                                      : MillStrategy::BallOnly;
   o.flip_normals = true;
@@ -42,10 +42,11 @@ void BM_MillTeapot(benchmark::State& state) {
   // The figures go in the label: this Google Benchmark (1.7.1, Debian) mixed up several
   // user counters of one run in our tests, so they are printed as text instead.
   char label[256];
-  std::snprintf(label, sizeof label, "%s passes=%ld length=%.1f ball_only=%.1f ratio=%.3f trim_agree=%d",
-                to_string(o.strategy), s.flat_passes + s.ball_passes, s.total_length(),
-                s.ball_only_length, s.ball_only_length > 0 ? s.total_length() / s.ball_only_length : 0.0,
-                last.cross_check.agree ? 1 : 0);
+  std::snprintf(
+      label, sizeof label, "%s passes=%ld length=%.1f ball_only=%.1f ratio=%.3f trim_agree=%d",
+      to_string(o.strategy), s.flat_passes + s.ball_passes, s.total_length(), s.ball_only_length,
+      s.ball_only_length > 0 ? s.total_length() / s.ball_only_length : 0.0,
+      last.cross_check.agree ? 1 : 0);
   state.SetLabel(label);
 }
 BENCHMARK(BM_MillTeapot)

@@ -7,8 +7,12 @@ namespace {
 
 using ordered = nlohmann::ordered_json;
 
-ordered vec(const Vec2& v) { return ordered::array({v.x(), v.y()}); }
-ordered vec(const Vec3& v) { return ordered::array({v.x(), v.y(), v.z()}); }
+ordered vec(const Vec2& v) {
+  return ordered::array({v.x(), v.y()});
+}
+ordered vec(const Vec3& v) {
+  return ordered::array({v.x(), v.y(), v.z()});
+}
 
 ordered pass_json(const Pass& p, bool with_cl) {
   ordered j;
@@ -24,7 +28,8 @@ ordered pass_json(const Pass& p, bool with_cl) {
     cc.push_back(vec(p.cc[k]));
     if (with_cl) {
       const ClPoint& c = p.cl[k];
-      cl.push_back(ordered::array({c.tip.x(), c.tip.y(), c.tip.z(), c.axis.x(), c.axis.y(), c.axis.z()}));
+      cl.push_back(
+          ordered::array({c.tip.x(), c.tip.y(), c.tip.z(), c.axis.x(), c.axis.y(), c.axis.z()}));
     }
   }
   j["uv"] = std::move(uv);
@@ -59,23 +64,26 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
   j["flip_normals"] = o.flip_normals;
   j["faces"] = info.faces;
   j["tools"] = ordered{
-      {"flat", {{"type", "flat"}, {"radius", r.toolpath.flat.radius}, {"number", r.toolpath.flat.number}}},
-      {"ball", {{"type", "ball"}, {"radius", r.toolpath.ball.radius}, {"number", r.toolpath.ball.number}}}};
+      {"flat",
+       {{"type", "flat"}, {"radius", r.toolpath.flat.radius}, {"number", r.toolpath.flat.number}}},
+      {"ball",
+       {{"type", "ball"}, {"radius", r.toolpath.ball.radius}, {"number", r.toolpath.ball.number}}}};
   ordered dirs = ordered::array();
   for (char d : r.directions) dirs.push_back(std::string(1, d));
-  j["parameters"] = ordered{{"scallop", o.scallop},
-                            {"strategy", to_string(o.strategy)},
-                            {"gouge_check", to_string(o.gouge_check)},
-                            {"ball_axis", to_string(o.ball_axis)},
-                            {"direction", o.direction == 'a' ? "auto" : std::string(1, o.direction)},
-                            {"directions", std::move(dirs)},
-                            {"chordal", r.chordal},
-                            {"region_tolerance", o.region_tolerance},
-                            {"flat_stepover_cap", o.flat_stepover_cap},
-                            {"feed_flat", o.feed_flat},
-                            {"feed_ball", o.feed_ball},
-                            {"safe_sphere",
-                             {{"centre", vec(r.toolpath.safe_centre)}, {"radius", r.toolpath.safe_radius}}}};
+  j["parameters"] =
+      ordered{{"scallop", o.scallop},
+              {"strategy", to_string(o.strategy)},
+              {"gouge_check", to_string(o.gouge_check)},
+              {"ball_axis", to_string(o.ball_axis)},
+              {"direction", o.direction == 'a' ? "auto" : std::string(1, o.direction)},
+              {"directions", std::move(dirs)},
+              {"chordal", r.chordal},
+              {"region_tolerance", o.region_tolerance},
+              {"flat_stepover_cap", o.flat_stepover_cap},
+              {"feed_flat", o.feed_flat},
+              {"feed_ball", o.feed_ball},
+              {"safe_sphere",
+               {{"centre", vec(r.toolpath.safe_centre)}, {"radius", r.toolpath.safe_radius}}}};
   ordered passes = ordered::array();
   for (const Pass& p : r.toolpath.passes) passes.push_back(pass_json(p, true));
   j["passes"] = std::move(passes);
@@ -85,13 +93,18 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
   const double total = s.total_length();
   const double time = s.flat_time + s.ball_time;
   j["summary"] = ordered{
-      {"passes", {{"flat", s.flat_passes}, {"ball", s.ball_passes}, {"unreachable", s.unreachable_passes}}},
+      {"passes",
+       {{"flat", s.flat_passes}, {"ball", s.ball_passes}, {"unreachable", s.unreachable_passes}}},
       {"iso_curves", s.iso_curves},
       {"ball_only_iso_curves", s.ball_only_iso_curves},
       {"length", {{"flat", s.flat_length}, {"ball", s.ball_length}, {"total", total}}},
       {"ball_only_length", s.ball_only_length},
       {"ratio_to_ball_only", s.ball_only_length > 0 ? total / s.ball_only_length : 0.0},
-      {"time", {{"flat", s.flat_time}, {"ball", s.ball_time}, {"total", time}, {"ball_only", s.ball_only_time}}},
+      {"time",
+       {{"flat", s.flat_time},
+        {"ball", s.ball_time},
+        {"total", time},
+        {"ball_only", s.ball_only_time}}},
       {"undecided_pieces", s.undecided_pieces},
       {"collapsed_pieces", s.collapsed_pieces},
       {"iso_gap_floor_hits", s.iso_gap_floor_hits},
@@ -105,22 +118,17 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
         {"trimming", s.seconds_trimming},
         {"sampling", s.seconds_sampling}}}};
   const GougeReport& g = r.gouge;
-  j["gouge"] = ordered{{"check", to_string(o.gouge_check)},
-                       {"tool_radius", r.toolpath.flat.radius},
-                       {"parabolic_segments", g.segments},
-                       {"flat_pieces_checked", g.flat_pieces_checked},
-                       {"length_moved_to_ball", g.length_moved},
-                       {"symbolic_unresolved", g.symbolic_unresolved},
-                       {"symbolic", intervals(g.symbolic)},
-                       {"aabb", intervals(g.aabb)},
-                       {"strict", intervals(g.strict)}};
+  j["gouge"] = ordered{
+      {"check", to_string(o.gouge_check)},      {"tool_radius", r.toolpath.flat.radius},
+      {"parabolic_segments", g.segments},       {"flat_pieces_checked", g.flat_pieces_checked},
+      {"length_moved_to_ball", g.length_moved}, {"symbolic_unresolved", g.symbolic_unresolved},
+      {"symbolic", intervals(g.symbolic)},      {"aabb", intervals(g.aabb)},
+      {"strict", intervals(g.strict)}};
   const CrossCheck& c = r.cross_check;
-  j["cross_check"] = ordered{{"matched", c.matched},
-                             {"symbolic_only", c.symbolic_only},
-                             {"aabb_only", c.aabb_only},
-                             {"max_boundary_difference", c.max_boundary_difference},
-                             {"tolerance", c.tolerance},
-                             {"agree", c.agree}};
+  j["cross_check"] =
+      ordered{{"matched", c.matched},     {"symbolic_only", c.symbolic_only},
+              {"aabb_only", c.aabb_only}, {"max_boundary_difference", c.max_boundary_difference},
+              {"tolerance", c.tolerance}, {"agree", c.agree}};
   return j.dump(1) + "\n";
 }
 

@@ -28,7 +28,8 @@ std::vector<Vec3> probes(const Model& m, int per_surface, unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("Gouge cross-check: torus, disagreements only inside the Hausdorff band", "[mesh][gouge]") {
+TEST_CASE("Gouge cross-check: torus, disagreements only inside the Hausdorff band",
+          "[mesh][gouge]") {
   Model m;
   m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
   TessellationOptions to;
@@ -53,7 +54,8 @@ TEST_CASE("Gouge cross-check: torus, disagreements only inside the Hausdorff ban
   }
 }
 
-TEST_CASE("Gouge cross-check: teapot, disagreements only inside the Hausdorff band", "[mesh][gouge]") {
+TEST_CASE("Gouge cross-check: teapot, disagreements only inside the Hausdorff band",
+          "[mesh][gouge]") {
   Model m = read_model(std::string(REGIONMILL_SOURCE_DIR) + "/data/teapot.bpt");
   for (ModelSurface& s : m.surfaces) s.flip_normal = true;
   const TaggedMesh tm = tessellate(m);

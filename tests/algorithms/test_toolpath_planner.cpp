@@ -36,7 +36,8 @@ double to_parabolic_circles(const Vec3& p, double R, double r) {
 
 }  // namespace
 
-TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end capped", "[toolpath]") {
+TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end capped",
+          "[toolpath]") {
   const double rho = 2, h = 0.01;
   // On a plane the scallop of a ball is rho - sqrt(rho^2 - s^2/4): invert it.
   const double s = ball_stepover(rho, h, 0);
@@ -49,10 +50,12 @@ TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end ca
   CHECK(flat_stepover(0.1, h, 0.5, 0.9) == Approx(0.18));
   CHECK(flat_stepover(1, h, 0, 0.9) == Approx(1.8));
   // The flat end's step-over is wider than the ball's on every convex point.
-  for (double k : {0.01, 0.1, 1.0, 10.0}) CHECK(flat_stepover(5, 1e-3, k, 0.9) > ball_stepover(5, 1e-3, k));
+  for (double k : {0.01, 0.1, 1.0, 10.0})
+    CHECK(flat_stepover(5, 1e-3, k, 0.9) > ball_stepover(5, 1e-3, k));
 }
 
-TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic interval", "[toolpath]") {
+TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic interval",
+          "[toolpath]") {
   // The plane's iso curve v = 1/2 is the line y = 1/2 (x = u); a segment parallel to it
   // at height d above gives near = [a - sqrt(r^2 - d^2), b + sqrt(r^2 - d^2)] clipped.
   const NurbsSurface plane = analytic::plane();
@@ -76,7 +79,8 @@ TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic 
   CHECK(near_intervals(c, 0, 1, 0, 1, {far}, r).near.empty());
 }
 
-TEST_CASE("Symbolic point query agrees with the exact squared distance on random points", "[toolpath]") {
+TEST_CASE("Symbolic point query agrees with the exact squared distance on random points",
+          "[toolpath]") {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> k(-64, 64);
   const std::array<Vec3, 2> seg{Vec3(0, 0, 0), Vec3(1, 0, 0)};
@@ -95,7 +99,8 @@ TEST_CASE("Symbolic point query agrees with the exact squared distance on random
   CHECK(decided > 1900);
 }
 
-TEST_CASE("Torus: flat end only on the convex side, at least r from the parabolic circles", "[toolpath]") {
+TEST_CASE("Torus: flat end only on the convex side, at least r from the parabolic circles",
+          "[toolpath]") {
   const double R = 2, rr = 1, r = 0.3, h = 0.01;
   const Model m = model_of(analytic::torus(R, rr), "torus");
   const MillResult res = plan_toolpath(m, options(r, h));
@@ -133,7 +138,8 @@ TEST_CASE("Torus: flat end only on the convex side, at least r from the paraboli
   CHECK(res.cross_check.agree);
 }
 
-TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times follow", "[toolpath]") {
+TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times follow",
+          "[toolpath]") {
   const Model m = model_of(analytic::torus(2, 1), "torus");
   MillOptions o = options(0.3, 0.01, MillStrategy::Paper);
   o.direction = 'u';
@@ -158,13 +164,15 @@ TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times 
 }
 
 TEST_CASE("Sphere: all flat; saddle z = x^2 - y^2: all ball", "[toolpath]") {
-  const MillResult sphere = plan_toolpath(model_of(analytic::sphere_octant(5), "sphere"), options(0.5, 0.01));
+  const MillResult sphere =
+      plan_toolpath(model_of(analytic::sphere_octant(5), "sphere"), options(0.5, 0.01));
   CHECK(sphere.summary.ball_passes == 0);
   CHECK(sphere.summary.flat_passes > 0);
   for (const Pass& p : sphere.toolpath.passes)
     for (std::size_t k = 0; k < p.cc.size(); ++k)
       if (p.cc[k].norm() > 0) CHECK((p.cl[k].axis - p.cc[k] / 5).norm() < 1e-9);
-  const MillResult saddle = plan_toolpath(model_of(analytic::saddle(), "saddle"), options(0.2, 0.005));
+  const MillResult saddle =
+      plan_toolpath(model_of(analytic::saddle(), "saddle"), options(0.2, 0.005));
   CHECK(saddle.summary.flat_passes == 0);
   CHECK(saddle.summary.ball_passes > 0);
   for (const Pass& p : saddle.toolpath.passes) CHECK(p.reason == PassReason::Saddle);

@@ -38,9 +38,11 @@ std::string monge_json() {
   return j.dump(1);
 }
 
-nlohmann::json mill(const std::string& surface, const std::string& dir, const std::string& strategy) {
-  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
-                               strategy, "--feed-flat", "2000", "--feed-ball", "1000", "--out", dir, "--quiet"});
+nlohmann::json mill(const std::string& surface, const std::string& dir,
+                    const std::string& strategy) {
+  const CliResult r =
+      run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
+               strategy, "--feed-flat", "2000", "--feed-ball", "1000", "--out", dir, "--quiet"});
   INFO(r.err);
   REQUIRE(r.status == 0);
   for (const char* f : {"report.json", "toolpath.apt", "toolpath.ngc", "toolpath.svg"})
@@ -56,8 +58,8 @@ TEST_CASE("cli: mill + verify on a convex/saddle Monge patch; adaptive < paper =
   const nlohmann::json paper = mill(surface, scratch().file("mill-paper"), "paper");
   const nlohmann::json adaptive = mill(surface, scratch().file("mill-adaptive"), "adaptive");
   const nlohmann::json ball = mill(surface, scratch().file("mill-ball"), "ball-only");
-  const double lp = paper["summary"]["length"]["total"], la = adaptive["summary"]["length"]["total"],
-               lb = ball["summary"]["length"]["total"];
+  const double lp = paper["summary"]["length"]["total"],
+               la = adaptive["summary"]["length"]["total"], lb = ball["summary"]["length"]["total"];
   // The same curves; the splits at kappa roots and trims add CL vertices (chords ~ arcs).
   CHECK(lp == Approx(lb).epsilon(1e-5));
   CHECK(la < lp);
@@ -75,7 +77,8 @@ TEST_CASE("cli: mill + verify on a convex/saddle Monge patch; adaptive < paper =
   }
   CHECK(flat > 100);
   for (const char* s : {"mill-paper", "mill-adaptive"}) {
-    const CliResult v = run_cli({"verify", surface, "--toolpath", scratch().file(s) + "/report.json", "--quiet"});
+    const CliResult v =
+        run_cli({"verify", surface, "--toolpath", scratch().file(s) + "/report.json", "--quiet"});
     INFO(v.out << v.err);
     CHECK(v.status == 0);
   }
@@ -108,8 +111,9 @@ TEST_CASE("cli: mill's G-code runs through LinuxCNC rs274", "[apps][mill][rs274]
 TEST_CASE("cli: mill --ball-axis z writes 3-axis G-code and vertical axes", "[apps][mill]") {
   const std::string surface = scratch().write("monge-z.json", monge_json());
   const std::string dir = scratch().file("mill-z");
-  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
-                               "ball-only", "--ball-axis", "z", "--out", dir, "--quiet"});
+  const CliResult r =
+      run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002", "--strategy",
+               "ball-only", "--ball-axis", "z", "--out", dir, "--quiet"});
   INFO(r.err);
   REQUIRE(r.status == 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
