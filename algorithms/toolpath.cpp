@@ -26,6 +26,10 @@ const char* to_string(PassReason r) {
       return "undecided";
     case PassReason::Unreachable:
       return "unreachable";
+    case PassReason::Interference:
+      return "interference";
+    case PassReason::Inaccessible:
+      return "inaccessible";
   }
   return "undecided";
 }

@@ -33,9 +33,11 @@ enum class PassReason {
   Parabolic,      ///< on the parabolic set itself (K == 0 along the iso curve): ball
   Undecided,      ///< the sign could not be certified: ball end (never guessed flat)
   Unreachable,    ///< --ball-axis z and the normal points down: reported, not emitted
+  Interference,   ///< the flat end would meet the model elsewhere (tool_interference.h): ball
+  Inaccessible,   ///< no ball-end axis is clear of the model: reported, not emitted
 };
 /// "convex", "concave", "saddle", "near-parabolic", "developable", "flat", "parabolic",
-/// "undecided", "unreachable".
+/// "undecided", "unreachable", "interference", "inaccessible".
 const char* to_string(PassReason r);
 
 /// A cutter location: the tool tip (flat end: centre of the end disk; ball end: the

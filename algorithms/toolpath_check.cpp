@@ -663,6 +663,13 @@ struct ScallopAccumulator {
   double max = -1, sum = 0;
   SurfaceSpot max_at, uncovered_at;
   std::vector<double> values;
+  struct Failing {
+    SurfaceSpot at;
+    Vec3 n;
+    double scallop;  ///< +inf when uncovered
+    bool boundary;
+  };
+  std::vector<Failing> failing;
 };
 
 }  // namespace
@@ -798,15 +805,13 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
       ++a.samples;
       a.boundary += boundary;
       const double s = grid.entry(der.s, n, tmax);
-      if (!std::isfinite(s)) {
-        if (a.uncovered == 0) a.uncovered_at = {row.surface, u, v, der.s};
-        ++a.uncovered;
-        a.uncovered_boundary += boundary;
+      if (!std::isfinite(s) || s > h) {
+        // Decided after the gouge mesh exists: uncovered / over the limit, or exempt.
+        a.failing.push_back({{row.surface, u, v, der.s}, n, s, boundary});
         continue;
       }
       a.values.push_back(s);
       a.sum += s;
-      a.over += s > h;
       if (s > a.max) {
         a.max = s;
         a.max_at = {row.surface, u, v, der.s};
@@ -814,34 +819,25 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
     }
   });
   std::vector<double> values;
+  std::vector<ScallopAccumulator::Failing> failing;
   double sum = 0, best = -1;
   for (ScallopAccumulator& a : acc) {
     res.samples += a.samples;
     res.boundary_samples += a.boundary;
     res.skipped_trimmed += a.trimmed;
     res.skipped_degenerate += a.degenerate;
-    res.over_limit += a.over;
-    if (a.uncovered > 0 && res.uncovered == 0) res.first_uncovered_at = a.uncovered_at;
-    res.uncovered += a.uncovered;
-    res.uncovered_boundary += a.uncovered_boundary;
     sum += a.sum;
     if (a.max > best) {
       best = a.max;
       res.max_scallop_at = a.max_at;
     }
     values.insert(values.end(), a.values.begin(), a.values.end());
+    failing.insert(failing.end(), a.failing.begin(), a.failing.end());
   }
-  res.max_scallop = std::max(best, 0.0);
-  res.uncovered_fraction =
-      res.samples > 0 ? static_cast<double>(res.uncovered) / static_cast<double>(res.samples) : 0.0;
-  if (!values.empty()) {
-    res.mean_scallop = sum / static_cast<double>(values.size());
-    const std::size_t k =
-        static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(values.size() - 1)));
-    std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-    res.p99_scallop = values[k];
-  }
-
+  // Rows ran in parallel: sort the failing samples for a reproducible "first uncovered".
+  std::sort(failing.begin(), failing.end(), [](const auto& x, const auto& y) {
+    return std::tie(x.at.surface, x.at.u, x.at.v) < std::tie(y.at.surface, y.at.u, y.at.v);
+  });
   auto lap = [t0 = std::chrono::steady_clock::now()]() mutable {
     const auto t1 = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(t1 - t0).count();
@@ -914,58 +910,156 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
   res.mesh_triangles = static_cast<long>(triangles.size());
 
   // ---- gouge per tool position ----
+  TriangleTree tree(triangles.begin(), triangles.end());
+  if (!triangles.empty()) tree.build();
+  res.seconds_mesh = lap();
+  // The deepest point of a tool solid above `thr` (-1 when none), holder up to `reach`.
+  auto solid_depth = [&](const ToolPosition& p, double reach_max, double thr,
+                         std::size_t* deepest) {
+    GougeTraversal tr;
+    tr.triangles = &triangles;
+    tr.tool = &p;
+    tr.start = p.flat ? p.tip : Vec3(p.tip + p.radius * p.axis);
+    const Vec3 lo = box_lo.array() - p.radius, hi = box_hi.array() + p.radius;
+    double reach = std::min(reach_max, exit_distance(tr.start, p.axis, lo, hi));
+    // A finite ball-end tool: the points within radius of the axis segment, the
+    // segment ending one radius below the top so that the rounded end stays inside.
+    if (o.tool_length > 0)
+      reach = std::min(reach, std::max(0.0, o.tool_length - (p.flat ? 0.0 : 2 * p.radius)));
+    tr.end = tr.start + reach * p.axis;
+    tr.thr = thr;
+    tr.resolution = 1e-6 * res.gouge_tolerance;
+    const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
+    if (p.flat) tr.flat = &fd;
+    tree.traversal(0, tr);
+    if (deepest) *deepest = tr.best_triangle;
+    return tr.best;
+  };
   if (!triangles.empty() && !positions.empty()) {
-    TriangleTree tree(triangles.begin(), triangles.end());
-    tree.build();
-    res.seconds_mesh = lap();
-    struct GougeAccumulator {
-      double max = -1;
-      ToolSpot at;
-      long count = 0;
-    };
-    std::vector<GougeAccumulator> gacc(threads);
+    // Per position, the deepest point above the tolerance (so that every pass's
+    // figures are exact, not just the overall maximum).
+    std::vector<double> depth(positions.size(), -1);
+    std::vector<std::size_t> deepest(positions.size(), 0);
     const double tol = res.gouge_tolerance;
-    parallel_for(positions.size(), threads, [&](unsigned t, std::size_t k) {
-      GougeAccumulator& g = gacc[t];
-      const ToolPosition& p = positions[k];
-      GougeTraversal tr;
-      tr.triangles = &triangles;
-      tr.tool = &p;
-      tr.start = p.flat ? p.tip : Vec3(p.tip + p.radius * p.axis);
-      const Vec3 lo = box_lo.array() - p.radius, hi = box_hi.array() + p.radius;
-      double reach = exit_distance(tr.start, p.axis, lo, hi);
-      // A finite ball-end tool: the points within radius of the axis segment, the
-      // segment ending one radius below the top so that the rounded end stays inside.
-      if (o.tool_length > 0)
-        reach = std::min(reach, std::max(0.0, o.tool_length - (p.flat ? 0.0 : 2 * p.radius)));
-      tr.end = tr.start + reach * p.axis;
-      // Only depths that could change the answer: above the tolerance (a count) or
-      // above this thread's deepest so far (the maximum).
-      tr.thr = std::max(0.0, std::min(tol, g.max));
-      tr.resolution = 1e-6 * tol;
-      const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
-      if (p.flat) tr.flat = &fd;
-      tree.traversal(0, tr);
-      if (tr.best <= tr.thr) return;
-      if (tr.best > tol) ++g.count;
-      if (tr.best > g.max) {
-        g.max = tr.best;
-        const Triangle3& tri = triangles[tr.best_triangle];
-        const Point3 c = CGAL::centroid(tri);
-        g.at = {p.pass, p.point, p.fraction, triangle_surface[tr.best_triangle],
-                Vec3(c.x(), c.y(), c.z())};
-      }
+    parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
+      std::size_t tri = 0;
+      const double dk = solid_depth(positions[k], kInf, tol, &tri);
+      if (dk <= tol) return;
+      depth[k] = dk;
+      deepest[k] = tri;
     });
     double gmax = -1;
-    for (const GougeAccumulator& g : gacc) {
-      res.gouging_positions += g.count;
-      if (g.max > gmax) {
-        gmax = g.max;
-        res.max_gouge_at = g.at;
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      if (depth[k] <= tol) continue;
+      const ToolPosition& p = positions[k];
+      const Triangle3& tri = triangles[deepest[k]];
+      const Point3 c = CGAL::centroid(tri);
+      const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[deepest[k]],
+                        Vec3(c.x(), c.y(), c.z())};
+      ++res.gouging_positions;
+      if (res.gouging_passes.empty() || res.gouging_passes.back().pass != p.pass) {
+        PassGouge g;
+        g.pass = p.pass;
+        g.surface = tp.passes[static_cast<std::size_t>(p.pass)].surface;
+        g.tool = p.flat ? ToolKind::Flat : ToolKind::Ball;
+        res.gouging_passes.push_back(g);
+      }
+      PassGouge& g = res.gouging_passes.back();
+      ++g.positions;
+      if (depth[k] > g.max_depth) {
+        g.max_depth = depth[k];
+        g.max_at = at;
+      }
+      if (depth[k] > gmax) {
+        gmax = depth[k];
+        res.max_gouge_at = at;
       }
     }
     res.max_gouge = std::max(gmax, 0.0);
-    res.seconds_gouge = lap();
+  }
+  res.seconds_gouge = lap();
+
+  // ---- accessibility of the failing samples ----
+  // A sample x (normal n) is inaccessible when every tool position touching it gouges:
+  // the ball of radius rho tangent at x (centre x + rho n) alone, or with its holder
+  // along every axis of the cone; without a ball end, the flat end along n.
+  std::vector<char> exempt(failing.size(), 0);
+  if (o.exempt_inaccessible && !triangles.empty() && !failing.empty()) {
+    const double tol = res.gouge_tolerance;
+    std::vector<Vec3> axes_local;  // (tilt, azimuth) in the frame (e1, e2, n)
+    axes_local.push_back(Vec3::UnitZ());
+    const double step = tp.max_tilt / std::max(1, o.access_tilt_steps);
+    for (int k = 1; step > 0 && k <= o.access_tilt_steps; ++k)
+      for (int j = 0; j < o.access_azimuths; ++j) {
+        const double th = k * step, ph = 2 * M_PI * j / o.access_azimuths;
+        axes_local.push_back(
+            Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+      }
+    parallel_for(failing.size(), threads, [&](unsigned, std::size_t k) {
+      const ScallopAccumulator::Failing& f = failing[k];
+      ToolPosition p;
+      p.flat = !tp.has_ball;
+      p.radius = tp.has_ball ? tp.ball.radius : tp.flat.radius;
+      if (p.flat) {
+        p.tip = f.at.point, p.axis = f.n, p.c1 = p.tip;
+        exempt[k] = solid_depth(p, kInf, tol, nullptr) > tol;
+        return;
+      }
+      const Vec3 c = f.at.point + p.radius * f.n;
+      p.c1 = c;
+      p.axis = f.n;
+      p.tip = c - p.radius * f.n;
+      if (solid_depth(p, 0.0, tol, nullptr) > tol) {  // the ball alone
+        exempt[k] = 1;
+        return;
+      }
+      // The tool-axis model of the planner (tool_interference.h): the normal and a cone
+      // grid with azimuth 0 towards +z.
+      Vec3 e1 = Vec3::UnitZ() - Vec3::UnitZ().dot(f.n) * f.n;
+      if (e1.norm() < 1e-6) e1 = f.n.unitOrthogonal();
+      e1.normalize();
+      const Vec3 e2 = f.n.cross(e1);
+      for (const Vec3& l : axes_local) {
+        p.axis = l.x() * e1 + l.y() * e2 + l.z() * f.n;
+        p.tip = c - p.radius * p.axis;
+        if (solid_depth(p, kInf, tol, nullptr) <= tol) return;  // a clear position
+      }
+      exempt[k] = 1;
+    });
+    res.failing_checked = static_cast<long>(failing.size());
+  }
+  for (std::size_t k = 0; k < failing.size(); ++k) {
+    const ScallopAccumulator::Failing& f = failing[k];
+    if (exempt[k]) {
+      ++res.inaccessible;
+      if (std::isfinite(f.scallop))
+        res.inaccessible_max_scallop = std::max(res.inaccessible_max_scallop, f.scallop);
+      continue;
+    }
+    if (res.failures.size() < o.max_failures_listed) res.failures.push_back({f.at, f.scallop});
+    if (!std::isfinite(f.scallop)) {
+      if (res.uncovered == 0) res.first_uncovered_at = f.at;
+      ++res.uncovered;
+      res.uncovered_boundary += f.boundary;
+      continue;
+    }
+    ++res.over_limit;
+    values.push_back(f.scallop);
+    sum += f.scallop;
+    if (f.scallop > best) {
+      best = f.scallop;
+      res.max_scallop_at = f.at;
+    }
+  }
+  res.max_scallop = std::max(best, 0.0);
+  res.uncovered_fraction =
+      res.samples > 0 ? static_cast<double>(res.uncovered) / static_cast<double>(res.samples) : 0.0;
+  if (!values.empty()) {
+    res.mean_scallop = sum / static_cast<double>(values.size());
+    const std::size_t k =
+        static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(values.size() - 1)));
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+    res.p99_scallop = values[k];
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return res;

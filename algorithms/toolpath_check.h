@@ -70,6 +70,11 @@ struct ToolpathDescription {
   /// Indices (into Model::surfaces) of the milled surfaces; empty means all.
   std::vector<int> faces;
   std::vector<CheckPass> passes;
+  /// The planner's tool model for its interference check (report parameters): the tool
+  /// solid's length above the tip (0: unbounded) and the largest ball-axis tilt off the
+  /// normal, radians (0: the normal only). They define which samples are accessible.
+  double tool_length = 0;
+  double max_tilt = 0;
 };
 
 struct ToolpathCheckOptions {
@@ -105,6 +110,17 @@ struct ToolpathCheckOptions {
   bool gouge_all_faces = true;
   /// Reverse every normal once more (the CLI's --flip-normals).
   bool flip_normals = false;
+  /// Accessibility of the samples that fail (uncovered, or scallop > h): such a sample is
+  /// exempt (counted as inaccessible, not as a failure) when every tool position
+  /// touching it would itself be a gouge: the ball of the toolpath's ball end tangent
+  /// at the sample, with its holder along every axis of a cone around the normal (tilts
+  /// up to ToolpathDescription::max_tilt in access_tilt_steps steps, access_azimuths
+  /// azimuths), penetrates the mesh deeper than the gouge tolerance; without a ball end,
+  /// the flat end along the normal. false: no exemption.
+  bool exempt_inaccessible = true;
+  int access_tilt_steps = 6;  ///< tilts k * max_tilt / access_tilt_steps, k = 1 ..
+  int access_azimuths = 16;
+  std::size_t max_failures_listed = 1000;
   /// Largest uncovered fraction that still passes; default 0.
   double max_uncovered_fraction = 0;
   /// Worker threads; 0 means std::thread::hardware_concurrency().
@@ -127,6 +143,17 @@ struct ToolSpot {
   Vec3 point_xyz = Vec3::Zero();
 };
 
+/// The gouges of one pass: how many of its tool positions go deeper than the tolerance,
+/// the deepest, and which surface that deepest one cuts.
+struct PassGouge {
+  int pass = -1;
+  int surface = -1;  ///< the surface the pass mills
+  ToolKind tool = ToolKind::Ball;
+  long positions = 0;  ///< positions deeper than the tolerance
+  double max_depth = 0;
+  ToolSpot max_at;  ///< max_at.surface: the surface of the gouged triangle
+};
+
 struct ToolpathCheckResult {
   // What was used.
   double scallop_limit = 0;    ///< h
@@ -147,7 +174,15 @@ struct ToolpathCheckResult {
   double max_scallop = 0;  ///< over covered samples
   double p99_scallop = 0;
   double mean_scallop = 0;
-  long over_limit = 0;  ///< covered samples with scallop > h
+  long over_limit = 0;  ///< covered samples with scallop > h (not exempt)
+  /// Failing samples (uncovered or scallop > h) that no tool position can touch without
+  /// a gouge (ToolpathCheckOptions::exempt_inaccessible): reported, not failures.
+  long inaccessible = 0;
+  long failing_checked = 0;  ///< failing samples tested for accessibility
+  /// The failures (uncovered: scallop +inf, or scallop > h), not exempt, in (surface, u, v)
+  /// order; at most ToolpathCheckOptions::max_failures_listed of them.
+  std::vector<std::pair<SurfaceSpot, double>> failures;
+  double inaccessible_max_scallop = 0;  ///< largest scallop among the exempt covered ones
   SurfaceSpot max_scallop_at;
   SurfaceSpot first_uncovered_at;  ///< surface -1 when none
 
@@ -158,6 +193,7 @@ struct ToolpathCheckResult {
   long gouging_positions = 0;  ///< positions deeper than gouge_tolerance
   double max_gouge = 0;
   ToolSpot max_gouge_at;
+  std::vector<PassGouge> gouging_passes;  ///< passes with a gouge, in pass order
 
   double seconds = 0;                                               ///< in all
   double seconds_scallop = 0, seconds_mesh = 0, seconds_gouge = 0;  ///< the phases

@@ -941,6 +941,58 @@ MillResult Planner::run() {
       for (Pass& p : ball_here) ball_passes.push_back(std::move(p));
     }
   }
+  for (const Pass& p : flat_passes) res.summary.planned_flat_length += p.length();
+  for (const Pass& p : ball_passes) res.summary.planned_ball_length += p.length();
+  if (o_.interference) {
+    // Global interference: flat positions that meet the model go to the ball end, ball
+    // axes tilt, positions with no clear axis are reported and not emitted.
+    InterferenceOptions io;
+    io.tolerance = o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
+    io.tool_length = o_.tool_length;
+    io.max_tilt = o_.max_tilt;
+    const auto t_check = Clock::now();
+    const InterferenceChecker checker(model_, io);
+    // Surface points for positions moved across their iso curve (file index -> model).
+    std::map<int, std::size_t> model_of;
+    for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
+      model_of[static_cast<int>(index_.empty() ? si : index_[si])] = si;
+    const SurfacePointFn evaluate =
+        [&](int file, const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
+      const auto it = model_of.find(file);
+      if (it == model_of.end()) return std::nullopt;
+      const ModelSurface& ms = model_.surfaces[it->second];
+      if (!ms.surface.contains(q.x(), q.y())) return std::nullopt;
+      if (!ms.trims.empty() && !inside_trims(ms, q)) return std::nullopt;
+      const SurfaceDerivatives der = ms.surface.derivatives(q.x(), q.y());
+      const Vec3 n = der.normal();
+      const double l = n.norm();
+      if (!(l > 0) || !std::isfinite(l)) return std::nullopt;
+      const bool flip = ms.flip_normal != o_.flip_normals;
+      return std::make_pair(der.s, Vec3((flip ? -n : n) / l));
+    };
+    // Flat and ball passes together: a pass's neighbours may belong to either group.
+    const std::size_t nflat = flat_passes.size();
+    std::vector<Pass> all = std::move(flat_passes);
+    for (Pass& p : ball_passes) all.push_back(std::move(p));
+    flat_passes.clear(), ball_passes.clear();
+    (void)nflat;
+    InterferenceResult ir =
+        resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate);
+    std::vector<Pass> converted;
+    for (Pass& p : ir.passes) {
+      if (p.tool == ToolKind::Flat)
+        flat_passes.push_back(std::move(p));
+      else if (p.reason == PassReason::Interference)
+        converted.push_back(std::move(p));
+      else
+        ball_passes.push_back(std::move(p));
+    }
+    for (Pass& p : converted) ball_passes.push_back(std::move(p));
+    for (Pass& p : ir.inaccessible) res.unreachable.push_back(std::move(p));
+    res.interference = ir.report;
+    res.interference.tool_length = o_.tool_length;
+    res.interference.seconds = since(t_check);
+  }
   for (const Pass& p : flat_passes) {
     res.summary.flat_length += p.length();
     ++res.summary.flat_passes;

@@ -9,6 +9,7 @@
 
 #include "algorithms/parabolic_proximity.h"
 #include "algorithms/region_map.h"
+#include "algorithms/tool_interference.h"
 #include "algorithms/toolpath.h"
 #include "kernel/model.h"
 
@@ -67,6 +68,18 @@ struct MillOptions {
   double clearance = 0;
   double feed_flat = 1000;  ///< model units per minute
   double feed_ball = 1000;  ///< model units per minute
+  /// Global interference check of the tool against every surface of the model
+  /// (tool_interference.h): flat-end positions that meet the model go to the ball end,
+  /// ball-end axes tilt within max_tilt, positions with no clear axis are reported in
+  /// MillResult::unreachable (reason "inaccessible") and not emitted.
+  bool interference = true;
+  /// Allowed penetration of the check; 0 means scallop / 4 (verify's default gouge
+  /// tolerance is scallop / 2; the check mesh's error is a quarter of this).
+  double interference_tolerance = 0;
+  /// Length of the tool solid above its tip (cutter and holder); 0 means unbounded.
+  double tool_length = 0;
+  /// Largest tilt of a ball-end axis off the surface normal, radians (60°).
+  double max_tilt = 1.0471975511965976;
 };
 
 /// One u-interval (running parameter) of a flat piece that moves to the ball end.
@@ -114,6 +127,9 @@ struct MillSummary {
   double seconds_region_map = 0, seconds_iso_curves = 0, seconds_ball_only = 0, seconds_split = 0,
          seconds_trimming = 0, seconds_sampling = 0;
   double total_length() const { return flat_length + ball_length; }
+  /// Lengths before the interference check (flat, ball): what the ball-only length is
+  /// compared with (it is not interference-checked either).
+  double planned_flat_length = 0, planned_ball_length = 0;
 };
 
 struct MillResult {
@@ -122,6 +138,7 @@ struct MillResult {
   std::vector<char> directions;   ///< per model surface
   GougeReport gouge;
   CrossCheck cross_check;
+  InterferenceReport interference;
   MillSummary summary;
   RegionMap regions;
   double chordal = 0;  ///< the absolute CL spacing tolerance used

@@ -169,6 +169,11 @@ const std::vector<Command>& commands() {
          {"--c-axis", "X,Y", "ac-table: where the C axis crosses z = 0 (default 0,0)"},
          {"--a-axis", "Y,Z", "ac-table: where the A axis crosses x = 0 (default 0,0)"},
          {"--a-limits", "MIN,MAX", "ac-table: A travel in degrees (default -180,180)"},
+         {"--interference", "on|off", "check the tool against every surface (default on):\n"
+                                      "flat end -> ball, ball axis tilted, else not emitted"},
+         {"--tool-length", "L", "tool solid above the tip for the interference check\n"
+                                "(default: unbounded, up to the model's box)"},
+         {"--max-tilt", "DEG", "largest ball-axis tilt off the normal (default 60)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
         "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"
@@ -185,7 +190,8 @@ const std::vector<Command>& commands() {
          {"--samples", "N", "about N surface samples in all (default: --density)"},
          {"--density", "D", "samples across each strip between passes (default 6)"},
          {"--tool-length", "L", "gouge check: the tool solid ends L above its tip\n"
-                                "(default: unbounded, up to the model's box)"},
+                                "(default: the report's parameters.tool_length; 0 = unbounded)"},
+         {"--no-exemption", "", "count inaccessible samples as failures too"},
          {"--json", "", "print the result as JSON"}},
         "independent scallop and gouge check of a toolpath",
         "Checks the toolpath in --toolpath FILE (report.json of 'regionmill mill') against\n"

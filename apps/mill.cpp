@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <ostream>
+#include <sstream>
 
 #include "algorithms/toolpath_linking.h"
 #include "algorithms/toolpath_planner.h"
@@ -66,6 +67,19 @@ bool all_vertical(const Toolpath& tp) {
 
 }  // namespace
 
+/// The interference check's line of the summary ("" when it is off).
+std::string interference_line(const MillResult& r) {
+  const InterferenceReport& x = r.interference;
+  if (!x.enabled) return "";
+  std::ostringstream s;
+  s << "interference: " << x.positions_checked << " positions checked against "
+    << x.mesh_triangles << " triangles; " << x.flat_to_ball << " flat -> ball, " << x.tilted
+    << " ball axes tilted (max " << format_double(x.max_tilt_used * 180 / 3.14159265358979323846)
+    << " deg), " << x.shifted << " moved across their iso curve, " << x.inaccessible
+    << " inaccessible (not emitted)\n";
+  return s.str();
+}
+
 int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   MillOptions o;
   o.tool_radius = positive(args, "--tool-radius", 0, true);
@@ -94,6 +108,13 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.region_tolerance = d.value;
   }
   o.flip_normals = args.has("--flip-normals");
+  o.interference = choice(args, "--interference", true, {{"on", true}, {"off", false}});
+  o.tool_length = positive(args, "--tool-length", 0, false);
+  if (args.value("--max-tilt")) {
+    const double deg = positive(args, "--max-tilt", 60, false);
+    if (!(deg <= 90)) throw UsageError("--max-tilt must be in (0, 90] degrees", "mill");
+    o.max_tilt = deg * 3.14159265358979323846 / 180;
+  }
   const bool quiet = args.has("--quiet");
 
   const LoadedModel m = load_model(args);
@@ -156,7 +177,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0) << "\n"
       << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
       << format_double(s.ball_only_time) << " min)\n"
-      << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / " << r.gouge.aabb.size()
+      << interference_line(r) << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / " << r.gouge.aabb.size()
       << " AABB intervals, max boundary difference "
       << format_double(r.cross_check.max_boundary_difference)
       << (r.cross_check.agree ? " (agree)" : " (DISAGREE)") << "\n";

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <ostream>
 #include <sstream>
 
@@ -13,6 +14,40 @@
 #include "io/toolpath_report_reader.h"
 
 namespace regionmill::cli {
+
+namespace {
+
+/// verify --json "coverage.failures": samples uncovered (scallop null) or above h.
+nlohmann::json failures(const ToolpathCheckResult& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [at, s] : r.failures)
+    a.push_back({{"surface", at.surface},
+                 {"u", at.u},
+                 {"v", at.v},
+                 {"xyz", {at.point.x(), at.point.y(), at.point.z()}},
+                 {"scallop", std::isfinite(s) ? nlohmann::json(s) : nlohmann::json(nullptr)}});
+  return a;
+}
+
+/// verify --json "gouge.passes": one entry per pass with a gouge.
+nlohmann::json gouging_passes(const ToolpathCheckResult& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const PassGouge& g : r.gouging_passes)
+    a.push_back({{"pass", g.pass},
+                 {"surface", g.surface},
+                 {"tool", g.tool == ToolKind::Flat ? "flat" : "ball"},
+                 {"positions", g.positions},
+                 {"max_depth", g.max_depth},
+                 {"max_at", {{"point", g.max_at.point},
+                             {"fraction", g.max_at.fraction},
+                             {"surface", g.max_at.surface},
+                             {"xyz", {g.max_at.point_xyz.x(), g.max_at.point_xyz.y(),
+                                      g.max_at.point_xyz.z()}}}}});
+  return a;
+}
+
+}  // namespace
+
 namespace {
 
 double positive_option(const ParsedArgs& args, const char* name, double lo, double hi) {
@@ -52,10 +87,13 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.max_samples = std::max(o.max_samples, o.target_samples);
   }
   if (args.value("--density")) o.samples_per_stepover = positive_option(args, "--density", 0, 1000);
+  // The tool length defaults to the one the planner checked interference with.
   if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
   o.flip_normals = args.has("--flip-normals");
   // The report is read first: a bad report is cheaper to find than a large model.
   const ToolpathReport report = read_toolpath_report(*report_path);
+  if (!args.value("--tool-length")) o.tool_length = report.toolpath.tool_length;
+  o.exempt_inaccessible = !args.has("--no-exemption");
   const LoadedModel m = load_model(args);
   const int count = static_cast<int>(m.model.surfaces.size());
   for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
@@ -91,6 +129,10 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           {"uncovered", r.uncovered},
           {"uncovered_boundary", r.uncovered_boundary},
           {"uncovered_fraction", r.uncovered_fraction},
+          {"inaccessible", r.inaccessible},
+          {"inaccessible_max_scallop", r.inaccessible_max_scallop},
+          {"failing_checked", r.failing_checked},
+          {"failures", failures(r)},
           {"first_uncovered_at", spot(r.first_uncovered_at)},
           {"skipped_trimmed", r.skipped_trimmed},
           {"skipped_degenerate", r.skipped_degenerate},
@@ -110,6 +152,7 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                                                                {r.max_gouge_at.point_xyz.x(),
                                                                 r.max_gouge_at.point_xyz.y(),
                                                                 r.max_gouge_at.point_xyz.z()}}}},
+          {"passes", gouging_passes(r)},
           {"mesh_triangles", r.mesh_triangles},
           {"mesh_chordal", r.mesh_chordal},
           {"ok", r.gouge_ok()}}},
@@ -133,7 +176,11 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         << r.max_scallop_at.v << ")";
     s << "\n  coverage: " << r.samples << " samples (spacing " << r.sample_spacing
       << "), uncovered " << r.uncovered << " (fraction " << r.uncovered_fraction << ", "
-      << r.uncovered_boundary << " on the domain boundary)\n";
+      << r.uncovered_boundary << " on the domain boundary)";
+    if (r.inaccessible > 0)
+      s << "; " << r.inaccessible << " inaccessible (no tool position touches them without a "
+        << "gouge; not counted)";
+    s << "\n";
     s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
       << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
       << r.tool_positions << " tool positions";

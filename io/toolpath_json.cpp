@@ -82,6 +82,9 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
               {"flat_stepover_cap", o.flat_stepover_cap},
               {"feed_flat", o.feed_flat},
               {"feed_ball", o.feed_ball},
+              {"interference", o.interference},
+              {"tool_length", o.tool_length},
+              {"max_tilt_degrees", o.max_tilt * 180 / 3.14159265358979323846},
               {"safe_sphere",
                {{"centre", vec(r.toolpath.safe_centre)}, {"radius", r.toolpath.safe_radius}}}};
   ordered passes = ordered::array();
@@ -99,7 +102,14 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"ball_only_iso_curves", s.ball_only_iso_curves},
       {"length", {{"flat", s.flat_length}, {"ball", s.ball_length}, {"total", total}}},
       {"ball_only_length", s.ball_only_length},
+      {"planned_length",
+       {{"flat", s.planned_flat_length},
+        {"ball", s.planned_ball_length},
+        {"total", s.planned_flat_length + s.planned_ball_length}}},
       {"ratio_to_ball_only", s.ball_only_length > 0 ? total / s.ball_only_length : 0.0},
+      {"planned_ratio_to_ball_only",
+       s.ball_only_length > 0 ? (s.planned_flat_length + s.planned_ball_length) / s.ball_only_length
+                              : 0.0},
       {"time",
        {{"flat", s.flat_time},
         {"ball", s.ball_time},
@@ -116,7 +126,8 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
         {"ball_only_length", s.seconds_ball_only},
         {"split", s.seconds_split},
         {"trimming", s.seconds_trimming},
-        {"sampling", s.seconds_sampling}}}};
+        {"sampling", s.seconds_sampling},
+        {"interference", r.interference.seconds}}}};
   const GougeReport& g = r.gouge;
   j["gouge"] = ordered{
       {"check", to_string(o.gouge_check)},      {"tool_radius", r.toolpath.flat.radius},
@@ -124,6 +135,19 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"length_moved_to_ball", g.length_moved}, {"symbolic_unresolved", g.symbolic_unresolved},
       {"symbolic", intervals(g.symbolic)},      {"aabb", intervals(g.aabb)},
       {"strict", intervals(g.strict)}};
+  const InterferenceReport& x = r.interference;
+  j["interference"] = ordered{{"enabled", x.enabled},
+                              {"tolerance", x.tolerance},
+                              {"mesh_chordal", x.mesh_chordal},
+                              {"mesh_triangles", x.mesh_triangles},
+                              {"tool_length", x.tool_length},
+                              {"positions_checked", x.positions_checked},
+                              {"flat_to_ball", x.flat_to_ball},
+                              {"tilted", x.tilted},
+                              {"max_tilt_used_degrees", x.max_tilt_used * 180 / 3.14159265358979323846},
+                              {"shifted", x.shifted},
+                              {"inaccessible", x.inaccessible},
+                              {"seconds", x.seconds}};
   const CrossCheck& c = r.cross_check;
   j["cross_check"] =
       ordered{{"matched", c.matched},     {"symbolic_only", c.symbolic_only},

@@ -113,6 +113,16 @@ class ReportReader {
     if (!tp.has_flat && !tp.has_ball) fail("tools", "expected a \"flat\" or a \"ball\" tool");
     const json& parameters = object(member(root, "", "parameters"), "parameters");
     tp.scallop = positive(member(parameters, "parameters", "scallop"), "parameters.scallop");
+    // The interference check's tool model (absent in reports without the check).
+    if (const auto it = parameters.find("tool_length"); it != parameters.end()) {
+      tp.tool_length = number(*it, "parameters.tool_length");
+      if (!(tp.tool_length >= 0)) fail("parameters.tool_length", "expected a number >= 0");
+    }
+    if (const auto it = parameters.find("max_tilt_degrees"); it != parameters.end()) {
+      const double deg = number(*it, "parameters.max_tilt_degrees");
+      if (!(deg >= 0 && deg <= 90)) fail("parameters.max_tilt_degrees", "expected 0 to 90");
+      tp.max_tilt = deg * 3.14159265358979323846 / 180;
+    }
     const json& passes = array(member(root, "", "passes"), "passes");
     for (std::size_t i = 0; i < passes.size(); ++i) {
       const std::string path = at_index("passes", i);

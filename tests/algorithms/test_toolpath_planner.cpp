@@ -106,7 +106,7 @@ TEST_CASE("Torus: flat end only on the convex side, at least r from the paraboli
   const MillResult res = plan_toolpath(m, options(r, h));
   REQUIRE(res.summary.flat_passes > 0);
   REQUIRE(res.summary.ball_passes > 0);
-  long flat_points = 0;
+  long flat_points = 0, tilted = 0;
   for (const Pass& p : res.toolpath.passes) {
     REQUIRE(p.cc.size() == p.cl.size());
     REQUIRE(p.cc.size() >= 2);
@@ -116,20 +116,33 @@ TEST_CASE("Torus: flat end only on the convex side, at least r from the paraboli
       const double rho = std::hypot(s.x(), s.y());
       const Vec3 centre(R * s.x() / rho, R * s.y() / rho, 0);
       const Vec3 n = (s - centre).normalized();
-      CHECK((p.cl[k].axis - n).norm() < 1e-9);
       if (p.tool == ToolKind::Flat) {
+        // The flat end is held along the analytic outward normal.
+        CHECK((p.cl[k].axis - n).norm() < 1e-9);
         ++flat_points;
         CHECK(rho > R);  // convex side
         CHECK(to_parabolic_circles(s, R, rr) >= r * (1 - 1e-9));
         CHECK((p.cl[k].tip - s).norm() < 1e-12);
       } else {
-        // Ball along the normal: centre S + rho n, tip = centre - rho axis = S.
+        // Ball: centre S + rho n, tip = centre - rho axis. The axis is the normal unless
+        // the holder along it would cross the torus (the inner side faces the hole):
+        // then it is tilted within the cone, and never the other way round.
         const Vec3 c = s + res.toolpath.ball.radius * n;
         CHECK((c - res.toolpath.ball.radius * p.cl[k].axis - p.cl[k].tip).norm() < 1e-9);
+        CHECK(std::abs(p.cl[k].axis.norm() - 1) < 1e-12);
+        if ((p.cl[k].axis - n).norm() > 1e-9) {
+          ++tilted;
+          CHECK(rho < R);  // only the inner side needs it
+          CHECK(p.cl[k].axis.dot(n) >= std::cos(MillOptions{}.max_tilt) - 1e-9);
+        }
       }
     }
   }
   CHECK(flat_points > 100);
+  // An unbounded holder along the normal of the inner side meets the far wall.
+  CHECK(tilted > 0);
+  CHECK(res.interference.tilted == tilted);
+  CHECK(res.interference.inaccessible == 0);
   // Every flat piece's symbolic and AABB trimming intervals agree to 1e-8.
   CHECK(res.cross_check.symbolic_only == 0);
   CHECK(res.cross_check.aabb_only == 0);
@@ -153,8 +166,11 @@ TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times 
   const double lp = paper.summary.total_length(), lb = ball.summary.total_length(),
                la = adaptive.summary.total_length();
   CHECK(lp == Approx(lb).epsilon(1e-6));
-  CHECK(paper.summary.ball_only_length == Approx(lb).epsilon(1e-6));
-  CHECK(adaptive.summary.ball_only_length == Approx(lb).epsilon(1e-6));
+  // The ball-only comparison length is the planned one (before the interference check,
+  // whose tilted axes move the tips).
+  const double lb_planned = ball.summary.planned_flat_length + ball.summary.planned_ball_length;
+  CHECK(paper.summary.ball_only_length == Approx(lb_planned).epsilon(1e-6));
+  CHECK(adaptive.summary.ball_only_length == Approx(lb_planned).epsilon(1e-6));
   CHECK(la < 0.95 * lp);
   CHECK(ball.summary.flat_passes == 0);
   const double ta = adaptive.summary.flat_time + adaptive.summary.ball_time;

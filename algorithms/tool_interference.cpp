@@ -1,0 +1,767 @@
+#include "algorithms/tool_interference.h"
+
+#include "kernel/trim_loops.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+namespace regionmill {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = K::Point_3;
+using Triangle3 = K::Triangle_3;
+using Segment3 = K::Segment_3;
+using TriangleIterator = std::vector<Triangle3>::const_iterator;
+using Primitive = CGAL::AABB_triangle_primitive<K, TriangleIterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Point3 cgal(const Vec3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+Vec3 vec(const Point3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+/// Does the segment [p, q] meet the box [lo, hi]? (Slab test.)
+bool segment_meets_box(const Vec3& p, const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  double t0 = 0, t1 = 1;
+  const Vec3 d = q - p;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(d[i]) < 1e-300) {
+      if (p[i] < lo[i] || p[i] > hi[i]) return false;
+      continue;
+    }
+    double a = (lo[i] - p[i]) / d[i], b = (hi[i] - p[i]) / d[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/// Distance along p + s d (s >= 0, unit d) to the exit of the box; 0 when outside.
+double exit_distance(const Vec3& p, const Vec3& d, const Vec3& lo, const Vec3& hi) {
+  double t1 = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(d[i]) < 1e-300) continue;
+    t1 = std::min(t1, std::max((lo[i] - p[i]) / d[i], (hi[i] - p[i]) / d[i]));
+  }
+  return std::isfinite(t1) ? std::max(t1, 0.0) : 0.0;
+}
+
+double squared_segment_triangle(const Segment3& s, const Triangle3& t) {
+  if (CGAL::do_intersect(s, t)) return 0;
+  double d = std::min(CGAL::squared_distance(s.source(), t), CGAL::squared_distance(s.target(), t));
+  for (int i = 0; i < 3; ++i)
+    d = std::min(d, CGAL::squared_distance(s, Segment3(t.vertex(i), t.vertex((i + 1) % 3))));
+  return d;
+}
+
+/// Does the triangle meet { tip + s a + q : s0 < s < s1, |q| < rad }? Clip to the slab,
+/// project along a, and measure the polygon's distance from the axis.
+bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a, const Vec3& e1,
+                             const Vec3& e2, double s0, double s1, double rad) {
+  // Polygon in (s, x, y) coordinates.
+  struct P3 {
+    double s, x, y;
+  };
+  P3 poly[8], tmp[8];
+  int n = 3;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 d = vec(t.vertex(i)) - tip;
+    poly[i] = {d.dot(a), d.dot(e1), d.dot(e2)};
+  }
+  auto clip = [&](double level, bool keep_above) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const P3& p = poly[i];
+      const P3& q = poly[(i + 1) % n];
+      const bool pin = keep_above ? p.s > level : p.s < level;
+      const bool qin = keep_above ? q.s > level : q.s < level;
+      if (pin) tmp[m++] = p;
+      if (pin != qin) {
+        const double f = (level - p.s) / (q.s - p.s);
+        tmp[m++] = {level, p.x + f * (q.x - p.x), p.y + f * (q.y - p.y)};
+      }
+    }
+    n = m;
+    std::copy(tmp, tmp + m, poly);
+  };
+  clip(s0, true);
+  if (n == 0) return false;
+  clip(s1, false);
+  if (n == 0) return false;
+  // The origin inside the projected polygon (either orientation), or an edge near it.
+  bool pos = false, neg = false;
+  const double r2 = rad * rad;
+  for (int i = 0; i < n; ++i) {
+    const P3& p = poly[i];
+    const P3& q = poly[(i + 1) % n];
+    const double cr = p.x * q.y - p.y * q.x;
+    pos |= cr > 0;
+    neg |= cr < 0;
+    const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
+    double f = l2 > 0 ? -(p.x * dx + p.y * dy) / l2 : 0;
+    f = std::clamp(f, 0.0, 1.0);
+    const double cx = p.x + f * dx, cy = p.y + f * dy;
+    if (cx * cx + cy * cy < r2) return true;
+  }
+  return !(pos && neg);  // all edges turn one way around the origin: it is inside
+}
+
+/// AABB traversal that stops at the first triangle inside the shrunk tool solid.
+struct FirstHit {
+  // The solid: points within `rad` of the segment [p, q] (capsule), or, for the flat
+  // end, the cylinder tip + s a + q, s0 < s < s1, |q| < rad.
+  bool flat = false;
+  Vec3 p, q, tip, a, e1, e2;
+  double s0 = 0, s1 = 0, rad = 0;
+  bool hit = false;
+
+  bool go_further() const { return !hit; }
+
+  template <class Query, class Prim>
+  void intersection(const Query&, const Prim& primitive) {
+    const Triangle3& t = *primitive.id();
+    if (flat) {
+      hit = triangle_meets_cylinder(t, tip, a, e1, e2, s0, s1, rad);
+    } else {
+      // Where the whole triangle lies below the start (along the segment) or above its
+      // end, the nearest point of the segment is that end: one point distance. Most
+      // candidates are the milled surface around the contact, below the ball centre.
+      const Vec3 d = q - p;
+      const double len2 = d.squaredNorm();
+      double lo_s = kInf, hi_s = -kInf;
+      for (int i = 0; i < 3; ++i) {
+        const double si = (vec(t.vertex(i)) - p).dot(d);
+        lo_s = std::min(lo_s, si);
+        hi_s = std::max(hi_s, si);
+      }
+      if (hi_s <= 0)
+        hit = CGAL::squared_distance(cgal(p), t) < rad * rad;
+      else if (lo_s >= len2)
+        hit = CGAL::squared_distance(cgal(q), t) < rad * rad;
+      else
+        hit = squared_segment_triangle(Segment3(cgal(p), cgal(q)), t) < rad * rad;
+    }
+  }
+
+  template <class Query, class Node>
+  bool do_intersect(const Query&, const Node& node) const {
+    const CGAL::Bbox_3& b = node.bbox();
+    const Vec3 lo(b.xmin() - rad, b.ymin() - rad, b.zmin() - rad),
+        hi(b.xmax() + rad, b.ymax() + rad, b.zmax() + rad);
+    return segment_meets_box(p, q, lo, hi);
+  }
+};
+
+struct PatchGrid {
+  int surface;
+  double u0, u1, v0, v1;
+  int nu, nv;
+};
+
+}  // namespace
+
+struct InterferenceChecker::Impl {
+  InterferenceOptions o;
+  double chordal = 0;
+  std::vector<Triangle3> triangles;
+  Tree tree;
+  Vec3 lo, hi;
+
+  /// Mesh sizes per knot-span patch from sampled second derivatives: the chord error
+  /// of a grid cell is about (du^2 |S_uu| + 2 du dv |S_uv| + dv^2 |S_vv|) / 8.
+  static std::vector<PatchGrid> grids(const Model& m, double c) {
+    std::vector<PatchGrid> g;
+    for (std::size_t si = 0; si < m.surfaces.size(); ++si) {
+      const NurbsSurface& s = m.surfaces[si].surface;
+      const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
+      for (std::size_t a = 0; a + 1 < bu.size(); ++a)
+        for (std::size_t b = 0; b + 1 < bv.size(); ++b) {
+          double muu = 0, muv = 0, mvv = 0;
+          constexpr int kS = 5;
+          for (int i = 0; i <= kS; ++i)
+            for (int j = 0; j <= kS; ++j) {
+              const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / kS, bu[a + 1]);
+              const double v = std::min(bv[b] + (bv[b + 1] - bv[b]) * j / kS, bv[b + 1]);
+              const SurfaceDerivatives d = s.derivatives(u, v);
+              muu = std::max(muu, d.suu.norm());
+              muv = std::max(muv, d.suv.norm());
+              mvv = std::max(mvv, d.svv.norm());
+            }
+          // Sampled maxima can miss the peak: a factor 1.5 of margin.
+          const double du = bu[a + 1] - bu[a], dv = bv[b + 1] - bv[b];
+          const double eu = 1.5 * muu * du * du / 8, ev = 1.5 * mvv * dv * dv / 8,
+                       ex = 1.5 * muv * du * dv / 4;
+          // n_u, n_v with eu / nu^2 + ex / (nu nv) + ev / nv^2 <= c, split evenly.
+          int nu = std::max(1, static_cast<int>(std::ceil(std::sqrt((eu + ex / 2) * 2 / c))));
+          int nv = std::max(1, static_cast<int>(std::ceil(std::sqrt((ev + ex / 2) * 2 / c))));
+          nu = std::min(nu, 4096);
+          nv = std::min(nv, 4096);
+          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], nu, nv});
+        }
+    }
+    return g;
+  }
+
+  Impl(const Model& m, const InterferenceOptions& opt) : o(opt) {
+    chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 4;
+    std::vector<PatchGrid> g = grids(m, chordal);
+    auto count = [](const std::vector<PatchGrid>& gs) {
+      double n = 0;
+      for (const PatchGrid& x : gs) n += 2.0 * x.nu * x.nv;
+      return n;
+    };
+    while (count(g) > static_cast<double>(o.max_triangles)) {
+      chordal *= 1.25;
+      g = grids(m, chordal);
+    }
+    lo = Vec3::Constant(kInf);
+    hi = Vec3::Constant(-kInf);
+    for (const PatchGrid& x : g) {
+      const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
+      std::vector<Vec3> pts(static_cast<std::size_t>((x.nu + 1) * (x.nv + 1)));
+      auto param = [](double a, double b, int i, int n) {
+        return i == n ? b : a + (b - a) * static_cast<double>(i) / static_cast<double>(n);
+      };
+      for (int i = 0; i <= x.nu; ++i)
+        for (int j = 0; j <= x.nv; ++j) {
+          const Vec3 p =
+              ms.surface.evaluate(param(x.u0, x.u1, i, x.nu), param(x.v0, x.v1, j, x.nv));
+          pts[static_cast<std::size_t>(i * (x.nv + 1) + j)] = p;
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      auto at = [&](int i, int j) {
+        return cgal(pts[static_cast<std::size_t>(i * (x.nv + 1) + j)]);
+      };
+      for (int i = 0; i < x.nu; ++i)
+        for (int j = 0; j < x.nv; ++j) {
+          // Trimmed faces keep the cells with a corner inside the trims (a cell on the
+          // trim edge is kept: more material, never less).
+          if (!ms.trims.empty()) {
+            bool any = false;
+            for (int di = 0; di <= 1 && !any; ++di)
+              for (int dj = 0; dj <= 1 && !any; ++dj)
+                any = inside_trims(
+                    ms, Vec2(param(x.u0, x.u1, i + di, x.nu), param(x.v0, x.v1, j + dj, x.nv)));
+            if (!any) continue;
+          }
+          for (const Triangle3& t : {Triangle3(at(i, j), at(i + 1, j), at(i + 1, j + 1)),
+                                     Triangle3(at(i, j), at(i + 1, j + 1), at(i, j + 1))})
+            if (!t.is_degenerate()) triangles.push_back(t);
+        }
+    }
+    tree.insert(triangles.begin(), triangles.end());
+    tree.build();
+  }
+
+  /// The top of the holder axis starting at p along a.
+  double reach(const Vec3& p, const Vec3& a, double below) const {
+    double r = exit_distance(p, a, lo.array() - 1.0, hi.array() + 1.0);
+    if (o.tool_length > 0) r = std::min(r, std::max(0.0, o.tool_length - below));
+    return r;
+  }
+
+  bool capsule(const Vec3& p, const Vec3& q, double rad) const {
+    if (triangles.empty() || !(rad > 0)) return false;
+    FirstHit h;
+    h.p = p, h.q = q, h.rad = rad;
+    tree.traversal(0, h);
+    return h.hit;
+  }
+};
+
+InterferenceChecker::InterferenceChecker(const Model& model, const InterferenceOptions& options) {
+  if (model.surfaces.empty()) throw std::invalid_argument("interference check: empty model");
+  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
+    throw std::invalid_argument("interference check: tolerance must be > 0");
+  if (options.mesh_chordal < 0 || options.tool_length < 0 || !(options.max_tilt >= 0) ||
+      options.max_tilt > 1.5707963267948966 || options.tilt_steps < 1 || options.azimuths < 1 ||
+      options.max_triangles < 2)
+    throw std::invalid_argument("interference check: option out of range");
+  impl_ = std::make_unique<Impl>(model, options);
+}
+
+InterferenceChecker::~InterferenceChecker() = default;
+InterferenceChecker::InterferenceChecker(InterferenceChecker&&) noexcept = default;
+InterferenceChecker& InterferenceChecker::operator=(InterferenceChecker&&) noexcept = default;
+
+double InterferenceChecker::tolerance() const {
+  return impl_->o.tolerance;
+}
+double InterferenceChecker::mesh_chordal() const {
+  return impl_->chordal;
+}
+long InterferenceChecker::triangles() const {
+  return static_cast<long>(impl_->triangles.size());
+}
+
+bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, double radius) const {
+  const Impl& m = *impl_;
+  const double t = m.o.tolerance;
+  if (m.triangles.empty() || !(radius > t)) return false;
+  FirstHit h;
+  h.flat = true;
+  h.tip = tip, h.a = axis;
+  h.e1 = axis.unitOrthogonal();
+  h.e2 = axis.cross(h.e1);
+  h.s0 = t;
+  h.s1 = m.reach(tip, axis, 0);
+  if (!(h.s1 > h.s0)) return false;
+  h.rad = radius - t;
+  h.p = tip + t * axis, h.q = tip + h.s1 * axis;
+  m.tree.traversal(0, h);
+  return h.hit;
+}
+
+bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, double radius) const {
+  const Impl& m = *impl_;
+  const double top = m.reach(centre, axis, 2 * radius);
+  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance);
+}
+
+bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) const {
+  return impl_->capsule(centre, centre, radius - impl_->o.tolerance);
+}
+
+std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, double radius,
+                                                         const Vec3& normal,
+                                                         const Vec3& hint) const {
+  const InterferenceOptions& o = impl_->o;
+  if (sphere_collides(centre, radius)) return std::nullopt;
+  if (!ball_collides(centre, normal, radius)) return normal;
+  const double cos_max = std::cos(o.max_tilt) - 1e-12;
+  if (hint.dot(normal) >= cos_max && !ball_collides(centre, hint, radius)) return hint;
+  // The cone, least tilt first.
+  // The grid of the cone is fixed (azimuth 0 towards +z, else any fixed direction off
+  // the normal): `verify` tests the same tool-axis model. Least tilt first; within a
+  // tilt, the azimuths nearest the hint's first (a smooth axis).
+  Vec3 e1 = Vec3::UnitZ() - Vec3::UnitZ().dot(normal) * normal;
+  if (e1.norm() < 1e-6) e1 = normal.unitOrthogonal();
+  e1.normalize();
+  const Vec3 e2 = normal.cross(e1);
+  const Vec3 hp = hint - hint.dot(normal) * normal;
+  const double pi = 3.14159265358979323846;
+  const double hint_phase = hp.norm() > 1e-9 ? std::atan2(hp.dot(e2), hp.dot(e1)) : 0.0;
+  const int start = static_cast<int>(std::lround(hint_phase / (2 * pi) * o.azimuths));
+  for (int k = 1; k <= o.tilt_steps; ++k) {
+    const double th = o.max_tilt * k / o.tilt_steps;
+    for (int j = 0; j < o.azimuths; ++j) {
+      // start, start + 1, start - 1, start + 2, ...
+      const int s = start + (j + 1) / 2 * (j % 2 == 1 ? 1 : -1);
+      const double ph = 2 * pi * s / o.azimuths;
+      const Vec3 a = std::cos(th) * normal + std::sin(th) * (std::cos(ph) * e1 + std::sin(ph) * e2);
+      if (!ball_collides(centre, a, radius)) return a;
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+/// A tool position along a pass: interpolated linearly between CL points.
+struct Sample {
+  Vec2 uv;
+  Vec3 cc;
+  ClPoint cl;
+};
+
+Sample lerp(const Pass& p, std::size_t k, double f) {
+  if (f <= 0) return {p.uv[k], p.cc[k], p.cl[k]};
+  const std::size_t m = k + 1;
+  Sample s;
+  s.uv = (1 - f) * p.uv[k] + f * p.uv[m];
+  s.cc = (1 - f) * p.cc[k] + f * p.cc[m];
+  s.cl.tip = (1 - f) * p.cl[k].tip + f * p.cl[m].tip;
+  Vec3 a = (1 - f) * p.cl[k].axis + f * p.cl[m].axis;
+  s.cl.axis = a.norm() > 1e-12 ? Vec3(a.normalized()) : p.cl[k].axis;
+  return s;
+}
+
+/// State of a position: flat clear, ball (normal axis clear / tilted), or inaccessible.
+enum class State { FlatClear, Ball, Inaccessible };
+
+struct Resolver {
+  const Tool& flat;
+  const Tool& ball;
+  const InterferenceChecker& ck;
+  const SurfacePointFn* evaluate = nullptr;
+  const std::vector<double>* isos = nullptr;  ///< sorted iso values of this pass's family
+  double spacing_flat = 0, spacing_ball = 0;
+  InterferenceReport rep;
+  std::vector<Pass> out, inaccessible;
+
+  /// The ball-end position at a sample of a pass (ball CL from the planner, or a flat
+  /// CL handed over: tip at the CC point, axis the normal).
+  struct BallPose {
+    bool ok = false;
+    bool tilted = false;
+    ClPoint cl;
+  };
+
+  BallPose ball_pose(const Sample& s, bool from_flat, const Vec3& hint) {
+    ++rep.positions_checked;
+    const Vec3 axis = s.cl.axis;
+    const Vec3 centre =
+        from_flat ? Vec3(s.cc + ball.radius * axis) : Vec3(s.cl.tip + ball.radius * axis);
+    const std::optional<Vec3> a = ck.clear_ball_axis(centre, ball.radius, axis, hint);
+    BallPose p;
+    if (!a) return p;
+    p.ok = true;
+    p.tilted = (*a - axis).norm() > 1e-12;
+    p.cl.axis = *a;
+    p.cl.tip = centre - ball.radius * *a;
+    return p;
+  }
+
+  /// Are the positions between two ball-end poses (tip and axis interpolated, as the
+  /// machine moves) clear? Checked every 0.05 rad of axis turn.
+  bool turn_is_clear(const ClPoint& a, const ClPoint& b) {
+    const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
+    const int m = static_cast<int>(std::ceil(angle / 0.05));
+    for (int j = 1; j < m; ++j) {
+      const double f = static_cast<double>(j) / m;
+      const Vec3 tip = (1 - f) * a.tip + f * b.tip;
+      Vec3 axis = (1 - f) * a.axis + f * b.axis;
+      if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
+      axis.normalize();
+      ++rep.positions_checked;
+      if (ck.ball_collides(tip + ball.radius * axis, axis, ball.radius)) return false;
+    }
+    return true;
+  }
+
+  /// Moves an inaccessible position across its iso curve towards the neighbours.
+  void shift(const Pass& p, Sample& s, BallPose& pose, const Vec3& hint) {
+    if (!evaluate || !*evaluate || !isos || isos->size() < 2) return;
+    const std::vector<double>& w = *isos;
+    const auto it = std::lower_bound(w.begin(), w.end(), p.iso);
+    if (it == w.end() || *it != p.iso) return;
+    const std::size_t k = static_cast<std::size_t>(it - w.begin());
+    const double t = p.direction == 'u' ? s.uv.x() : s.uv.y();
+    for (double f : {1.0 / 3, 2.0 / 3})
+      for (int side : {-1, 1}) {
+        if ((side < 0 && k == 0) || (side > 0 && k + 1 == w.size())) continue;
+        const double iso = p.iso + f * (w[side < 0 ? k - 1 : k + 1] - p.iso);
+        const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+        const auto sn = (*evaluate)(p.surface, uv);
+        if (!sn) continue;
+        const Vec3 centre = sn->first + ball.radius * sn->second;
+        ++rep.positions_checked;
+        const std::optional<Vec3> a = ck.clear_ball_axis(centre, ball.radius, sn->second, hint);
+        if (!a) continue;
+        ++rep.shifted;
+        s.uv = uv;
+        s.cc = sn->first;
+        pose.ok = true;
+        pose.tilted = (*a - sn->second).norm() > 1e-12;
+        pose.cl.axis = *a;
+        pose.cl.tip = centre - ball.radius * *a;
+        // Report the tilt against this position's own normal.
+        s.cl.axis = sn->second;
+        return;
+      }
+  }
+
+  State flat_state(const Sample& s) {
+    ++rep.positions_checked;
+    return ck.flat_collides(s.cl.tip, s.cl.axis, flat.radius) ? State::Ball : State::FlatClear;
+  }
+
+  /// Dense samples of a pass: the CL points and sub-positions spaced <= `spacing`.
+  struct Dense {
+    std::vector<Sample> s;
+    std::vector<bool> original;
+    std::vector<std::pair<std::size_t, double>> where;  ///< (move, fraction)
+  };
+  static Dense densify(const Pass& p, double spacing) {
+    Dense d;
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      d.s.push_back(lerp(p, k, 0));
+      d.original.push_back(true);
+      d.where.push_back({k, 0.0});
+      if (k + 1 == p.cl.size()) break;
+      const double len =
+          std::max((p.cl[k + 1].tip - p.cl[k].tip).norm(), (p.cc[k + 1] - p.cc[k]).norm());
+      const int m = static_cast<int>(std::ceil(len / spacing));
+      for (int j = 1; j < m; ++j) {
+        const double f = static_cast<double>(j) / m;
+        d.s.push_back(lerp(p, k, f));
+        d.original.push_back(false);
+        d.where.push_back({k, f});
+      }
+    }
+    return d;
+  }
+
+  /// Bisects the change of `state` between two dense samples; returns the sample on
+  /// the `a` side nearest the change and the one on the `b` side.
+  template <class F>
+  std::pair<Sample, Sample> bisect(const Pass& p, std::pair<std::size_t, double> a,
+                                   std::pair<std::size_t, double> b, double resolution,
+                                   F&& same_as_a) {
+    // Both on one move, or b at the next CL point (fraction 1 of a's move).
+    const std::size_t k = a.first;
+    double fa = a.second, fb = b.first == k ? b.second : 1.0;
+    const double len = (k + 1 < p.cl.size()) ? (p.cc[k + 1] - p.cc[k]).norm() : 0.0;
+    while ((fb - fa) * len > resolution) {
+      const double f = 0.5 * (fa + fb);
+      if (same_as_a(lerp(p, k, f)))
+        fa = f;
+      else
+        fb = f;
+    }
+    return {lerp(p, k, fa), fb >= 1.0 ? lerp(p, k + 1, 0) : lerp(p, k, fb)};
+  }
+
+  static Pass piece_of(const Pass& p) {
+    Pass q = p;
+    q.uv.clear(), q.cc.clear(), q.cl.clear();
+    return q;
+  }
+  static void push(Pass& q, const Sample& s) {
+    if (!q.cl.empty() && (q.cl.back().tip - s.cl.tip).norm() == 0 &&
+        (q.cl.back().axis - s.cl.axis).norm() == 0)
+      return;  // a repeated boundary sample
+    q.uv.push_back(s.uv);
+    q.cc.push_back(s.cc);
+    q.cl.push_back(s.cl);
+  }
+  static double running(const Pass& q, const Vec2& uv) {
+    return q.direction == 'u' ? uv.x() : uv.y();
+  }
+  void emit(Pass q, std::vector<Pass>& to) {
+    if (q.cc.empty()) return;
+    if (q.reason == PassReason::Inaccessible) q.cl.clear();  // reported, not cut
+    q.t0 = running(q, q.uv.front());
+    q.t1 = running(q, q.uv.back());
+    to.push_back(std::move(q));
+  }
+
+  /// A ball piece (planner's ball pass, or flat samples handed over): tilt or cut out.
+  void resolve_ball(const Pass& p, const std::vector<Sample>& s, bool from_flat) {
+    // Poses of every sample; bisection at changes of accessibility.
+    std::vector<BallPose> pose(s.size());
+    Vec3 hint = s.empty() ? Vec3::UnitZ() : s.front().cl.axis;
+    std::vector<Sample> moved = s;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      pose[i] = ball_pose(s[i], from_flat, hint);
+      if (!pose[i].ok) shift(p, moved[i], pose[i], hint);
+      if (pose[i].ok) hint = pose[i].cl.axis;
+    }
+    Pass cur = piece_of(p), gap = piece_of(p);
+    cur.tool = ToolKind::Ball;
+    if (from_flat) cur.reason = PassReason::Interference;
+    gap.tool = ToolKind::Ball;
+    gap.reason = PassReason::Inaccessible;
+    bool any_tilt = false;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (pose[i].ok && !cur.cl.empty() && !turn_is_clear(cur.cl.back(), pose[i].cl)) {
+        // The axis turns between the two and the positions in between meet the model:
+        // end the pass here; the linking retracts along the axis and plunges again.
+        emit(std::move(cur), out);
+        cur = piece_of(p);
+        cur.tool = ToolKind::Ball;
+        if (from_flat) cur.reason = PassReason::Interference;
+      }
+      if (pose[i].ok) {
+        if (!gap.cc.empty()) {
+          emit(std::move(gap), inaccessible);
+          gap = piece_of(p);
+          gap.tool = ToolKind::Ball;
+          gap.reason = PassReason::Inaccessible;
+        }
+        Sample q = moved[i];
+        q.cl = pose[i].cl;
+        push(cur, q);
+        rep.tilted += pose[i].tilted;
+        if (pose[i].tilted) {
+          any_tilt = true;
+          rep.max_tilt_used =
+              std::max(rep.max_tilt_used,
+                       std::acos(std::clamp(pose[i].cl.axis.dot(moved[i].cl.axis), -1.0, 1.0)));
+        }
+      } else {
+        ++rep.inaccessible;
+        if (cur.cc.size() >= 1) {
+          // A single accessible point between gaps still cuts (a plunge and retract).
+          emit(std::move(cur), out);
+          cur = piece_of(p);
+          cur.tool = ToolKind::Ball;
+          if (from_flat) cur.reason = PassReason::Interference;
+        }
+        push(gap, s[i]);
+      }
+    }
+    (void)any_tilt;
+    emit(std::move(cur), out);
+    emit(std::move(gap), inaccessible);
+  }
+
+  void resolve(const Pass& p) {
+    if (p.cl.empty()) return;
+    const bool is_flat = p.tool == ToolKind::Flat;
+    const double spacing = is_flat ? spacing_flat : spacing_ball;
+    Dense d = densify(p, spacing);
+    const double res = spacing / 100;
+    if (!is_flat) {
+      // Refine the accessibility changes: insert the bisected boundary samples.
+      std::vector<Sample> s;
+      std::vector<bool> ok(d.s.size());
+      for (std::size_t i = 0; i < d.s.size(); ++i)
+        ok[i] = !ck.sphere_collides(d.s[i].cl.tip + ball.radius * d.s[i].cl.axis, ball.radius);
+      bool changes = false;
+      for (std::size_t i = 0; i < d.s.size(); ++i) {
+        s.push_back(d.s[i]);
+        if (i + 1 < d.s.size() && ok[i] != ok[i + 1]) {
+          changes = true;
+          const bool want = ok[i];
+          auto [a, b] = bisect(p, d.where[i], d.where[i + 1], res, [&](const Sample& x) {
+            return !ck.sphere_collides(x.cl.tip + ball.radius * x.cl.axis, ball.radius) == want;
+          });
+          s.push_back(a);
+          s.push_back(b);
+        }
+      }
+      bool all_clear = !changes && ok.front();
+      if (all_clear) {
+        // The common case: nothing near. Check the holder along the normal too.
+        bool holder = false;
+        for (const Sample& x : d.s)
+          holder |= ck.ball_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis, ball.radius);
+        rep.positions_checked += static_cast<long>(d.s.size());
+        if (!holder) {
+          out.push_back(p);
+          return;
+        }
+      }
+      // Keep only the original CL points and the refined boundaries where nothing
+      // changes; all dense samples where the axis is tilted (the tilt varies).
+      resolve_ball(p, s, false);
+      return;
+    }
+    std::vector<State> st(d.s.size());
+    for (std::size_t i = 0; i < d.s.size(); ++i) st[i] = flat_state(d.s[i]);
+    bool all_clear =
+        std::all_of(st.begin(), st.end(), [](State x) { return x == State::FlatClear; });
+    if (all_clear) {
+      out.push_back(p);
+      return;
+    }
+    // Runs of one state; boundaries bisected; flat runs keep only the original points
+    // and the boundaries, ball runs go to resolve_ball with their dense samples.
+    std::size_t i = 0;
+    Sample carry;
+    bool has_carry = false;
+    while (i < d.s.size()) {
+      const State state = st[i];
+      std::vector<Sample> run;
+      if (has_carry) run.push_back(carry);
+      has_carry = false;
+      std::size_t j = i;
+      for (; j < d.s.size() && st[j] == state; ++j)
+        if (state != State::FlatClear || d.original[j] || j == i) run.push_back(d.s[j]);
+      if (j < d.s.size()) {
+        auto [a, b] = bisect(p, d.where[j - 1], d.where[j], res,
+                             [&](const Sample& x) { return flat_state(x) == state; });
+        run.push_back(a);
+        carry = b;
+        has_carry = true;
+      }
+      if (state == State::FlatClear) {
+        Pass q = piece_of(p);
+        for (const Sample& x : run) push(q, x);
+        emit(std::move(q), out);
+      } else {
+        rep.flat_to_ball += static_cast<long>(run.size());
+        resolve_ball(p, run, true);
+      }
+      i = j;
+    }
+  }
+};
+
+template <class F>
+void parallel_for(std::size_t n, unsigned threads, F&& f) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&](unsigned t) {
+    for (std::size_t k; (k = next.fetch_add(1)) < n;) f(t, k);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
+InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
+                                        const Tool& ball, const InterferenceChecker& checker,
+                                        const SurfacePointFn& evaluate) {
+  const auto start = std::chrono::steady_clock::now();
+  const double t = checker.tolerance();
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<Resolver> per_pass;
+  per_pass.reserve(passes.size());
+  // The iso values of every (surface, direction) family, for shifted positions.
+  std::map<std::pair<int, char>, std::vector<double>> isos;
+  for (const Pass& p : passes) isos[{p.surface, p.direction}].push_back(p.iso);
+  for (auto& [key, w] : isos) {
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+  }
+  for (std::size_t k = 0; k < passes.size(); ++k) {
+    per_pass.push_back(Resolver{flat,
+                                ball,
+                                checker,
+                                &evaluate,
+                                &isos[{passes[k].surface, passes[k].direction}],
+                                0,
+                                0,
+                                {},
+                                {},
+                                {}});
+    per_pass.back().spacing_flat = std::sqrt(8 * t * flat.radius);
+    per_pass.back().spacing_ball = std::sqrt(8 * t * ball.radius);
+  }
+  parallel_for(passes.size(), threads,
+               [&](unsigned, std::size_t k) { per_pass[k].resolve(passes[k]); });
+  InterferenceResult r;
+  InterferenceReport& rep = r.report;
+  rep.enabled = true;
+  rep.tolerance = t;
+  rep.mesh_chordal = checker.mesh_chordal();
+  rep.mesh_triangles = checker.triangles();
+  for (Resolver& x : per_pass) {
+    for (Pass& p : x.out) r.passes.push_back(std::move(p));
+    for (Pass& p : x.inaccessible) r.inaccessible.push_back(std::move(p));
+    rep.positions_checked += x.rep.positions_checked;
+    rep.flat_to_ball += x.rep.flat_to_ball;
+    rep.tilted += x.rep.tilted;
+    rep.inaccessible += x.rep.inaccessible;
+    rep.shifted += x.rep.shifted;
+    rep.max_tilt_used = std::max(rep.max_tilt_used, x.rep.max_tilt_used);
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace regionmill

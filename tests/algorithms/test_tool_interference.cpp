@@ -1,0 +1,161 @@
+// Global interference (issue 5, tool_interference.h) on planes whose answers are known:
+// a floor z = 0 and a square plate above it, facing down.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "algorithms/tool_interference.h"
+
+using namespace regionmill;
+
+namespace {
+
+/// Bilinear plane patch with corners (x0, y0) .. (x1, y1) at height z; the normal of
+/// S_u x S_v is +z (flip reverses it).
+ModelSurface square(double x0, double y0, double x1, double y1, double z, bool flip,
+                    const char* name) {
+  NurbsSurface s(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1},
+                 {Vec3(x0, y0, z), Vec3(x0, y1, z), Vec3(x1, y0, z), Vec3(x1, y1, z)});
+  return ModelSurface{name, std::move(s), flip, {}, ""};
+}
+
+/// Floor [-2, 2]^2 at z = 0, plate [-a, a]^2 at z = H.
+Model slot(double a, double H) {
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  m.surfaces.push_back(square(-a, -a, a, a, H, true, "plate"));
+  return m;
+}
+
+/// Distance from the line c + s axis (s >= 0) to the plate's square [-a, a]^2 at z = H,
+/// sampled finely (the plate is where the holder may pass close).
+double holder_to_plate(const Vec3& c, const Vec3& axis, double a, double H) {
+  double best = 1e300;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) {
+      const Vec3 p(-a + 2 * a * i / 400.0, -a + 2 * a * j / 400.0, H);
+      const double s = std::max(0.0, (p - c).dot(axis));
+      best = std::min(best, (p - (c + s * axis)).norm());
+    }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("Interference: a flat end under a plate, with and without a tool length",
+          "[toolpath][interference]") {
+  const double H = 0.5, r = 0.2, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker unbounded(slot(1, H), o);
+  const Vec3 up = Vec3::UnitZ();
+  // On the floor: the holder rises into the plate.
+  CHECK(unbounded.flat_collides(Vec3(0, 0, 0), up, r));
+  // Beside the plate by more than r: clear; by less than r - t: the side meets the edge.
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1 + r + 0.01, 0, 0), up, r));
+  CHECK(unbounded.flat_collides(Vec3(1 + r - 0.01, 0, 0), up, r));
+  // The floor itself under the tip is not a collision (depth 0 <= t).
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1.5, 1.5, 0), up, r));
+  // A tool shorter than the gap fits under the plate; one longer does not.
+  o.tool_length = H - 0.05;
+  CHECK_FALSE(InterferenceChecker(slot(1, H), o).flat_collides(Vec3(0, 0, 0), up, r));
+  o.tool_length = H + 0.05;
+  CHECK(InterferenceChecker(slot(1, H), o).flat_collides(Vec3(0, 0, 0), up, r));
+  // A flat end sunk deeper than t into the floor collides with the floor.
+  CHECK(unbounded.flat_collides(Vec3(1.5, 1.5, -2 * t), up, r));
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1.5, 1.5, -0.5 * t), up, r));
+}
+
+TEST_CASE("Interference: a ball end under a plate tilts its axis past the plate's edge",
+          "[toolpath][interference]") {
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const Vec3 up = Vec3::UnitZ();
+  const Vec3 c(0, 0, rho);  // ball touching the floor at the origin
+  {
+    // A small plate: the least tilt that clears it is about atan((a + rho) / (H - rho)).
+    const double a = 0.2;
+    const InterferenceChecker ck(slot(a, H), o);
+    CHECK_FALSE(ck.sphere_collides(c, rho));
+    CHECK(ck.ball_collides(c, up, rho));
+    const std::optional<Vec3> axis = ck.clear_ball_axis(c, rho, up, up);
+    REQUIRE(axis.has_value());
+    CHECK(std::abs(axis->norm() - 1) < 1e-12);
+    const double tilt = std::acos(axis->dot(up));
+    CHECK(tilt <= o.max_tilt + 1e-12);
+    // Cleared: the holder keeps rho - t from the plate (fine sampling of the plate).
+    CHECK(holder_to_plate(c, *axis, a, H) >= rho - t - 1e-3);
+    // The least tilt of the grid: the one a step smaller does not clear.
+    const double need = std::atan((a + rho - t) / (H - rho));
+    CHECK(tilt >= need - 1e-9);
+    CHECK(tilt <= need + o.max_tilt / o.tilt_steps + 1e-9);
+  }
+  {
+    // A plate too wide for 60 degrees: no axis; the ball alone is still clear.
+    const InterferenceChecker ck(slot(1.5, H), o);
+    CHECK_FALSE(ck.sphere_collides(c, rho));
+    CHECK_FALSE(ck.clear_ball_axis(c, rho, up, up).has_value());
+  }
+  {
+    // A gap narrower than the ball: the sphere itself collides.
+    const InterferenceChecker ck(slot(1, 1.5 * rho), o);
+    CHECK(ck.sphere_collides(c, rho));
+    CHECK_FALSE(ck.clear_ball_axis(c, rho, up, up).has_value());
+  }
+}
+
+TEST_CASE("Interference: passes under a plate split, tilt and report what they cannot reach",
+          "[toolpath][interference]") {
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(1.5, H), o);
+  // One flat and one ball pass along x on the floor at y = 0, from x = -1.9 to 1.9.
+  Pass flat, ball;
+  for (Pass* p : {&flat, &ball}) {
+    p->surface = 0;
+    p->direction = 'u';
+    p->iso = 0.5;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p->uv.push_back(Vec2((x + 2) / 4, 0.5));
+      p->cc.push_back(Vec3(x, 0, 0));
+      p->cl.push_back({Vec3(x, 0, 0), Vec3::UnitZ()});
+    }
+    p->t0 = p->uv.front().x(), p->t1 = p->uv.back().x();
+  }
+  flat.tool = ToolKind::Flat;
+  flat.reason = PassReason::Convex;
+  ball.tool = ToolKind::Ball;
+  ball.reason = PassReason::Saddle;
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference({flat, ball}, ft, bt, ck);
+  CHECK(r.report.flat_to_ball > 0);
+  CHECK(r.report.inaccessible > 0);
+  CHECK(r.report.tilted > 0);
+  // Nothing emitted collides, and the flat end stays where its holder clears the plate.
+  long flat_points = 0;
+  for (const Pass& p : r.passes) {
+    REQUIRE(p.cc.size() == p.cl.size());
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      const ClPoint& q = p.cl[k];
+      if (p.tool == ToolKind::Flat) {
+        ++flat_points;
+        CHECK(std::abs(q.tip.x()) >= 1.5 + 0.2 - t - 1e-6);
+        CHECK_FALSE(ck.flat_collides(q.tip, q.axis, 0.2));
+      } else {
+        CHECK_FALSE(ck.ball_collides(q.tip + rho * q.axis, q.axis, rho));
+        // The ball still touches the floor at its CC point.
+        CHECK((q.tip + rho * q.axis - (p.cc[k] + rho * Vec3::UnitZ())).norm() < 1e-9);
+      }
+    }
+  }
+  CHECK(flat_points > 0);
+  // The cut-out pieces lie under the plate, where no 60-degree axis gets past its edge.
+  for (const Pass& p : r.inaccessible) {
+    CHECK(p.reason == PassReason::Inaccessible);
+    CHECK(p.cl.empty());
+    for (const Vec3& s : p.cc) CHECK(std::abs(s.x()) < 1.5);
+  }
+}
