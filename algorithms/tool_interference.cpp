@@ -405,6 +405,7 @@ struct Resolver {
   const InterferenceChecker& ck;
   const SurfacePointFn* evaluate = nullptr;
   const std::vector<double>* isos = nullptr;  ///< sorted iso values of this pass's family
+  double stepover_ball = 0;                   ///< the ball end's step-over for strips handed to it
   double spacing_flat = 0, spacing_ball = 0;
   InterferenceReport rep;
   std::vector<Pass> out, inaccessible;
@@ -557,7 +558,8 @@ struct Resolver {
   }
 
   /// A ball piece (planner's ball pass, or flat samples handed over): tilt or cut out.
-  void resolve_ball(const Pass& p, const std::vector<Sample>& s, bool from_flat) {
+  void resolve_ball(const Pass& p, const std::vector<Sample>& s, bool from_flat,
+                    bool intermediate = false) {
     // Poses of every sample; bisection at changes of accessibility.
     std::vector<BallPose> pose(s.size());
     Vec3 hint = s.empty() ? Vec3::UnitZ() : s.front().cl.axis;
@@ -614,6 +616,48 @@ struct Resolver {
     (void)any_tilt;
     emit(std::move(cur), out);
     emit(std::move(gap), inaccessible);
+    if (from_flat && !intermediate) densify_strips(p, s);
+  }
+
+  /// Flat positions handed to the ball end keep the flat end's wide step-over: add ball
+  /// passes across each neighbouring strip over the same running-parameter range, at
+  /// fractions k / (n + 1) of the way to the neighbour, n + 1 = ceil(D / s_ball) with D the
+  /// strip's largest 3-D width there; this pass takes k = 1 .. ceil((n + 1) / 2), the
+  /// neighbour's half is cut by the neighbour (flat: within its own planned step-over;
+  /// handed on as well: by its own intermediate passes).
+  void densify_strips(const Pass& p, const std::vector<Sample>& s) {
+    if (!evaluate || !*evaluate || !isos || !(stepover_ball > 0) || s.empty()) return;
+    const std::vector<double>& w = *isos;
+    const auto it = std::lower_bound(w.begin(), w.end(), p.iso);
+    if (it == w.end() || *it != p.iso) return;
+    const std::size_t k0 = static_cast<std::size_t>(it - w.begin());
+    auto at = [&](const Sample& x, double iso) {
+      const double t = p.direction == 'u' ? x.uv.x() : x.uv.y();
+      const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+      return std::make_pair(uv, (*evaluate)(p.surface, uv));
+    };
+    for (int side : {-1, 1}) {
+      if ((side < 0 && k0 == 0) || (side > 0 && k0 + 1 == w.size())) continue;
+      const double other = w[side < 0 ? k0 - 1 : k0 + 1];
+      double width = 0;
+      for (const Sample& x : s)
+        if (const auto q = at(x, other).second) width = std::max(width, (q->first - x.cc).norm());
+      const int parts = static_cast<int>(std::ceil(width / stepover_ball));
+      if (parts < 2) continue;
+      for (int k = 1; k <= (parts + 1) / 2 && k < parts; ++k) {
+        const double iso = p.iso + (other - p.iso) * k / parts;
+        Pass q = piece_of(p);
+        q.iso = iso;
+        std::vector<Sample> run;
+        for (const Sample& x : s) {
+          const auto [uv, sn] = at(x, iso);
+          if (!sn) continue;
+          run.push_back({uv, sn->first, {sn->first, sn->second}});
+        }
+        ++rep.intermediate_passes;
+        resolve_ball(q, run, true, true);
+      }
+    }
   }
 
   void resolve(const Pass& p) {
@@ -623,34 +667,32 @@ struct Resolver {
     Dense d = densify(p, spacing);
     const double res = spacing / 100;
     if (!is_flat) {
-      // Refine the accessibility changes: insert the bisected boundary samples.
+      // The common case first: ball and holder along the planned axis clear everywhere
+      // (one query per position; the capsule contains the ball).
+      bool holder = false;
+      for (std::size_t i = 0; i < d.s.size() && !holder; ++i) {
+        const Sample& x = d.s[i];
+        ++rep.positions_checked;
+        holder = ck.ball_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis, ball.radius);
+      }
+      if (!holder) {
+        out.push_back(p);
+        return;
+      }
+      // Refine the changes of the ball's own accessibility: insert the bisected samples.
       std::vector<Sample> s;
       std::vector<bool> ok(d.s.size());
       for (std::size_t i = 0; i < d.s.size(); ++i)
         ok[i] = !ck.sphere_collides(d.s[i].cl.tip + ball.radius * d.s[i].cl.axis, ball.radius);
-      bool changes = false;
       for (std::size_t i = 0; i < d.s.size(); ++i) {
         s.push_back(d.s[i]);
         if (i + 1 < d.s.size() && ok[i] != ok[i + 1]) {
-          changes = true;
           const bool want = ok[i];
           auto [a, b] = bisect(p, d.where[i], d.where[i + 1], res, [&](const Sample& x) {
             return !ck.sphere_collides(x.cl.tip + ball.radius * x.cl.axis, ball.radius) == want;
           });
           s.push_back(a);
           s.push_back(b);
-        }
-      }
-      bool all_clear = !changes && ok.front();
-      if (all_clear) {
-        // The common case: nothing near. Check the holder along the normal too.
-        bool holder = false;
-        for (const Sample& x : d.s)
-          holder |= ck.ball_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis, ball.radius);
-        rep.positions_checked += static_cast<long>(d.s.size());
-        if (!holder) {
-          out.push_back(p);
-          return;
         }
       }
       // Keep only the original CL points and the refined boundaries where nothing
@@ -715,7 +757,7 @@ void parallel_for(std::size_t n, unsigned threads, F&& f) {
 
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
-                                        const SurfacePointFn& evaluate) {
+                                        const SurfacePointFn& evaluate, double ball_stepover) {
   const auto start = std::chrono::steady_clock::now();
   const double t = checker.tolerance();
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
@@ -741,6 +783,7 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
                                 {}});
     per_pass.back().spacing_flat = std::sqrt(8 * t * flat.radius);
     per_pass.back().spacing_ball = std::sqrt(8 * t * ball.radius);
+    per_pass.back().stepover_ball = ball_stepover;
   }
   parallel_for(passes.size(), threads,
                [&](unsigned, std::size_t k) { per_pass[k].resolve(passes[k]); });
@@ -758,6 +801,7 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
     rep.tilted += x.rep.tilted;
     rep.inaccessible += x.rep.inaccessible;
     rep.shifted += x.rep.shifted;
+    rep.intermediate_passes += x.rep.intermediate_passes;
     rep.max_tilt_used = std::max(rep.max_tilt_used, x.rep.max_tilt_used);
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

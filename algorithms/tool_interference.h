@@ -88,11 +88,12 @@ struct InterferenceReport {
   double tolerance = 0, mesh_chordal = 0, tool_length = 0;
   long mesh_triangles = 0;
   long positions_checked = 0;
-  long flat_to_ball = 0;     ///< flat-end positions handed to the ball end
-  long tilted = 0;           ///< ball-end positions whose axis was tilted off the normal
-  long inaccessible = 0;     ///< ball-end positions cut out (no clear axis)
-  long shifted = 0;          ///< ball-end positions moved across their iso curve
-  double max_tilt_used = 0;  ///< radians
+  long flat_to_ball = 0;         ///< flat-end positions handed to the ball end
+  long tilted = 0;               ///< ball-end positions whose axis was tilted off the normal
+  long inaccessible = 0;         ///< ball-end positions cut out (no clear axis)
+  long shifted = 0;              ///< ball-end positions moved across their iso curve
+  long intermediate_passes = 0;  ///< ball passes added across strips handed on from the flat end
+  double max_tilt_used = 0;      ///< radians
   double seconds = 0;
 };
 
@@ -118,8 +119,12 @@ using SurfacePointFn = std::function<std::optional<std::pair<Vec3, Vec3>>(int, c
 /// a third and two thirds of the way to either neighbouring iso curve of the same
 /// surface and direction (nearest first): next to an inaccessible region (a spout
 /// entering a body) the band between a blocked pass and its neighbour is still cut.
+/// With `evaluate` and `ball_stepover` > 0 (the ball end's step-over at h), flat positions
+/// handed to the ball end get intermediate ball passes across their neighbouring strips
+/// (the flat end's step-over is wider than the ball's).
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
-                                        const SurfacePointFn& evaluate = {});
+                                        const SurfacePointFn& evaluate = {},
+                                        double ball_stepover = 0);
 
 }  // namespace regionmill

@@ -977,7 +977,9 @@ MillResult Planner::run() {
     flat_passes.clear(), ball_passes.clear();
     (void)nflat;
     InterferenceResult ir =
-        resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate);
+        resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
+                             // Conservative for surfaces bending away by up to 1 / rho.
+                             ball_stepover(rho_, h_cusp_, 1 / rho_));
     std::vector<Pass> converted;
     for (Pass& p : ir.passes) {
       if (p.tool == ToolKind::Flat)

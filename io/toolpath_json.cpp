@@ -146,6 +146,7 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
                               {"tilted", x.tilted},
                               {"max_tilt_used_degrees", x.max_tilt_used * 180 / 3.14159265358979323846},
                               {"shifted", x.shifted},
+                              {"intermediate_passes", x.intermediate_passes},
                               {"inaccessible", x.inaccessible},
                               {"seconds", x.seconds}};
   const CrossCheck& c = r.cross_check;

@@ -130,3 +130,46 @@ TEST_CASE("cli: mill --ball-axis z writes 3-axis G-code and vertical axes", "[ap
   INFO(v.out << v.err);
   CHECK(v.status == 0);
 }
+
+TEST_CASE("cli: teapot mill + verify pass for paper and adaptive (global interference)",
+          "[apps][mill][teapot]") {
+  // r = rho = 2 % and h = 1e-3 of the teapot's size, as scripts/demo runs it. The spout
+  // and handle enter the body and the lid sits in the rim: without the interference
+  // check verify finds full-radius gouges there.
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  double planned[2] = {0, 0};
+  int k = 0;
+  for (const char* strategy : {"paper", "adaptive"}) {
+    const std::string dir = scratch().file(std::string("teapot-") + strategy);
+    const CliResult r =
+        run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
+                 "--strategy", strategy, "--out", dir, "--quiet"});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
+    const auto& x = rep["interference"];
+    CHECK(bool(x["enabled"]));
+    CHECK(long(x["flat_to_ball"]) > 0);  // the flat end under the spout, in the rim
+    CHECK(long(x["tilted"]) > 0);        // ball holders past the spout and handle
+    CHECK(long(x["inaccessible"]) > 0);  // concave corners narrower than the ball
+    for (const auto& u : rep["unreachable"]) CHECK(u["reason"] == "inaccessible");
+    planned[k++] = rep["summary"]["planned_length"]["total"];
+    const CliResult v =
+        run_cli({"verify", teapot, "--toolpath", dir + "/report.json", "--json", "--quiet"});
+    INFO(strategy << ": " << v.out << v.err);
+    CHECK(v.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(v.out);
+    CHECK(bool(j["passed"]));
+    CHECK(double(j["gouge"]["max_depth"]) <= double(j["gouge"]["tolerance"]));
+    CHECK(long(j["coverage"]["uncovered"]) == 0);
+    CHECK(long(j["scallop"]["over_limit"]) == 0);
+    CHECK(double(j["scallop"]["max"]) <= 0.008);
+    // The exempt samples are a minority, and `--no-exemption` fails them.
+    CHECK(double(j["coverage"]["inaccessible"]) < 0.15 * double(j["coverage"]["samples"]));
+    if (k == 2)
+      CHECK(run_cli(
+                {"verify", teapot, "--toolpath", dir + "/report.json", "--no-exemption", "--quiet"})
+                .status == 3);
+  }
+  CHECK(planned[1] < planned[0]);  // adaptive < paper, as planned (like for like)
+}
