@@ -45,7 +45,47 @@ Segments symbolic_segments(const RegionMap& map) {
   return out;
 }
 
+// Largest distance from the polylines `from` (vertices and `samples` points per
+// segment) to the segments `to`; brute force, fine for the few thousand segments of a
+// model's parabolic set.
+double one_sided_sampled(const Segments& from, const Segments& to, int samples) {
+  if (from.empty()) return 0;
+  if (to.empty()) return std::numeric_limits<double>::infinity();
+  double worst = 0;
+  for (const auto& s : from)
+    for (int k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      worst = std::max(worst, distance_to(Vec3((1 - t) * s[0] + t * s[1]), to));
+    }
+  return worst;
+}
+
+void append_curve(Segments& out, const std::vector<Vec3>& x, bool closed) {
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) out.push_back({x[i], x[i + 1]});
+  if (closed && x.size() > 2) out.push_back({x.back(), x.front()});
+}
+
 }  // namespace
+
+ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map, int samples) {
+  if (samples < 1) throw std::invalid_argument("parabolic_hausdorff: samples must be >= 1");
+  ParabolicHausdorff out;
+  const Segments ms = parabolic_segments(mesh), all = symbolic_segments(map);
+  Segments zero, jumps;
+  for (const ParabolicCurve& c : map.curves) {
+    if (c.kind == "discontinuity") {
+      ++out.discontinuity_curves;
+      out.discontinuity_length += c.length;
+      append_curve(jumps, c.xyz, c.closed);
+    } else {
+      append_curve(zero, c.xyz, c.closed);
+    }
+  }
+  out.mesh_to_symbolic = one_sided_sampled(ms, all, samples);
+  out.symbolic_to_mesh = one_sided_sampled(zero, ms, samples);
+  out.discontinuity_to_mesh = one_sided_sampled(jumps, ms, samples);
+  return out;
+}
 
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r) {

@@ -24,6 +24,27 @@ struct GougeCrossCheck {
   long symbolic_undecided = 0;  ///< points the interval subdivision could not decide (not counted)
 };
 
+/// Issue 4's cross-check (b): Hausdorff distances between the mesh's parabolic polylines
+/// and the symbolic curves, sampled at polyline vertices and `samples` points per
+/// segment. The symbolic K = 0 curves and the symbolic sign jumps ("discontinuity": K
+/// changes sign across a seam without vanishing, so not K = 0) are measured apart. The
+/// mesh has polylines for both (TessellationOptions::seam_sign_changes for the seams
+/// between separate surfaces); its polylines of every kind are compared with all curves.
+struct ParabolicHausdorff {
+  /// Every mesh polyline (all kinds) to the nearest symbolic curve (all kinds).
+  double mesh_to_symbolic = 0;
+  /// Every symbolic K = 0 curve ("interior", "boundary") to the nearest mesh polyline.
+  double symbolic_to_mesh = 0;
+  /// Symbolic sign-jump curves ("discontinuity") to the nearest mesh polyline.
+  double discontinuity_to_mesh = 0;
+  long discontinuity_curves = 0;
+  double discontinuity_length = 0;
+};
+
+/// @throws std::invalid_argument when samples < 1
+ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map,
+                                       int samples = 4);
+
 /// @pre r > 0
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r);

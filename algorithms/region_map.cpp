@@ -435,14 +435,24 @@ void chain(const Model& model, std::vector<Segment> segs, double eps, double cho
   std::vector<std::array<Vec3, 2>> ends(segs.size());
   for (std::size_t i = 0; i < segs.size(); ++i) ends[i] = {xyz(segs[i].surface, segs[i].a), xyz(segs[i].surface, segs[i].b)};
   // Drop duplicates (a zero edge shared by two patches is proved by both) and points.
-  std::map<std::array<long long, 6>, std::size_t> seen;
+  // Equal end points do not make a duplicate: two different curves can join the same
+  // two points (the two halves of the teapot handle's end loop, K = 0 on both surfaces'
+  // u = 0 edges), so the mid points must coincide too.
+  std::map<std::array<long long, 6>, std::vector<std::size_t>> seen;
   std::vector<std::size_t> keep;
+  auto mid = [&](std::size_t i) { return xyz(segs[i].surface, 0.5 * (segs[i].a + segs[i].b)); };
   for (std::size_t i = 0; i < segs.size(); ++i) {
     if ((ends[i][0] - ends[i][1]).norm() <= eps) continue;
     auto k0 = key(ends[i][0]), k1 = key(ends[i][1]);
     if (k1 < k0) std::swap(k0, k1);
     const std::array<long long, 6> k{k0[0], k0[1], k0[2], k1[0], k1[1], k1[2]};
-    if (seen.emplace(k, i).second) keep.push_back(i);
+    std::vector<std::size_t>& same_ends = seen[k];
+    const Vec3 m = mid(i);
+    bool duplicate = false;
+    for (std::size_t j : same_ends) duplicate = duplicate || (mid(j) - m).norm() <= eps;
+    if (duplicate) continue;
+    same_ends.push_back(i);
+    keep.push_back(i);
   }
   std::map<std::array<long long, 3>, std::vector<std::pair<std::size_t, int>>> grid;
   for (std::size_t i : keep)

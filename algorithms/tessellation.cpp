@@ -10,10 +10,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
+#include "algorithms/curvature_numerators.h"
 #include "algorithms/point_classifier.h"
 
 namespace regionmill {
@@ -77,6 +81,105 @@ Vec3 unit_normal(const NurbsSurface& s, double u, double v, bool flip) {
   return (flip ? -n : n) / len;
 }
 
+// Which sides of the domain (bit 0: u = u_min, 1: u = u_max, 2: v = v_min, 3: v = v_max)
+// the parameter point lies on.
+int domain_sides(const NurbsSurface& s, double u, double v) {
+  return (u == s.knots_u().front() ? 1 : 0) | (u == s.knots_u().back() ? 2 : 0) |
+         (v == s.knots_v().front() ? 4 : 0) | (v == s.knots_v().back() ? 8 : 0);
+}
+
+// Patch edges on the domain boundary along which kappa vanishes identically (the teapot
+// handle's end loop: S_u and S_uu are parallel to the x axis along u = 0, so L' = M' = 0
+// there). Their grid vertices are exact zeros, which says nothing about the side of
+// K = 0 a face next to them is on, so the crossing search would not see an interior
+// K = 0 curve that ends on such an edge between two grid vertices, and the mesh polyline
+// would end on a grid vertex up to a grid step away. The one-sided sign of kappa there
+// (the sign of its inward derivative, certified) tells the side instead.
+class BoundaryZeros {
+ public:
+  explicit BoundaryZeros(const NurbsSurface& s)
+      : s_(std::make_shared<const NurbsSurface>(s)),
+        bu_(s.knots_u().breakpoints()),
+        bv_(s.knots_v().breakpoints()) {}
+
+  /// +1 / -1: the sign of kappa just inside the domain at a point of a boundary patch
+  /// edge on which kappa vanishes identically; 0 anywhere else, and at patch corners and
+  /// points where the inward derivative vanishes too (no side then: the old behaviour).
+  int one_sided(double u, double v) {
+    const int sides = domain_sides(*s_, u, v);
+    if (sides != 1 && sides != 2 && sides != 4 && sides != 8) return 0;
+    const bool on_u = sides <= 2;  // on u = const: the edge runs along v
+    const std::vector<double>& along = on_u ? bv_ : bu_;
+    const double x = on_u ? v : u;
+    const auto it = std::upper_bound(along.begin(), along.end(), x);
+    if (it == along.begin() || it == along.end() || *(it - 1) == x) return 0;  // a patch corner
+    const int k = static_cast<int>(it - along.begin()) - 1;
+    const int side = sides == 1 ? 0 : sides == 2 ? 1 : sides == 4 ? 2 : 3;
+    const int a = on_u ? (side == 0 ? 0 : static_cast<int>(bu_.size()) - 2) : k;
+    const int b = on_u ? k : (side == 2 ? 0 : static_cast<int>(bv_.size()) - 2);
+    Edge& e = edge(a, b, side);
+    if (!e.zero) return 0;
+    const double t = (x - along[static_cast<std::size_t>(k)]) /
+                     (along[static_cast<std::size_t>(k) + 1] - along[static_cast<std::size_t>(k)]);
+    // kappa ~ d * (distance inside) near the edge; inward is -s on s = 1 (t = 1).
+    const int inward = (side == 0 || side == 2) ? 1 : -1;
+    int sg;
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      const Interval d = e.derivative.evaluate(Interval(t));
+      sg = d.inf() > 0 ? 1 : (d.sup() < 0 ? -1 : 0);
+    }
+    if (sg == 0) {
+      const Bernstein2<Exact>& k2 = e.pc->exact().kappa;
+      const Bernstein2<Exact> dk = on_u ? k2.derivative_u() : k2.derivative_v();
+      const Bernstein<Exact> de = side == 0   ? dk.edge_s0()
+                                  : side == 1 ? dk.edge_s1()
+                                  : side == 2 ? dk.edge_t0()
+                                              : dk.edge_t1();
+      sg = static_cast<int>(sign_of(de.evaluate(Exact(t))));
+    }
+    return inward * sg;
+  }
+
+ private:
+  struct Edge {
+    bool zero = false;
+    Bernstein<Interval> derivative;  ///< inward-axis derivative of kappa along the edge
+    std::shared_ptr<PatchCurvature> pc;
+  };
+  Edge& edge(int a, int b, int side) {
+    const auto key = std::make_tuple(a, b, side);
+    const auto it = edges_.find(key);
+    if (it != edges_.end()) return it->second;
+    Edge e;
+    auto pc = patches_.find({a, b});
+    if (pc == patches_.end())
+      pc = patches_.emplace(std::make_pair(a, b), std::make_shared<PatchCurvature>(s_, a, b)).first;
+    e.pc = pc->second;
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const Bernstein2<Interval>& k = e.pc->enclosure().kappa;
+    auto of = [side](const auto& f) {
+      return side == 0   ? f.edge_s0()
+             : side == 1 ? f.edge_s1()
+             : side == 2 ? f.edge_t0()
+                         : f.edge_t1();
+    };
+    const Bernstein<Interval> ek = of(k);  // named: a temporary's coefficients() would dangle
+    bool may_vanish = true;
+    for (const Interval& c : ek.coefficients())
+      may_vanish = may_vanish && c.inf() <= 0 && c.sup() >= 0;
+    // Interval first; the exact proof only for the few edges the intervals cannot exclude.
+    e.zero = may_vanish && of(e.pc->exact().kappa).coefficient_sign() == CoefficientSign::Zero;
+    if (e.zero) e.derivative = of(side <= 1 ? k.derivative_u() : k.derivative_v());
+    return edges_.emplace(key, std::move(e)).first->second;
+  }
+
+  std::shared_ptr<const NurbsSurface> s_;
+  std::vector<double> bu_, bv_;
+  std::map<std::pair<int, int>, std::shared_ptr<PatchCurvature>> patches_;
+  std::map<std::tuple<int, int, int>, Edge> edges_;
+};
+
 }  // namespace
 
 TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
@@ -99,6 +202,7 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     const NurbsSurface& s = ms.surface;
     const bool flip = ms.flip_normal != o.flip_normals;
     PointClassifier classifier(s, flip);
+    BoundaryZeros boundary_zeros(s);
     const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
     const int pu = static_cast<int>(bu.size()) - 1, pv = static_cast<int>(bv.size()) - 1;
     // Segments per span from sampled second derivatives: a triangle with legs hu, hv
@@ -143,7 +247,9 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
         b.label.push_back(pl.label);
         b.K.push_back(pl.K);
         b.normal.push_back(unit_normal(s, u, v, flip));
-        b.kclass.push_back(kappa_class(pl.label));
+        // An exact zero on a kappa = 0 boundary edge takes the side of the faces next to it.
+        b.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros.one_sided(u, v)
+                                                               : kappa_class(pl.label));
         b.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
         id[static_cast<std::size_t>(i * NV + j)] = base + i * NV + j;
       }
@@ -248,7 +354,9 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
       for (int step = 0; step < o.crossing_steps; ++step) {
         const double m = 0.5 * (lo + hi);
         const Vec2 p = pa + m * (pc - pa);
-        const int sm = static_cast<int>(classifier.kappa_sign(p.x(), p.y()).sign);
+        int sm = static_cast<int>(classifier.kappa_sign(p.x(), p.y()).sign);
+        // Along a kappa = 0 boundary edge the side is the one-sided sign.
+        if (sm == 0) sm = boundary_zeros.one_sided(p.x(), p.y());
         if (sm == 0) {
           root = m;
           break;
@@ -380,16 +488,159 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     fks[f] = t.ksign;
   }
 
-  // Parabolic edges: both ends on the parabolic set, faces on either side of opposite K sign.
-  std::map<Mesh::Vertex_index, std::vector<Mesh::Halfedge_index>> adj;
+  // Parabolic edges, three kinds (chained separately, so a chain has one kind):
+  // 0 "interior": both ends on the parabolic set, faces on either side of opposite K sign.
+  // 1 "boundary": a boundary edge of a surface (one face) along which K = 0: both ends on
+  //   the parabolic set and, at the edge's mid point, K certainly 0 or of the sign opposite
+  //   to the face's (then K = 0 lies between the edge and the face, within the 1e-6 of the
+  //   edge that made its crossings snap onto the edge's vertices: the teapot body's top
+  //   circle, where K is -1e-14 on the edge and positive just inside). These curves have no
+  //   face of the other sign in this surface's mesh, but they are K = 0 all the same, and
+  //   the symbolic solver reports them ("boundary", or "interior" hugging the edge).
+  // 2 "discontinuity": a boundary edge of one surface lying along a boundary of another
+  //   surface whose face there has the opposite K sign: K jumps sign across a seam
+  //   between separate surfaces (the teapot's body/bottom and spout/tip seams). Not
+  //   K = 0, but a border of the sign regions all the same, which the gouge check needs
+  //   (the symbolic solver reports these as "discontinuity" curves).
+  std::map<Mesh::Vertex_index, std::vector<Mesh::Halfedge_index>> adj[3];
+  std::vector<std::unique_ptr<PointClassifier>> classifiers(model.surfaces.size());
+  struct BoundaryEdge {
+    Mesh::Halfedge_index h;  ///< the halfedge with the face
+    int ksign;               ///< of the face
+  };
+  std::vector<BoundaryEdge> open_edges;  // boundary edges not on K = 0
   for (const Mesh::Edge_index e : m.edges()) {
-    const Mesh::Halfedge_index h = m.halfedge(e);
-    const Mesh::Face_index f0 = m.face(h), f1 = m.face(m.opposite(h));
-    if (f0 == Mesh::null_face() || f1 == Mesh::null_face()) continue;
-    if (fks[f0] * fks[f1] >= 0) continue;
-    if (!vp[m.source(h)] || !vp[m.target(h)]) continue;
-    adj[m.source(h)].push_back(h);
-    adj[m.target(h)].push_back(m.opposite(h));
+    Mesh::Halfedge_index h = m.halfedge(e);
+    Mesh::Face_index f0 = m.face(h), f1 = m.face(m.opposite(h));
+    int kind = 0;
+    if (f0 != Mesh::null_face() && f1 != Mesh::null_face()) {
+      if (!vp[m.source(h)] || !vp[m.target(h)]) continue;
+      if (fks[f0] * fks[f1] >= 0) continue;
+    } else {
+      if (f0 == Mesh::null_face()) {
+        h = m.opposite(h);
+        std::swap(f0, f1);
+      }
+      if (f0 == Mesh::null_face() || fks[f0] == 0) continue;
+      const SurfaceUV a = vuv[m.source(h)], c = vuv[m.target(h)];
+      bool zero = false;
+      if (vp[m.source(h)] && vp[m.target(h)] && a.surface == c.surface && a.surface >= 0) {
+        const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(a.surface)];
+        if ((domain_sides(ms.surface, a.u, a.v) & domain_sides(ms.surface, c.u, c.v)) != 0) {
+          auto& cl = classifiers[static_cast<std::size_t>(a.surface)];
+          if (!cl)
+            cl = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != o.flip_normals);
+          const int mid =
+              static_cast<int>(cl->kappa_sign(0.5 * (a.u + c.u), 0.5 * (a.v + c.v)).sign);
+          zero = mid * fks[f0] <= 0;
+        }
+      }
+      if (!zero) {
+        open_edges.push_back({h, fks[f0]});
+        continue;
+      }
+      kind = 1;
+    }
+    adj[kind][m.source(h)].push_back(h);
+    adj[kind][m.target(h)].push_back(m.opposite(h));
+  }
+  if (o.seam_sign_changes && !open_edges.empty()) {
+    // Seams between surfaces, matched as the region map matches them: boundary patch
+    // edges of two surfaces that coincide in 3-D at 7 samples, in the same or the
+    // reversed direction (so the edge parameter carries over). Nearness of the mesh
+    // chords is not enough: the teapot handle's lower end runs close to the body's seam
+    // circle without being a seam.
+    struct PatchEdge {
+      int surface, side;      // side as in domain_sides: 0 u_min, 1 u_max, 2 v_min, 3 v_max
+      double lo, hi;          // range of the parameter along the edge
+      std::array<Vec3, 7> x;  // at `samples`
+    };
+    const double samples[7] = {0.0, 0.125, 0.375, 0.5, 0.625, 0.875, 1.0};
+    auto edge_uv = [&](int surface, int side, double lo, double hi, double t) {
+      const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(surface)].surface;
+      const double a = lo + t * (hi - lo);
+      switch (side) {
+        case 0:
+          return Vec2(sf.knots_u().front(), a);
+        case 1:
+          return Vec2(sf.knots_u().back(), a);
+        case 2:
+          return Vec2(a, sf.knots_v().front());
+        default:
+          return Vec2(a, sf.knots_v().back());
+      }
+    };
+    std::vector<PatchEdge> pes;
+    for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
+      const NurbsSurface& sf = model.surfaces[si].surface;
+      const std::vector<double> bu = sf.knots_u().breakpoints(), bv = sf.knots_v().breakpoints();
+      for (int side = 0; side < 4; ++side) {
+        const std::vector<double>& along = side < 2 ? bv : bu;
+        for (std::size_t k = 0; k + 1 < along.size(); ++k) {
+          PatchEdge pe{static_cast<int>(si), side, along[k], along[k + 1], {}};
+          for (int q = 0; q < 7; ++q) {
+            const Vec2 p = edge_uv(pe.surface, side, pe.lo, pe.hi, samples[q]);
+            pe.x[static_cast<std::size_t>(q)] = sf.evaluate(p.x(), p.y());
+          }
+          pes.push_back(pe);
+        }
+      }
+    }
+    const double same = 64e-9 * diag;  // the region map's edge matching tolerance
+    std::vector<std::size_t> order(pes.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t x, std::size_t y) { return pes[x].x[3].x() < pes[y].x[3].x(); });
+    // (surface, side) -> matches: this edge's index, the other's, direction.
+    std::map<std::pair<int, int>, std::vector<std::array<std::size_t, 3>>> seams;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const PatchEdge& pa = pes[order[i]];
+      for (std::size_t j = i + 1; j < order.size(); ++j) {
+        const PatchEdge& pb = pes[order[j]];
+        if (pb.x[3].x() - pa.x[3].x() > same) break;
+        if (pa.surface == pb.surface || (pa.x[3] - pb.x[3]).norm() > same) continue;
+        for (const int d : {1, -1}) {
+          bool ok = true;
+          for (std::size_t q = 0; q < 7 && ok; ++q)
+            ok = (pa.x[q] - pb.x[d > 0 ? q : 6 - q]).norm() <= same;
+          if (!ok) continue;
+          seams[{pa.surface, pa.side}].push_back({order[i], order[j], d > 0 ? 1u : 0u});
+          seams[{pb.surface, pb.side}].push_back({order[j], order[i], d > 0 ? 1u : 0u});
+          break;
+        }
+      }
+    }
+    for (const BoundaryEdge& be : open_edges) {
+      const SurfaceUV a = vuv[m.source(be.h)], c = vuv[m.target(be.h)];
+      if (a.surface != c.surface || a.surface < 0) continue;
+      const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(a.surface)].surface;
+      const int sides = domain_sides(sf, a.u, a.v) & domain_sides(sf, c.u, c.v);
+      bool matched = false;  // one entry per edge (a corner edge may lie on two seams)
+      for (int side = 0; side < 4 && !matched; ++side) {
+        if (!(sides & (1 << side))) continue;
+        const auto it = seams.find({a.surface, side});
+        if (it == seams.end()) continue;
+        const double mid = side < 2 ? 0.5 * (a.v + c.v) : 0.5 * (a.u + c.u);
+        for (const auto& [mine, theirs, forward] : it->second) {
+          const PatchEdge& pe = pes[mine];
+          if (mid < pe.lo || mid > pe.hi) continue;
+          const double t = (mid - pe.lo) / (pe.hi - pe.lo);
+          const PatchEdge& qe = pes[theirs];
+          const Vec2 q = edge_uv(qe.surface, qe.side, qe.lo, qe.hi, forward ? t : 1 - t);
+          const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(qe.surface)];
+          auto& cl = classifiers[static_cast<std::size_t>(qe.surface)];
+          if (!cl)
+            cl = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != o.flip_normals);
+          // Certified sign of K on the other side of the seam, where it is not 0.
+          const int other = static_cast<int>(cl->kappa_sign(q.x(), q.y()).sign);
+          if (other * be.ksign >= 0) continue;
+          adj[2][m.source(be.h)].push_back(be.h);
+          adj[2][m.target(be.h)].push_back(m.opposite(be.h));
+          matched = true;
+          break;
+        }
+      }
+    }
   }
   std::map<Mesh::Edge_index, bool> seen;
   auto push = [&](MeshPolyline& pl, Mesh::Vertex_index v) {
@@ -399,35 +650,39 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     const MeshPoint& p = m.point(v);
     pl.xyz.emplace_back(p.x(), p.y(), p.z());
   };
-  auto trace = [&](Mesh::Halfedge_index h) {
-    MeshPolyline pl;
-    push(pl, m.source(h));
-    while (true) {
-      seen[m.edge(h)] = true;
-      const Mesh::Vertex_index w = m.target(h);
-      if (w == pl.vertices.front()) {
-        pl.closed = true;
-        break;
+  for (int kind = 0; kind < 3; ++kind) {
+    auto& ad = adj[kind];
+    auto trace = [&](Mesh::Halfedge_index h) {
+      MeshPolyline pl;
+      pl.kind = kind == 0 ? "interior" : (kind == 1 ? "boundary" : "discontinuity");
+      push(pl, m.source(h));
+      while (true) {
+        seen[m.edge(h)] = true;
+        const Mesh::Vertex_index w = m.target(h);
+        if (w == pl.vertices.front()) {
+          pl.closed = true;
+          break;
+        }
+        push(pl, w);
+        const auto& nb = ad[w];
+        if (nb.size() != 2) break;  // an end or a junction: the chain stops
+        const Mesh::Halfedge_index next = seen.count(m.edge(nb[0])) ? nb[1] : nb[0];
+        if (seen.count(m.edge(next))) break;
+        h = next;
       }
-      push(pl, w);
-      const auto& nb = adj[w];
-      if (nb.size() != 2) break;  // an end or a junction: the chain stops
-      const Mesh::Halfedge_index next = seen.count(m.edge(nb[0])) ? nb[1] : nb[0];
-      if (seen.count(m.edge(next))) break;
-      h = next;
+      out.parabolic.push_back(std::move(pl));
+    };
+    // Chains from ends and junctions first, then the remaining closed loops.
+    for (const auto& [v, hs] : ad) {
+      if (hs.size() == 2) continue;
+      for (const Mesh::Halfedge_index h : hs) {
+        if (!seen.count(m.edge(h))) trace(h);
+      }
     }
-    out.parabolic.push_back(std::move(pl));
-  };
-  // Chains from ends and junctions first, then the remaining closed loops.
-  for (const auto& [v, hs] : adj) {
-    if (hs.size() == 2) continue;
-    for (const Mesh::Halfedge_index h : hs) {
-      if (!seen.count(m.edge(h))) trace(h);
-    }
-  }
-  for (const auto& [v, hs] : adj) {
-    for (const Mesh::Halfedge_index h : hs) {
-      if (!seen.count(m.edge(h))) trace(h);
+    for (const auto& [v, hs] : ad) {
+      for (const Mesh::Halfedge_index h : hs) {
+        if (!seen.count(m.edge(h))) trace(h);
+      }
     }
   }
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

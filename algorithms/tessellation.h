@@ -10,6 +10,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "algorithms/region_map.h"
@@ -43,13 +44,26 @@ struct TessellationOptions {
   bool flip_normals = false;
   /// Insert the K = 0 crossings and split faces by the sign of K.
   bool split_parabolic = true;
+  /// Also extract the sign jumps of K across seams between separate surfaces (boundary
+  /// edges of one surface along a boundary of another whose faces there have the other
+  /// sign) as "discontinuity" polylines: the borders of the sign regions that are not
+  /// K = 0, needed by the gouge check. Default on.
+  bool seam_sign_changes = true;
   /// Bisection steps for a crossing, valid 1..60: the certified bracket shrinks to
   /// 2^-steps of the edge's parameter segment; the inserted vertex is its midpoint.
   int crossing_steps = 30;
 };
 
-/// A parabolic polyline of the mesh: a chain of mesh edges between faces of opposite K sign.
+/// A parabolic polyline of the mesh: a chain of mesh edges on K = 0 (or on a jump of the
+/// sign of K across a C1 seam inside a surface), of one kind.
 struct MeshPolyline {
+  /// "interior": edges between faces of opposite K sign; "boundary": boundary edges of a
+  /// surface along which K = 0 (kappa vanishes identically on the patch edge, or K = 0
+  /// runs within 1e-6 of the edge: the teapot handle's end loop and the body's top circle);
+  /// "discontinuity": boundary edges of a surface along a seam with another surface where
+  /// K jumps sign without vanishing (TessellationOptions::seam_sign_changes). The names
+  /// are ParabolicCurve::kind's.
+  std::string kind = "interior";
   std::vector<Mesh::Vertex_index> vertices;
   std::vector<int> surface;  ///< per vertex
   std::vector<Vec2> uv;      ///< per vertex, in that surface's (u, v)
@@ -74,10 +88,13 @@ struct TessellationStats {
 ///  the surface's normal is; zero where undefined), "v:K" double (Gaussian curvature,
 ///  NaN where n = 0), "v:sign" SurfaceLabel (certified label at the vertex's (u, v)),
 ///  "v:parabolic" bool (vertex on the mesh's parabolic set: an inserted crossing, a
-///  point where K = 0 exactly, or a seam vertex where K jumps sign), "f:region" RegionLabel,
+///  point where K = 0 exactly, or a vertex on a C1 seam inside a surface where K jumps
+///  sign; the vertices of "discontinuity" polylines between surfaces are not flagged:
+///  K is not 0 there), "f:region" RegionLabel,
 ///  "f:ksign" int (sign of K on the face).
 struct TaggedMesh {
   Mesh mesh;
+  /// All kinds; chains stop at surface boundaries (seams between surfaces are not merged).
   std::vector<MeshPolyline> parabolic;
   double chordal = 0;  ///< the absolute tolerance used
   TessellationStats stats;
@@ -86,7 +103,8 @@ struct TaggedMesh {
 /// @throws std::invalid_argument for options out of range or an empty model
 TaggedMesh tessellate(const Model& model, const TessellationOptions& options = {});
 
-/// The parabolic polylines as segments (for GougeClassifier).
+/// The parabolic polylines as segments, all kinds (for GougeClassifier: the borders of the
+/// sign regions, as the symbolic gouge check uses all of the region map's curves).
 std::vector<std::array<Vec3, 2>> parabolic_segments(const TaggedMesh& m);
 /// Faces whose region is concave or saddle (the strict-mode gouge primitives).
 std::vector<std::array<Vec3, 3>> concave_saddle_triangles(const TaggedMesh& m);

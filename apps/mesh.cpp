@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <ostream>
 
@@ -144,6 +145,12 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const RegionTotals ma = mesh_region_areas(tm);
   const auto [checked, contradictions] = label_check(tm, map);
   const double hausdorff = mesh_to_symbolic(tm, map);
+  // Cross-check (b) proper: sampled along segments, not only at vertices; the symbolic
+  // K = 0 curves and the sign jumps across seams (not K = 0) measured apart.
+  const ParabolicHausdorff ph = parabolic_hausdorff(tm, map);
+  std::map<std::string, long> polylines_by_kind{
+      {"interior", 0}, {"boundary", 0}, {"discontinuity", 0}};
+  for (const MeshPolyline& pl : tm.parabolic) ++polylines_by_kind[pl.kind];
   // Gouge cross-check (c) on mesh vertices (every k-th, at most 4000), at the radius
   // --tool-radius or 2 % of the control-box diagonal.
   double radius = 0.02 * model.control_box().diagonal();
@@ -171,6 +178,7 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     std::vector<ParabolicCurve> curves;
     for (const MeshPolyline& pl : tm.parabolic) {
       ParabolicCurve c;
+      c.kind = pl.kind;
       c.surface = pl.surface;
       c.uv = pl.uv;
       c.xyz = pl.xyz;
@@ -190,12 +198,23 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"vertices", tm.mesh.number_of_vertices()},
         {"faces", tm.mesh.number_of_faces()},
         {"parabolic_polylines", tm.parabolic.size()},
+        {"parabolic_polylines_by_kind", polylines_by_kind},
         {"crossings_inserted", tm.stats.crossings},
         {"areas", {{"mesh", areas(ma)}, {"symbolic", areas(map.totals)}}},
         {"cross_check",
          {{"vertices_in_certified_cells", checked},
           {"label_contradictions", contradictions},
           {"parabolic_mesh_to_symbolic_max_distance", hausdorff},
+          {"parabolic_hausdorff",
+           {{"mesh_to_symbolic", ph.mesh_to_symbolic},
+            {"symbolic_to_mesh", ph.symbolic_to_mesh},
+            {"bound", tm.chordal},
+            {"within_bound",
+             ph.mesh_to_symbolic <= tm.chordal && ph.symbolic_to_mesh <= tm.chordal}}},
+          {"seam_sign_changes",
+           {{"curves", ph.discontinuity_curves},
+            {"length", ph.discontinuity_length},
+            {"symbolic_to_mesh_max_distance", ph.discontinuity_to_mesh}}},
           {"gouge",
            {{"radius", gc.radius},
             {"points", gc.points},
@@ -223,6 +242,10 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << map.totals.concave << ", saddle " << map.totals.saddle << "\n";
   out << "  cross-check: " << checked << " vertices in certified cells, " << contradictions
       << " contradictions; parabolic mesh-to-symbolic distance " << hausdorff << "\n";
+  out << "  parabolic Hausdorff (sampled): mesh to symbolic " << ph.mesh_to_symbolic
+      << ", symbolic K = 0 to mesh " << ph.symbolic_to_mesh << " (bound " << tm.chordal << "); "
+      << ph.discontinuity_curves << " seam sign changes, " << ph.discontinuity_to_mesh
+      << " from the mesh polylines\n";
   out << "  gouge (r = " << gc.radius << "): AABB on the mesh polylines vs symbolic on the region "
       << "map, " << gc.agree << " of " << gc.points << " points agree, " << gc.disagree
       << " disagree (" << gc.outside_band << " outside the band " << gc.band << ")\n";

@@ -63,10 +63,11 @@ TEST_CASE("Gouge cross-check: teapot, disagreements only inside the Hausdorff ba
   const GougeCrossCheck c = cross_check_gouge(tm, map, probes(m, 60, 5), 0.16);
   CHECK(c.outside_band == 0);
   CHECK(c.agree >= 0.9 * c.points);
-  // Every mesh polyline lies near a symbolic curve (about the chordal tolerance); the
-  // converse does not hold on the teapot: the symbolic sign jumps across the seams of
-  // separate surfaces have no mesh polyline (the mesh does not chain across surfaces),
-  // which is why the band is wide there, and stated.
-  CHECK(c.mesh_to_symbolic <= 2 * tm.chordal);
+  // Every mesh polyline lies near a symbolic curve and conversely, within the chordal
+  // tolerance: the K = 0 curves along surface boundaries (the handle's end loop) and the
+  // sign jumps across the seams of separate surfaces (body/bottom) have mesh polylines
+  // too ("boundary" and "discontinuity"), so the band is narrow.
+  CHECK(c.mesh_to_symbolic <= tm.chordal);
+  CHECK(c.symbolic_to_mesh <= tm.chordal);
   CHECK(c.band >= c.mesh_to_symbolic);
 }

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 
+#include "algorithms/gouge_cross_check.h"
+#include "algorithms/point_curvature.h"
 #include "algorithms/region_map.h"
 #include "algorithms/tessellation.h"
 #include "io/surface_reader.h"
@@ -276,4 +278,83 @@ TEST_CASE("Torus mesh: region areas converge to the symbolic ones as the chordal
     last = err;
   }
   CHECK(last < 1e-2 * map.totals.total());
+}
+
+TEST_CASE(
+    "Teapot mesh: an interior K = 0 curve ending on a kappa = 0 boundary edge ends where it "
+    "meets it, and the edge is a boundary polyline",
+    "[algorithms][mesh]") {
+  // Handle surface 13: kappa = u g(u, v) with g(0, v) of the sign of (1 - 2v) times a
+  // positive factor (kappa vanishes identically on u = 0), so the interior curve g = 0
+  // meets the edge at v = 1/2, between the grid vertices v = 8/17 and 9/17. Exact zeros
+  // at grid vertices used to count as "no side", and the mesh polyline ended on a grid
+  // vertex 0.0099 from the curve.
+  const NurbsSurface& s13 = teapot().surfaces[13].surface;
+  REQUIRE(CGAL::sign(point_numerators<Exact>(s13, 0.0, 0.25).kappa) == CGAL::ZERO);
+  REQUIRE(CGAL::sign(point_numerators<Exact>(s13, 1e-3, 0.25).kappa) !=
+          CGAL::sign(point_numerators<Exact>(s13, 1e-3, 0.75).kappa));
+  TessellationOptions o;
+  o.flip_normals = true;
+  const TaggedMesh tm = tessellate(teapot(), o);
+  const Mesh& m = tm.mesh;
+  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
+  const auto vp = m.property_map<Mesh::Vertex_index, bool>("v:parabolic").first;
+  bool junction = false;
+  for (const MeshPolyline& pl : tm.parabolic) {
+    if (pl.kind != "interior") continue;
+    for (const Mesh::Vertex_index v : {pl.vertices.front(), pl.vertices.back()}) {
+      if (vuv[v].surface == 13 && vuv[v].u == 0) {
+        INFO("end of the interior polyline at v = " << vuv[v].v);
+        CHECK(std::abs(vuv[v].v - 0.5) <= 1e-8);  // 2^-30 of a grid step
+        junction = true;
+      }
+    }
+  }
+  CHECK(junction);
+  // Every mesh vertex on u = 0 of surface 13 is on a "boundary" polyline.
+  std::vector<Mesh::Vertex_index> on_boundary;
+  for (const MeshPolyline& pl : tm.parabolic)
+    if (pl.kind == "boundary")
+      on_boundary.insert(on_boundary.end(), pl.vertices.begin(), pl.vertices.end());
+  long edge_vertices = 0;
+  for (const Mesh::Vertex_index v : m.vertices()) {
+    if (vuv[v].surface != 13 || vuv[v].u != 0) continue;
+    ++edge_vertices;
+    CHECK(vp[v]);
+    CHECK(std::find(on_boundary.begin(), on_boundary.end(), v) != on_boundary.end());
+  }
+  CHECK(edge_vertices > 10);
+}
+
+TEST_CASE(
+    "Teapot mesh: parabolic polylines and symbolic K = 0 curves within the chordal tolerance, "
+    "both ways",
+    "[algorithms][mesh][regions]") {
+  TessellationOptions o;
+  o.flip_normals = true;  // as the CLI's --flip-normals
+  const TaggedMesh tm = tessellate(teapot(), o);
+  RegionMapOptions ro;
+  ro.flip_normals = true;
+  const RegionMap map = compute_region_map(teapot(), ro);
+  const ParabolicHausdorff h = parabolic_hausdorff(tm, map, 8);
+  INFO("chordal " << tm.chordal << ", mesh to symbolic " << h.mesh_to_symbolic
+                  << ", symbolic to mesh " << h.symbolic_to_mesh << ", seam sign changes "
+                  << h.discontinuity_curves << " at " << h.discontinuity_to_mesh);
+  CHECK(h.mesh_to_symbolic <= tm.chordal);
+  CHECK(h.symbolic_to_mesh <= tm.chordal);
+  // The sign jumps across the seams between separate surfaces (rim/body, body/bottom,
+  // spout body/tip), measured apart: the mesh has "discontinuity" polylines for them.
+  CHECK(h.discontinuity_curves >= 3);
+  CHECK(h.discontinuity_to_mesh <= tm.chordal);
+  long jumps = 0;
+  for (const MeshPolyline& pl : tm.parabolic) jumps += pl.kind == "discontinuity";
+  CHECK(jumps >= 8);  // at least the body/bottom seam: 4 lower-body and 4 bottom surfaces
+
+  // Without them the mesh's sign borders miss those seams (no K = 0 there, and no face of
+  // the other sign within one surface): the symbolic jumps are far from every polyline.
+  o.seam_sign_changes = false;
+  const TaggedMesh without = tessellate(teapot(), o);
+  const ParabolicHausdorff hw = parabolic_hausdorff(without, map, 8);
+  CHECK(hw.discontinuity_to_mesh > 10 * tm.chordal);
+  CHECK(hw.symbolic_to_mesh <= tm.chordal);  // the K = 0 curves do not depend on it
 }

@@ -202,3 +202,46 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
   const RegionMap coarse = compute_region_map(teapot, o);
   CHECK(map.totals.undecided * 5 <= coarse.totals.undecided);
 }
+
+TEST_CASE("Region map: two K = 0 boundary curves joining the same two points are both kept",
+          "[algorithms][regions]") {
+  // The teapot handle's end loop is the u = 0 edges of surfaces 12 and 13: S_u and S_uu
+  // are parallel to the x axis there, so L' = M' = 0 and kappa vanishes identically on
+  // both. The two halves (y < 0 and y > 0) join the same two points; taking equal end
+  // points for a duplicate dropped the second half.
+  const Model teapot = read_model(REGIONMILL_SOURCE_DIR "/data/teapot.bpt");
+  Model handle;
+  for (const std::size_t si : {std::size_t{12}, std::size_t{13}}) {
+    handle.surfaces.push_back(teapot.surfaces[si]);
+    const NurbsSurface& s = teapot.surfaces[si].surface;
+    // The identity the test relies on: kappa = 0 exactly along u = 0.
+    for (const double v : {0.1, 0.3, 9.0 / 17, 0.8})
+      REQUIRE(CGAL::sign(point_numerators<Exact>(s, 0.0, v).kappa) == CGAL::ZERO);
+  }
+  RegionMapOptions o;
+  o.flip_normals = true;
+  const RegionMap map = compute_region_map(handle, o);
+  const double diag = handle.control_box().diagonal();
+  auto distance_to_curves = [&](const Vec3& p) {
+    double best = INFINITY;
+    for (const ParabolicCurve& c : map.curves) {
+      if (c.kind != "boundary") continue;
+      const std::size_t n = c.xyz.size();
+      for (std::size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
+        const Vec3 a = c.xyz[i], b = c.xyz[(i + 1) % n], d = b - a;
+        const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (p - (a + t * d)).norm());
+      }
+    }
+    return best;
+  };
+  for (std::size_t k = 0; k < 2; ++k) {
+    const NurbsSurface& s = handle.surfaces[k].surface;
+    for (int j = 0; j <= 64; ++j) {
+      const Vec3 p = s.evaluate(0.0, j / 64.0);
+      INFO("surface " << k << " v = " << j / 64.0);
+      // Chord error of the polyline (1e-5 of the diagonal by default), with a margin.
+      CHECK(distance_to_curves(p) <= 2e-5 * diag);
+    }
+  }
+}
