@@ -1,5 +1,6 @@
 #include "algorithms/tool_interference.h"
 
+#include "kernel/parallel_for.h"
 #include "kernel/trim_loops.h"
 
 #include <CGAL/AABB_traits.h>
@@ -222,7 +223,7 @@ struct InterferenceChecker::Impl {
   }
 
   Impl(const Model& m, const InterferenceOptions& opt) : o(opt) {
-    chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 4;
+    chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 2;
     std::vector<PatchGrid> g = grids(m, chordal);
     auto count = [](const std::vector<PatchGrid>& gs) {
       double n = 0;
@@ -740,18 +741,6 @@ struct Resolver {
     }
   }
 };
-
-template <class F>
-void parallel_for(std::size_t n, unsigned threads, F&& f) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&](unsigned t) {
-    for (std::size_t k; (k = next.fetch_add(1)) < n;) f(t, k);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& th : pool) th.join();
-}
 
 }  // namespace
 

@@ -38,7 +38,9 @@ struct InterferenceOptions {
   /// Allowed penetration t of the tool into the model; required, > 0 (the planner uses
   /// h / 4, half of `verify`'s default gouge tolerance h / 2).
   double tolerance = 0;
-  /// Chordal error of the check mesh; 0 means tolerance / 4.
+  /// Chordal error of the check mesh; 0 means tolerance / 2 (with the planner's t = h / 4, a
+  /// position found clear penetrates the surface by <= 3h / 8, which `verify`'s mesh
+  /// (error h / 8) measures as <= h / 2, its default gouge tolerance).
   double mesh_chordal = 0;
   /// Length of the tool solid above its tip; 0 means unbounded (to the model's box).
   double tool_length = 0;

@@ -869,7 +869,9 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
   for (int f : gouge_faces) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(f)];
     const SurfaceStats& st = stats_of(f);
-    const auto [mu, mv] = mesh_grid(st, chordal);
+    // Plain variables, not a structured binding: lambdas capture them (clang < 16).
+    const auto grid_size = mesh_grid(st, chordal);
+    const long mu = grid_size.first, mv = grid_size.second;
     std::vector<Vec3> pts(static_cast<std::size_t>((mu + 1) * (mv + 1)));
     parallel_for(static_cast<std::size_t>(mu + 1), threads, [&](unsigned, std::size_t i) {
       const double u =

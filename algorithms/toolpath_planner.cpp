@@ -1,6 +1,7 @@
 #include "algorithms/toolpath_planner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "algorithms/point_classifier.h"
 #include "algorithms/tessellation.h"
 #include "kernel/bernstein_roots.h"
+#include "kernel/parallel_for.h"
 #include "kernel/trim_loops.h"
 
 namespace regionmill {
@@ -147,7 +149,7 @@ class Planner {
 
   const Model& model_;
   MillOptions o_;
-  mutable long sampled_boxes_ = 0;
+  mutable std::atomic<long> sampled_boxes_{0};
   std::vector<std::size_t> index_;
   double rho_ = 0, chordal_ = 0, h_cusp_ = 0;
   Segments segments_;
@@ -721,37 +723,52 @@ MillResult Planner::run() {
 
   std::vector<Pass> flat_passes, ball_passes;
   const bool adaptive = o_.strategy == MillStrategy::Adaptive;
-  for (std::size_t si = 0; si < model_.surfaces.size(); ++si) {
-    const int file = static_cast<int>(index_.empty() ? si : index_[si]);
-    SurfaceContext c(model_.surfaces[si], o_.flip_normals);
-    // Direction: the one with fewer passes (iso curves) under this strategy.
-    t_phase = Clock::now();
-    char d = o_.direction;
+  // Iso curves of every surface in parallel (each has its own caches); the rest of the
+  // planning runs in order below.
+  struct SurfacePlan {
+    std::unique_ptr<SurfaceContext> c;
+    char d = 'u';
     long floor_hits = 0;
-    std::vector<IsoPiece> curves;
-    if (d == 'a') {
+    std::vector<IsoPiece> curves, ball_only_curves;
+  };
+  std::vector<SurfacePlan> plans(model_.surfaces.size());
+  t_phase = Clock::now();
+  parallel_for(plans.size(), 0, [&](unsigned, std::size_t si) {
+    SurfacePlan& sp = plans[si];
+    sp.c = std::make_unique<SurfaceContext>(model_.surfaces[si], o_.flip_normals);
+    SurfaceContext& c = *sp.c;
+    // Direction: the one with fewer passes (iso curves) under this strategy.
+    sp.d = o_.direction;
+    if (sp.d == 'a') {
       long fu = 0, fv = 0;
       std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu),
                             cv = iso_curves(c, 'v', adaptive, fv);
       if (cv.size() < cu.size()) {
-        d = 'v', curves = std::move(cv), floor_hits = fv;
+        sp.d = 'v', sp.curves = std::move(cv), sp.floor_hits = fv;
       } else {
-        d = 'u', curves = std::move(cu), floor_hits = fu;
+        sp.d = 'u', sp.curves = std::move(cu), sp.floor_hits = fu;
       }
     } else {
-      curves = iso_curves(c, d, adaptive, floor_hits);
+      sp.curves = iso_curves(c, sp.d, adaptive, sp.floor_hits);
     }
-    res.directions.push_back(d);
-    res.summary.iso_gap_floor_hits += floor_hits;
-    res.summary.iso_curves += static_cast<long>(curves.size());
     // The ball-only toolpath of the same h, for the comparison (the same curves as
     // paper and ball-only; adaptive has its own).
-    std::vector<IsoPiece> ball_only_curves;
     if (adaptive) {
       long ignored = 0;
-      ball_only_curves = iso_curves(c, d, false, ignored);
+      sp.ball_only_curves = iso_curves(c, sp.d, false, ignored);
     }
-    res.summary.seconds_iso_curves += since(t_phase);
+  });
+  res.summary.seconds_iso_curves = since(t_phase);
+  for (std::size_t si = 0; si < model_.surfaces.size(); ++si) {
+    const int file = static_cast<int>(index_.empty() ? si : index_[si]);
+    SurfacePlan& sp = plans[si];
+    SurfaceContext& c = *sp.c;
+    const char d = sp.d;
+    const std::vector<IsoPiece>& curves = sp.curves;
+    const std::vector<IsoPiece>& ball_only_curves = sp.ball_only_curves;
+    res.directions.push_back(d);
+    res.summary.iso_gap_floor_hits += sp.floor_hits;
+    res.summary.iso_curves += static_cast<long>(curves.size());
     t_phase = Clock::now();
     const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
     res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
