@@ -11,6 +11,7 @@
 
 #include "algorithms/curvature_numerators.h"
 #include "algorithms/surface_area.h"
+#include "kernel/trim_loops.h"
 #include "kernel/bernstein_roots.h"
 
 namespace regionmill {
@@ -70,10 +71,63 @@ double polygon_area_3d(const NurbsSurface& s, const Poly& p) {
   Vec2 lo = p[0], hi = p[0];
   for (const Vec2& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
   const double du = s.knots_u().back() - s.knots_u().front(), dv = s.knots_v().back() - s.knots_v().front();
-  const int order = std::max((hi.x() - lo.x()) / du, (hi.y() - lo.y()) / dv) < 1.0 / 64 ? 2 : 4;
+  const double extent = std::max((hi.x() - lo.x()) / du, (hi.y() - lo.y()) / dv);
+  const int order = extent < 1.0 / 64 ? 2 : 4;
+  // Large pieces (a half patch beside a straight parabolic line) are split like
+  // box_area's boxes: at most 1/8 of the domain per sub-quad for the rule to resolve |n|.
+  const int split = std::clamp(static_cast<int>(std::ceil(8 * extent)), 1, 16);
   double a = 0;
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) a += quad_area(s, {p[0], p[i], p[i + 1], p[i + 1]}, order);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) a += quad_area(s, {p[0], p[i], p[i + 1], p[i + 1]}, order, split);
   return a;
+}
+
+/// The sub-quad split polygon_area_3d uses for a triangle.
+int triangle_split(const NurbsSurface& s, const Vec2& a, const Vec2& b, const Vec2& c) {
+  const Vec2 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const double du = s.knots_u().back() - s.knots_u().front(), dv = s.knots_v().back() - s.knots_v().front();
+  const double extent = std::max((hi.x() - lo.x()) / du, (hi.y() - lo.y()) / dv);
+  return std::clamp(static_cast<int>(std::ceil(8 * extent)), 1, 16);
+}
+
+/// Clips the polygon `p` (any simple polygon) to the convex counter-clockwise polygon
+/// `window` (Sutherland-Hodgman: one half-plane per window edge). The result may have
+/// degenerate edges where `p` leaves and re-enters; its signed area is exact.
+Poly clip_to_convex(Poly p, const Poly& window) {
+  const std::size_t m = window.size();
+  for (std::size_t e = 0; e < m && !p.empty(); ++e) {
+    const Vec2 a = window[e], b = window[(e + 1) % m];
+    const Vec2 d = b - a;
+    auto side = [&](const Vec2& q) { return d.x() * (q.y() - a.y()) - d.y() * (q.x() - a.x()); };
+    Poly out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2& x = p[i];
+      const Vec2& y = p[(i + 1) % p.size()];
+      const double sx = side(x), sy = side(y);
+      if (sx >= 0) out.push_back(x);
+      if ((sx >= 0) != (sy >= 0)) out.push_back(x + (sx / (sx - sy)) * (y - x));
+    }
+    p = std::move(out);
+  }
+  return p;
+}
+
+/// 3-D area of the part of the convex piece `window` inside the trims: every loop
+/// clipped to the window, integrated over a signed fan (outer loops counter-clockwise
+/// add, holes clockwise subtract; the signed fan of a non-convex polygon integrates
+/// exactly what the polygon covers).
+double trimmed_piece_area(const NurbsSurface& s, const Poly& window, const std::vector<TrimLoop>& loops) {
+  double a = 0;
+  for (const TrimLoop& loop : loops) {
+    const Poly c = clip_to_convex(loop.uv, window);
+    for (std::size_t i = 1; i + 1 < c.size(); ++i) {
+      const Vec2 e1 = c[i] - c[0], e2 = c[i + 1] - c[0];
+      const double cross = e1.x() * e2.y() - e1.y() * e2.x();
+      if (cross == 0) continue;
+      a += (cross > 0 ? 1.0 : -1.0) *
+           quad_area(s, {c[0], c[i], c[i + 1], c[i + 1]}, 4, triangle_split(s, c[0], c[i], c[i + 1]));
+    }
+  }
+  return std::max(a, 0.0);
 }
 
 Vec2 centroid(const Poly& p) {
@@ -131,8 +185,9 @@ int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : (x.sup() < 0 ? -1
 class PatchWork {
  public:
   PatchWork(const std::shared_ptr<const NurbsSurface>& s, int si, int a, int b, bool flip, const RegionMapOptions& o,
-            RegionMap& out, std::vector<Segment>& segs, std::vector<PatchEdges>& edges)
-      : s_(*s), si_(si), a_(a), b_(b), flip_(flip), o_(o), out_(out), segs_(segs), pc_(s, a, b) {
+            RegionMap& out, std::vector<Segment>& segs, std::vector<PatchEdges>& edges,
+            const std::vector<TrimLoop>* trims = nullptr)
+      : s_(*s), si_(si), a_(a), b_(b), flip_(flip), o_(o), out_(out), segs_(segs), pc_(s, a, b), trims_(trims) {
     du_ = pc_.u1() - pc_.u0();
     dv_ = pc_.v1() - pc_.v0();
     const Bernstein2<Interval>& k = pc_.enclosure().kappa;
@@ -228,7 +283,15 @@ class PatchWork {
     piece.label = label;
     piece.certificate = c;
     piece.bends_away = bends_away;
-    piece.area = polygon_area_3d(s_, piece.uv);
+    if (trims_ && !trims_->empty()) {
+      // A trimmed face: only the part of the piece inside its loops counts.
+      Poly window = piece.uv;
+      if (signed_area(window) < 0) std::reverse(window.begin(), window.end());
+      piece.area = trimmed_piece_area(s_, window, *trims_);
+      if (!(piece.area > 0)) return;  // wholly outside the face
+    } else {
+      piece.area = polygon_area_3d(s_, piece.uv);
+    }
     RegionTotals& t = out_.per_surface[static_cast<std::size_t>(si_)];
     switch (label) {
       case RegionLabel::Convex: t.convex += piece.area; break;
@@ -356,6 +419,7 @@ class PatchWork {
   RegionMap& out_;
   std::vector<Segment>& segs_;
   PatchCurvature pc_;
+  const std::vector<TrimLoop>* trims_ = nullptr;
   double du_, dv_;
   std::vector<Box2> undecided_;
   int l_patch_ = 0;  ///< 0 unknown, +-1 the sign of L' on the whole patch, 2 mixed
@@ -556,7 +620,7 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     const auto sp = std::make_shared<const NurbsSurface>(ms.surface);
     for (int a = 0; a < ms.surface.knots_u().span_count(); ++a)
       for (int b = 0; b < ms.surface.knots_v().span_count(); ++b)
-        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs, edges).run();
+        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs, edges, &ms.trims).run();
   }
   for (const RegionTotals& t : out.per_surface) {
     out.totals.convex += t.convex;
@@ -578,6 +642,56 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   }
   out.singular_points = std::move(unique);
   discontinuities(model, edges, 1e-9 * diag, segs);
+  // Trimmed faces: curves and points count only inside the face. A segment crossing a
+  // trim loop keeps its inside part, the crossing bisected to 2^-40 of the segment.
+  std::vector<Segment> kept;
+  for (const Segment& g : segs) {
+    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(g.surface)];
+    if (ms.trims.empty()) {
+      kept.push_back(g);
+      continue;
+    }
+    // Samples along the segment (a cell-long segment may cross a small face twice),
+    // runs of inside samples kept with their ends bisected to the loop.
+    constexpr int kSamples = 64;
+    auto at = [&](double f) { return Vec2(g.a + f * (g.b - g.a)); };
+    auto inside = [&](double f) { return inside_trims(ms, at(f)); };
+    auto crossing = [&](double fin, double fout) {
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (fin + fout);
+        (inside(mid) ? fin : fout) = mid;
+      }
+      return fin;
+    };
+    int k = 0;
+    std::vector<bool> in(kSamples + 1);
+    for (int i = 0; i <= kSamples; ++i) in[static_cast<std::size_t>(i)] = inside(static_cast<double>(i) / kSamples);
+    while (k <= kSamples) {
+      if (!in[static_cast<std::size_t>(k)]) {
+        ++k;
+        continue;
+      }
+      int e = k;
+      while (e + 1 <= kSamples && in[static_cast<std::size_t>(e + 1)]) ++e;
+      const double f0 = k == 0 ? 0.0 : crossing(static_cast<double>(k) / kSamples, static_cast<double>(k - 1) / kSamples);
+      const double f1 =
+          e == kSamples ? 1.0 : crossing(static_cast<double>(e) / kSamples, static_cast<double>(e + 1) / kSamples);
+      Segment h = g;
+      h.a = at(f0);
+      h.b = at(f1);
+      if (f0 == 0) h.a = g.a;
+      if (f1 == 1) h.b = g.b;
+      if ((h.b - h.a).norm() > 0) kept.push_back(h);
+      k = e + 1;
+    }
+  }
+  segs = std::move(kept);
+  std::vector<SingularPoint> inside;
+  for (const SingularPoint& p : out.singular_points) {
+    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(p.surface)];
+    if (ms.trims.empty() || inside_trims(ms, p.uv)) inside.push_back(p);
+  }
+  out.singular_points = std::move(inside);
   chain(model, std::move(segs), 1e-9 * diag, options.chord_tolerance * diag, out);
   // A curve ending in an unresolved singular point passes through undecided cells.
   for (ParabolicCurve& c : out.curves)

@@ -6,6 +6,7 @@
 #include "algorithms/region_map.h"
 #include "io/surface_reader.h"
 #include "kernel/analytic_surfaces.h"
+#include "kernel/trim_loops.h"
 #include "test_support.h"
 
 using namespace regionmill;
@@ -244,4 +245,109 @@ TEST_CASE("Region map: two K = 0 boundary curves joining the same two points are
       CHECK(distance_to_curves(p) <= 2e-5 * diag);
     }
   }
+}
+
+namespace {
+
+/// A regular n-gon of radius r around c in (u, v), counter-clockwise (or clockwise).
+TrimLoop polygon_loop(Vec2 c, double r, int n, bool ccw) {
+  TrimLoop l;
+  l.outer = ccw;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * (ccw ? k : -k) / n;
+    l.uv.push_back(c + r * Vec2(std::cos(a), std::sin(a)));
+  }
+  return l;
+}
+
+/// z = -x^3 - y^2 on [-1, 1]^2 ((u, v) in [0, 1]^2, x = 2u - 1, y = 2v - 1): convex for
+/// x > 0, saddle for x < 0 (upward normal), parabolic line x = 0.
+NurbsSurface monge() {
+  const double cx[4] = {-1, 1, -1, 1}, cy[3] = {1, -1, 1};
+  std::vector<Vec3> p;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) p.push_back(Vec3(-1 + 2.0 * i / 3, -1.0 + j, -cx[i] - cy[j]));
+  return NurbsSurface(3, 2, {0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, p);
+}
+
+/// Integral of f over the regular n-gon of radius r around the origin (x, y), by polar
+/// Gauss-Legendre quadrature per sector (the radius of the n-gon in direction t is
+/// r cos(pi/n) / cos(t - t_k), t_k the middle of the sector).
+template <class F>
+double polygon_integral(F&& f, double r, int n) {
+  static const double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                               -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                               0.7966664774136267,  0.9602898564975363};
+  static const double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                               0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+  double sum = 0;
+  const double h = M_PI / n;  // half a sector
+  for (int k = 0; k < n; ++k) {
+    const double tk = 2 * M_PI * k / n + h;
+    for (int i = 0; i < 8; ++i) {
+      const double t = tk + h * x8[i];
+      const double R = r * std::cos(h) / std::cos(t - tk);
+      double inner = 0;
+      for (int j = 0; j < 8; ++j) {
+        const double rho = 0.5 * R * (1 + x8[j]);
+        inner += w8[j] * f(rho * std::cos(t), rho * std::sin(t)) * rho;
+      }
+      sum += w8[i] * h * 0.5 * R * inner;
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+TEST_CASE("Trimmed faces: areas count only the trimmed domain, holes subtract", "[regions][trims]") {
+  // The plane z = 0 on [0, 3]^2: 3-D area = 9 x the (u, v) area of the face.
+  Model m = model_of(analytic::plane());
+  const double full = compute_region_map(m).totals.flat;
+  CHECK(full == Approx(9.0).epsilon(1e-12));
+  const TrimLoop outer = polygon_loop(Vec2(0.5, 0.5), 0.4, 64, true);
+  const TrimLoop hole = polygon_loop(Vec2(0.45, 0.55), 0.1, 32, false);
+  m.surfaces[0].trims = {outer};
+  const double a1 = compute_region_map(m).totals.flat;
+  CHECK(a1 == Approx(9 * signed_area(outer.uv)).epsilon(1e-12));
+  m.surfaces[0].trims = {outer, hole};
+  const double a2 = compute_region_map(m).totals.flat;
+  CHECK(a2 == Approx(9 * (signed_area(outer.uv) + signed_area(hole.uv))).epsilon(1e-12));
+  CHECK(a2 < a1);
+  // A loop wholly outside the rectangle leaves nothing.
+  m.surfaces[0].trims = {polygon_loop(Vec2(3, 3), 0.2, 16, true)};
+  CHECK(compute_region_map(m).totals.flat == 0);
+}
+
+TEST_CASE("Trimmed faces: the parabolic line is clipped to the face, areas integrate |n| inside",
+          "[regions][trims]") {
+  // Face: the disk of radius 0.5 around the origin in (x, y) (a 512-gon in (u, v)).
+  const int n = 512;
+  Model m = model_of(monge());
+  m.surfaces[0].trims = {polygon_loop(Vec2(0.5, 0.5), 0.25, n, true)};
+  const RegionMap r = compute_region_map(m);
+  // Area: |S_u x S_v| = 4 sqrt(1 + 9 x^4 + 4 y^2) per (u, v), i.e. sqrt(...) per (x, y).
+  const double exact = polygon_integral(
+      [](double x, double y) { return std::sqrt(1 + 9 * x * x * x * x + 4 * y * y); }, 0.5, n);
+  const double total = r.totals.convex + r.totals.saddle + r.totals.undecided;
+  CHECK(total == Approx(exact).epsilon(1e-9));
+  CHECK(r.totals.convex > 0);
+  CHECK(r.totals.saddle > 0);
+  // The parabolic line x = 0 (u = 1/2) inside the face only: v from 1/2 - R to 1/2 + R,
+  // R the 512-gon's radius along v (a vertex: exactly 0.25).
+  REQUIRE(r.curves.size() == 1);
+  const ParabolicCurve& c = r.curves.front();
+  double vmin = 1, vmax = 0;
+  for (const Vec2& q : c.uv) {
+    CHECK(std::abs(q.x() - 0.5) < 1e-9);
+    CHECK(inside_trims(m.surfaces[0], q + Vec2(0, q.y() < 0.5 ? 1e-9 : -1e-9)));
+    vmin = std::min(vmin, q.y());
+    vmax = std::max(vmax, q.y());
+  }
+  CHECK(vmin == Approx(0.25).margin(1e-9));
+  CHECK(vmax == Approx(0.75).margin(1e-9));
+  // Its length: the curve (0, y, -y^2) for |y| <= 1/2.
+  const double len = 0.5 * std::sqrt(2.0) + 0.5 * std::asinh(1.0);
+  CHECK(c.length == Approx(len).epsilon(1e-4));
 }
