@@ -2,6 +2,7 @@
 
 #include "apps/mesh.h"
 #include "apps/mill.h"
+#include "apps/report.h"
 #include "apps/verify.h"
 
 #include <algorithm>
@@ -205,6 +206,23 @@ const std::vector<Command>& commands() {
         "Exit status: 0 when scallop <= h, no sample is uncovered and gouge <= tolerance;\n"
         "3 when the check fails; 2 on bad input."},
        run_verify},
+      {{"report",
+        {"SURFACE"},
+        {{"--out", "DIR", "write report.html to DIR (required)"},
+         {"--tolerance", "T", "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
+         {"--tool-radius", "R", "also plan the toolpath (as mill): flat-end and ball radius, model units"},
+         {"--scallop", "H", "the toolpath's largest scallop height, model units (with --tool-radius)"},
+         {"--chordal", "T", "3-D views: mesh chordal tolerance relative to the box diagonal (default 5e-3)"},
+         faces_option()},
+        "certified classification report (one self-contained HTML file)",
+        "Writes DIR/report.html: the model summary, region areas and fractions, parabolic\n"
+        "curves and singular points, the certificate breakdown, the 3-D views' mesh and its\n"
+        "cross-check, with --tool-radius R --scallop H the toolpath summary (as 'mill' with\n"
+        "its other options at their defaults) and the gouge cross-check; pictures (region map,\n"
+        "3-D views coloured by region, toolpath) inline; every number names its field in the\n"
+        "embedded classification.json / report.json / mesh.json. No network resources, no\n"
+        "scripts; written atomically when everything is computed."},
+       run_report},
   };
   return table;
 }

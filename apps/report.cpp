@@ -1,0 +1,183 @@
+// `regionmill report SURFACE [--tool-radius R --scallop H] --out DIR`: parse, compute
+// with the same library calls as classify / mesh / mill, write one report.html.
+#include "apps/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+
+#include "algorithms/gouge_cross_check.h"
+#include "algorithms/region_map.h"
+#include "algorithms/tessellation.h"
+#include "algorithms/toolpath_planner.h"
+#include "apps/commands.h"
+#include "io/atomic_file.h"
+#include "io/classification_json.h"
+#include "io/input_error.h"
+#include "io/number_text.h"
+#include "io/regions_svg.h"
+#include "io/report_html.h"
+#include "io/toolpath_json.h"
+#include "io/toolpath_svg.h"
+
+#ifndef REGIONMILL_VERSION
+#define REGIONMILL_VERSION "unknown"
+#endif
+
+namespace regionmill::cli {
+namespace {
+
+/// The 3-D views draw every face: coarser meshes are asked for until there are at most
+/// this many (each face is drawn once per view).
+constexpr std::size_t kMaxViewFaces = 30000;
+
+double number_option(const ParsedArgs& args, const char* option, double lo, double hi,
+                     double fallback, const char* what) {
+  const std::string* t = args.value(option);
+  if (!t) return fallback;
+  const ParsedDouble d = parse_double(*t);
+  if (d.status != NumberStatus::Ok || !(d.value >= lo && d.value <= hi))
+    throw UsageError(std::string(option) + " must be " + what + ", not '" + *t + "'", "report");
+  return d.value;
+}
+
+double positive_option(const ParsedArgs& args, const char* option) {
+  const std::string* t = args.value(option);
+  const ParsedDouble d = parse_double(*t);
+  if (d.status != NumberStatus::Ok || !(d.value > 0) || !std::isfinite(d.value))
+    throw UsageError(
+        std::string(option) + " must be a positive number (model units), not '" + *t + "'",
+        "report");
+  return d.value;
+}
+
+nlohmann::ordered_json areas(const RegionTotals& t) {
+  return {{"convex", t.convex}, {"concave", t.concave},
+          {"saddle", t.saddle}, {"developable", t.developable},
+          {"flat", t.flat},     {"undecided", t.undecided},
+          {"total", t.total()}};
+}
+
+}  // namespace
+
+int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string* dir = args.value("--out");
+  if (!dir) throw UsageError("--out DIR is required (report.html is written there)", "report");
+  RegionMapOptions ro;
+  ro.tolerance = number_option(args, "--tolerance", 1e-9, 0.1, ro.tolerance,
+                               "a number in [1e-9, 0.1] (relative to each Bezier patch)");
+  ro.flip_normals = args.has("--flip-normals");
+  TessellationOptions to;
+  to.chordal_relative = number_option(args, "--chordal", 1e-4, 0.1, 5e-3,
+                                      "a number in [1e-4, 0.1] (relative to the box diagonal)");
+  to.flip_normals = ro.flip_normals;
+  const bool mill = args.value("--tool-radius") || args.value("--scallop");
+  MillOptions mo;
+  if (mill) {
+    if (!args.value("--tool-radius") || !args.value("--scallop"))
+      throw UsageError("--tool-radius and --scallop go together (the toolpath needs both)",
+                       "report");
+    // As `mill` with only these options given (apps/mill.cpp).
+    mo.tool_radius = positive_option(args, "--tool-radius");
+    mo.ball_radius = mo.tool_radius;
+    mo.scallop = positive_option(args, "--scallop");
+    if (!(mo.scallop < mo.ball_radius))
+      throw UsageError("--scallop must be smaller than the tool radius", "report");
+    mo.chordal = 0.1 * mo.scallop;
+    mo.region_tolerance = ro.tolerance;
+    mo.flip_normals = ro.flip_normals;
+  }
+  const bool quiet = args.has("--quiet");
+  const std::string& surface_path = args.positionals.at(0);
+
+  const LoadedModel m = load_model(args);
+  const Model& model = m.model;
+  if (!quiet) err << "report: classifying " << model.surfaces.size() << " surface(s)\n";
+  ReportDocuments docs;
+  docs.model_json = write_report_model_json(model, surface_path, m.file_count, m.index,
+                                            ro.flip_normals, "regionmill " REGIONMILL_VERSION);
+  const RegionMap map = compute_region_map(model, ro);
+  docs.classification_json = write_classification_json(model, map, {surface_path, ro});
+  docs.regions_svg = write_regions_svg(model, map, {180, 8, surface_path});
+
+  // The 3-D views: the tagged mesh, coloured by f:region, with the region map's curves.
+  if (!quiet) err << "report: meshing for the 3-D views\n";
+  TaggedMesh tm = tessellate(model, to);
+  for (int k = 0; k < 4 && tm.mesh.number_of_faces() > kMaxViewFaces; ++k) {
+    to.chordal_relative *= 2;
+    tm = tessellate(model, to);
+  }
+  {
+    const ParabolicHausdorff ph = parabolic_hausdorff(tm, map);
+    const nlohmann::ordered_json j = {
+        {"surface_file", surface_path},
+        {"chordal", tm.chordal},
+        {"chordal_relative", to.chordal_relative},
+        {"vertices", tm.mesh.number_of_vertices()},
+        {"faces", tm.mesh.number_of_faces()},
+        {"parabolic_polylines", tm.parabolic.size()},
+        {"crossings_inserted", tm.stats.crossings},
+        {"areas", {{"mesh", areas(mesh_region_areas(tm))}, {"symbolic", areas(map.totals)}}},
+        {"cross_check",
+         {{"parabolic_hausdorff",
+           {{"mesh_to_symbolic", ph.mesh_to_symbolic},
+            {"symbolic_to_mesh", ph.symbolic_to_mesh},
+            {"bound", tm.chordal},
+            {"within_bound",
+             ph.mesh_to_symbolic <= tm.chordal && ph.symbolic_to_mesh <= tm.chordal}}}}},
+        {"timing", {{"tessellation_seconds", tm.stats.seconds}}}};
+    docs.mesh_json = j.dump(1) + "\n";
+    const auto region = tm.mesh.property_map<Mesh::Face_index, RegionLabel>("f:region").first;
+    std::vector<MeshViewTriangle> triangles;
+    triangles.reserve(tm.mesh.number_of_faces());
+    for (const Mesh::Face_index f : tm.mesh.faces()) {
+      MeshViewTriangle t;
+      int i = 0;
+      for (const Mesh::Vertex_index v : tm.mesh.vertices_around_face(tm.mesh.halfedge(f))) {
+        if (i == 3) break;
+        const MeshPoint& p = tm.mesh.point(v);
+        t.p[static_cast<std::size_t>(i++)] = Vec3(p.x(), p.y(), p.z());
+      }
+      if (i != 3) continue;
+      t.colour = region_colour(region[f]);
+      triangles.push_back(std::move(t));
+    }
+    std::vector<std::vector<Vec3>> curves;
+    for (const ParabolicCurve& c : map.curves) {
+      curves.push_back(c.xyz);
+      if (c.closed && c.xyz.size() > 2) curves.back().push_back(c.xyz.front());
+    }
+    MeshViewOptions vo;
+    vo.title = "Mesh coloured by region (" + std::to_string(triangles.size()) +
+               " faces), parabolic curves in black";
+    for (const RegionLabel l :
+         {RegionLabel::Convex, RegionLabel::Concave, RegionLabel::Saddle, RegionLabel::Developable,
+          RegionLabel::Flat, RegionLabel::Undecided})
+      vo.legend.emplace_back(region_colour(l), to_string(l));
+    vo.legend.emplace_back("#111111", "parabolic curve");
+    docs.mesh_svg = write_mesh_view_svg(triangles, curves, vo);
+  }
+
+  if (mill) {
+    if (!quiet) err << "report: planning the toolpath\n";
+    const MillResult r = plan_toolpath(model, mo, m.index);
+    docs.toolpath_json = write_toolpath_json(r, {surface_path, m.index, mo});
+    docs.toolpath_svg = write_toolpath_svg(r.toolpath, toolpath_svg_panels(model),
+                                           toolpath_svg_background(r.regions));
+  }
+  // Everything is generated before anything is written: a failure leaves no report.
+  const std::string html = write_report_html(docs);
+  std::error_code ec;
+  std::filesystem::create_directories(*dir, ec);
+  if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
+  const std::string path = (std::filesystem::path(*dir) / "report.html").string();
+  write_file_atomically(path, html);
+  out << "wrote " << path << " (" << html.size() << " bytes): " << model.surfaces.size()
+      << " surface(s), " << map.curves.size() << " parabolic curves, " << map.stats.undecided
+      << " undecided cells" << (mill ? ", toolpath" : "") << "\n";
+  return 0;
+}
+
+}  // namespace regionmill::cli
