@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <array>
+#include <vector>
 #include <sstream>
 
 namespace regionmill {
@@ -65,18 +68,87 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
     s << "<text x=\"" << x0 << "\" y=\"" << y0 - 6 << "\" font-size=\"11\">" << i << ": "
       << esc(model.surfaces[static_cast<std::size_t>(i)].name) << "</text>\n";
   }
-  // A hairline stroke in the fill colour hides anti-aliasing seams between pieces.
-  s << "<g stroke-width=\"0.4\">\n";
-  for (const RegionPiece& p : map.pieces) {
-    const char* c = region_colour(p.label, p.bends_away);
-    s << "<polygon fill=\"" << c << "\" stroke=\"" << c << "\" points=\"";
-    for (const Vec2& q : p.uv) {
-      const auto [x, y] = map_pt(p.surface, q);
-      s << num(x) << "," << num(y) << " ";
+  // Pieces per surface. Pieces smaller than a pixel (the quadtree's cells along the
+  // curves; a CAD part has millions) are painted into a per-panel pixel grid instead,
+  // each pixel taking the label with the most area there, and emitted as runs of
+  // rectangles: the file stays viewable and is exact to the pixel.
+  std::vector<std::vector<const RegionPiece*>> by_surface(static_cast<std::size_t>(n));
+  for (const RegionPiece& p : map.pieces)
+    if (p.surface >= 0 && p.surface < n) by_surface[static_cast<std::size_t>(p.surface)].push_back(&p);
+  const int px = std::max(1, o.panel);
+  for (int i = 0; i < n; ++i) {
+    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(i)];
+    const auto [x0, y0] = origin(i);
+    // Trimmed faces: the pieces are clipped to the trim loops (outer counter-clockwise,
+    // holes clockwise: the nonzero rule), the loops drawn grey.
+    std::string loops;
+    for (const TrimLoop& l : ms.trims) {
+      if (l.uv.size() < 3) continue;
+      loops += "M";
+      for (const Vec2& q : l.uv) {
+        const auto [x, y] = map_pt(i, q);
+        loops += num(x) + "," + num(y) + " ";
+      }
+      loops += "Z ";
     }
-    s << "\"/>\n";
+    if (!loops.empty())
+      s << "<clipPath id=\"trim" << i << "\"><path clip-rule=\"nonzero\" d=\"" << loops << "\"/></clipPath>\n";
+    // A hairline stroke in the fill colour hides anti-aliasing seams between pieces.
+    s << "<g stroke-width=\"0.4\"" << (loops.empty() ? "" : " clip-path=\"url(#trim" + std::to_string(i) + ")\"")
+      << ">\n";
+    std::vector<std::array<double, 6>> grid;  // per pixel: area per label
+    for (const RegionPiece* p : by_surface[static_cast<std::size_t>(i)]) {
+      double lx = 1e300, ly = 1e300, hx = -1e300, hy = -1e300;
+      for (const Vec2& q : p->uv) {
+        const auto [x, y] = map_pt(i, q);
+        lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+      }
+      if (hx - lx >= 1 || hy - ly >= 1) {
+        const char* c = region_colour(p->label, p->bends_away);
+        s << "<polygon fill=\"" << c << "\" stroke=\"" << c << "\" points=\"";
+        for (const Vec2& q : p->uv) {
+          const auto [x, y] = map_pt(i, q);
+          s << num(x) << "," << num(y) << " ";
+        }
+        s << "\"/>\n";
+        continue;
+      }
+      if (grid.empty()) grid.assign(static_cast<std::size_t>(px * px), {0, 0, 0, 0, 0, 0});
+      const int gx = std::clamp(static_cast<int>(0.5 * (lx + hx)) - x0, 0, px - 1);
+      const int gy = std::clamp(static_cast<int>(0.5 * (ly + hy)) - y0, 0, px - 1);
+      grid[static_cast<std::size_t>(gy * px + gx)][static_cast<std::size_t>(p->label)] +=
+          std::max((hx - lx) * (hy - ly), 1e-12);
+    }
+    if (!grid.empty()) {
+      for (int gy = 0; gy < px; ++gy) {
+        int run = -1, start = 0;
+        auto flush = [&](int end) {
+          if (run < 0) return;
+          const char* c = region_colour(static_cast<RegionLabel>(run), true);
+          s << "<rect x=\"" << x0 + start << "\" y=\"" << y0 + gy << "\" width=\"" << end - start
+            << "\" height=\"1\" fill=\"" << c
+            << "\" stroke=\"none\" shape-rendering=\"crispEdges\"/>\n";
+        };
+        for (int gx = 0; gx <= px; ++gx) {
+          int label = -1;
+          if (gx < px) {
+            const auto& a = grid[static_cast<std::size_t>(gy * px + gx)];
+            double best = 0;
+            for (int k = 0; k < 6; ++k)
+              if (a[static_cast<std::size_t>(k)] > best) best = a[static_cast<std::size_t>(k)], label = k;
+          }
+          if (label != run) {
+            flush(gx);
+            run = label;
+            start = gx;
+          }
+        }
+      }
+    }
+    s << "</g>\n";
+    if (!loops.empty())
+      s << "<path fill=\"none\" stroke=\"#777\" stroke-width=\"0.8\" d=\"" << loops << "\"/>\n";
   }
-  s << "</g>\n";
   for (int i = 0; i < n; ++i) {
     const auto [x0, y0] = origin(i);
     s << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << o.panel << "\" height=\"" << o.panel
