@@ -41,12 +41,14 @@ void BM_MillTeapot(benchmark::State& state) {
   const MillSummary& s = last.summary;
   // The figures go in the label: this Google Benchmark (1.7.1, Debian) mixed up several
   // user counters of one run in our tests, so they are printed as text instead.
-  char label[256];
-  std::snprintf(
-      label, sizeof label, "%s passes=%ld length=%.1f ball_only=%.1f ratio=%.3f trim_agree=%d",
-      to_string(o.strategy), s.flat_passes + s.ball_passes, s.total_length(), s.ball_only_length,
-      s.ball_only_length > 0 ? s.total_length() / s.ball_only_length : 0.0,
-      last.cross_check.agree ? 1 : 0);
+  char label[320];
+  const double planned = s.planned_flat_length + s.planned_ball_length;
+  std::snprintf(label, sizeof label,
+                "%s passes=%ld planned=%.1f ball_only=%.1f planned_ratio=%.3f emitted=%.1f "
+                "interference_s=%.2f trim_agree=%d",
+                to_string(o.strategy), s.flat_passes + s.ball_passes, planned, s.ball_only_length,
+                s.ball_only_length > 0 ? planned / s.ball_only_length : 0.0, s.total_length(),
+                last.interference.seconds, last.cross_check.agree ? 1 : 0);
   state.SetLabel(label);
 }
 BENCHMARK(BM_MillTeapot)
