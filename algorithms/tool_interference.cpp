@@ -148,11 +148,25 @@ struct FirstHit {
       // candidates are the milled surface around the contact, below the ball centre.
       const Vec3 d = q - p;
       const double len2 = d.squaredNorm();
-      double lo_s = kInf, hi_s = -kInf;
+      double lo_s = kInf, hi_s = -kInf, near2 = kInf, diam2 = 0;
+      Vec3 v[3];
+      for (int i = 0; i < 3; ++i) v[i] = vec(t.vertex(i));
       for (int i = 0; i < 3; ++i) {
-        const double si = (vec(t.vertex(i)) - p).dot(d);
+        const double si = (v[i] - p).dot(d);
         lo_s = std::min(lo_s, si);
         hi_s = std::max(hi_s, si);
+        const double f = len2 > 0 ? std::clamp(si / len2, 0.0, 1.0) : 0.0;
+        near2 = std::min(near2, (v[i] - (p + f * d)).squaredNorm());
+        diam2 = std::max(diam2, (v[i] - v[(i + 1) % 3]).squaredNorm());
+      }
+      // Cheap exclusion (most candidates: the milled surface around the contact, just
+      // outside the ball). g = squared distance to the segment has a 2-Lipschitz
+      // gradient, so at x = sum l_i v_i on the triangle g(x) >= sum l_i g(v_i) -
+      // sum l_i |v_i - x|^2 >= min g(v_i) - R^2, R <= diam / sqrt(3) the radius of the
+      // vertices' enclosing circle (Jung). The margin covers the rounding of the sums.
+      if (near2 - diam2 / 3 >= rad * rad * (1 + 1e-12) + 1e-300) {
+        hit = false;
+        return;
       }
       if (hi_s <= 0)
         hit = CGAL::squared_distance(cgal(p), t) < rad * rad;
