@@ -1,8 +1,10 @@
 #include "algorithms/point_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "algorithms/point_curvature.h"
 #include "kernel/nurbs_error.h"
@@ -63,8 +65,8 @@ void check_parameter(const NurbsSurface& s, double u, double v) {
   if (std::isfinite(u) && std::isfinite(v) && s.contains(u, v)) return;
   std::ostringstream m;
   m.precision(17);
-  m << "(u, v) = (" << u << ", " << v << ") not in [" << s.knots_u().front() << ", " << s.knots_u().back()
-    << "] x [" << s.knots_v().front() << ", " << s.knots_v().back() << "]";
+  m << "(u, v) = (" << u << ", " << v << ") not in [" << s.knots_u().front() << ", "
+    << s.knots_u().back() << "] x [" << s.knots_v().front() << ", " << s.knots_v().back() << "]";
   throw NurbsError(NurbsRule::Parameter, m.str());
 }
 
@@ -94,18 +96,31 @@ PointNumerators<double> values_of(const PointNumerators<Bounded>& b) {
 
 }  // namespace
 
-PointClassifier::PointClassifier(const NurbsSurface& surface, bool flip_normal)
-    : PointClassifier(std::make_shared<const NurbsSurface>(surface), flip_normal) {}
+PointClassifier::PointClassifier(const NurbsSurface& surface, bool flip_normal,
+                                 const PointClassifierOptions& options)
+    : PointClassifier(std::make_shared<const NurbsSurface>(surface), flip_normal, options) {}
 
-PointClassifier::PointClassifier(std::shared_ptr<const NurbsSurface> surface, bool flip_normal)
+PointClassifier::PointClassifier(std::shared_ptr<const NurbsSurface> surface, bool flip_normal,
+                                 const PointClassifierOptions& options)
     : surface_(std::move(surface)),
       flip_(flip_normal),
+      options_(options),
       span_to_patch_u_(span_map(surface_->knots_u())),
       span_to_patch_v_(span_map(surface_->knots_v())),
-      shapes_(static_cast<std::size_t>(surface_->patch_count())) {}
+      shapes_(static_cast<std::size_t>(surface_->patch_count())),
+      trees_(static_cast<std::size_t>(surface_->patch_count())),
+      queries_(static_cast<std::size_t>(surface_->patch_count()), 0),
+      spans_v_(surface_->knots_v().span_count()) {
+  if (options_.tree_depth < 0 || options_.tree_depth > 30)
+    throw std::invalid_argument("PointClassifierOptions::tree_depth must be in [0, 30]");
+}
+
+PointClassifier::~PointClassifier() = default;
+PointClassifier::PointClassifier(PointClassifier&&) noexcept = default;
+PointClassifier& PointClassifier::operator=(PointClassifier&&) noexcept = default;
 
 PatchShape PointClassifier::patch_shape(int a, int b) {
-  const std::size_t k = static_cast<std::size_t>(a * surface_->knots_v().span_count() + b);
+  const std::size_t k = static_cast<std::size_t>(a * spans_v_ + b);
   if (k >= shapes_.size()) throw NurbsError(NurbsRule::Parameter, "patch index out of range");
   if (!shapes_[k]) shapes_[k] = PatchCurvature(surface_, a, b).shape();
   return *shapes_[k];
@@ -124,10 +139,12 @@ Staged run_stages(const NurbsSurface& s, double u, double v) {
   {
     FpFlagGuard guard;
     PointNumerators<Bounded> pb = point_numerators<Bounded>(s, u, v);
-    double kv = pb.kappa.value(), km = pb.kappa.magnitude(), lv = pb.L.value(), lm = pb.L.magnitude();
+    double kv = pb.kappa.value(), km = pb.kappa.magnitude(), lv = pb.L.value(),
+           lm = pb.L.magnitude();
     FpFlagGuard::touch(kv, km, lv, lm);
     if (!guard.tripped()) {
-      if (const std::optional<Decision> d = decide(pb)) return {*d, Certificate::StaticFilter, informational_k(values_of(pb))};
+      if (const std::optional<Decision> d = decide(pb))
+        return {*d, Certificate::StaticFilter, informational_k(values_of(pb))};
     }
   }
   const double K = informational_k(point_numerators<double>(s, u, v));
@@ -142,33 +159,328 @@ Staged run_stages(const NurbsSurface& s, double u, double v) {
 
 }  // namespace
 
+/// The certified sign tree of one patch (see the class comment).
+struct PointClassifier::PatchTree {
+  enum State : signed char { Pending, Positive, Negative, Unresolved, Internal };
+  struct Node {
+    int first_child =
+        -1;  ///< children first_child .. +3: (s lo, t lo), (s hi, t lo), (s lo, t hi), (s hi, t hi)
+    State state = Pending;
+    signed char label = -1;  ///< Positive cells: the SurfaceLabel (Convex/Concave) once known
+    Certificate certificate = Certificate::Interval;  ///< Exact when exact coefficients decided
+    std::unique_ptr<Bernstein2<Interval>> kappa;  ///< Pending cells: kappa restricted to the cell
+  };
+  double u0, u1, v0, v1;
+  bool zero = false;  ///< kappa == 0 identically (exact proof)
+  PatchShape shape = PatchShape::Generic;
+  bool normal_nonzero = false;  ///< zero patches: a component of n has one strict sign on the patch
+  /// The patch's numerators: exact coefficients for cells the intervals cannot decide
+  /// although nothing says their signs differ (kappa of one sign but too small for the
+  /// intervals: nearly flat or nearly developable faces).
+  std::unique_ptr<PatchCurvature> curvature;
+  std::vector<Node> nodes;
+  int grid_level = 0;
+  std::vector<int> grid;  ///< 4^grid_level node indices (-1: not yet walked), row-major in s
+
+  static State state_of(const Bernstein2<Interval>& f) {
+    switch (f.coefficient_sign()) {
+      case CoefficientSign::Positive:
+        return Positive;
+      case CoefficientSign::Negative:
+        return Negative;
+      default:
+        return Pending;
+    }
+  }
+  void expand(int k) {
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const std::unique_ptr<Bernstein2<Interval>> f =
+        std::move(nodes[static_cast<std::size_t>(k)].kappa);
+    const auto su = f->split_u(Interval(0.5));
+    const int first = static_cast<int>(nodes.size());
+    nodes[static_cast<std::size_t>(k)].first_child = first;
+    nodes[static_cast<std::size_t>(k)].state = Internal;
+    nodes.resize(nodes.size() + 4);
+    for (int hs = 0; hs < 2; ++hs) {
+      auto sv = (hs == 0 ? su.first : su.second).split_v(Interval(0.5));
+      for (int ht = 0; ht < 2; ++ht) {
+        Node& c = nodes[static_cast<std::size_t>(first + hs + 2 * ht)];
+        Bernstein2<Interval>& g = ht == 0 ? sv.first : sv.second;
+        c.state = state_of(g);
+        if (c.state == Pending) c.kappa = std::make_unique<Bernstein2<Interval>>(std::move(g));
+      }
+    }
+  }
+};
+
+namespace {
+/// True when some coefficient is certainly positive and another certainly negative.
+bool mixed_for_certain(const Bernstein2<Interval>& f) {
+  bool pos = false, neg = false;
+  for (const Interval& c : f.coefficients()) {
+    pos = pos || certainly_positive(c);
+    neg = neg || certainly_negative(c);
+  }
+  return pos && neg;
+}
+/// True when no coefficient has a certain sign.
+bool all_straddle(const Bernstein2<Interval>& f) {
+  for (const Interval& c : f.coefficients())
+    if (certainly_positive(c) || certainly_negative(c)) return false;
+  return true;
+}
+}  // namespace
+
+/// Where a query landed: a decided tree cell, a zero patch, or nowhere (pointwise).
+struct PointClassifier::Located {
+  enum Kind { Pointwise, Positive, Negative, Zero } kind = Pointwise;
+  PatchTree* tree = nullptr;
+  int node = -1;
+  std::size_t patch = 0;
+  Certificate certificate() const {
+    return tree->nodes[static_cast<std::size_t>(node)].certificate;
+  }
+};
+
+namespace {
+/// Enclosure [lo, hi] of the exact (x - x0) / (x1 - x0) from its double evaluation: three
+/// correctly rounded operations give a relative error below 3.0001 * 2^-53, plus an
+/// underflow term below 2^-1074 (subtractions whose result is subnormal are exact).
+std::pair<double, double> local_parameter(double x, double x0, double x1) {
+  const double s = (x - x0) / (x1 - x0);
+  const double m = 4.0 * std::numeric_limits<double>::epsilon() / 2 * std::fabs(s) + 1e-300;
+  return {std::max(0.0, s - m), std::min(1.0, s + m)};
+}
+}  // namespace
+
+PointClassifier::Located PointClassifier::locate(double u, double v) {
+  if (options_.tree_after < 0) return {};
+  const int a = span_to_patch_u_[static_cast<std::size_t>(surface_->knots_u().find_span(u))];
+  const int b = span_to_patch_v_[static_cast<std::size_t>(surface_->knots_v().find_span(v))];
+  const std::size_t k = static_cast<std::size_t>(a * spans_v_ + b);
+  std::unique_ptr<PatchTree>& tree = trees_[k];
+  if (!tree) {
+    if (queries_[k]++ < options_.tree_after) return {Located::Pointwise, nullptr, -1, k};
+    std::unique_ptr<PatchCurvature> curvature = std::make_unique<PatchCurvature>(surface_, a, b);
+    const PatchCurvature& pc = *curvature;
+    tree = std::make_unique<PatchTree>();
+    tree->u0 = pc.u0();
+    tree->u1 = pc.u1();
+    tree->v0 = pc.v0();
+    tree->v1 = pc.v1();
+    tree->shape = pc.shape();
+    shapes_[k] = tree->shape;
+    ++cache_stats_.trees;
+    if (tree->shape != PatchShape::Generic) {
+      tree->zero = true;
+      ++cache_stats_.patch_exact_proofs;
+      for (const Bernstein2<Interval>& c : pc.enclosure().n) {
+        const CoefficientSign cs = c.coefficient_sign();
+        if (cs == CoefficientSign::Positive || cs == CoefficientSign::Negative)
+          tree->normal_nonzero = true;
+      }
+    } else {
+      tree->nodes.resize(1);
+      const Bernstein2<Interval>& f = pc.enclosure().kappa;
+      tree->nodes[0].state = PatchTree::state_of(f);
+      if (tree->nodes[0].state == PatchTree::Pending && !mixed_for_certain(f)) {
+        // Every coefficient interval straddles 0 or agrees with the others: the exact
+        // coefficients may all have one sign (the patch's exact numerators are cached).
+        ++cache_stats_.patch_exact_proofs;
+        const CoefficientSign es = pc.exact().kappa.coefficient_sign();
+        if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+          tree->nodes[0].state =
+              es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+          tree->nodes[0].certificate = Certificate::Exact;
+        }
+      }
+      // Kept for exact cell proofs (its exact numerators are computed at most once).
+      tree->curvature = std::move(curvature);
+      if (tree->nodes[0].state == PatchTree::Pending)
+        tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
+      tree->grid_level = std::min(options_.tree_depth, 6);
+      tree->grid.assign(std::size_t{1} << (2 * tree->grid_level), -1);
+    }
+  }
+  PatchTree& t = *tree;
+  if (t.zero) return {Located::Zero, &t, -1, k};
+  auto [slo, shi] = local_parameter(u, t.u0, t.u1);
+  auto [tlo, thi] = local_parameter(v, t.v0, t.v1);
+  // Descend in [0,1]^2: cell boxes are dyadic, so their mid lines are exact doubles and
+  // the comparisons with the enclosure are exact. A 2^G x 2^G grid of node indices at
+  // depth G (or of the decided node above) skips the upper levels; a query takes it when
+  // its enclosure lies in one grid cell (products with 2^G are exact).
+  const int g = t.grid_level;
+  const double cells = std::ldexp(1.0, g);
+  const int last = (1 << g) - 1;
+  const int ilo = std::min(last, static_cast<int>(slo * cells)),
+            ihi = std::min(last, static_cast<int>(shi * cells));
+  const int jlo = std::min(last, static_cast<int>(tlo * cells)),
+            jhi = std::min(last, static_cast<int>(thi * cells));
+  int* slot = nullptr;
+  double s0 = 0, s1 = 1, t0 = 0, t1 = 1;
+  int node = 0, depth = 0;
+  if (ilo == ihi && jlo == jhi) {
+    slot = &t.grid[static_cast<std::size_t>(ilo * (last + 1) + jlo)];
+    if (*slot >= 0) {
+      node = *slot;
+      depth = g;
+      s0 = ilo / cells;
+      s1 = (ilo + 1) / cells;
+      t0 = jlo / cells;
+      t1 = (jlo + 1) / cells;
+      slot = nullptr;
+    }
+  }
+  for (;; ++depth) {
+    PatchTree::Node* n = &t.nodes[static_cast<std::size_t>(node)];
+    if (slot &&
+        (depth == g || n->state == PatchTree::Positive || n->state == PatchTree::Negative)) {
+      *slot = node;
+      slot = nullptr;
+    }
+    if (n->state == PatchTree::Positive) return {Located::Positive, &t, node, k};
+    if (n->state == PatchTree::Negative) return {Located::Negative, &t, node, k};
+    if (n->state == PatchTree::Unresolved) return {Located::Pointwise, &t, -1, k};
+    if (n->state == PatchTree::Pending) {
+      // The intervals do not decide the cell. Unless they show coefficients of both signs
+      // (a zero curve runs through), its exact coefficients may: kappa of one sign but
+      // below the intervals' rounding (nearly flat or nearly developable faces). Tried at
+      // the last level, and from depth 2 on where no coefficient has a certain sign (so
+      // that one proof covers many points of such a face).
+      const bool last = depth >= options_.tree_depth;
+      if (depth >= 2 && t.curvature &&
+          (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
+        ++cache_stats_.cell_exact_proofs;
+        const CoefficientSign es = t.curvature->exact()
+                                       .kappa.restrict(Exact(s0), Exact(s1), Exact(t0), Exact(t1))
+                                       .coefficient_sign();
+        if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+          n->state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+          n->certificate = Certificate::Exact;
+          n->kappa.reset();
+          if (slot && depth <= g) *slot = node;
+          return {es == CoefficientSign::Positive ? Located::Positive : Located::Negative, &t, node,
+                  k};
+        }
+      }
+      if (last) {
+        n->state = PatchTree::Unresolved;
+        n->kappa.reset();
+        return {Located::Pointwise, &t, -1, k};
+      }
+      t.expand(node);
+      cache_stats_.tree_nodes += 4;
+      n = &t.nodes[static_cast<std::size_t>(node)];
+    }
+    const double sm = 0.5 * (s0 + s1), tm = 0.5 * (t0 + t1);
+    int child = 0;
+    if (shi <= sm) {
+      s1 = sm;
+    } else if (slo >= sm) {
+      s0 = sm;
+      child += 1;
+    } else {
+      return {Located::Pointwise, &t, -1, k};  // on the mid line within rounding: pointwise
+    }
+    if (thi <= tm) {
+      t1 = tm;
+    } else if (tlo >= tm) {
+      t0 = tm;
+      child += 2;
+    } else {
+      return {Located::Pointwise, &t, -1, k};
+    }
+    node = n->first_child + child;
+  }
+}
+
+void PointClassifier::count_pointwise(Certificate c, const Located& loc) {
+  stats_.count(c);
+  ++cache_stats_.pointwise;
+  if (c != Certificate::Exact) return;
+  ++cache_stats_.pointwise_exact;
+  // Exact arithmetic costs about as much as the patch's tree: build it at the next query
+  // (developable patches are then answered by their one exact proof).
+  if (options_.tree_after >= 0 && !loc.tree)
+    queries_[loc.patch] = std::max(queries_[loc.patch], options_.tree_after);
+}
+
 CertifiedSign PointClassifier::kappa_sign(double u, double v) {
   check_parameter(*surface_, u, v);
+  const Located loc = locate(u, v);
+  switch (loc.kind) {
+    case Located::Positive:
+    case Located::Negative:
+      ++cache_stats_.tree_cells;
+      stats_.count(loc.certificate());
+      return {loc.kind == Located::Positive ? Sign::Positive : Sign::Negative, loc.certificate()};
+    case Located::Zero:
+      ++cache_stats_.zero_patches;
+      stats_.count(Certificate::Exact);
+      return {Sign::Zero, Certificate::Exact};
+    case Located::Pointwise:
+      break;
+  }
   const Staged st = run_stages(*surface_, u, v);
-  stats_.count(st.c);
+  count_pointwise(st.c, loc);
   return {st.d.kappa, st.c};
 }
 
 PointLabel PointClassifier::classify(double u, double v) {
   check_parameter(*surface_, u, v);
+  const Located loc = locate(u, v);
+  const auto informational = [&] {
+    return informational_k(point_numerators<double>(*surface_, u, v));
+  };
+  if (loc.kind == Located::Negative) {
+    ++cache_stats_.tree_cells;
+    stats_.count(loc.certificate());
+    return {SurfaceLabel::Saddle, loc.certificate(), informational()};
+  }
+  if (loc.kind == Located::Positive) {
+    const signed char label = loc.tree->nodes[static_cast<std::size_t>(loc.node)].label;
+    if (label >= 0) {
+      ++cache_stats_.tree_cells;
+      stats_.count(loc.certificate());
+      return {static_cast<SurfaceLabel>(label), loc.certificate(), informational()};
+    }
+  }
+  if (loc.kind == Located::Zero && loc.tree->normal_nonzero) {
+    ++cache_stats_.zero_patches;
+    stats_.count(Certificate::Exact);
+    return {loc.tree->shape == PatchShape::Flat ? SurfaceLabel::Flat : SurfaceLabel::Developable,
+            Certificate::Exact, informational()};
+  }
   const Staged st = run_stages(*surface_, u, v);
-  stats_.count(st.c);
+  count_pointwise(st.c, loc);
   const Decision& d = st.d;
-  if (d.degenerate) return {SurfaceLabel::Degenerate, st.c, std::numeric_limits<double>::quiet_NaN()};
+  if (d.degenerate)
+    return {SurfaceLabel::Degenerate, st.c, std::numeric_limits<double>::quiet_NaN()};
   switch (d.kappa) {
-    case Sign::Negative: return {SurfaceLabel::Saddle, st.c, st.K};
+    case Sign::Negative:
+      return {SurfaceLabel::Saddle, st.c, st.K};
     case Sign::Positive: {
       const bool bends_away = (d.L == Sign::Negative) != flip_;  // flipping n negates L'
-      return {bends_away ? SurfaceLabel::Convex : SurfaceLabel::Concave, st.c, st.K};
+      const SurfaceLabel label = bends_away ? SurfaceLabel::Convex : SurfaceLabel::Concave;
+      // L' != 0 wherever K > 0, so L' has one sign on a connected cell where K > 0: the
+      // cell's label is this point's.
+      if (loc.kind == Located::Positive)
+        loc.tree->nodes[static_cast<std::size_t>(loc.node)].label = static_cast<signed char>(label);
+      return {label, st.c, st.K};
     }
-    case Sign::Zero: break;
+    case Sign::Zero:
+      break;
   }
   const int a = span_to_patch_u_[static_cast<std::size_t>(surface_->knots_u().find_span(u))];
   const int b = span_to_patch_v_[static_cast<std::size_t>(surface_->knots_v().find_span(v))];
   switch (patch_shape(a, b)) {
-    case PatchShape::Generic: return {SurfaceLabel::Parabolic, st.c, st.K};
-    case PatchShape::Developable: return {SurfaceLabel::Developable, Certificate::Exact, st.K};
-    case PatchShape::Flat: return {SurfaceLabel::Flat, Certificate::Exact, st.K};
+    case PatchShape::Generic:
+      return {SurfaceLabel::Parabolic, st.c, st.K};
+    case PatchShape::Developable:
+      return {SurfaceLabel::Developable, Certificate::Exact, st.K};
+    case PatchShape::Flat:
+      return {SurfaceLabel::Flat, Certificate::Exact, st.K};
   }
   return {SurfaceLabel::Parabolic, st.c, st.K};
 }

@@ -5,6 +5,7 @@
 // forward error bound, then interval arithmetic, then exact rationals (the
 // control points, weights, knots and (u, v) are doubles, hence exact
 // rationals, so every sign is decidable). A label is never guessed.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -25,13 +26,48 @@ struct PointLabel {
   double K;
 };
 
+struct PointClassifierOptions {
+  /// Queries in one Bezier patch after which the patch gets a certified sign tree
+  /// (0: at the first query; negative: never, every point goes through the three
+  /// pointwise stages). The tree costs the patch's interval curvature numerators
+  /// (milliseconds for high-degree rational patches), so it pays off for dense queries.
+  int tree_after = 32;
+  /// Depth of the sign tree (cells of 2^-depth of the patch). Points in cells still
+  /// undecided at this depth (near K = 0) go through the pointwise stages.
+  int tree_depth = 8;
+};
+
+/// Counters of how the queries were answered.
+struct PointClassifierStats {
+  std::uint64_t tree_cells =
+      0;  ///< by a tree cell whose interval Bernstein coefficients have one sign
+  std::uint64_t zero_patches =
+      0;                        ///< on a patch where kappa == 0 identically (proved exactly once)
+  std::uint64_t pointwise = 0;  ///< through the pointwise stages (counted by stage in stats())
+  std::uint64_t pointwise_exact = 0;  ///< ... of which exact arithmetic decided
+  std::uint64_t trees = 0, tree_nodes = 0;
+  /// Exact coefficient sign tests: of whole patches (kappa == 0 identically, or of one
+  /// sign too small for intervals) and of cells at the tree's last level.
+  std::uint64_t patch_exact_proofs = 0, cell_exact_proofs = 0;
+};
+
 /// Stateful classifier: caches the exact shape (generic/developable/flat) of the
-/// patches it has needed and counts which stage decided. Not thread-safe; use one per thread.
+/// patches it has needed and counts which stage decided. Where a patch is queried
+/// densely it also builds a certified sign tree of the patch's curvature numerator
+/// (kappa, in Bernstein form): a cell whose interval coefficients all have one sign
+/// has that sign everywhere in the closed cell (convex hull property), so every
+/// point located in it with certainty (its local parameter enclosed with the rounding
+/// error) is answered by a lookup. Not thread-safe; use one per thread.
 class PointClassifier {
  public:
   /// @param flip_normal use -n: swaps convex and concave.
-  explicit PointClassifier(const NurbsSurface& surface, bool flip_normal = false);
-  explicit PointClassifier(std::shared_ptr<const NurbsSurface> surface, bool flip_normal = false);
+  explicit PointClassifier(const NurbsSurface& surface, bool flip_normal = false,
+                           const PointClassifierOptions& options = {});
+  explicit PointClassifier(std::shared_ptr<const NurbsSurface> surface, bool flip_normal = false,
+                           const PointClassifierOptions& options = {});
+  ~PointClassifier();
+  PointClassifier(PointClassifier&&) noexcept;
+  PointClassifier& operator=(PointClassifier&&) noexcept;
 
   /// @throws NurbsError (Parameter) when (u, v) is outside the domain or not finite.
   /// Points on an interior knot line take the patch that KnotVector::find_span picks
@@ -43,19 +79,32 @@ class PointClassifier {
   /// Shape of patch (a, b), decided exactly and cached.
   PatchShape patch_shape(int a, int b);
 
+  /// The certificate of every answer, by stage (tree cells count as interval, zero
+  /// patches as exact: the certificates those answers carry).
   const SignStats& stats() const { return stats_; }
+  const PointClassifierStats& cache_stats() const { return cache_stats_; }
   const NurbsSurface& surface() const { return *surface_; }
 
  private:
+  struct PatchTree;
+  struct Located;
+  Located locate(double u, double v);
+  void count_pointwise(Certificate c, const Located& loc);
   std::shared_ptr<const NurbsSurface> surface_;
   bool flip_;
+  PointClassifierOptions options_;
   std::vector<int> span_to_patch_u_, span_to_patch_v_;
   std::vector<std::optional<PatchShape>> shapes_;
+  std::vector<std::unique_ptr<PatchTree>> trees_;
+  std::vector<int> queries_;
+  int spans_v_;
   SignStats stats_;
+  PointClassifierStats cache_stats_;
 };
 
 /// One-off classification (builds a classifier).
 /// @throws NurbsError (Parameter)
-PointLabel classify_point(const NurbsSurface& surface, double u, double v, bool flip_normal = false);
+PointLabel classify_point(const NurbsSurface& surface, double u, double v,
+                          bool flip_normal = false);
 
 }  // namespace regionmill

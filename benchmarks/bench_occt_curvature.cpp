@@ -1,10 +1,15 @@
 // Certified sign of the Gaussian curvature per point (PointClassifier::kappa_sign)
 // against OCCT's GeomLProp_SLProps (SetParameters + GaussianCurvature) per point,
 // side by side on the same faces and points: the B-spline faces of OCCT's sample
-// parts (linkrods.step, hammer.iges, bearing.iges), a 9 x 9 grid of cell centres
-// per face, kept where it lies inside the face's trims. One thread.
+// parts (linkrods.step, hammer.iges, bearing.iges), an n x n grid of cell centres
+// per face (n = 9 and 32), kept where it lies inside the face's trims. One thread.
 //
-//   build/benchmarks/bench_occt_curvature     (prints the ratio and the share of
+// Our classifier answers densely queried patches from a certified sign tree
+// (PointClassifierOptions::tree_after): "tree" times the queries once the trees exist,
+// "cold" times whole passes with fresh classifiers (tree building included, amortised
+// over the pass), "pointwise" the three pointwise stages alone.
+//
+//   build/benchmarks/bench_occt_curvature     (prints the ratios and the share of
 //                                               signs that needed exact arithmetic)
 #include <benchmark/benchmark.h>
 #include <BRepAdaptor_Surface.hxx>
@@ -49,9 +54,7 @@ struct Query {
 struct Workload {
   std::vector<Face> faces;
   std::vector<Query> points;
-  /// The points where K != 0: there the sign needs no proof that something vanishes,
-  /// which (on developable patches) only exact arithmetic can give.
-  std::vector<Query> nonzero;
+  std::size_t nonzero = 0;                              ///< points where K != 0
   std::map<std::string, std::pair<int, int>> per_part;  ///< faces, points
 };
 
@@ -68,98 +71,131 @@ TopoDS_Shape occt_shape(const std::string& path, bool iges) {
   return r.OneShape();
 }
 
-const Workload& workload() {
-  static const Workload w = [] {
-    Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
-    Workload out;
-    const std::string data = REGIONMILL_OCCT_DATA;
-    for (const auto& [rel, iges] :
-         std::vector<std::pair<std::string, bool>>{{"step/linkrods.step", false},
-                                                   {"iges/hammer.iges", true},
-                                                   {"iges/bearing.iges", true}}) {
-      const std::string path = data + "/" + rel;
-      const CadModel m = read_cad_model(path, iges ? CadFormat::Iges : CadFormat::Step);
-      const TopoDS_Shape shape = occt_shape(path, iges);
-      int k = 0, faces = 0, points = 0;
-      for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++k) {
-        const TopoDS_Face& face = TopoDS::Face(ex.Current());
-        if (BRepAdaptor_Surface(face, false).GetType() != GeomAbs_BSplineSurface) continue;
-        const ModelSurface& ms = m.model.surfaces[static_cast<std::size_t>(k)];
-        out.faces.push_back({rel, std::make_shared<const NurbsSurface>(ms.surface), ms.flip_normal,
-                             BRep_Tool::Surface(face)});
-        ++faces;
-        double u0, u1, v0, v1;
-        BRepTools::UVBounds(face, u0, u1, v0, v1);
-        for (int i = 0; i < 9; ++i)
-          for (int j = 0; j < 9; ++j) {
-            const double u = u0 + (u1 - u0) * (i + 0.5) / 9, v = v0 + (v1 - v0) * (j + 0.5) / 9;
-            if (!inside_trims(ms, Vec2(u, v))) continue;
-            out.points.push_back({static_cast<int>(out.faces.size()) - 1, u, v});
-            ++points;
-          }
-      }
-      out.per_part[rel] = {faces, points};
+Workload make_workload(int grid) {
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  Workload out;
+  const std::string data = REGIONMILL_OCCT_DATA;
+  for (const auto& [rel, iges] :
+       std::vector<std::pair<std::string, bool>>{{"step/linkrods.step", false},
+                                                 {"iges/hammer.iges", true},
+                                                 {"iges/bearing.iges", true}}) {
+    const std::string path = data + "/" + rel;
+    const CadModel m = read_cad_model(path, iges ? CadFormat::Iges : CadFormat::Step);
+    const TopoDS_Shape shape = occt_shape(path, iges);
+    int k = 0, faces = 0, points = 0;
+    for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++k) {
+      const TopoDS_Face& face = TopoDS::Face(ex.Current());
+      if (BRepAdaptor_Surface(face, false).GetType() != GeomAbs_BSplineSurface) continue;
+      const ModelSurface& ms = m.model.surfaces[static_cast<std::size_t>(k)];
+      out.faces.push_back({rel, std::make_shared<const NurbsSurface>(ms.surface), ms.flip_normal,
+                           BRep_Tool::Surface(face)});
+      ++faces;
+      double u0, u1, v0, v1;
+      BRepTools::UVBounds(face, u0, u1, v0, v1);
+      for (int i = 0; i < grid; ++i)
+        for (int j = 0; j < grid; ++j) {
+          const double u = u0 + (u1 - u0) * (i + 0.5) / grid, v = v0 + (v1 - v0) * (j + 0.5) / grid;
+          if (!inside_trims(ms, Vec2(u, v))) continue;
+          out.points.push_back({static_cast<int>(out.faces.size()) - 1, u, v});
+          ++points;
+        }
     }
-    std::vector<PointClassifier> cls;
-    for (const Face& f : out.faces) cls.emplace_back(f.ours, f.flip);
-    for (const Query& q : out.points)
-      if (cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v).sign != Sign::Zero)
-        out.nonzero.push_back(q);
-    return out;
-  }();
-  return w;
-}
-
-/// Which points a benchmark runs over: all of them (arg 0) or those with K != 0.
-const std::vector<Query>& points_for(const benchmark::State& state) {
-  return state.range(0) == 0 ? workload().points : workload().nonzero;
-}
-
-void BM_CertifiedKappaSign(benchmark::State& state) {
-  const Workload& w = workload();
-  const std::vector<Query>& points = points_for(state);
+    out.per_part[rel] = {faces, points};
+  }
   std::vector<PointClassifier> cls;
-  for (const Face& f : w.faces) cls.emplace_back(f.ours, f.flip);
+  for (const Face& f : out.faces) cls.emplace_back(f.ours, f.flip);
+  for (const Query& q : out.points)
+    if (cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v).sign != Sign::Zero)
+      ++out.nonzero;
+  return out;
+}
+
+const Workload& workload(int grid) {
+  static std::map<int, Workload> cache;
+  auto it = cache.find(grid);
+  if (it == cache.end()) it = cache.emplace(grid, make_workload(grid)).first;
+  return it->second;
+}
+
+std::vector<PointClassifier> classifiers(const Workload& w, const PointClassifierOptions& o) {
+  std::vector<PointClassifier> cls;
+  for (const Face& f : w.faces) cls.emplace_back(f.ours, f.flip, o);
+  return cls;
+}
+
+void pass(std::vector<PointClassifier>& cls, const Workload& w) {
+  for (const Query& q : w.points)
+    benchmark::DoNotOptimize(cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v));
+}
+
+void time_queries(benchmark::State& state, std::vector<PointClassifier>& cls, const Workload& w) {
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = points[i];
-    if (++i == points.size()) i = 0;
+    const Query& q = w.points[i];
+    if (++i == w.points.size()) i = 0;
     benchmark::DoNotOptimize(cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v));
   }
   state.SetItemsProcessed(state.iterations());
-  SignStats total;
-  for (const PointClassifier& c : cls) total += c.stats();
-  const double n = static_cast<double>(total.total());
-  state.counters["static%"] = 100.0 * total.static_filter / n;
-  state.counters["interval%"] = 100.0 * total.interval / n;
-  state.counters["exact%"] = 100.0 * total.exact / n;
 }
-BENCHMARK(BM_CertifiedKappaSign)->ArgName("nonzero_only")->Arg(0)->Arg(1);
+
+/// Queries once every patch that gets a tree has it (one untimed pass first).
+void BM_CertifiedKappaSign_Tree(benchmark::State& state) {
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  std::vector<PointClassifier> cls = classifiers(w, {});
+  pass(cls, w);
+  time_queries(state, cls, w);
+}
+BENCHMARK(BM_CertifiedKappaSign_Tree)->ArgName("grid")->Arg(9)->Arg(32);
+
+/// Whole passes with fresh classifiers: tree building amortised over the pass.
+void BM_CertifiedKappaSign_Cold(benchmark::State& state) {
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    std::vector<PointClassifier> cls = classifiers(w, {});
+    pass(cls, w);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(w.points.size()));
+}
+BENCHMARK(BM_CertifiedKappaSign_Cold)
+    ->ArgName("grid")
+    ->Arg(9)
+    ->Arg(32)
+    ->Unit(benchmark::kMillisecond);
+
+/// The pointwise stages alone (static filter, interval, exact) on every query.
+void BM_CertifiedKappaSign_Pointwise(benchmark::State& state) {
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  PointClassifierOptions o;
+  o.tree_after = -1;
+  std::vector<PointClassifier> cls = classifiers(w, o);
+  time_queries(state, cls, w);
+}
+BENCHMARK(BM_CertifiedKappaSign_Pointwise)->ArgName("grid")->Arg(9)->Arg(32);
 
 void BM_OcctGaussianCurvature(benchmark::State& state) {
-  const Workload& w = workload();
-  const std::vector<Query>& points = points_for(state);
+  const Workload& w = workload(static_cast<int>(state.range(0)));
   std::vector<GeomLProp_SLProps> props;
   for (const Face& f : w.faces) props.emplace_back(f.occt, 2, Precision::Confusion());
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = points[i];
-    if (++i == points.size()) i = 0;
+    const Query& q = w.points[i];
+    if (++i == w.points.size()) i = 0;
     GeomLProp_SLProps& p = props[static_cast<std::size_t>(q.face)];
     p.SetParameters(q.u, q.v);
     benchmark::DoNotOptimize(p.IsCurvatureDefined() ? p.GaussianCurvature() : 0.0);
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_OcctGaussianCurvature)->ArgName("nonzero_only")->Arg(0)->Arg(1);
+BENCHMARK(BM_OcctGaussianCurvature)->ArgName("grid")->Arg(9)->Arg(32);
 
-/// Who decided the signs, per part: one untimed pass over every point.
-std::string stage_shares() {
-  const Workload& w = workload();
+/// How the signs were obtained, per part, in one pass with default options: answered by a
+/// tree cell, by a zero patch, or pointwise by stage; and exact computations per query
+/// (pointwise exact evaluations plus the one exact proof per developable patch).
+std::string stage_shares(int grid) {
+  const Workload& w = workload(grid);
   std::string out;
   for (const auto& [part, counts] : w.per_part) {
     std::map<int, std::unique_ptr<PointClassifier>> cls;
-    SignStats s;
     for (const Query& q : w.points) {
       const Face& f = w.faces[static_cast<std::size_t>(q.face)];
       if (f.part != part) continue;
@@ -167,21 +203,45 @@ std::string stage_shares() {
       if (!c) c = std::make_unique<PointClassifier>(f.ours, f.flip);
       c->kappa_sign(q.u, q.v);
     }
-    for (const auto& [k, c] : cls) s += c->stats();
+    // The first pass (fresh classifiers: the first queries of a patch go pointwise, then
+    // the trees are built) ...
+    SignStats s;
+    PointClassifierStats t;
+    for (const auto& [k, c] : cls) {
+      s += c->stats();
+      t.tree_cells += c->cache_stats().tree_cells;
+      t.zero_patches += c->cache_stats().zero_patches;
+      t.pointwise += c->cache_stats().pointwise;
+      t.pointwise_exact += c->cache_stats().pointwise_exact;
+      t.patch_exact_proofs += c->cache_stats().patch_exact_proofs;
+      t.cell_exact_proofs += c->cache_stats().cell_exact_proofs;
+    }
+    // ... and a second pass over the same points, as the timed "tree" benchmark runs.
+    for (const Query& q : w.points)
+      if (w.faces[static_cast<std::size_t>(q.face)].part == part) cls[q.face]->kappa_sign(q.u, q.v);
+    std::uint64_t after = 0;
+    for (const auto& [k, c] : cls) after += c->cache_stats().pointwise;
     const double n = static_cast<double>(s.total());
-    char line[256];
+    char line[640];
     std::snprintf(
         line, sizeof line,
-        "  %-20s %3d B-spline faces, %5d points: static filter %6.2f %%, interval %5.2f %%, "
-        "exact %5.2f %%\n",
-        part.c_str(), counts.first, counts.second, 100.0 * s.static_filter / n,
-        100.0 * s.interval / n, 100.0 * s.exact / n);
+        "  %-20s %3d B-spline faces, %6d points: tree cell %6.2f %%, zero patch %6.2f %%, "
+        "pointwise "
+        "%6.2f %% (exact %.3f %%); exact computations %.3f %% of queries "
+        "(%llu pointwise + %llu patch + %llu cell proofs); second pass: pointwise %.3f %%\n",
+        part.c_str(), counts.first, counts.second, 100.0 * t.tree_cells / n,
+        100.0 * t.zero_patches / n, 100.0 * t.pointwise / n, 100.0 * t.pointwise_exact / n,
+        100.0 * (t.pointwise_exact + t.patch_exact_proofs + t.cell_exact_proofs) / n,
+        static_cast<unsigned long long>(t.pointwise_exact),
+        static_cast<unsigned long long>(t.patch_exact_proofs),
+        static_cast<unsigned long long>(t.cell_exact_proofs),
+        100.0 * static_cast<double>(after - t.pointwise) / n);
     out += line;
   }
   return out;
 }
 
-/// Console output plus the closing ratio and the stage shares.
+/// Console output plus the closing ratios and the stage shares.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -193,18 +253,24 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const Workload& w = workload();
-    for (const char* arg : {"0", "1"}) {
-      const double ours = rate_[std::string("BM_CertifiedKappaSign/nonzero_only:") + arg];
-      const double occt = rate_[std::string("BM_OcctGaussianCurvature/nonzero_only:") + arg];
-      if (ours > 0 && occt > 0)
-        std::printf(
-            "%s (%zu): certified sign of K %.3f M points/s, OCCT GeomLProp_SLProps K %.3f M "
-            "points/s, ratio certified/OCCT = %.3f\n",
-            *arg == '0' ? "all points" : "points with K != 0",
-            *arg == '0' ? w.points.size() : w.nonzero.size(), ours / 1e6, occt / 1e6, ours / occt);
+    for (int grid : {9, 32}) {
+      const std::string g = "/grid:" + std::to_string(grid);
+      const double occt = rate_["BM_OcctGaussianCurvature" + g];
+      if (occt <= 0) continue;
+      const Workload& w = workload(grid);
+      std::printf(
+          "grid %d x %d per face (%zu points, %zu with K != 0): OCCT GeomLProp_SLProps %.3f M "
+          "points/s\n",
+          grid, grid, w.points.size(), w.nonzero, occt / 1e6);
+      for (const char* m : {"Tree", "Cold", "Pointwise"}) {
+        const double ours = rate_[std::string("BM_CertifiedKappaSign_") + m + g];
+        if (ours > 0)
+          std::printf("  certified (%-9s) %8.3f M points/s, ratio certified/OCCT = %.3f\n", m,
+                      ours / 1e6, ours / occt);
+      }
+      std::printf("  how the signs were obtained (default options, one pass):\n%s",
+                  stage_shares(grid).c_str());
     }
-    std::printf("who decided the sign of K (same points):\n%s", stage_shares().c_str());
   }
 
  private:

@@ -60,10 +60,14 @@ void BM_PlainDoubleLabel(benchmark::State& state) {
 }
 BENCHMARK(BM_PlainDoubleLabel);
 
+/// Arg 1: default options (sign trees on densely queried patches); arg 0: the pointwise
+/// stages only (PointClassifierOptions::tree_after = -1).
 void BM_CertifiedLabel(benchmark::State& state) {
   const Model& m = teapot();
+  PointClassifierOptions o;
+  if (state.range(0) == 0) o.tree_after = -1;
   std::vector<PointClassifier> cls;
-  for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface);
+  for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface, false, o);
   const std::vector<Query>& q = queries();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -77,8 +81,11 @@ void BM_CertifiedLabel(benchmark::State& state) {
   state.counters["static%"] = 100.0 * total.static_filter / n;
   state.counters["interval%"] = 100.0 * total.interval / n;
   state.counters["exact%"] = 100.0 * total.exact / n;
+  std::uint64_t tree = 0;
+  for (const PointClassifier& c : cls) tree += c.cache_stats().tree_cells;
+  state.counters["tree%"] = 100.0 * static_cast<double>(tree) / n;
 }
-BENCHMARK(BM_CertifiedLabel);
+BENCHMARK(BM_CertifiedLabel)->ArgName("trees")->Arg(1)->Arg(0);
 
 void BM_IntervalOnlyKappa(benchmark::State& state) {
   const Model& m = teapot();
@@ -87,7 +94,8 @@ void BM_IntervalOnlyKappa(benchmark::State& state) {
   for (auto _ : state) {
     const Query& x = q[i++ & (q.size() - 1)];
     [[maybe_unused]] RoundingGuard<Interval> guard;
-    benchmark::DoNotOptimize(point_numerators<Interval>(m.surfaces[x.surface].surface, x.u, x.v).kappa);
+    benchmark::DoNotOptimize(
+        point_numerators<Interval>(m.surfaces[x.surface].surface, x.u, x.v).kappa);
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -99,7 +107,8 @@ void BM_ExactKappa(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Query& x = q[i++ & (q.size() - 1)];
-    benchmark::DoNotOptimize(CGAL::sign(point_numerators<Exact>(m.surfaces[x.surface].surface, x.u, x.v).kappa));
+    benchmark::DoNotOptimize(
+        CGAL::sign(point_numerators<Exact>(m.surfaces[x.surface].surface, x.u, x.v).kappa));
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -117,10 +126,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const double plain = rate_["BM_PlainDoubleLabel"], cert = rate_["BM_CertifiedLabel"];
-    if (plain > 0 && cert > 0)
-      std::printf("certified labels: %.2f M/s, plain double: %.2f M/s, ratio certified/plain = %.2f\n",
-                  cert / 1e6, plain / 1e6, cert / plain);
+    const double plain = rate_["BM_PlainDoubleLabel"];
+    for (const char* arg : {"1", "0"}) {
+      const double cert = rate_[std::string("BM_CertifiedLabel/trees:") + arg];
+      if (plain > 0 && cert > 0)
+        std::printf(
+            "certified labels (%s): %.2f M/s, plain double: %.2f M/s, ratio certified/plain = "
+            "%.2f\n",
+            *arg == '1' ? "sign trees" : "pointwise ", cert / 1e6, plain / 1e6, cert / plain);
+    }
   }
 
  private:

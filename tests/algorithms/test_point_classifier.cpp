@@ -77,21 +77,43 @@ struct Tally {
   std::map<SurfaceLabel, int> labels;
 };
 
-void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool flip, Tally& tally,
-                   SignStats& stats) {
-  PointClassifier c(s, flip);
+/// The options of the classifiers under test and what they counted.
+struct Run {
+  PointClassifierOptions options;
+  SignStats stats;
+  PointClassifierStats cache;
+};
+
+Sign kappa_sign_of(SurfaceLabel l) {
+  switch (l) {
+    case SurfaceLabel::Convex:
+    case SurfaceLabel::Concave: return Sign::Positive;
+    case SurfaceLabel::Saddle: return Sign::Negative;
+    default: return Sign::Zero;
+  }
+}
+
+void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool flip, Tally& tally, Run& run) {
+  PointClassifier c(s, flip, run.options);
+  PointClassifier k(s, flip, run.options);  // kappa_sign alone: its own tree state
   PointClassifier shapes(s, flip);
   for (const Sample& p : pts) {
     const PointLabel l = c.classify(p.u, p.v);
+    const Sign ks = k.kappa_sign(p.u, p.v).sign;
     const SurfaceLabel t = exact_truth(shapes, s, p.u, p.v, flip);
     ++tally.points;
     ++tally.labels[t];
-    if (l.label != t) {
+    if (l.label != t || ks != kappa_sign_of(t)) {
       ++tally.mismatches;
       UNSCOPED_INFO("u=" << p.u << " v=" << p.v << " got " << to_string(l.label) << " truth " << to_string(t));
     }
   }
-  stats += c.stats();
+  run.stats += c.stats();
+  const PointClassifierStats& cs = c.cache_stats();
+  run.cache.tree_cells += cs.tree_cells;
+  run.cache.zero_patches += cs.zero_patches;
+  run.cache.pointwise += cs.pointwise;
+  run.cache.trees += cs.trees;
 }
 
 std::vector<Sample> random_points(const NurbsSurface& s, std::mt19937_64& rng, int n) {
@@ -102,13 +124,11 @@ std::vector<Sample> random_points(const NurbsSurface& s, std::mt19937_64& rng, i
   return out;
 }
 
-}  // namespace
 
-TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points, incl. near-parabolic)",
-          "[algorithms][classify][exact]") {
+/// Classifies >= 1e4 points on random, analytic and developable surfaces, including points
+/// a few ulps from their parabolic sets, and compares with the exact truth.
+void ground_truth_run(Tally& tally, Run& stats) {
   std::mt19937_64 rng(41);
-  Tally tally;
-  SignStats stats;
   // Random polynomial and rational surfaces: random points plus points near their parabolic sets.
   for (int t = 0; t < 12; ++t) {
     const NurbsSurface s = test::random_surface(rng, 2 + t % 3, 2 + (t / 3) % 3, 1 + t % 2, 1 + t % 3, t % 3 == 2,
@@ -161,18 +181,52 @@ TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points
     }
     check_surface(m, mp, false, tally, stats);
   }
-  INFO("points " << tally.points << " mismatches " << tally.mismatches << " static " << stats.static_filter
-                 << " interval " << stats.interval << " exact " << stats.exact);
-  CHECK(tally.points >= 10000);
-  CHECK(tally.mismatches == 0);
-  // Every stage and every label occurred, so none of the paths went untested.
-  CHECK(stats.static_filter > 5000);
-  CHECK(stats.interval > 0);
-  CHECK(stats.exact > 100);
+}
+
+}  // namespace
+
+TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points, incl. near-parabolic)",
+          "[algorithms][classify][exact]") {
+  Tally tally;
+  Run run;
+  SECTION("pointwise stages only") {
+    run.options.tree_after = -1;
+    ground_truth_run(tally, run);
+    const SignStats& stats = run.stats;
+    INFO("points " << tally.points << " mismatches " << tally.mismatches << " static " << stats.static_filter
+                   << " interval " << stats.interval << " exact " << stats.exact);
+    CHECK(tally.points >= 10000);
+    CHECK(tally.mismatches == 0);
+    // Every stage and every label occurred, so none of the paths went untested.
+    CHECK(stats.static_filter > 5000);
+    CHECK(stats.interval > 0);
+    CHECK(stats.exact > 100);
+    CHECK(run.cache.tree_cells + run.cache.zero_patches == 0);
+  }
+  SECTION("sign trees from the first query") {
+    run.options.tree_after = 0;
+    ground_truth_run(tally, run);
+    INFO("points " << tally.points << " mismatches " << tally.mismatches << " tree cells " << run.cache.tree_cells
+                   << " zero patches " << run.cache.zero_patches << " pointwise " << run.cache.pointwise);
+    CHECK(tally.points >= 10000);
+    CHECK(tally.mismatches == 0);
+    // Most points are answered by a tree cell, the near-parabolic ones pointwise.
+    CHECK(run.cache.tree_cells > 5000);
+    CHECK(run.cache.zero_patches > 500);
+    CHECK(run.cache.pointwise > 500);
+  }
+  SECTION("shallow trees after a few queries") {
+    run.options.tree_after = 5;
+    run.options.tree_depth = 2;
+    ground_truth_run(tally, run);
+    CHECK(tally.mismatches == 0);
+    CHECK(run.cache.tree_cells > 1000);
+  }
   for (SurfaceLabel l : {SurfaceLabel::Convex, SurfaceLabel::Concave, SurfaceLabel::Saddle, SurfaceLabel::Parabolic,
                          SurfaceLabel::Developable, SurfaceLabel::Flat, SurfaceLabel::Degenerate})
     CHECK(tally.labels[l] > 0);
 }
+
 
 TEST_CASE("Analytic labels: sphere convex, flipped concave, saddle, developable, flat, monkey saddle",
           "[algorithms][classify]") {

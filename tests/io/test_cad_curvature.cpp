@@ -307,3 +307,36 @@ TEST_CASE("cad: teapot_occt_export.stp gives the teapot's labels at the same (u,
   CHECK(counts["saddle"] > 300);
   CHECK(counts["degenerate"] > 0);
 }
+
+TEST_CASE("cad: sign trees decide nearly flat faces by exact cell coefficients (hammer.iges)", "[cad][classify]") {
+  // The hammer's small rational faces whose K is ~1e-37 relative: interval numerators cannot
+  // decide their signs anywhere, so every tree answer there rests on an exact proof (of the
+  // patch or of a cell). Compared with exact rational evaluation at every point.
+  const CadModel m = read_cad_model(occt_data("iges/hammer.iges"), CadFormat::Iges);
+  PointClassifierOptions tree_first;
+  tree_first.tree_after = 0;
+  long exact_proofs = 0, tree_answers = 0, points = 0, mismatches = 0;
+  for (std::size_t f = 0; f < m.model.surfaces.size(); ++f) {
+    const ModelSurface& ms = m.model.surfaces[f];
+    PointClassifier tree(ms.surface, ms.flip_normal, tree_first);
+    const double u0 = ms.surface.knots_u().front(), u1 = ms.surface.knots_u().back();
+    const double v0 = ms.surface.knots_v().front(), v1 = ms.surface.knots_v().back();
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) {
+        const double u = u0 + (u1 - u0) * (i + 0.37) / 12, v = v0 + (v1 - v0) * (j + 0.61) / 12;
+        const regionmill::Sign s = tree.kappa_sign(u, v).sign;
+        const int truth = CGAL::sign(point_numerators<Exact>(ms.surface, u, v).kappa);
+        ++points;
+        if (static_cast<int>(s) != truth) {
+          ++mismatches;
+          UNSCOPED_INFO("face " << f << " u " << u << " v " << v);
+        }
+      }
+    exact_proofs += static_cast<long>(tree.cache_stats().cell_exact_proofs + tree.cache_stats().patch_exact_proofs);
+    tree_answers += static_cast<long>(tree.cache_stats().tree_cells + tree.cache_stats().zero_patches);
+  }
+  INFO("points " << points << " tree answers " << tree_answers << " exact proofs " << exact_proofs);
+  CHECK(mismatches == 0);
+  CHECK(tree_answers > points / 2);
+  CHECK(exact_proofs > 0);
+}
