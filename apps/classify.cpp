@@ -1,5 +1,6 @@
 // `regionmill classify SURFACE --points CSV` (certified point labels) and
-// `regionmill classify SURFACE [--tolerance T] [--out DIR]` (the region map).
+// `regionmill classify SURFACE [--tolerance T] [--faces LIST] [--out DIR [--report]]`
+// (the region map).
 #include <charconv>
 #include <memory>
 #include <ostream>
@@ -11,6 +12,7 @@
 #include "algorithms/point_classifier.h"
 #include "algorithms/region_map.h"
 #include "apps/commands.h"
+#include "apps/report.h"
 #include "io/atomic_file.h"
 #include "io/classification_json.h"
 #include "io/input_error.h"
@@ -18,6 +20,7 @@
 #include "io/points_csv.h"
 #include "io/polyline_obj.h"
 #include "io/regions_svg.h"
+#include "io/report_html.h"
 #include "io/surface_reader.h"
 
 namespace regionmill::cli {
@@ -64,7 +67,9 @@ std::string fixed(double x, int digits) {
   return b;
 }
 
-/// `classify SURFACE [--tolerance T] [--out DIR]`: the region map.
+/// `classify SURFACE [--tolerance T] [--faces LIST] [--out DIR [--report]]`: the region
+/// map of the file's surfaces, or of the faces --faces selects; every surface index
+/// written (classification.json, regions.svg) is the face's index in the file.
 int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string& surface_path = args.positionals.at(0);
   RegionMapOptions o;
@@ -77,7 +82,9 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   }
   o.flip_normals = args.has("--flip-normals");
   const bool quiet = args.has("--quiet");
-  const Model model = read_model(surface_path);
+  const bool report = report_requested(args, "classify");
+  const LoadedModel m = load_model(args);
+  const Model& model = m.model;
   long patches = 0;
   for (const ModelSurface& s : model.surfaces) patches += s.surface.patch_count();
   if (!quiet)
@@ -85,16 +92,27 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
         << " Bezier patches) at tolerance " << o.tolerance << "\n";
   const RegionMap map = compute_region_map(model, o);
   if (const std::string* dir = args.value("--out")) {
+    // Everything is generated before anything is written; each file is written under a
+    // temporary name and renamed when complete.
+    const std::string classification =
+        write_classification_json(model, map, classification_info(m, surface_path, o));
+    const std::string svg = write_regions_svg(model, map, regions_svg_options(m, surface_path));
+    const std::string obj = write_parabolic_obj(map.curves);
+    // report.html is made from these very documents (nothing is computed again).
+    const std::string html =
+        report ? write_report_html(report_documents(m, surface_path, o.flip_normals, classification,
+                                                    svg, "regionmill classify --report"))
+               : std::string();
     std::error_code ec;
     std::filesystem::create_directories(*dir, ec);
     if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
-    // Each file is written under a temporary name and renamed when complete.
-    write_file_atomically(*dir + "/classification.json", write_classification_json(model, map, {surface_path, o}));
-    write_file_atomically(*dir + "/regions.svg", write_regions_svg(model, map, {180, 8, surface_path}));
-    write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(map.curves));
+    write_file_atomically(*dir + "/classification.json", classification);
+    write_file_atomically(*dir + "/regions.svg", svg);
+    write_file_atomically(*dir + "/parabolic.obj", obj);
+    if (report) write_file_atomically(*dir + "/report.html", html);
     if (!quiet)
-      err << "regionmill: wrote " << *dir << "/classification.json, regions.svg, parabolic.obj ("
-          << fixed(map.stats.seconds, 3) << " s)\n";
+      err << "regionmill: wrote " << *dir << "/classification.json, regions.svg, parabolic.obj"
+          << (report ? ", report.html" : "") << " (" << fixed(map.stats.seconds, 3) << " s)\n";
     return 0;
   }
   const RegionTotals& t = map.totals;
@@ -103,8 +121,10 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
     out << "  " << name << std::string(12 - std::string(name).size(), ' ') << fixed(a, 6) << "  (" << fixed(100 * a / total, 3)
         << " %)\n";
   };
-  out << surface_path << ": " << model.surfaces.size() << " surfaces, area " << fixed(total, 6) << " " << model.units
-      << "^2, tolerance " << o.tolerance << "\n";
+  out << surface_path << ": " << model.surfaces.size() << " surfaces";
+  if (m.selection) out << " (faces " << *m.selection << " of " << m.file_count << ")";
+  out << ", area " << fixed(total, 6) << " " << model.units << "^2, tolerance " << o.tolerance
+      << "\n";
   line("convex", t.convex);
   line("concave", t.concave);
   line("saddle", t.saddle);
@@ -126,8 +146,11 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
 int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string* csv_path = args.value("--points");
   if (!csv_path) return run_region_map(args, out, err);
-  if (args.value("--out") || args.value("--tolerance"))
-    throw UsageError("--points writes CSV on standard output; --out and --tolerance belong to the region map", "classify");
+  if (args.value("--out") || args.value("--tolerance") || args.has("--report"))
+    throw UsageError(
+        "--points writes CSV on standard output; --out, --tolerance and --report belong to the "
+        "region map",
+        "classify");
   const std::string& surface_path = args.positionals.at(0);
   const Model model = read_model(surface_path);
   const std::vector<ParamPoint> points = read_points_csv(*csv_path);

@@ -21,17 +21,12 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-/// classify with --faces. classify itself loads the whole file (apps/classify.cpp
-/// reads it with read_model), so here the selection is checked against the file and
-/// every --points row must name a selected face; the rows keep their file indices.
-/// The region map (no --points) does not take --faces until classify loads through
-/// load_model.
+/// classify --points with --faces: the selection is checked against the file and every
+/// --points row must name a selected face; the rows keep their file indices. The region
+/// map (no --points) loads the selected faces itself (apps/classify.cpp, load_model).
 int run_classify_selected(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
-  if (!args.value("--faces")) return run_classify(args, out, err);
   const std::string* csv = args.value("--points");
-  if (!csv)
-    throw UsageError("--faces selects rows of --points CSV; no region map of selected faces yet",
-                     "classify");
+  if (!args.value("--faces") || !csv) return run_classify(args, out, err);
   const LoadedModel m = load_model(args);
   for (const ParamPoint& p : read_points_csv(*csv)) {
     // Negative indices are the row check's business (it names the problem better).
@@ -114,6 +109,8 @@ const std::vector<Command>& commands() {
           "surface, u, v (any order; other columns ignored), '#' lines are comments"},
          {"--tolerance", "T", "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
          {"--out", "DIR", "region map: write classification.json, regions.svg, parabolic.obj to DIR"},
+         {"--report", "", "region map: also write DIR/report.html (see 'report') from the same\n"
+                          "results; no 3-D views and no toolpath (it says so)"},
          faces_option()},
         "certified curvature class of surface points",
         "With --points CSV, prints one CSV row per input point on standard output:\n"
@@ -121,7 +118,11 @@ const std::vector<Command>& commands() {
         "where label is convex, concave, saddle, parabolic, developable, flat or degenerate\n"
         "and certificate says which arithmetic proved it (interval or exact). Labels are\n"
         "never guessed: every sign is decided rigorously. With --faces, every row must\n"
-        "name a selected face."},
+        "name a selected face.\n"
+        "Without --points, computes the region map of SURFACE (with --faces: of the selected\n"
+        "faces only; every surface index written is the face's index in the file) and prints\n"
+        "a summary, or with --out DIR writes classification.json, regions.svg and\n"
+        "parabolic.obj (and with --report report.html), each file atomically."},
        run_classify_selected},
       {{"example",
         {"NAME"},
@@ -139,7 +140,8 @@ const std::vector<Command>& commands() {
          {"--format", "F",
           "mesh file format with --out: ply (default, ASCII), ply-binary, off (CGAL,\n"
           "face colours), obj (CGAL, geometry only)"},
-         {"--out", "DIR", "write mesh.ply (or .off/.obj), parabolic.obj and mesh.json to DIR"}},
+         {"--out", "DIR", "write mesh.ply (or .off/.obj), parabolic.obj and mesh.json to DIR"},
+         faces_option()},
         "tagged triangle mesh, split along the parabolic curves",
         "Tessellates SURFACE into a triangle mesh (CGAL Surface_mesh) with certified\n"
         "curvature labels per vertex and one region per face, split along K = 0, and\n"
@@ -165,6 +167,8 @@ const std::vector<Command>& commands() {
                              "out of the scallop budget)"},
          {"--tolerance", "T", "region map resolution relative to each Bezier patch (default 1e-4)"},
          {"--out", "DIR", "write toolpath.apt, toolpath.ngc, report.json, toolpath.svg to DIR"},
+         {"--report", "", "also write DIR/report.html (see 'report') from the same plan: region\n"
+                          "map, toolpath and its checks; no 3-D views (it says so)"},
          {"--machine", "M", "G-code kinematics: xyz (3-axis; default when every axis is +z) or\n"
                            "ac-table (A about X, then C about Z, table-table; default otherwise)"},
          {"--c-axis", "X,Y", "ac-table: where the C axis crosses z = 0 (default 0,0)"},

@@ -8,11 +8,15 @@
 #include "algorithms/toolpath_linking.h"
 #include "algorithms/toolpath_planner.h"
 #include "apps/commands.h"
+#include "apps/report.h"
 #include "io/apt_writer.h"
 #include "io/atomic_file.h"
+#include "io/classification_json.h"
 #include "io/gcode_writer.h"
 #include "io/input_error.h"
 #include "io/number_text.h"
+#include "io/regions_svg.h"
+#include "io/report_html.h"
 #include "io/toolpath_json.h"
 #include "io/toolpath_svg.h"
 
@@ -116,6 +120,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.max_tilt = deg * 3.14159265358979323846 / 180;
   }
   const bool quiet = args.has("--quiet");
+  const bool report = report_requested(args, "mill");
 
   const LoadedModel m = load_model(args);
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
@@ -159,13 +164,30 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       throw UsageError(std::string("the G-code machine cannot follow the toolpath: ") + e.what(),
                        "mill");
     }
-    const std::string svg = write_toolpath_svg(r.toolpath, toolpath_svg_panels(m.model),
-                                               toolpath_svg_background(r.regions));
-    const std::string report = write_toolpath_json(r, info);
+    const std::string svg = toolpath_svg_text(m, r);
+    const std::string report_json = write_toolpath_json(r, info);
+    // --report: report.html from this plan's documents (its region map, report.json and
+    // toolpath.svg as written here; nothing is planned again).
+    std::string html;
+    if (report) {
+      RegionMapOptions ro;
+      ro.tolerance = o.region_tolerance;
+      ro.flip_normals = o.flip_normals;
+      const std::string& file = args.positionals.at(0);
+      ReportDocuments docs = report_documents(
+          m, file, o.flip_normals,
+          write_classification_json(m.model, r.regions, classification_info(m, file, ro)),
+          write_regions_svg(m.model, r.regions, regions_svg_options(m, file)),
+          "regionmill mill --report");
+      docs.toolpath_json = report_json;
+      docs.toolpath_svg = svg;
+      html = write_report_html(docs);
+    }
     write_file_atomically((d / "toolpath.apt").string(), apt);
     write_file_atomically((d / "toolpath.ngc").string(), ngc);
     write_file_atomically((d / "toolpath.svg").string(), svg);
-    write_file_atomically((d / "report.json").string(), report);
+    write_file_atomically((d / "report.json").string(), report_json);
+    if (report) write_file_atomically((d / "report.html").string(), html);
   }
   const double total = s.total_length();
   out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";

@@ -62,6 +62,54 @@ nlohmann::ordered_json areas(const RegionTotals& t) {
 
 }  // namespace
 
+ClassificationInfo classification_info(const LoadedModel& m, const std::string& file,
+                                       const RegionMapOptions& options) {
+  ClassificationInfo info{file, options};
+  info.file_index = m.index;
+  if (m.selection) info.faces = *m.selection;
+  return info;
+}
+
+RegionsSvgOptions regions_svg_options(const LoadedModel& m, const std::string& file) {
+  RegionsSvgOptions o{180, 8, file};
+  o.file_index = m.index;
+  return o;
+}
+
+std::string toolpath_svg_text(const LoadedModel& m, const MillResult& r) {
+  // The planner numbers passes by file index (plan_toolpath's file_index), the region
+  // map and the panels by model surface: both are keyed by the file index here.
+  std::vector<ToolpathSvgPanel> panels = toolpath_svg_panels(m.model);
+  for (ToolpathSvgPanel& p : panels)
+    if (static_cast<std::size_t>(p.surface) < m.index.size())
+      p.surface = static_cast<int>(m.index[static_cast<std::size_t>(p.surface)]);
+  std::vector<ToolpathSvgRegion> background = toolpath_svg_background(r.regions);
+  for (ToolpathSvgRegion& b : background)
+    if (b.surface >= 0 && static_cast<std::size_t>(b.surface) < m.index.size())
+      b.surface = static_cast<int>(m.index[static_cast<std::size_t>(b.surface)]);
+  return write_toolpath_svg(r.toolpath, panels, background);
+}
+
+ReportDocuments report_documents(const LoadedModel& m, const std::string& file, bool flip_normals,
+                                 std::string classification_json, std::string regions_svg,
+                                 const std::string& made_by) {
+  ReportDocuments docs;
+  docs.model_json = write_report_model_json(m.model, file, m.file_count, m.index, flip_normals,
+                                            "regionmill " REGIONMILL_VERSION);
+  docs.classification_json = std::move(classification_json);
+  docs.regions_svg = std::move(regions_svg);
+  docs.made_by = made_by;
+  return docs;
+}
+
+bool report_requested(const ParsedArgs& args, const char* command) {
+  if (!args.has("--report")) return false;
+  if (!args.value("--out"))
+    throw UsageError(
+        "--report needs --out DIR (report.html is written there with the other outputs)", command);
+  return true;
+}
+
 int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string* dir = args.value("--out");
   if (!dir) throw UsageError("--out DIR is required (report.html is written there)", "report");
@@ -95,12 +143,11 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const LoadedModel m = load_model(args);
   const Model& model = m.model;
   if (!quiet) err << "report: classifying " << model.surfaces.size() << " surface(s)\n";
-  ReportDocuments docs;
-  docs.model_json = write_report_model_json(model, surface_path, m.file_count, m.index,
-                                            ro.flip_normals, "regionmill " REGIONMILL_VERSION);
   const RegionMap map = compute_region_map(model, ro);
-  docs.classification_json = write_classification_json(model, map, {surface_path, ro});
-  docs.regions_svg = write_regions_svg(model, map, {180, 8, surface_path});
+  ReportDocuments docs = report_documents(
+      m, surface_path, ro.flip_normals,
+      write_classification_json(model, map, classification_info(m, surface_path, ro)),
+      write_regions_svg(model, map, regions_svg_options(m, surface_path)), "regionmill report");
 
   // The 3-D views: the tagged mesh, coloured by f:region, with the region map's curves.
   if (!quiet) err << "report: meshing for the 3-D views\n";
@@ -164,8 +211,7 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!quiet) err << "report: planning the toolpath\n";
     const MillResult r = plan_toolpath(model, mo, m.index);
     docs.toolpath_json = write_toolpath_json(r, {surface_path, m.index, mo});
-    docs.toolpath_svg = write_toolpath_svg(r.toolpath, toolpath_svg_panels(model),
-                                           toolpath_svg_background(r.regions));
+    docs.toolpath_svg = toolpath_svg_text(m, r);
   }
   // Everything is generated before anything is written: a failure leaves no report.
   const std::string html = write_report_html(docs);

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <stdexcept>
+
 namespace regionmill {
 
 namespace {
@@ -31,10 +33,20 @@ ordered vec(const Vec3& v) { return ordered::array({v.x(), v.y(), v.z()}); }
 }  // namespace
 
 std::string write_classification_json(const Model& model, const RegionMap& map, const ClassificationInfo& info) {
+  if (!info.file_index.empty() && info.file_index.size() != model.surfaces.size())
+    throw std::invalid_argument(
+        "classification.json: file_index needs one entry per model surface");
+  // A model surface's index in the file (the region map numbers the model's surfaces).
+  auto file_index = [&](long i) -> long {
+    if (info.file_index.empty() || i < 0 || static_cast<std::size_t>(i) >= info.file_index.size())
+      return i;
+    return static_cast<long>(info.file_index[static_cast<std::size_t>(i)]);
+  };
   ordered j;
   j["format"] = "regionmill-classification";
   j["version"] = 1;
   j["file"] = info.file;
+  if (!info.faces.empty()) j["faces"] = info.faces;
   j["units"] = model.units;
   j["tolerance"] = info.options.tolerance;
   j["chord_tolerance"] = info.options.chord_tolerance;
@@ -42,12 +54,12 @@ std::string write_classification_json(const Model& model, const RegionMap& map, 
   ordered curves = ordered::array();
   for (const ParabolicCurve& c : map.curves) {
     ordered cj;
-    cj["surface"] = c.surface.empty() ? -1 : c.surface.front();
+    cj["surface"] = c.surface.empty() ? -1 : file_index(c.surface.front());
     ordered uv = ordered::array(), xyz = ordered::array(), vs = ordered::array();
     for (std::size_t i = 0; i < c.uv.size(); ++i) {
       uv.push_back(vec(c.uv[i]));
       xyz.push_back(vec(c.xyz[i]));
-      vs.push_back(c.surface[i]);
+      vs.push_back(file_index(c.surface[i]));
     }
     cj["kind"] = c.kind;
     cj["closed"] = c.closed;
@@ -62,7 +74,11 @@ std::string write_classification_json(const Model& model, const RegionMap& map, 
   j["parabolic_curves"] = std::move(curves);
   ordered sing = ordered::array();
   for (const SingularPoint& p : map.singular_points)
-    sing.push_back(ordered{{"surface", p.surface}, {"kind", p.kind}, {"uv", vec(p.uv)}, {"xyz", vec(p.xyz)}, {"size", p.size}});
+    sing.push_back(ordered{{"surface", file_index(p.surface)},
+                           {"kind", p.kind},
+                           {"uv", vec(p.uv)},
+                           {"xyz", vec(p.xyz)},
+                           {"size", p.size}});
   j["singular_points"] = std::move(sing);
   const RegionStats& s = map.stats;
   j["certificates"] = ordered{{"cells", s.cells},
@@ -78,7 +94,9 @@ std::string write_classification_json(const Model& model, const RegionMap& map, 
                               {"flat_patches", s.flat_patches}};
   ordered surfaces = ordered::array();
   for (std::size_t i = 0; i < model.surfaces.size() && i < map.per_surface.size(); ++i)
-    surfaces.push_back(ordered{{"index", i}, {"name", model.surfaces[i].name}, {"regions", regions(map.per_surface[i])}});
+    surfaces.push_back(ordered{{"index", file_index(static_cast<long>(i))},
+                               {"name", model.surfaces[i].name},
+                               {"regions", regions(map.per_surface[i])}});
   j["surfaces"] = std::move(surfaces);
   j["timing"] = ordered{{"seconds", s.seconds}};
   return j.dump(1) + "\n";

@@ -1,7 +1,9 @@
 #pragma once
 // classification.json (DESIGN 4.3): region areas and fractions, parabolic curves,
 // singular points, certificate counts, per-surface breakdown and timing.
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "algorithms/region_map.h"
 #include "kernel/model.h"
@@ -11,9 +13,17 @@ namespace regionmill {
 struct ClassificationInfo {
   std::string file;  ///< the input, as given
   RegionMapOptions options;
+  /// Per model surface its index in the file (`--faces`): written wherever a surface
+  /// index is (surfaces[].index, parabolic_curves[].surface and vertex_surface,
+  /// singular_points[].surface). Empty: the model is the whole file (0, 1, 2, ...).
+  std::vector<std::size_t> file_index;
+  /// The `--faces` list as given, written as "faces"; empty: no selection (no field).
+  std::string faces;
 };
 
 /// The region map as classification.json text (format "regionmill-classification", version 1).
+/// @throws std::invalid_argument when info.file_index is given but does not have one entry
+///         per model surface
 std::string write_classification_json(const Model& model, const RegionMap& map, const ClassificationInfo& info);
 
 }  // namespace regionmill

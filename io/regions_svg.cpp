@@ -65,7 +65,10 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   };
   for (int i = 0; i < n; ++i) {
     const auto [x0, y0] = origin(i);
-    s << "<text x=\"" << x0 << "\" y=\"" << y0 - 6 << "\" font-size=\"11\">" << i << ": "
+    const std::size_t label = o.file_index.size() == model.surfaces.size()
+                                  ? o.file_index[static_cast<std::size_t>(i)]
+                                  : static_cast<std::size_t>(i);
+    s << "<text x=\"" << x0 << "\" y=\"" << y0 - 6 << "\" font-size=\"11\">" << label << ": "
       << esc(model.surfaces[static_cast<std::size_t>(i)].name) << "</text>\n";
   }
   // Pieces per surface. Pieces smaller than a pixel (the quadtree's cells along the

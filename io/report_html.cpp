@@ -178,6 +178,7 @@ figure{margin:10px 0 18px 0}figure svg{max-width:100%;height:auto;border:1px sol
 figcaption{font-size:13px;color:#444;margin-top:4px}
 .note{background:#f7f7f2;border-left:4px solid #c9b458;padding:8px 14px;margin:12px 0}
 details{margin:8px 0}summary{cursor:pointer;font-weight:600}
+.absent{background:#f4f6f8;border-left:4px solid #8a97a6;padding:8px 14px;margin:12px 0;color:#333}
 </style>
 )";
 
@@ -221,8 +222,8 @@ std::string region_section(const json& c) {
   const json& surfaces = c.at("surfaces");
   h << "<details><summary>Per surface (" << surfaces.size() << ")</summary>\n"
     << "<p class=\"source\">Source: <code>classification.json surfaces[i].regions.*.area</code>; "
-       "surface "
-       "indices as in the classification (see the model table for the file's face indices).</p>\n"
+       "<i>i</i> is the surface's index in the file (with <code>--faces</code>, the selected "
+       "faces keep their file indices).</p>\n"
     << "<table>\n<tr><th>i</th><th>name</th>";
   for (const char* l : kLabels) h << "<th>" << l << "</th>";
   h << "<th>total</th></tr>\n";
@@ -626,11 +627,19 @@ std::string write_report_html(const ReportDocuments& d) {
        "href=\"#certified\">What certified means</a> · <a href=\"#regions\">Regions</a> · <a "
        "href=\"#curves\">Parabolic curves</a> · <a href=\"#certificates\">Certificates</a> · "
     << (has_mesh ? "<a href=\"#mesh\">Mesh</a> · " : "")
-    << (has_tp ? "<a href=\"#toolpath\">Toolpath</a> · " : "")
+    << (has_tp ? "<a href=\"#toolpath\">Toolpath</a> · "
+               : "<a href=\"#no-toolpath\">Toolpath (none)</a> · ")
     << "<a href=\"#sources\">Sources</a></p>\n";
   h << model_section(model);
   h << "<h2 id=\"pictures\">Pictures</h2>\n";
-  if (!d.mesh_svg.empty())
+  if (d.mesh_svg.empty())
+    h << "<p class=\"absent\" id=\"no-3d-views\">No 3-D views and no mesh section: <code>"
+      << esc(d.made_by)
+      << "</code> wrote this report from the results it had computed, which include no "
+         "tessellation. "
+         "<code>regionmill report</code> adds the 3-D views of the tagged mesh and its "
+         "cross-check.</p>\n";
+  else
     h << figure(d.mesh_svg,
                 "3-D orthographic views of the mesh coloured by region (flat shading, painter's "
                 "algorithm), "
@@ -643,7 +652,14 @@ std::string write_report_html(const ReportDocuments& d) {
   h << certified_section(c, has_mesh ? &mesh : nullptr, has_tp ? &tp : nullptr);
   h << region_section(c) << curves_section(c) << certificate_section(c);
   if (has_mesh) h << mesh_section(mesh);
-  if (has_tp) {
+  if (!has_tp)
+    h << "<h2 id=\"no-toolpath\">Toolpath</h2>\n<p class=\"absent\">No toolpath: <code>"
+      << esc(d.made_by)
+      << "</code> planned none, so this report has no toolpath tables, checks or picture. "
+         "<code>regionmill mill SURFACE --tool-radius R --scallop H --report --out DIR</code> "
+         "(or <code>regionmill report SURFACE --tool-radius R --scallop H</code>) reports "
+         "one.</p>\n";
+  else {
     h << toolpath_section(tp);
     if (!d.toolpath_svg.empty())
       h << figure(

@@ -30,9 +30,15 @@ struct ReportDocuments {
   std::string mesh_svg;             ///< optional: write_mesh_view_svg
   std::string toolpath_json;        ///< optional: write_toolpath_json, as `mill --out`
   std::string toolpath_svg;         ///< optional: write_toolpath_svg
+  /// The command that wrote the report ("regionmill report", "regionmill classify
+  /// --report", ...): named where the report says what it does not contain (no 3-D
+  /// views without mesh_json / mesh_svg, no toolpath without toolpath_json).
+  std::string made_by = "regionmill report";
 };
 
-/// The report. @throws nlohmann::json::exception (a std::exception) for documents that
+/// The report. Sections whose documents are absent are replaced by a paragraph saying
+/// so (ids "no-3d-views", "no-toolpath"), never by empty pictures or tables.
+/// @throws nlohmann::json::exception (a std::exception) for documents that
 /// are not JSON or lack a field the report shows.
 std::string write_report_html(const ReportDocuments& documents);
 

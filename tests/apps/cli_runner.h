@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -73,6 +75,30 @@ inline CliResult run_cli(const std::vector<std::string>& args) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// Surface JSON of the Monge patch z = -x^3 - y^2 on [-1, 1]^2, one polynomial surface
+/// of degree (3, 2): with the upward normal convex for x > 0, saddle for x < 0, parabolic
+/// along x = 0. Control points from the Bernstein coefficients of x^3 (cubic, x = -1 + 2t)
+/// and y^2 (quadratic, y = -1 + 2s), read off their blossoms: (-1, 1, -1, 1), (1, -1, 1).
+inline std::string monge_json() {
+  const double cx[4] = {-1, 1, -1, 1}, cy[3] = {1, -1, 1};
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < 3; ++j) row.push_back({-1 + 2.0 * i / 3, -1.0 + j, -cx[i] - cy[j]});
+    rows.push_back(row);
+  }
+  const nlohmann::json j = {{"format", "regionmill-surfaces"},
+                            {"version", 1},
+                            {"units", "mm"},
+                            {"surfaces",
+                             {{{"name", "monge"},
+                               {"degree", {3, 2}},
+                               {"knots_u", {0, 0, 0, 0, 1, 1, 1, 1}},
+                               {"knots_v", {0, 0, 0, 1, 1, 1}},
+                               {"control_points", rows}}}}};
+  return j.dump(1);
 }
 
 /// A CSV with a header, parsed into rows of named fields.

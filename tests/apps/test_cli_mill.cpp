@@ -16,28 +16,6 @@ using namespace regionmill::test;
 
 namespace {
 
-// Bernstein coefficients of x^3 (cubic, x = -1 + 2t) and y^2 (quadratic, y = -1 + 2s)
-// from their blossoms: (-1, 1, -1, 1) and (1, -1, 1).
-std::string monge_json() {
-  const double cx[4] = {-1, 1, -1, 1}, cy[3] = {1, -1, 1};
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 4; ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int j = 0; j < 3; ++j) row.push_back({-1 + 2.0 * i / 3, -1.0 + j, -cx[i] - cy[j]});
-    rows.push_back(row);
-  }
-  const nlohmann::json j = {{"format", "regionmill-surfaces"},
-                            {"version", 1},
-                            {"units", "mm"},
-                            {"surfaces",
-                             {{{"name", "monge"},
-                               {"degree", {3, 2}},
-                               {"knots_u", {0, 0, 0, 0, 1, 1, 1, 1}},
-                               {"knots_v", {0, 0, 0, 1, 1, 1}},
-                               {"control_points", rows}}}}};
-  return j.dump(1);
-}
-
 nlohmann::json mill(const std::string& surface, const std::string& dir,
                     const std::string& strategy) {
   const CliResult r =

@@ -1,8 +1,10 @@
 // `regionmill report` end to end: the teapot report is one self-contained file whose
 // numbers (visible tables and embedded JSON) are those of `classify --out`; with a tool,
-// those of `mill --out`; bad input exits 2 and leaves no report.html.
+// those of `mill --out`; bad input exits 2 and leaves no report.html. `classify --report`
+// and `mill --report` write report.html next to their outputs from the same documents.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -144,37 +146,15 @@ TEST_CASE("cli report: the teapot report is one file with classify's numbers", "
   check_field(html, mesh, "mesh.json", "faces");
   check_field(html, mesh, "mesh.json", "cross_check.parabolic_hausdorff.mesh_to_symbolic");
   CHECK(html.find("id=\"toolpath\"") == std::string::npos);
+  // ... and it says so.
+  CHECK(html.find("id=\"no-toolpath\"") != std::string::npos);
+  CHECK(html.find("id=\"no-3d-views\"") == std::string::npos);
   // Pictures: region map and 3-D view, inline and balanced; nothing from the network.
   check_svgs(html, 2);
   CHECK(count(html, "<polygon") > 1000);
   check_no_network(html);
   CHECK(html.find("What certified means here") != std::string::npos);
 }
-
-namespace {
-
-// z = -x^3 - y^2 on [-1, 1]^2 (as test_cli_mill.cpp): convex for x > 0, saddle for x < 0.
-std::string monge_json() {
-  const double cx[4] = {-1, 1, -1, 1}, cy[3] = {1, -1, 1};
-  json rows = json::array();
-  for (int i = 0; i < 4; ++i) {
-    json row = json::array();
-    for (int j = 0; j < 3; ++j) row.push_back({-1 + 2.0 * i / 3, -1.0 + j, -cx[i] - cy[j]});
-    rows.push_back(row);
-  }
-  return json{{"format", "regionmill-surfaces"},
-              {"version", 1},
-              {"units", "mm"},
-              {"surfaces",
-               {{{"name", "monge"},
-                 {"degree", {3, 2}},
-                 {"knots_u", {0, 0, 0, 0, 1, 1, 1, 1}},
-                 {"knots_v", {0, 0, 0, 1, 1, 1}},
-                 {"control_points", rows}}}}}
-      .dump(1);
-}
-
-}  // namespace
 
 TEST_CASE("cli report: with a tool, the toolpath tables are mill's report.json", "[apps][report]") {
   const std::string surface = scratch().write("report-monge.json", monge_json());
@@ -232,4 +212,131 @@ TEST_CASE("cli report: bad input exits 2 naming the file, no report.html", "[app
   CHECK(r.status == 2);
   CHECK(r.err.find("--scallop") != std::string::npos);
   CHECK(!std::filesystem::exists(dir + "/report.html"));
+}
+
+namespace {
+
+/// The number in a visible cell (the shown text, 6 significant digits) and its exact
+/// data-value, both against the document's value.
+void check_shown(const std::string& html, const std::string& field, double want) {
+  INFO(field << " = " << want);
+  const auto [exact, text] = cell(html, field);
+  CHECK(std::strtod(exact.c_str(), nullptr) == want);
+  CHECK(std::strtod(text.c_str(), nullptr) == Approx(want).epsilon(1e-5).margin(1e-12));
+}
+
+}  // namespace
+
+TEST_CASE("cli classify --report: report.html next to classification.json, same numbers",
+          "[apps][report][classify]") {
+  const std::string dir = scratch().file("classify-report");
+  const CliResult r =
+      run_cli({"classify", kTeapot, "--flip-normals", "--report", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  std::vector<std::string> files = files_in(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"classification.json", "parabolic.obj", "regions.svg",
+                                          "report.html"});
+  const std::string html = slurp(dir + "/report.html");
+  const json want = json::parse(slurp(dir + "/classification.json"));
+  // The very document written next to it (timing included: nothing was computed again).
+  CHECK(embedded(html, "classification-json") == want);
+  REQUIRE(pointer(want, "regions.convex.area") > 1);
+  for (const char* f : {"regions.convex.area", "regions.convex.fraction", "regions.concave.area",
+                        "regions.saddle.area", "regions.saddle.fraction", "regions.undecided.area",
+                        "regions.total_area", "certificates.cells", "certificates.undecided_area",
+                        "timing.seconds"})
+    check_shown(html, "classification.json:" + std::string(f), pointer(want, f));
+  for (int i : {0, 17, 31}) {
+    const std::string f = "surfaces." + std::to_string(i) + ".regions.saddle.area";
+    check_shown(html, "classification.json:" + f, pointer(want, f));
+  }
+  double length = 0;
+  for (const json& cv : want["parabolic_curves"]) length += cv["length"].get<double>();
+  CHECK(std::strtod(cell(html, "classification.json:sum parabolic_curves[].length").first.c_str(),
+                    nullptr) == Approx(length).epsilon(1e-12));
+  // The regions.svg written is the picture shown (less its XML prologue and namespace).
+  const std::string svg = slurp(dir + "/regions.svg");
+  const std::size_t body = svg.find("<rect");
+  REQUIRE(body != std::string::npos);
+  CHECK(html.find(svg.substr(body)) != std::string::npos);
+  // No toolpath and no 3-D views, and the report says so instead of empty pictures.
+  CHECK(html.find("id=\"toolpath\"") == std::string::npos);
+  CHECK(html.find("id=\"mesh\"") == std::string::npos);
+  CHECK(html.find("id=\"no-toolpath\"") != std::string::npos);
+  CHECK(html.find("id=\"no-3d-views\"") != std::string::npos);
+  CHECK(html.find("regionmill classify --report") != std::string::npos);
+  CHECK(html.find("toolpath-json") == std::string::npos);
+  check_svgs(html, 1);
+  check_no_network(html);
+}
+
+TEST_CASE("cli mill --report: report.html from the plan, report.json's numbers",
+          "[apps][report][mill]") {
+  const std::string surface = scratch().write("mill-report-monge.json", monge_json());
+  const std::string dir = scratch().file("mill-report"), cdir = scratch().file("mill-report-c");
+  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.01",
+                               "--report", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  std::vector<std::string> files = files_in(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"report.html", "report.json", "toolpath.apt",
+                                          "toolpath.ngc", "toolpath.svg"});
+  const std::string html = slurp(dir + "/report.html");
+  const json want = json::parse(slurp(dir + "/report.json"));
+  CHECK(embedded(html, "toolpath-json") == want);
+  REQUIRE(want["summary"]["passes"]["flat"].get<long>() > 0);
+  const double ratio = pointer(want, "summary.ratio_to_ball_only");
+  CHECK(ratio > 0);
+  CHECK(ratio < 1);
+  for (const char* f :
+       {"summary.passes.flat", "summary.passes.ball", "summary.length.flat", "summary.length.ball",
+        "summary.length.total", "summary.ball_only_length", "summary.ratio_to_ball_only",
+        "summary.planned_ratio_to_ball_only", "summary.time.total",
+        "interference.positions_checked", "cross_check.max_boundary_difference"})
+    check_shown(html, "report.json:" + std::string(f), pointer(want, f));
+  // The ratio shown is the lengths' ratio.
+  CHECK(std::strtod(cell(html, "report.json:summary.ratio_to_ball_only").first.c_str(), nullptr) ==
+        Approx(pointer(want, "summary.length.total") / pointer(want, "summary.ball_only_length"))
+            .epsilon(1e-12));
+  // The plan's region map is classify's (same tolerance), up to the timing.
+  REQUIRE(run_cli({"classify", surface, "--out", cdir, "--quiet"}).status == 0);
+  const json c = json::parse(slurp(cdir + "/classification.json"));
+  json got = embedded(html, "classification-json"), ref = c;
+  got.erase("timing");
+  ref.erase("timing");
+  CHECK(got == ref);
+  for (const char* f : {"regions.convex.area", "regions.saddle.area", "regions.undecided.area"})
+    check_shown(html, "classification.json:" + std::string(f), pointer(c, f));
+  // toolpath.svg as written, shown inline.
+  const std::string svg = slurp(dir + "/toolpath.svg");
+  const std::size_t body = svg.find("<rect");
+  REQUIRE(body != std::string::npos);
+  CHECK(html.find(svg.substr(body)) != std::string::npos);
+  CHECK(html.find("id=\"toolpath\"") != std::string::npos);
+  CHECK(html.find("id=\"no-toolpath\"") == std::string::npos);
+  CHECK(html.find("id=\"no-3d-views\"") != std::string::npos);
+  check_svgs(html, 2);  // region map, toolpath
+  check_no_network(html);
+}
+
+TEST_CASE("cli --report: wrong use exits 2 and writes nothing", "[apps][report]") {
+  const std::string surface = scratch().write("report-use-monge.json", monge_json());
+  const std::string dir = scratch().file("report-use");
+  CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.01", "--report"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--report needs --out"));
+  const std::string points = scratch().write("report-use.csv", "surface,u,v\n0,0.5,0.5\n");
+  r = run_cli({"classify", surface, "--points", points, "--report"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--report belong to the region map"));
+  CHECK(r.out.empty());
+  // A missing file: exit 2 naming it, no output folder content.
+  const std::string missing = scratch().file("no-such-monge.json");
+  r = run_cli({"classify", missing, "--report", "--out", dir});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains(missing));
+  CHECK_FALSE(std::filesystem::exists(dir + "/report.html"));
 }
