@@ -110,6 +110,7 @@ PointClassifier::PointClassifier(std::shared_ptr<const NurbsSurface> surface, bo
       shapes_(static_cast<std::size_t>(surface_->patch_count())),
       trees_(static_cast<std::size_t>(surface_->patch_count())),
       queries_(static_cast<std::size_t>(surface_->patch_count()), 0),
+      exact_seen_(static_cast<std::size_t>(surface_->patch_count()), false),
       spans_v_(surface_->knots_v().span_count()) {
   if (options_.tree_depth < 0 || options_.tree_depth > 30)
     throw std::invalid_argument("PointClassifierOptions::tree_depth must be in [0, 30]");
@@ -181,6 +182,11 @@ struct PointClassifier::PatchTree {
   std::vector<Node> nodes;
   int grid_level = 0;
   std::vector<int> grid;  ///< 4^grid_level node indices (-1: not yet walked), row-major in s
+  /// Per grid cell decided as a whole (by its node at depth <= grid_level): the answer in
+  /// one byte, so that most queries touch 4^grid_level bytes per patch and no node.
+  /// 0: not known; else kAnswerKnown | kAnswerPositive? | kAnswerExact? | label << 3.
+  std::vector<std::uint8_t> answers;
+  static constexpr std::uint8_t kAnswerKnown = 1, kAnswerPositive = 2, kAnswerExact = 4;
 
   static State state_of(const Bernstein2<Interval>& f) {
     switch (f.coefficient_sign()) {
@@ -237,9 +243,9 @@ struct PointClassifier::Located {
   PatchTree* tree = nullptr;
   int node = -1;
   std::size_t patch = 0;
-  Certificate certificate() const {
-    return tree->nodes[static_cast<std::size_t>(node)].certificate;
-  }
+  std::uint8_t* answer = nullptr;  ///< the grid cell's answer byte, when the whole cell is decided
+  Certificate certificate = Certificate::Interval;
+  signed char label = -1;  ///< Positive: SurfaceLabel once known
 };
 
 namespace {
@@ -300,6 +306,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
         tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
       tree->grid_level = std::min(options_.tree_depth, 6);
       tree->grid.assign(std::size_t{1} << (2 * tree->grid_level), -1);
+      tree->answers.assign(tree->grid.size(), 0);
     }
   }
   PatchTree& t = *tree;
@@ -318,10 +325,38 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
   const int jlo = std::min(last, static_cast<int>(tlo * cells)),
             jhi = std::min(last, static_cast<int>(thi * cells));
   int* slot = nullptr;
+  std::uint8_t* answer = nullptr;
   double s0 = 0, s1 = 1, t0 = 0, t1 = 1;
   int node = 0, depth = 0;
+  // A decided node at depth <= g covers the whole grid cell: its answer goes in the byte.
+  const auto decided = [&](int nd, int dep) {
+    const PatchTree::Node& n = t.nodes[static_cast<std::size_t>(nd)];
+    const bool pos = n.state == PatchTree::Positive;
+    Located r{pos ? Located::Positive : Located::Negative, &t, nd, k};
+    r.certificate = n.certificate;
+    r.label = n.label;
+    if (answer && dep <= g) {
+      *answer = static_cast<std::uint8_t>(
+          PatchTree::kAnswerKnown | (pos ? PatchTree::kAnswerPositive : 0) |
+          (n.certificate == Certificate::Exact ? PatchTree::kAnswerExact : 0) |
+          ((n.label + 1) << 3));
+      r.answer = answer;
+    }
+    return r;
+  };
   if (ilo == ihi && jlo == jhi) {
-    slot = &t.grid[static_cast<std::size_t>(ilo * (last + 1) + jlo)];
+    const std::size_t cell = static_cast<std::size_t>(ilo * (last + 1) + jlo);
+    answer = &t.answers[cell];
+    if (*answer) {
+      const std::uint8_t a = *answer;
+      Located r{(a & PatchTree::kAnswerPositive) ? Located::Positive : Located::Negative, &t, -1,
+                k};
+      r.answer = answer;
+      r.certificate = (a & PatchTree::kAnswerExact) ? Certificate::Exact : Certificate::Interval;
+      r.label = static_cast<signed char>((a >> 3) - 1);
+      return r;
+    }
+    slot = &t.grid[cell];
     if (*slot >= 0) {
       node = *slot;
       depth = g;
@@ -339,8 +374,8 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
       *slot = node;
       slot = nullptr;
     }
-    if (n->state == PatchTree::Positive) return {Located::Positive, &t, node, k};
-    if (n->state == PatchTree::Negative) return {Located::Negative, &t, node, k};
+    if (n->state == PatchTree::Positive || n->state == PatchTree::Negative)
+      return decided(node, depth);
     if (n->state == PatchTree::Unresolved) return {Located::Pointwise, &t, -1, k};
     if (n->state == PatchTree::Pending) {
       // The intervals do not decide the cell. Unless they show coefficients of both signs
@@ -349,7 +384,9 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
       // the last level, and from depth 2 on where no coefficient has a certain sign (so
       // that one proof covers many points of such a face).
       const bool last = depth >= options_.tree_depth;
-      if (depth >= 2 && t.curvature &&
+      // Only on patches where a point already needed exact arithmetic: elsewhere the
+      // pointwise intervals decide, and a cell's exact coefficients cost milliseconds.
+      if (depth >= 2 && t.curvature && exact_seen_[k] &&
           (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
         ++cache_stats_.cell_exact_proofs;
         const CoefficientSign es = t.curvature->exact()
@@ -360,8 +397,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
           n->certificate = Certificate::Exact;
           n->kappa.reset();
           if (slot && depth <= g) *slot = node;
-          return {es == CoefficientSign::Positive ? Located::Positive : Located::Negative, &t, node,
-                  k};
+          return decided(node, depth);
         }
       }
       if (last) {
@@ -400,6 +436,7 @@ void PointClassifier::count_pointwise(Certificate c, const Located& loc) {
   ++cache_stats_.pointwise;
   if (c != Certificate::Exact) return;
   ++cache_stats_.pointwise_exact;
+  exact_seen_[loc.patch] = true;
   // Exact arithmetic costs about as much as the patch's tree: build it at the next query
   // (developable patches are then answered by their one exact proof).
   if (options_.tree_after >= 0 && !loc.tree)
@@ -413,8 +450,8 @@ CertifiedSign PointClassifier::kappa_sign(double u, double v) {
     case Located::Positive:
     case Located::Negative:
       ++cache_stats_.tree_cells;
-      stats_.count(loc.certificate());
-      return {loc.kind == Located::Positive ? Sign::Positive : Sign::Negative, loc.certificate()};
+      stats_.count(loc.certificate);
+      return {loc.kind == Located::Positive ? Sign::Positive : Sign::Negative, loc.certificate};
     case Located::Zero:
       ++cache_stats_.zero_patches;
       stats_.count(Certificate::Exact);
@@ -435,16 +472,13 @@ PointLabel PointClassifier::classify(double u, double v) {
   };
   if (loc.kind == Located::Negative) {
     ++cache_stats_.tree_cells;
-    stats_.count(loc.certificate());
-    return {SurfaceLabel::Saddle, loc.certificate(), informational()};
+    stats_.count(loc.certificate);
+    return {SurfaceLabel::Saddle, loc.certificate, informational()};
   }
-  if (loc.kind == Located::Positive) {
-    const signed char label = loc.tree->nodes[static_cast<std::size_t>(loc.node)].label;
-    if (label >= 0) {
-      ++cache_stats_.tree_cells;
-      stats_.count(loc.certificate());
-      return {static_cast<SurfaceLabel>(label), loc.certificate(), informational()};
-    }
+  if (loc.kind == Located::Positive && loc.label >= 0) {
+    ++cache_stats_.tree_cells;
+    stats_.count(loc.certificate);
+    return {static_cast<SurfaceLabel>(loc.label), loc.certificate, informational()};
   }
   if (loc.kind == Located::Zero && loc.tree->normal_nonzero) {
     ++cache_stats_.zero_patches;
@@ -465,8 +499,14 @@ PointLabel PointClassifier::classify(double u, double v) {
       const SurfaceLabel label = bends_away ? SurfaceLabel::Convex : SurfaceLabel::Concave;
       // L' != 0 wherever K > 0, so L' has one sign on a connected cell where K > 0: the
       // cell's label is this point's.
-      if (loc.kind == Located::Positive)
-        loc.tree->nodes[static_cast<std::size_t>(loc.node)].label = static_cast<signed char>(label);
+      if (loc.kind == Located::Positive) {
+        if (loc.node >= 0)
+          loc.tree->nodes[static_cast<std::size_t>(loc.node)].label =
+              static_cast<signed char>(label);
+        if (loc.answer)
+          *loc.answer =
+              static_cast<std::uint8_t>((*loc.answer & 7) | ((static_cast<int>(label) + 1) << 3));
+      }
       return {label, st.c, st.K};
     }
     case Sign::Zero:

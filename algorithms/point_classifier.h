@@ -97,6 +97,7 @@ class PointClassifier {
   std::vector<std::optional<PatchShape>> shapes_;
   std::vector<std::unique_ptr<PatchTree>> trees_;
   std::vector<int> queries_;
+  std::vector<bool> exact_seen_;  ///< per patch: some pointwise query needed exact arithmetic
   int spans_v_;
   SignStats stats_;
   PointClassifierStats cache_stats_;

@@ -60,8 +60,9 @@ void BM_PlainDoubleLabel(benchmark::State& state) {
 }
 BENCHMARK(BM_PlainDoubleLabel);
 
-/// Arg 1: default options (sign trees on densely queried patches); arg 0: the pointwise
-/// stages only (PointClassifierOptions::tree_after = -1).
+/// Arg 1: default options (sign trees on densely queried patches, built while timed);
+/// arg 2: the same after one untimed pass over the points (the trees' cells exist);
+/// arg 0: the pointwise stages only (PointClassifierOptions::tree_after = -1).
 void BM_CertifiedLabel(benchmark::State& state) {
   const Model& m = teapot();
   PointClassifierOptions o;
@@ -69,6 +70,8 @@ void BM_CertifiedLabel(benchmark::State& state) {
   std::vector<PointClassifier> cls;
   for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface, false, o);
   const std::vector<Query>& q = queries();
+  if (state.range(0) == 2)
+    for (const Query& x : q) benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
   std::size_t i = 0;
   for (auto _ : state) {
     const Query& x = q[i++ & (q.size() - 1)];
@@ -81,11 +84,15 @@ void BM_CertifiedLabel(benchmark::State& state) {
   state.counters["static%"] = 100.0 * total.static_filter / n;
   state.counters["interval%"] = 100.0 * total.interval / n;
   state.counters["exact%"] = 100.0 * total.exact / n;
-  std::uint64_t tree = 0;
-  for (const PointClassifier& c : cls) tree += c.cache_stats().tree_cells;
+  std::uint64_t tree = 0, proofs = 0;
+  for (const PointClassifier& c : cls) {
+    tree += c.cache_stats().tree_cells;
+    proofs += c.cache_stats().cell_exact_proofs + c.cache_stats().patch_exact_proofs;
+  }
+  state.counters["exact_proofs"] = static_cast<double>(proofs);
   state.counters["tree%"] = 100.0 * static_cast<double>(tree) / n;
 }
-BENCHMARK(BM_CertifiedLabel)->ArgName("trees")->Arg(1)->Arg(0);
+BENCHMARK(BM_CertifiedLabel)->ArgName("trees")->Arg(1)->Arg(2)->Arg(0);
 
 void BM_IntervalOnlyKappa(benchmark::State& state) {
   const Model& m = teapot();
@@ -127,13 +134,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     const double plain = rate_["BM_PlainDoubleLabel"];
-    for (const char* arg : {"1", "0"}) {
-      const double cert = rate_[std::string("BM_CertifiedLabel/trees:") + arg];
+    const char* names[] = {"pointwise stages", "sign trees, cold", "sign trees, warm"};
+    for (int arg : {1, 2, 0}) {
+      const double cert = rate_["BM_CertifiedLabel/trees:" + std::to_string(arg)];
       if (plain > 0 && cert > 0)
         std::printf(
             "certified labels (%s): %.2f M/s, plain double: %.2f M/s, ratio certified/plain = "
             "%.2f\n",
-            *arg == '1' ? "sign trees" : "pointwise ", cert / 1e6, plain / 1e6, cert / plain);
+            names[arg], cert / 1e6, plain / 1e6, cert / plain);
     }
   }
 
