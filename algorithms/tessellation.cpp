@@ -5,7 +5,11 @@
 // lose one are dropped, so no face has zero area through a repeated vertex.
 #include "algorithms/tessellation.h"
 
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_face_base_2.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +23,7 @@
 
 #include "algorithms/curvature_numerators.h"
 #include "algorithms/point_classifier.h"
+#include "kernel/trim_loops.h"
 
 namespace regionmill {
 namespace {
@@ -180,6 +185,265 @@ class BoundaryZeros {
   std::map<std::tuple<int, int, int>, Edge> edges_;
 };
 
+// ---- Trimmed faces: constrained Delaunay triangulation of the trimmed (u, v) domain ----
+//
+// The triangulation works in grid-index coordinates (X, Y): u and v mapped piecewise
+// linearly so that grid line i is X = i. The grid's spacing comes from the chordal
+// tolerance per span and direction, so a unit in (X, Y) is the admissible edge length
+// there, and Delaunay triangles of about unit size are as good as the grid's. The map is
+// increasing in both directions, so orientation (and hence the face normal) carries over.
+
+struct CdtVertexInfo {
+  int id = -1;  ///< index into TrimmedDomain::uv; -1 for a point CGAL constructed
+};
+struct CdtFaceInfo {
+  int component = -1;  ///< connected set of faces between constraints
+};
+using CdtKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CdtVb = CGAL::Triangulation_vertex_base_with_info_2<CdtVertexInfo, CdtKernel>;
+using CdtFbInfo = CGAL::Triangulation_face_base_with_info_2<CdtFaceInfo, CdtKernel>;
+using CdtFb = CGAL::Constrained_triangulation_face_base_2<CdtKernel, CdtFbInfo>;
+using CdtTds = CGAL::Triangulation_data_structure_2<CdtVb, CdtFb>;
+// Exact predicates; crossing constraints (bad loops) are split at approximate points.
+using Cdt =
+    CGAL::Constrained_Delaunay_triangulation_2<CdtKernel, CdtTds, CGAL::Exact_predicates_tag>;
+using CdtPoint = CdtKernel::Point_2;
+
+// One grid direction: parameter <-> fractional grid index, piecewise linear.
+struct GridAxis {
+  const std::vector<double>& g;
+  int cells() const { return static_cast<int>(g.size()) - 1; }
+  int cell_of(double x) const {
+    const auto it = std::upper_bound(g.begin(), g.end(), x);
+    return std::clamp(static_cast<int>(it - g.begin()) - 1, 0, cells() - 1);
+  }
+  double to_index(double x) const {
+    const int k = cell_of(x);
+    const std::size_t K = static_cast<std::size_t>(k);
+    return k + (x - g[K]) / (g[K + 1] - g[K]);
+  }
+  double from_index(double X) const {
+    const int k = std::clamp(static_cast<int>(std::floor(X)), 0, cells() - 1);
+    const std::size_t K = static_cast<std::size_t>(k);
+    if (X == k) return g[K];
+    if (X == k + 1) return g[K + 1];
+    return g[K] + (X - k) * (g[K + 1] - g[K]);
+  }
+  /// Smallest grid step among the cells that [lo, hi] meets.
+  double min_step(double lo, double hi) const {
+    const int a = cell_of(lo), c = std::max(a, cell_of(hi));
+    double h = std::numeric_limits<double>::infinity();
+    for (int k = a; k <= c; ++k) {
+      const std::size_t K = static_cast<std::size_t>(k);
+      h = std::min(h, g[K + 1] - g[K]);
+    }
+    return h;
+  }
+};
+
+struct TrimmedDomain {
+  std::vector<Vec2> uv;                  ///< per vertex (loop points, grid points, others)
+  std::vector<char> on_boundary;         ///< on a trim loop or on the domain rectangle
+  std::vector<std::array<int, 3>> tris;  ///< counter-clockwise in (u, v)
+};
+
+// Distance from p to the segment [a, b].
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+// The triangles of the trimmed domain of `ms`, whose grid is gu x gv.
+TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
+                                  const std::vector<double>& gv) {
+  const GridAxis au{gu}, av{gv};
+  const double u0 = gu.front(), u1 = gu.back(), v0 = gv.front(), v1 = gv.back();
+  // Loop points within 1e-9 of the domain's width from its boundary are put on it (CAD
+  // pcurves along a surface's edge are rarely exactly on it), so that they do not make
+  // slivers against the rectangle.
+  const double eu = 1e-9 * (u1 - u0), ev = 1e-9 * (v1 - v0);
+  auto snap = [](double x, double lo, double hi, double e) {
+    return std::abs(x - lo) <= e ? lo : (std::abs(x - hi) <= e ? hi : x);
+  };
+  std::vector<TrimLoop> loops;
+  bool outside = false;  // some loop point lies outside the parameter rectangle
+  for (const TrimLoop& l : ms.trims) {
+    TrimLoop c;
+    c.outer = l.outer;
+    for (const Vec2& p : l.uv) {
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+        throw std::invalid_argument("tessellate: trim loop point is not finite");
+      const Vec2 q(snap(p.x(), u0, u1, eu), snap(p.y(), v0, v1, ev));
+      if (!c.uv.empty() && c.uv.back() == q) continue;
+      c.uv.push_back(q);
+    }
+    while (c.uv.size() > 1 && c.uv.back() == c.uv.front()) c.uv.pop_back();
+    if (c.uv.size() < 3) continue;
+    for (const Vec2& q : c.uv)
+      outside = outside || q.x() < u0 || q.x() > u1 || q.y() < v0 || q.y() > v1;
+    loops.push_back(std::move(c));
+  }
+  TrimmedDomain d;
+  if (loops.empty()) return d;
+  auto index_point = [&](const Vec2& p) {
+    return CdtPoint(au.to_index(p.x()), av.to_index(p.y()));
+  };
+  std::vector<std::pair<CdtPoint, CdtVertexInfo>> points;
+  auto add = [&](const Vec2& uv, bool boundary) {
+    const int id = static_cast<int>(d.uv.size());
+    d.uv.push_back(uv);
+    d.on_boundary.push_back(boundary ? 1 : 0);
+    points.emplace_back(index_point(uv), CdtVertexInfo{id});
+    return id;
+  };
+  // Resample each loop edge (straight in (u, v), as the loops define the face) so that
+  // no piece is longer than the smallest grid step it meets, in either direction.
+  std::vector<std::vector<int>> chains;
+  for (const TrimLoop& l : loops) {
+    std::vector<int> chain;
+    const std::size_t n = l.uv.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = l.uv[k], b = l.uv[(k + 1) % n];
+      const double hu = au.min_step(std::min(a.x(), b.x()), std::max(a.x(), b.x()));
+      const double hv = av.min_step(std::min(a.y(), b.y()), std::max(a.y(), b.y()));
+      const double m = std::max(
+          {1.0, std::ceil(std::abs(b.x() - a.x()) / hu), std::ceil(std::abs(b.y() - a.y()) / hv)});
+      const int pieces = static_cast<int>(std::min(m, 1e6));
+      chain.push_back(add(a, true));
+      for (int i = 1; i < pieces; ++i)
+        chain.push_back(add(a + (static_cast<double>(i) / pieces) * (b - a), true));
+    }
+    chains.push_back(std::move(chain));
+  }
+  // Grid points inside the loops' box, except those closer than `clearance` (in grid
+  // steps) to a loop piece: they would make slivers against the constraints.
+  const double clearance = 0.3;
+  const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
+  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
+  for (const auto& pv : points) {
+    xlo = std::min(xlo, pv.first.x());
+    xhi = std::max(xhi, pv.first.x());
+    ylo = std::min(ylo, pv.first.y());
+    yhi = std::max(yhi, pv.first.y());
+  }
+  const int i0 = std::clamp(static_cast<int>(std::floor(xlo)), 0, NU - 1);
+  const int i1 = std::clamp(static_cast<int>(std::ceil(xhi)), 0, NU - 1);
+  const int j0 = std::clamp(static_cast<int>(std::floor(ylo)), 0, NV - 1);
+  const int j1 = std::clamp(static_cast<int>(std::ceil(yhi)), 0, NV - 1);
+  const int W = i1 - i0 + 1, H = j1 - j0 + 1;
+  std::vector<char> near(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
+  for (const std::vector<int>& chain : chains) {
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      const CdtPoint& pa = points[static_cast<std::size_t>(chain[k])].first;
+      const CdtPoint& pb = points[static_cast<std::size_t>(chain[(k + 1) % chain.size()])].first;
+      const Vec2 a(pa.x(), pa.y()), b(pb.x(), pb.y());
+      const int ia = std::max(i0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - clearance)));
+      const int ib = std::min(i1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + clearance)));
+      const int ja = std::max(j0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - clearance)));
+      const int jb = std::min(j1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + clearance)));
+      for (int i = ia; i <= ib; ++i)
+        for (int j = ja; j <= jb; ++j)
+          if (segment_distance(Vec2(i, j), a, b) < clearance)
+            near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
+                 static_cast<std::size_t>(j - j0)] = 1;
+    }
+  }
+  for (int i = i0; i <= i1; ++i)
+    for (int j = j0; j <= j1; ++j)
+      if (!near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
+                static_cast<std::size_t>(j - j0)])
+        add(Vec2(gu[static_cast<std::size_t>(i)], gv[static_cast<std::size_t>(j)]), false);
+  // The rectangle bounds the face too when a loop leaves it.
+  std::array<int, 4> corner{-1, -1, -1, -1};
+  if (outside) {
+    corner = {add(Vec2(u0, v0), true), add(Vec2(u1, v0), true), add(Vec2(u1, v1), true),
+              add(Vec2(u0, v1), true)};
+  }
+  Cdt cdt;
+  cdt.insert(points.begin(), points.end());  // spatially sorted
+  // Handles of the constrained points (a repeated point keeps one vertex and one id).
+  std::vector<Cdt::Vertex_handle> handle(d.uv.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    if (v->info().id >= 0) handle[static_cast<std::size_t>(v->info().id)] = v;
+  auto vertex = [&](int id) {
+    Cdt::Vertex_handle& h = handle[static_cast<std::size_t>(id)];
+    if (h == Cdt::Vertex_handle()) h = cdt.insert(points[static_cast<std::size_t>(id)].first);
+    return h;
+  };
+  auto constrain = [&](int a, int b) {
+    const Cdt::Vertex_handle va = vertex(a), vb = vertex(b);
+    if (va != vb) cdt.insert_constraint(va, vb);
+  };
+  for (const std::vector<int>& chain : chains)
+    for (std::size_t k = 0; k < chain.size(); ++k)
+      constrain(chain[k], chain[(k + 1) % chain.size()]);
+  if (outside)
+    for (int k = 0; k < 4; ++k)
+      constrain(corner[static_cast<std::size_t>(k)], corner[static_cast<std::size_t>((k + 1) % 4)]);
+  // Faces in connected sets between constraints; a set is in the face when it is bounded
+  // and the winding number of the loops around the centroid of its largest triangle is
+  // positive (inside the rectangle too). The nesting of the loops decides, as their
+  // orientations say: outer loops counter-clockwise, holes clockwise.
+  std::vector<char> inside;
+  std::vector<Cdt::Face_handle> stack;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+    if (f->info().component >= 0) continue;
+    const int c = static_cast<int>(inside.size());
+    bool bounded = true;
+    double best_area = -1;
+    CdtPoint best;
+    f->info().component = c;
+    stack.push_back(f);
+    while (!stack.empty()) {
+      const Cdt::Face_handle g = stack.back();
+      stack.pop_back();
+      if (cdt.is_infinite(g)) {
+        bounded = false;
+      } else {
+        const CdtKernel::Triangle_2 t = cdt.triangle(g);
+        const double a = t.area();
+        if (a > best_area) {
+          best_area = a;
+          best = CGAL::centroid(t);
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        if (g->is_constrained(i)) continue;
+        const Cdt::Face_handle n = g->neighbor(i);
+        if (n->info().component >= 0) continue;
+        n->info().component = c;
+        stack.push_back(n);
+      }
+    }
+    bool in = bounded && best_area > 0;
+    if (in) {
+      const Vec2 q(au.from_index(best.x()), av.from_index(best.y()));
+      in = ms.surface.contains(q.x(), q.y()) && winding_number(loops, q) > 0;
+    }
+    inside.push_back(in ? 1 : 0);
+  }
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!inside[static_cast<std::size_t>(f->info().component)]) continue;
+    std::array<int, 3> t;
+    for (int k = 0; k < 3; ++k) {
+      const Cdt::Vertex_handle v = f->vertex(k);
+      if (v->info().id < 0) {
+        // A point where constraints cross: on the boundary, put into the rectangle.
+        const Vec2 q(std::clamp(au.from_index(v->point().x()), u0, u1),
+                     std::clamp(av.from_index(v->point().y()), v0, v1));
+        v->info().id = static_cast<int>(d.uv.size());
+        d.uv.push_back(q);
+        d.on_boundary.push_back(1);
+      }
+      t[static_cast<std::size_t>(k)] = v->info().id;
+    }
+    d.tris.push_back(t);
+  }
+  return d;
+}
+
 }  // namespace
 
 TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
@@ -216,8 +480,9 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
         double muu = 0, muv = 0, mvv = 0;
         for (int i = 0; i <= 4; ++i) {
           for (int j = 0; j <= 4; ++j) {
-            const double u = bu[a] + (bu[a + 1] - bu[a]) * i / 4.0;
-            const double v = bv[c] + (bv[c + 1] - bv[c]) * j / 4.0;
+            // a + (b - a) can round past b: keep the samples in the span (in the domain).
+            const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / 4.0, bu[a + 1]);
+            const double v = std::min(bv[c] + (bv[c + 1] - bv[c]) * j / 4.0, bv[c + 1]);
             const SurfaceDerivatives d = s.derivatives(u, v);
             muu = std::max(muu, d.suu.norm());
             muv = std::max(muv, d.suv.norm());
@@ -235,107 +500,180 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
       }
     }
     const std::vector<double> gu = grid_values(bu, nu), gv = grid_values(bv, nv);
-    const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
-    const int base = static_cast<int>(b.pos.size());
-    std::vector<int> id(static_cast<std::size_t>(NU * NV));
-    for (int i = 0; i < NU; ++i) {
-      for (int j = 0; j < NV; ++j) {
-        const double u = gu[i], v = gv[j];
+    const std::size_t tri_start = b.tris.size();
+    if (ms.trims.empty()) {
+      const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
+      const int base = static_cast<int>(b.pos.size());
+      std::vector<int> id(static_cast<std::size_t>(NU * NV));
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < NV; ++j) {
+          const double u = gu[i], v = gv[j];
+          const PointLabel pl = classifier.classify(u, v);
+          b.pos.push_back(s.evaluate(u, v));
+          b.uv.push_back({static_cast<int>(si), u, v});
+          b.label.push_back(pl.label);
+          b.K.push_back(pl.K);
+          b.normal.push_back(unit_normal(s, u, v, flip));
+          // An exact zero on a kappa = 0 boundary edge takes the side of the faces next to it.
+          b.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros.one_sided(u, v)
+                                                                 : kappa_class(pl.label));
+          b.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
+          id[static_cast<std::size_t>(i * NV + j)] = base + i * NV + j;
+        }
+      }
+      out.stats.grid_vertices += NU * NV;
+      // Weld boundary vertices that coincide in 3-D: sort by x, compare within weld_eps.
+      std::vector<int> bnd;
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < NV; ++j) {
+          if (i == 0 || j == 0 || i == NU - 1 || j == NV - 1) bnd.push_back(i * NV + j);
+        }
+      }
+      std::sort(bnd.begin(), bnd.end(), [&](int x, int y) {
+        return b.pos[static_cast<std::size_t>(base + x)].x() <
+               b.pos[static_cast<std::size_t>(base + y)].x();
+      });
+      std::vector<int> rep(static_cast<std::size_t>(NU * NV));
+      std::iota(rep.begin(), rep.end(), 0);
+      auto find = [&](int x) {
+        while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
+        return x;
+      };
+      for (std::size_t k = 0; k < bnd.size(); ++k) {
+        const Vec3& p = b.pos[static_cast<std::size_t>(base + bnd[k])];
+        for (std::size_t l = k + 1; l < bnd.size(); ++l) {
+          const Vec3& q = b.pos[static_cast<std::size_t>(base + bnd[l])];
+          if (q.x() - p.x() > weld_eps) break;
+          if ((p - q).norm() <= weld_eps) {
+            const int rx = find(bnd[k]), ry = find(bnd[l]);
+            if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
+          }
+        }
+      }
+      for (int x = 0; x < NU * NV; ++x) {
+        const int r = find(x);
+        if (r != x) ++out.stats.welded;
+        id[static_cast<std::size_t>(x)] = base + r;
+      }
+      // Quads, counter-clockwise in (u, v) so that S_u x S_v is the face normal; reversed
+      // when the normal is flipped so that the mesh orientation follows the tool side.
+      for (int i = 0; i + 1 < NU; ++i) {
+        for (int j = 0; j + 1 < NV; ++j) {
+          std::array<int, 4> g = {i * NV + j, (i + 1) * NV + j, (i + 1) * NV + j + 1,
+                                  i * NV + j + 1};
+          if (flip) std::swap(g[1], g[3]);
+          std::vector<int> c;  // distinct corners in cyclic order (grid indices)
+          for (int k = 0; k < 4; ++k) {
+            const int v = id[static_cast<std::size_t>(g[k])];
+            if (c.empty() || (id[static_cast<std::size_t>(c.back())] != v &&
+                              (k < 3 || id[static_cast<std::size_t>(c.front())] != v))) {
+              c.push_back(g[k]);
+            }
+          }
+          auto tri = [&](int x, int y, int z) {
+            Builder::Tri t;
+            t.v = {id[static_cast<std::size_t>(x)], id[static_cast<std::size_t>(y)],
+                   id[static_cast<std::size_t>(z)]};
+            for (int k = 0; k < 3; ++k) {
+              const int gk = k == 0 ? x : (k == 1 ? y : z);
+              t.uv[static_cast<std::size_t>(k)] = Vec2(gu[gk / NV], gv[gk % NV]);
+            }
+            t.region = RegionLabel::Undecided;
+            t.ksign = 0;
+            b.tris.push_back(t);
+          };
+          if (c.size() == 4) {
+            // The shorter 3-D diagonal gives the better-shaped pair.
+            const double d02 = (b.pos[static_cast<std::size_t>(id[c[0]])] -
+                                b.pos[static_cast<std::size_t>(id[c[2]])])
+                                   .norm();
+            const double d13 = (b.pos[static_cast<std::size_t>(id[c[1]])] -
+                                b.pos[static_cast<std::size_t>(id[c[3]])])
+                                   .norm();
+            if (d02 <= d13) {
+              tri(c[0], c[1], c[2]);
+              tri(c[0], c[2], c[3]);
+            } else {
+              tri(c[0], c[1], c[3]);
+              tri(c[1], c[2], c[3]);
+            }
+          } else if (c.size() == 3) {
+            tri(c[0], c[1], c[2]);
+            ++out.stats.dropped_triangles;
+          } else {
+            out.stats.dropped_triangles += 2;
+          }
+        }
+      }
+    } else {
+      // Trimmed: constrained Delaunay triangulation of the trimmed domain.
+      const TrimmedDomain dom = triangulate_trimmed(ms, gu, gv);
+      std::vector<int> local(dom.uv.size(), -1);
+      for (const std::array<int, 3>& t : dom.tris)
+        for (int k : t) local[static_cast<std::size_t>(k)] = 0;
+      const int base = static_cast<int>(b.pos.size());
+      std::vector<int> weld;  // builder indices of boundary vertices, the candidates
+      for (std::size_t k = 0; k < dom.uv.size(); ++k) {
+        if (local[k] < 0) continue;
+        const double u = dom.uv[k].x(), v = dom.uv[k].y();
         const PointLabel pl = classifier.classify(u, v);
+        local[k] = static_cast<int>(b.pos.size());
+        if (dom.on_boundary[k]) {
+          weld.push_back(local[k]);
+          ++out.stats.trim_vertices;
+        }
         b.pos.push_back(s.evaluate(u, v));
         b.uv.push_back({static_cast<int>(si), u, v});
         b.label.push_back(pl.label);
         b.K.push_back(pl.K);
         b.normal.push_back(unit_normal(s, u, v, flip));
-        // An exact zero on a kappa = 0 boundary edge takes the side of the faces next to it.
         b.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros.one_sided(u, v)
                                                                : kappa_class(pl.label));
         b.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
-        id[static_cast<std::size_t>(i * NV + j)] = base + i * NV + j;
       }
-    }
-    out.stats.grid_vertices += NU * NV;
-    // Weld boundary vertices that coincide in 3-D: sort by x, compare within weld_eps.
-    std::vector<int> bnd;
-    for (int i = 0; i < NU; ++i) {
-      for (int j = 0; j < NV; ++j) {
-        if (i == 0 || j == 0 || i == NU - 1 || j == NV - 1) bnd.push_back(i * NV + j);
-      }
-    }
-    std::sort(bnd.begin(), bnd.end(), [&](int x, int y) {
-      return b.pos[static_cast<std::size_t>(base + x)].x() <
-             b.pos[static_cast<std::size_t>(base + y)].x();
-    });
-    std::vector<int> rep(static_cast<std::size_t>(NU * NV));
-    std::iota(rep.begin(), rep.end(), 0);
-    auto find = [&](int x) {
-      while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
-      return x;
-    };
-    for (std::size_t k = 0; k < bnd.size(); ++k) {
-      const Vec3& p = b.pos[static_cast<std::size_t>(base + bnd[k])];
-      for (std::size_t l = k + 1; l < bnd.size(); ++l) {
-        const Vec3& q = b.pos[static_cast<std::size_t>(base + bnd[l])];
-        if (q.x() - p.x() > weld_eps) break;
-        if ((p - q).norm() <= weld_eps) {
-          const int rx = find(bnd[k]), ry = find(bnd[l]);
-          if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
-        }
-      }
-    }
-    for (int x = 0; x < NU * NV; ++x) {
-      const int r = find(x);
-      if (r != x) ++out.stats.welded;
-      id[static_cast<std::size_t>(x)] = base + r;
-    }
-    const std::size_t tri_start = b.tris.size();
-    // Quads, counter-clockwise in (u, v) so that S_u x S_v is the face normal; reversed
-    // when the normal is flipped so that the mesh orientation follows the tool side.
-    for (int i = 0; i + 1 < NU; ++i) {
-      for (int j = 0; j + 1 < NV; ++j) {
-        std::array<int, 4> g = {i * NV + j, (i + 1) * NV + j, (i + 1) * NV + j + 1, i * NV + j + 1};
-        if (flip) std::swap(g[1], g[3]);
-        std::vector<int> c;  // distinct corners in cyclic order (grid indices)
-        for (int k = 0; k < 4; ++k) {
-          const int v = id[static_cast<std::size_t>(g[k])];
-          if (c.empty() || (id[static_cast<std::size_t>(c.back())] != v &&
-                            (k < 3 || id[static_cast<std::size_t>(c.front())] != v))) {
-            c.push_back(g[k]);
+      const int count = static_cast<int>(b.pos.size()) - base;
+      out.stats.grid_vertices += count;
+      ++out.stats.trimmed_surfaces;
+      // Weld boundary vertices that coincide in 3-D (a loop along both sides of a closed
+      // surface's seam, or through a collapsed edge), as the grid path does.
+      std::sort(weld.begin(), weld.end(), [&](int x, int y) {
+        return b.pos[static_cast<std::size_t>(x)].x() < b.pos[static_cast<std::size_t>(y)].x();
+      });
+      std::vector<int> rep(static_cast<std::size_t>(count));
+      std::iota(rep.begin(), rep.end(), 0);
+      auto find = [&](int x) {
+        while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
+        return x;
+      };
+      for (std::size_t k = 0; k < weld.size(); ++k) {
+        const Vec3& p = b.pos[static_cast<std::size_t>(weld[k])];
+        for (std::size_t l = k + 1; l < weld.size(); ++l) {
+          const Vec3& q = b.pos[static_cast<std::size_t>(weld[l])];
+          if (q.x() - p.x() > weld_eps) break;
+          if ((p - q).norm() <= weld_eps) {
+            const int rx = find(weld[k] - base), ry = find(weld[l] - base);
+            if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
           }
         }
-        auto tri = [&](int x, int y, int z) {
-          Builder::Tri t;
-          t.v = {id[static_cast<std::size_t>(x)], id[static_cast<std::size_t>(y)],
-                 id[static_cast<std::size_t>(z)]};
-          for (int k = 0; k < 3; ++k) {
-            const int gk = k == 0 ? x : (k == 1 ? y : z);
-            t.uv[static_cast<std::size_t>(k)] = Vec2(gu[gk / NV], gv[gk % NV]);
-          }
-          t.region = RegionLabel::Undecided;
-          t.ksign = 0;
-          b.tris.push_back(t);
-        };
-        if (c.size() == 4) {
-          // The shorter 3-D diagonal gives the better-shaped pair.
-          const double d02 = (b.pos[static_cast<std::size_t>(id[c[0]])] -
-                              b.pos[static_cast<std::size_t>(id[c[2]])])
-                                 .norm();
-          const double d13 = (b.pos[static_cast<std::size_t>(id[c[1]])] -
-                              b.pos[static_cast<std::size_t>(id[c[3]])])
-                                 .norm();
-          if (d02 <= d13) {
-            tri(c[0], c[1], c[2]);
-            tri(c[0], c[2], c[3]);
-          } else {
-            tri(c[0], c[1], c[3]);
-            tri(c[1], c[2], c[3]);
-          }
-        } else if (c.size() == 3) {
-          tri(c[0], c[1], c[2]);
+      }
+      for (int x = 0; x < count; ++x)
+        if (find(x) != x) ++out.stats.welded;
+      for (const std::array<int, 3>& t : dom.tris) {
+        std::array<int, 3> c = t;
+        if (flip) std::swap(c[1], c[2]);
+        Builder::Tri r;
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t ck = static_cast<std::size_t>(c[static_cast<std::size_t>(k)]);
+          r.v[static_cast<std::size_t>(k)] = base + find(local[ck] - base);
+          r.uv[static_cast<std::size_t>(k)] = dom.uv[ck];
+        }
+        if (r.v[0] == r.v[1] || r.v[1] == r.v[2] || r.v[0] == r.v[2]) {
           ++out.stats.dropped_triangles;
-        } else {
-          out.stats.dropped_triangles += 2;
+          continue;
         }
+        r.region = RegionLabel::Undecided;
+        r.ksign = 0;
+        b.tris.push_back(r);
       }
     }
     // Split along K = 0 (needs this surface's classifier, so done per surface).
@@ -558,7 +896,7 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     const double samples[7] = {0.0, 0.125, 0.375, 0.5, 0.625, 0.875, 1.0};
     auto edge_uv = [&](int surface, int side, double lo, double hi, double t) {
       const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(surface)].surface;
-      const double a = lo + t * (hi - lo);
+      const double a = std::min(lo + t * (hi - lo), hi);  // lo + (hi - lo) can round past hi
       switch (side) {
         case 0:
           return Vec2(sf.knots_u().front(), a);

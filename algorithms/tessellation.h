@@ -4,6 +4,14 @@
 // with certified per-vertex labels, and split along the parabolic set K = 0 so that
 // every face carries one region. The parabolic polylines are chains of mesh edges.
 //
+// A surface without trims is meshed from its (u, v) grid. A trimmed surface (issue 6)
+// is meshed by a constrained Delaunay triangulation of its trimmed (u, v) domain: the
+// trim loops, resampled to the grid's spacing, are the constraints, the grid points
+// inside the loops (away from them) are the other vertices, and only the triangles in
+// the trimmed face are kept; vertices on the loops are evaluated on the surface and
+// labelled and split like the grid's. The mesh of a trimmed face covers the polygon of
+// its loops (as RegionMap and inside_trims read them) and nothing outside it.
+//
 // Including this header pulls in CGAL's Surface_mesh (slow to compile): include it
 // only where the mesh itself is needed.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -80,6 +88,8 @@ struct TessellationStats {
   long snapped = 0;
   long dropped_triangles = 0;  ///< triangles with a repeated vertex (collapsed edges), skipped
   long rejected_faces = 0;     ///< faces Surface_mesh refused (would be non-manifold); 0 normally
+  long trimmed_surfaces = 0;   ///< surfaces meshed by the constrained Delaunay path (with trims)
+  long trim_vertices = 0;      ///< vertices on trim loops (resampled) used by the mesh
   double seconds = 0;
 };
 

@@ -1,25 +1,28 @@
-// `regionmill mesh SURFACE [--chordal T] [--format F] [--out DIR]`.
+// `regionmill mesh SURFACE [--chordal T] [--format F] [--faces LIST] [--out DIR]`.
 #include "apps/mesh.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
 #include <ostream>
+#include <utility>
+#include <vector>
 
 #include "algorithms/gouge_cross_check.h"
 #include "algorithms/region_map.h"
 #include "algorithms/tessellation.h"
+#include "apps/commands.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/mesh_export.h"
 #include "io/number_text.h"
 #include "io/polyline_obj.h"
-#include "io/surface_reader.h"
 
 namespace regionmill::cli {
 namespace {
@@ -102,6 +105,56 @@ double mesh_to_symbolic(const TaggedMesh& tm, const RegionMap& map) {
   return worst;
 }
 
+void add(RegionTotals& t, RegionLabel l, double a) {
+  switch (l) {
+    case RegionLabel::Convex:
+      t.convex += a;
+      break;
+    case RegionLabel::Concave:
+      t.concave += a;
+      break;
+    case RegionLabel::Saddle:
+      t.saddle += a;
+      break;
+    case RegionLabel::Developable:
+      t.developable += a;
+      break;
+    case RegionLabel::Flat:
+      t.flat += a;
+      break;
+    case RegionLabel::Undecided:
+      t.undecided += a;
+      break;
+  }
+}
+
+// Region areas per surface of the model: from the mesh faces (a face belongs to the surface
+// of its first vertex: faces never span two surfaces) and from the region map's pieces.
+std::pair<std::vector<RegionTotals>, std::vector<RegionTotals>> areas_per_surface(
+    const TaggedMesh& tm, const RegionMap& map, std::size_t count) {
+  std::vector<RegionTotals> mesh(count), symbolic(count);
+  const Mesh& m = tm.mesh;
+  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
+  const auto reg = m.property_map<Mesh::Face_index, RegionLabel>("f:region").first;
+  for (const Mesh::Face_index f : m.faces()) {
+    std::array<Vec3, 3> x;
+    int surface = -1, k = 0;
+    for (const Mesh::Vertex_index v : m.vertices_around_face(m.halfedge(f))) {
+      const MeshPoint& p = m.point(v);
+      if (k == 0) surface = vuv[v].surface;
+      if (k < 3) x[static_cast<std::size_t>(k)] = Vec3(p.x(), p.y(), p.z());
+      ++k;
+    }
+    if (surface < 0 || static_cast<std::size_t>(surface) >= count || k != 3) continue;
+    add(mesh[static_cast<std::size_t>(surface)], reg[f],
+        0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm());
+  }
+  for (const RegionPiece& p : map.pieces)
+    if (p.surface >= 0 && static_cast<std::size_t>(p.surface) < count)
+      add(symbolic[static_cast<std::size_t>(p.surface)], p.label, p.area);
+  return {mesh, symbolic};
+}
+
 nlohmann::json areas(const RegionTotals& t) {
   return {{"convex", t.convex}, {"concave", t.concave},
           {"saddle", t.saddle}, {"developable", t.developable},
@@ -137,7 +190,10 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   o.flip_normals = args.has("--flip-normals");
   const bool quiet = args.has("--quiet");
-  const Model model = read_model(surface_path);
+  // --faces: only the selected faces are meshed; every surface index written is the face's
+  // index in the file.
+  const LoadedModel loaded = load_model(args);
+  const Model& model = loaded.model;
   const TaggedMesh tm = tessellate(model, o);
   RegionMapOptions ro;
   ro.flip_normals = o.flip_normals;
@@ -157,7 +213,8 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (const std::string* t = args.value("--tool-radius")) {
     const ParsedDouble d = parse_double(*t);
     if (d.status != NumberStatus::Ok || !(d.value > 0))
-      throw UsageError("--tool-radius must be a positive number (model units), not '" + *t + "'", "mesh");
+      throw UsageError("--tool-radius must be a positive number (model units), not '" + *t + "'",
+                       "mesh");
     radius = d.value;
   }
   std::vector<Vec3> probe;
@@ -179,7 +236,9 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     for (const MeshPolyline& pl : tm.parabolic) {
       ParabolicCurve c;
       c.kind = pl.kind;
-      c.surface = pl.surface;
+      for (const int si : pl.surface)
+        c.surface.push_back(si >= 0 ? static_cast<int>(loaded.index[static_cast<std::size_t>(si)])
+                                    : si);
       c.uv = pl.uv;
       c.xyz = pl.xyz;
       c.closed = pl.closed;
@@ -189,7 +248,17 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       curves.push_back(std::move(c));
     }
     const std::string mesh_name = std::string("mesh.") + file_extension(format);
-    const nlohmann::json j = {
+    const auto [mesh_by_surface, symbolic_by_surface] =
+        areas_per_surface(tm, map, model.surfaces.size());
+    nlohmann::json surfaces = nlohmann::json::array();
+    for (std::size_t k = 0; k < model.surfaces.size(); ++k)
+      surfaces.push_back(
+          {{"index", loaded.index[k]},
+           {"name", model.surfaces[k].name},
+           {"trimmed", !model.surfaces[k].trims.empty()},
+           {"areas",
+            {{"mesh", areas(mesh_by_surface[k])}, {"symbolic", areas(symbolic_by_surface[k])}}}});
+    nlohmann::json j = {
         {"surface_file", surface_path},
         {"mesh_file", mesh_name},
         {"mesh_format", to_string(format)},
@@ -200,6 +269,8 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"parabolic_polylines", tm.parabolic.size()},
         {"parabolic_polylines_by_kind", polylines_by_kind},
         {"crossings_inserted", tm.stats.crossings},
+        {"trimmed_surfaces", tm.stats.trimmed_surfaces},
+        {"trim_vertices", tm.stats.trim_vertices},
         {"areas", {{"mesh", areas(ma)}, {"symbolic", areas(map.totals)}}},
         {"cross_check",
          {{"vertices_in_certified_cells", checked},
@@ -226,7 +297,10 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
             {"disagreements_outside_band", gc.outside_band},
             {"symbolic_undecided", gc.symbolic_undecided}}}}},
         {"timing",
-         {{"tessellation_seconds", tm.stats.seconds}, {"region_map_seconds", map.stats.seconds}}}};
+         {{"tessellation_seconds", tm.stats.seconds}, {"region_map_seconds", map.stats.seconds}}},
+        {"surface_count", loaded.file_count},
+        {"surfaces", surfaces}};
+    if (loaded.selection) j["faces"] = *loaded.selection;
     write_mesh_file(*dir + "/" + mesh_name, tm, format);
     write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(curves));
     write_file_atomically(*dir + "/mesh.json", j.dump(2) + "\n");
@@ -234,9 +308,13 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       err << "regionmill: wrote " << *dir << "/" << mesh_name << ", parabolic.obj, mesh.json\n";
     return 0;
   }
-  out << surface_path << ": " << tm.mesh.number_of_vertices() << " vertices, "
-      << tm.mesh.number_of_faces() << " faces, chordal " << tm.chordal << ", "
-      << tm.parabolic.size() << " parabolic polylines\n";
+  out << surface_path << ": " << model.surfaces.size() << " surfaces";
+  if (loaded.selection)
+    out << " (faces " << *loaded.selection << " of " << loaded.file_count << ")";
+  if (tm.stats.trimmed_surfaces > 0) out << ", " << tm.stats.trimmed_surfaces << " trimmed";
+  out << ", " << tm.mesh.number_of_vertices() << " vertices, " << tm.mesh.number_of_faces()
+      << " faces, chordal " << tm.chordal << ", " << tm.parabolic.size()
+      << " parabolic polylines\n";
   out << "  mesh areas: convex " << ma.convex << ", concave " << ma.concave << ", saddle "
       << ma.saddle << "; symbolic: convex " << map.totals.convex << ", concave "
       << map.totals.concave << ", saddle " << map.totals.saddle << "\n";

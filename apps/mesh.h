@@ -1,5 +1,6 @@
 #pragma once
-// `regionmill mesh SURFACE [--chordal T] [--format F] [--out DIR]`: the tagged mesh (issue 4).
+// `regionmill mesh SURFACE [--chordal T] [--format F] [--faces LIST] [--out DIR]`: the tagged
+// mesh (issue 4; trimmed faces by constrained Delaunay, issue 6).
 // Registered in the command table by commands.cpp (owned elsewhere); this header only
 // declares the runner, with the signature every command has.
 #include <iosfwd>
@@ -14,8 +15,11 @@ namespace regionmill::cli {
 /// mesh.EXT in the --format F (ply, the default: ASCII PLY; ply-binary; off; obj:
 /// io/mesh_export.h), parabolic.obj (the mesh's parabolic polylines) and mesh.json
 /// (counts, the mesh file and format, region areas from the mesh and from the symbolic
-/// solver, cross-check figures), each written atomically. Honours --flip-normals and --quiet.
-/// @throws UsageError for a bad --chordal or --format; InputError from the reader or for
+/// solver, in all and per surface, cross-check figures), each written atomically. Honours
+/// --flip-normals and --quiet. SURFACE is read by load_model: with --faces LIST only the
+/// selected faces are meshed, and every surface index written (mesh.json `surfaces[].index`)
+/// is the face's index in the file.
+/// @throws UsageError for a bad --chordal, --format or --faces; InputError from the reader or for
 ///         an output folder that cannot be created.
 int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err);
 
