@@ -120,8 +120,9 @@ struct SurfaceContext {
 
 class Planner {
  public:
-  Planner(const Model& model, const MillOptions& o, const std::vector<std::size_t>& index)
-      : model_(model), o_(o), index_(index) {}
+  Planner(const Model& model, const MillOptions& o, const std::vector<std::size_t>& index,
+          const Model* obstacles)
+      : model_(model), obstacles_(obstacles ? *obstacles : model), o_(o), index_(index) {}
 
   MillResult run();
 
@@ -148,6 +149,7 @@ class Planner {
                         double t1) const;
 
   const Model& model_;
+  const Model& obstacles_;  ///< what the interference check keeps the tool clear of
   MillOptions o_;
   mutable std::atomic<long> sampled_boxes_{0};
   std::vector<std::size_t> index_;
@@ -968,7 +970,7 @@ MillResult Planner::run() {
     io.tool_length = o_.tool_length;
     io.max_tilt = o_.max_tilt;
     const auto t_check = Clock::now();
-    const InterferenceChecker checker(model_, io);
+    const InterferenceChecker checker(obstacles_, io);
     // Surface points for positions moved across their iso curve (file index -> model).
     std::map<int, std::size_t> model_of;
     for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
@@ -1040,8 +1042,8 @@ MillResult Planner::run() {
 }  // namespace
 
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
-                         const std::vector<std::size_t>& file_index) {
-  return Planner(model, options, file_index).run();
+                         const std::vector<std::size_t>& file_index, const Model* obstacles) {
+  return Planner(model, options, file_index, obstacles).run();
 }
 
 }  // namespace regionmill

@@ -147,9 +147,12 @@ struct MillResult {
 /// Plans the toolpath of every surface of the model.
 /// @param file_index per model surface the index it has in the file (Pass::surface);
 ///        empty means 0, 1, 2, ...
+/// @param obstacles the whole part, which the interference check keeps the tool clear of
+///        when only some of its faces are milled (nullptr: the milled model itself)
 /// @throws std::invalid_argument for options out of range or an empty model
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
-                         const std::vector<std::size_t>& file_index = {});
+                         const std::vector<std::size_t>& file_index = {},
+                         const Model* obstacles = nullptr);
 
 /// The allowed step-over of a ball of radius rho for scallop h where the surface bends
 /// away with normal curvature kappa (> 0 convex; negative values are taken as 0, which is

@@ -73,9 +73,10 @@ LoadedModel load_model(const ParsedArgs& args) {
   }
   out.model.units = all.units;
   for (std::size_t k : out.index) {
-    out.model.surfaces.push_back(std::move(all.surfaces[k]));
+    out.model.surfaces.push_back(text ? all.surfaces[k] : std::move(all.surfaces[k]));
     if (!cad.empty()) out.cad.push_back(std::move(cad[k]));
   }
+  if (text) out.whole = std::move(all);
   return out;
 }
 
@@ -107,10 +108,13 @@ const std::vector<Command>& commands() {
         {{"--points", "CSV",
           "classify the points listed in CSV: a header row naming the columns\n"
           "surface, u, v (any order; other columns ignored), '#' lines are comments"},
-         {"--tolerance", "T", "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
-         {"--out", "DIR", "region map: write classification.json, regions.svg, parabolic.obj to DIR"},
-         {"--report", "", "region map: also write DIR/report.html (see 'report') from the same\n"
-                          "results; no 3-D views and no toolpath (it says so)"},
+         {"--tolerance", "T",
+          "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
+         {"--out", "DIR",
+          "region map: write classification.json, regions.svg, parabolic.obj to DIR"},
+         {"--report", "",
+          "region map: also write DIR/report.html (see 'report') from the same\n"
+          "results; no 3-D views and no toolpath (it says so)"},
          faces_option()},
         "certified curvature class of surface points",
         "With --points CSV, prints one CSV row per input point on standard output:\n"
@@ -135,8 +139,10 @@ const std::vector<Command>& commands() {
        run_example},
       {{"mesh",
         {"SURFACE"},
-        {{"--tool-radius", "R", "gouge cross-check radius, model units (default 2 % of the box diagonal)"},
-         {"--chordal", "T", "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
+        {{"--tool-radius", "R",
+          "gouge cross-check radius, model units (default 2 % of the box diagonal)"},
+         {"--chordal", "T",
+          "chordal tolerance relative to the control-box diagonal (default 1e-3)"},
          {"--format", "F",
           "mesh file format with --out: ply (default, ASCII), ply-binary, off (CGAL,\n"
           "face colours), obj (CGAL, geometry only)"},
@@ -155,29 +161,37 @@ const std::vector<Command>& commands() {
         {{"--tool-radius", "R", "flat-end radius r, model units (required)"},
          {"--ball-radius", "RHO", "ball-end radius, model units (default: R)"},
          {"--scallop", "H", "largest scallop height, model units (required, < RHO)"},
-         {"--strategy", "S", "adaptive (default: flat-end strips get their wider step-over),\n"
-                             "paper (ball step-over everywhere, then F = P ∩ X) or ball-only"},
-         {"--gouge-check", "G", "paper (default: flat end >= r from the parabolic curves) or\n"
-                                "strict (also >= r from every concave/saddle mesh face)"},
-         {"--ball-axis", "A", "normal (default, 5-axis) or z (3-axis; unreachable pieces reported)"},
+         {"--strategy", "S",
+          "adaptive (default: flat-end strips get their wider step-over),\n"
+          "paper (ball step-over everywhere, then F = P ∩ X) or ball-only"},
+         {"--gouge-check", "G",
+          "paper (default: flat end >= r from the parabolic curves) or\n"
+          "strict (also >= r from every concave/saddle mesh face)"},
+         {"--ball-axis", "A",
+          "normal (default, 5-axis) or z (3-axis; unreachable pieces reported)"},
          {"--direction", "D", "u, v or auto (default: per surface the one with fewer passes)"},
          {"--feed-flat", "F", "flat-end feed, model units per minute (default 1000)"},
          {"--feed-ball", "F", "ball-end feed, model units per minute (default 1000)"},
-         {"--chordal", "T", "CL point spacing: chord error, model units (default H/10; taken\n"
-                             "out of the scallop budget)"},
+         {"--chordal", "T",
+          "CL point spacing: chord error, model units (default H/10; taken\n"
+          "out of the scallop budget)"},
          {"--tolerance", "T", "region map resolution relative to each Bezier patch (default 1e-4)"},
          {"--out", "DIR", "write toolpath.apt, toolpath.ngc, report.json, toolpath.svg to DIR"},
-         {"--report", "", "also write DIR/report.html (see 'report') from the same plan: region\n"
-                          "map, toolpath and its checks; no 3-D views (it says so)"},
-         {"--machine", "M", "G-code kinematics: xyz (3-axis; default when every axis is +z) or\n"
-                           "ac-table (A about X, then C about Z, table-table; default otherwise)"},
+         {"--report", "",
+          "also write DIR/report.html (see 'report') from the same plan: region\n"
+          "map, toolpath and its checks; no 3-D views (it says so)"},
+         {"--machine", "M",
+          "G-code kinematics: xyz (3-axis; default when every axis is +z) or\n"
+          "ac-table (A about X, then C about Z, table-table; default otherwise)"},
          {"--c-axis", "X,Y", "ac-table: where the C axis crosses z = 0 (default 0,0)"},
          {"--a-axis", "Y,Z", "ac-table: where the A axis crosses x = 0 (default 0,0)"},
          {"--a-limits", "MIN,MAX", "ac-table: A travel in degrees (default -180,180)"},
-         {"--interference", "on|off", "check the tool against every surface (default on):\n"
-                                      "flat end -> ball, ball axis tilted, else not emitted"},
-         {"--tool-length", "L", "tool solid above the tip for the interference check\n"
-                                "(default: unbounded, up to the model's box)"},
+         {"--interference", "on|off",
+          "check the tool against every surface (default on):\n"
+          "flat end -> ball, ball axis tilted, else not emitted"},
+         {"--tool-length", "L",
+          "tool solid above the tip for the interference check\n"
+          "(default: unbounded, up to the model's box)"},
          {"--max-tilt", "DEG", "largest ball-axis tilt off the normal (default 60)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
@@ -194,8 +208,9 @@ const std::vector<Command>& commands() {
          {"--gouge-tolerance", "T", "allowed gouge depth (default h / 2)"},
          {"--samples", "N", "about N surface samples in all (default: --density)"},
          {"--density", "D", "samples across each strip between passes (default 6)"},
-         {"--tool-length", "L", "gouge check: the tool solid ends L above its tip\n"
-                                "(default: the report's parameters.tool_length; 0 = unbounded)"},
+         {"--tool-length", "L",
+          "gouge check: the tool solid ends L above its tip\n"
+          "(default: the report's parameters.tool_length; 0 = unbounded)"},
          {"--no-exemption", "", "count inaccessible samples as failures too"},
          {"--json", "", "print the result as JSON"}},
         "independent scallop and gouge check of a toolpath",
@@ -213,10 +228,14 @@ const std::vector<Command>& commands() {
       {{"report",
         {"SURFACE"},
         {{"--out", "DIR", "write report.html to DIR (required)"},
-         {"--tolerance", "T", "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
-         {"--tool-radius", "R", "also plan the toolpath (as mill): flat-end and ball radius, model units"},
-         {"--scallop", "H", "the toolpath's largest scallop height, model units (with --tool-radius)"},
-         {"--chordal", "T", "3-D views: mesh chordal tolerance relative to the box diagonal (default 5e-3)"},
+         {"--tolerance", "T",
+          "region map: smallest cell, relative to each Bezier patch (default 1e-4)"},
+         {"--tool-radius", "R",
+          "also plan the toolpath (as mill): flat-end and ball radius, model units"},
+         {"--scallop", "H",
+          "the toolpath's largest scallop height, model units (with --tool-radius)"},
+         {"--chordal", "T",
+          "3-D views: mesh chordal tolerance relative to the box diagonal (default 5e-3)"},
          faces_option()},
         "certified classification report (one self-contained HTML file)",
         "Writes DIR/report.html: the model summary, region areas and fractions, parabolic\n"

@@ -22,6 +22,9 @@ struct LoadedModel {
   /// For STEP/IGES/BREP files: what the reader knows per selected face (cad[k]
   /// describes model.surfaces[k]); empty for the native formats.
   std::vector<CadFace> cad;
+  /// With --faces: every surface of the file (the part the tool must clear while it mills
+  /// the selected faces); empty otherwise (then `model` is the whole file).
+  Model whole;
 };
 
 /// Reads SURFACE (the first positional) and applies --faces.

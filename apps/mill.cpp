@@ -76,8 +76,8 @@ std::string interference_line(const MillResult& r) {
   const InterferenceReport& x = r.interference;
   if (!x.enabled) return "";
   std::ostringstream s;
-  s << "interference: " << x.positions_checked << " positions checked against "
-    << x.mesh_triangles << " triangles; " << x.flat_to_ball << " flat -> ball, " << x.tilted
+  s << "interference: " << x.positions_checked << " positions checked against " << x.mesh_triangles
+    << " triangles; " << x.flat_to_ball << " flat -> ball, " << x.tilted
     << " ball axes tilted (max " << format_double(x.max_tilt_used * 180 / 3.14159265358979323846)
     << " deg), " << x.shifted << " moved across their iso curve, " << x.inaccessible
     << " inaccessible (not emitted)\n";
@@ -124,7 +124,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   const LoadedModel m = load_model(args);
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
-  const MillResult r = plan_toolpath(m.model, o, m.index);
+  // With --faces the rest of the part is still there: the tool must clear it too.
+  const MillResult r = plan_toolpath(m.model, o, m.index, m.selection ? &m.whole : nullptr);
   const MillSummary& s = r.summary;
   if (const std::string* dir = args.value("--out")) {
     std::error_code ec;
@@ -199,8 +200,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0) << "\n"
       << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
       << format_double(s.ball_only_time) << " min)\n"
-      << interference_line(r) << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / " << r.gouge.aabb.size()
-      << " AABB intervals, max boundary difference "
+      << interference_line(r) << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / "
+      << r.gouge.aabb.size() << " AABB intervals, max boundary difference "
       << format_double(r.cross_check.max_boundary_difference)
       << (r.cross_check.agree ? " (agree)" : " (DISAGREE)") << "\n";
   if (!quiet) err << "mill: done in " << format_double(s.seconds) << " s\n";

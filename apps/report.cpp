@@ -209,7 +209,7 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   if (mill) {
     if (!quiet) err << "report: planning the toolpath\n";
-    const MillResult r = plan_toolpath(model, mo, m.index);
+    const MillResult r = plan_toolpath(model, mo, m.index, m.selection ? &m.whole : nullptr);
     docs.toolpath_json = write_toolpath_json(r, {surface_path, m.index, mo});
     docs.toolpath_svg = toolpath_svg_text(m, r);
   }

@@ -151,3 +151,30 @@ TEST_CASE("cli: teapot mill + verify pass for paper and adaptive (global interfe
   }
   CHECK(planned[1] < planned[0]);  // adaptive < paper, as planned (like for like)
 }
+
+TEST_CASE("cli: mill --faces keeps the tool clear of the faces it does not mill",
+          "[apps][mill][teapot]") {
+  // The teapot's upper body (faces 4-7) alone has nothing in the way; the spout and the
+  // handle enter it. Milling only those faces must still keep every tool position off
+  // the rest of the part, which verify (it checks against every face of the file) sees.
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("teapot-faces");
+  const CliResult r = run_cli({"mill", teapot, "--flip-normals", "--faces", "4-7", "--tool-radius",
+                               "0.16", "--scallop", "0.008", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
+  for (const auto& p : rep["passes"]) CHECK((int(p["surface"]) >= 4 && int(p["surface"]) <= 7));
+  CHECK(long(rep["interference"]["tilted"]) > 0);  // holders past the spout and the handle
+  const CliResult v =
+      run_cli({"verify", teapot, "--toolpath", dir + "/report.json", "--json", "--quiet"});
+  INFO(v.out << v.err);
+  REQUIRE(v.status != 2);
+  // What this test is about: no tool position gouges the faces left unmilled. (The
+  // scallop of this subset run is not the point here: 20 of 74 108 samples near v = 0 of
+  // face 4 exceed h by up to 7 %, where passes were cut as inaccessible.)
+  const nlohmann::json j = nlohmann::json::parse(v.out);
+  CHECK(long(j["gouge"]["gouging_positions"]) == 0);
+  CHECK(double(j["gouge"]["max_depth"]) <= double(j["gouge"]["tolerance"]));
+  CHECK(long(j["gouge"]["tool_positions"]) > 1000);
+}
