@@ -376,59 +376,108 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
     }
     if (n->state == PatchTree::Positive || n->state == PatchTree::Negative)
       return decided(node, depth);
-    if (n->state == PatchTree::Unresolved) return {Located::Pointwise, &t, -1, k};
     if (n->state == PatchTree::Pending) {
-      // The intervals do not decide the cell. Unless they show coefficients of both signs
-      // (a zero curve runs through), its exact coefficients may: kappa of one sign but
-      // below the intervals' rounding (nearly flat or nearly developable faces). Tried at
-      // the last level, and from depth 2 on where no coefficient has a certain sign (so
-      // that one proof covers many points of such a face).
-      const bool last = depth >= options_.tree_depth;
-      // Only on patches where a point already needed exact arithmetic: elsewhere the
-      // pointwise intervals decide, and a cell's exact coefficients cost milliseconds.
-      if (depth >= 2 && t.curvature && exact_seen_[k] &&
-          (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
-        ++cache_stats_.cell_exact_proofs;
-        const CoefficientSign es = t.curvature->exact()
-                                       .kappa.restrict(Exact(s0), Exact(s1), Exact(t0), Exact(t1))
-                                       .coefficient_sign();
-        if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-          n->state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-          n->certificate = Certificate::Exact;
-          n->kappa.reset();
-          if (slot && depth <= g) *slot = node;
-          return decided(node, depth);
-        }
-      }
-      if (last) {
-        n->state = PatchTree::Unresolved;
-        n->kappa.reset();
-        return {Located::Pointwise, &t, -1, k};
-      }
-      t.expand(node);
-      cache_stats_.tree_nodes += 4;
+      const int st = settle(t, k, node, depth, s0, s1, t0, t1);
       n = &t.nodes[static_cast<std::size_t>(node)];
+      if (st != PatchTree::Internal) {
+        if (slot && depth <= g && st != PatchTree::Unresolved) *slot = node;
+        if (st == PatchTree::Unresolved) return {Located::Pointwise, &t, -1, k};
+        return decided(node, depth);
+      }
     }
+    if (n->state == PatchTree::Unresolved) return {Located::Pointwise, &t, -1, k};
     const double sm = 0.5 * (s0 + s1), tm = 0.5 * (t0 + t1);
+    // On a mid line within rounding, the point lies in the closure of the children the
+    // enclosure meets: answer only if they all agree (the box is still this node's).
+    if (!(shi <= sm || slo >= sm) || !(thi <= tm || tlo >= tm))
+      return straddling(t, k, node, depth, {s0, s1, t0, t1}, {slo, shi, tlo, thi});
     int child = 0;
     if (shi <= sm) {
       s1 = sm;
-    } else if (slo >= sm) {
+    } else {
       s0 = sm;
       child += 1;
-    } else {
-      return {Located::Pointwise, &t, -1, k};  // on the mid line within rounding: pointwise
     }
     if (thi <= tm) {
       t1 = tm;
-    } else if (tlo >= tm) {
+    } else {
       t0 = tm;
       child += 2;
-    } else {
-      return {Located::Pointwise, &t, -1, k};
     }
     node = n->first_child + child;
   }
+}
+
+int PointClassifier::settle(PatchTree& t, std::size_t k, int node, int depth, double s0, double s1,
+                            double t0, double t1) {
+  PatchTree::Node* n = &t.nodes[static_cast<std::size_t>(node)];
+  if (n->state != PatchTree::Pending) return n->state;
+  // The intervals do not decide the cell. Unless they show coefficients of both signs
+  // (a zero curve runs through), its exact coefficients may: kappa of one sign but
+  // below the intervals' rounding (nearly flat or nearly developable faces). Tried at
+  // the last level, and from depth 2 on where no coefficient has a certain sign (so
+  // that one proof covers many points of such a face); only on patches where a point
+  // already needed exact arithmetic: elsewhere the pointwise intervals decide, and a
+  // cell's exact coefficients cost milliseconds.
+  const bool last = depth >= options_.tree_depth;
+  if (depth >= 2 && t.curvature && exact_seen_[k] &&
+      (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
+    ++cache_stats_.cell_exact_proofs;
+    const CoefficientSign es = t.curvature->exact()
+                                   .kappa.restrict(Exact(s0), Exact(s1), Exact(t0), Exact(t1))
+                                   .coefficient_sign();
+    if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+      n->state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+      n->certificate = Certificate::Exact;
+      n->kappa.reset();
+      return n->state;
+    }
+  }
+  if (last) {
+    n->state = PatchTree::Unresolved;
+    n->kappa.reset();
+    return n->state;
+  }
+  t.expand(node);
+  cache_stats_.tree_nodes += 4;
+  return PatchTree::Internal;
+}
+
+PointClassifier::Located PointClassifier::straddling(PatchTree& t, std::size_t k, int node,
+                                                     int depth, std::array<double, 4> box,
+                                                     std::array<double, 4> enc) {
+  // Every child whose closed box meets the enclosure: all must be decided, with one sign.
+  Located out{Located::Pointwise, &t, -1, k};
+  bool first = true;
+  const double sm = 0.5 * (box[0] + box[1]), tm = 0.5 * (box[2] + box[3]);
+  for (int c = 0; c < 4; ++c) {
+    const bool hs = c & 1, ht = c & 2;
+    if (hs ? enc[1] < sm : enc[0] > sm) continue;
+    if (ht ? enc[3] < tm : enc[2] > tm) continue;
+    const std::array<double, 4> cb = {hs ? sm : box[0], hs ? box[1] : sm, ht ? tm : box[2],
+                                      ht ? box[3] : tm};
+    const int child = t.nodes[static_cast<std::size_t>(node)].first_child + c;
+    const int st = settle(t, k, child, depth + 1, cb[0], cb[1], cb[2], cb[3]);
+    Located r{Located::Pointwise, &t, -1, k};
+    if (st == PatchTree::Internal) {
+      r = straddling(t, k, child, depth + 1, cb, enc);
+    } else if (st == PatchTree::Positive || st == PatchTree::Negative) {
+      const PatchTree::Node& n = t.nodes[static_cast<std::size_t>(child)];
+      r.kind = st == PatchTree::Positive ? Located::Positive : Located::Negative;
+      r.certificate = n.certificate;
+      r.label = n.label;
+    }
+    if (r.kind == Located::Pointwise) return {Located::Pointwise, &t, -1, k};
+    if (first) {
+      out = r;
+      first = false;
+    } else {
+      if (r.kind != out.kind) return {Located::Pointwise, &t, -1, k};
+      if (r.certificate == Certificate::Exact) out.certificate = Certificate::Exact;
+      if (r.label != out.label) out.label = -1;
+    }
+  }
+  return out;
 }
 
 void PointClassifier::count_pointwise(Certificate c, const Located& loc) {

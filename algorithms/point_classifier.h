@@ -5,6 +5,7 @@
 // forward error bound, then interval arithmetic, then exact rationals (the
 // control points, weights, knots and (u, v) are doubles, hence exact
 // rationals, so every sign is decidable). A label is never guessed.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -89,6 +90,12 @@ class PointClassifier {
   struct PatchTree;
   struct Located;
   Located locate(double u, double v);
+  /// Decides or expands a pending node (returns its PatchTree::State).
+  int settle(PatchTree& t, std::size_t patch, int node, int depth, double s0, double s1, double t0,
+             double t1);
+  /// The answer for an enclosure that meets several children of an expanded node.
+  Located straddling(PatchTree& t, std::size_t patch, int node, int depth,
+                     std::array<double, 4> box, std::array<double, 4> enclosure);
   void count_pointwise(Certificate c, const Located& loc);
   std::shared_ptr<const NurbsSurface> surface_;
   bool flip_;

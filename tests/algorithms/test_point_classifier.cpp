@@ -14,21 +14,27 @@ using namespace regionmill;
 namespace {
 
 /// Ground truth computed directly in exact rational arithmetic (no filter stages).
-SurfaceLabel exact_truth(PointClassifier& shapes, const NurbsSurface& s, double u, double v, bool flip) {
+SurfaceLabel exact_truth(PointClassifier& shapes, const NurbsSurface& s, double u, double v,
+                         bool flip) {
   const PointNumerators<Exact> pn = point_numerators<Exact>(s, u, v);
-  if (CGAL::sign(pn.n[0]) == 0 && CGAL::sign(pn.n[1]) == 0 && CGAL::sign(pn.n[2]) == 0) return SurfaceLabel::Degenerate;
+  if (CGAL::sign(pn.n[0]) == 0 && CGAL::sign(pn.n[1]) == 0 && CGAL::sign(pn.n[2]) == 0)
+    return SurfaceLabel::Degenerate;
   const int k = CGAL::sign(pn.kappa);
   if (k < 0) return SurfaceLabel::Saddle;
   if (k > 0) return ((CGAL::sign(pn.L) < 0) != flip) ? SurfaceLabel::Convex : SurfaceLabel::Concave;
   int a = 0, b = 0;
   const auto bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
-  const double us = s.knots_u()[s.knots_u().find_span(u)], vs = s.knots_v()[s.knots_v().find_span(v)];
+  const double us = s.knots_u()[s.knots_u().find_span(u)],
+               vs = s.knots_v()[s.knots_v().find_span(v)];
   a = static_cast<int>(std::find(bu.begin(), bu.end(), us) - bu.begin());
   b = static_cast<int>(std::find(bv.begin(), bv.end(), vs) - bv.begin());
   switch (shapes.patch_shape(a, b)) {
-    case PatchShape::Developable: return SurfaceLabel::Developable;
-    case PatchShape::Flat: return SurfaceLabel::Flat;
-    case PatchShape::Generic: break;
+    case PatchShape::Developable:
+      return SurfaceLabel::Developable;
+    case PatchShape::Flat:
+      return SurfaceLabel::Flat;
+    case PatchShape::Generic:
+      break;
   }
   return SurfaceLabel::Parabolic;
 }
@@ -55,8 +61,10 @@ std::vector<Sample> near_parabolic(const NurbsSurface& s, std::mt19937_64& rng, 
           const double mid = 0.5 * (lo + hi);
           if (mid == lo || mid == hi) break;
           const double km = point_numerators<double>(s, mid, v).kappa;
-          if ((km > 0) == (klo > 0)) lo = mid, klo = km;
-          else hi = mid;
+          if ((km > 0) == (klo > 0))
+            lo = mid, klo = km;
+          else
+            hi = mid;
         }
         double x = lo;
         for (int d = 0; d < 4; ++d) x = std::nextafter(x, u0);
@@ -87,13 +95,17 @@ struct Run {
 Sign kappa_sign_of(SurfaceLabel l) {
   switch (l) {
     case SurfaceLabel::Convex:
-    case SurfaceLabel::Concave: return Sign::Positive;
-    case SurfaceLabel::Saddle: return Sign::Negative;
-    default: return Sign::Zero;
+    case SurfaceLabel::Concave:
+      return Sign::Positive;
+    case SurfaceLabel::Saddle:
+      return Sign::Negative;
+    default:
+      return Sign::Zero;
   }
 }
 
-void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool flip, Tally& tally, Run& run) {
+void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool flip, Tally& tally,
+                   Run& run) {
   PointClassifier c(s, flip, run.options);
   PointClassifier k(s, flip, run.options);  // kappa_sign alone: its own tree state
   PointClassifier shapes(s, flip);
@@ -105,7 +117,8 @@ void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool f
     ++tally.labels[t];
     if (l.label != t || ks != kappa_sign_of(t)) {
       ++tally.mismatches;
-      UNSCOPED_INFO("u=" << p.u << " v=" << p.v << " got " << to_string(l.label) << " truth " << to_string(t));
+      UNSCOPED_INFO("u=" << p.u << " v=" << p.v << " got " << to_string(l.label) << " truth "
+                         << to_string(t));
     }
   }
   run.stats += c.stats();
@@ -124,17 +137,25 @@ std::vector<Sample> random_points(const NurbsSurface& s, std::mt19937_64& rng, i
   return out;
 }
 
-
 /// Classifies >= 1e4 points on random, analytic and developable surfaces, including points
 /// a few ulps from their parabolic sets, and compares with the exact truth.
 void ground_truth_run(Tally& tally, Run& stats) {
   std::mt19937_64 rng(41);
   // Random polynomial and rational surfaces: random points plus points near their parabolic sets.
   for (int t = 0; t < 12; ++t) {
-    const NurbsSurface s = test::random_surface(rng, 2 + t % 3, 2 + (t / 3) % 3, 1 + t % 2, 1 + t % 3, t % 3 == 2,
-                                                1 + t % 2);
+    const NurbsSurface s = test::random_surface(rng, 2 + t % 3, 2 + (t / 3) % 3, 1 + t % 2,
+                                                1 + t % 3, t % 3 == 2, 1 + t % 2);
     check_surface(s, random_points(s, rng, 500), false, tally, stats);
     check_surface(s, near_parabolic(s, rng, 150), t % 2 == 1, tally, stats);
+    // Points on dyadic lines of the parameter domain: on the sign trees' cell boundaries,
+    // where a point's enclosure meets two cells.
+    std::vector<Sample> dyadic;
+    const double u0 = s.knots_u().front(), u1 = s.knots_u().back(), v0 = s.knots_v().front(),
+                 v1 = s.knots_v().back();
+    for (int i = 0; i <= 16; ++i)
+      for (int j = 0; j <= 16; ++j)
+        dyadic.push_back({u0 + (u1 - u0) * i / 16, v0 + (v1 - v0) * j / 16});
+    check_surface(s, dyadic, false, tally, stats);
   }
   // Torus: parabolic circles on the v knots 1 and 3 (kappa = 0 exactly there) and just beside them.
   const NurbsSurface torus = analytic::torus();
@@ -148,12 +169,14 @@ void ground_truth_run(Tally& tally, Run& stats) {
     }
   }
   check_surface(torus, tp, false, tally, stats);
-  // Sphere with its collapsed pole edge u = 1 (n = 0 exactly), cylinder (developable), plane (flat).
+  // Sphere with its collapsed pole edge u = 1 (n = 0 exactly), cylinder (developable), plane
+  // (flat).
   const NurbsSurface sphere = analytic::sphere_octant(2.0);
   std::vector<Sample> sp = random_points(sphere, rng, 500);
   for (int k = 0; k < 50; ++k) sp.push_back({test::uniform(rng, 0, 1), 1.0});
   check_surface(sphere, sp, false, tally, stats);
-  check_surface(analytic::cylinder(), random_points(analytic::cylinder(), rng, 300), false, tally, stats);
+  check_surface(analytic::cylinder(), random_points(analytic::cylinder(), rng, 300), false, tally,
+                stats);
   check_surface(analytic::plane(), random_points(analytic::plane(), rng, 300), false, tally, stats);
   // Exactly developable extrusions (kappa == 0 identically) of several degrees.
   for (int t = 0; t < 5; ++t) {
@@ -168,7 +191,8 @@ void ground_truth_run(Tally& tally, Run& stats) {
   }
   // Monge patch z = x^3 + y^2 on [-1,1]^2 (K has the sign of x): the line x = 0 is parabolic.
   {
-    const double x[4] = {-1, -1.0 / 3, 1.0 / 3, 1};  // not dyadic: the patch is what the doubles say
+    const double x[4] = {-1, -1.0 / 3, 1.0 / 3,
+                         1};  // not dyadic: the patch is what the doubles say
     const double x3[4] = {-1, 1, -1, 1}, y2[4] = {1, -1.0 / 3, -1.0 / 3, 1};
     std::vector<Vec3> pts;
     for (int i = 0; i < 4; ++i)
@@ -185,16 +209,18 @@ void ground_truth_run(Tally& tally, Run& stats) {
 
 }  // namespace
 
-TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points, incl. near-parabolic)",
-          "[algorithms][classify][exact]") {
+TEST_CASE(
+    "Certified labels equal the exact-rational ground truth (>= 1e4 points, incl. near-parabolic)",
+    "[algorithms][classify][exact]") {
   Tally tally;
   Run run;
   SECTION("pointwise stages only") {
     run.options.tree_after = -1;
     ground_truth_run(tally, run);
     const SignStats& stats = run.stats;
-    INFO("points " << tally.points << " mismatches " << tally.mismatches << " static " << stats.static_filter
-                   << " interval " << stats.interval << " exact " << stats.exact);
+    INFO("points " << tally.points << " mismatches " << tally.mismatches << " static "
+                   << stats.static_filter << " interval " << stats.interval << " exact "
+                   << stats.exact);
     CHECK(tally.points >= 10000);
     CHECK(tally.mismatches == 0);
     // Every stage and every label occurred, so none of the paths went untested.
@@ -206,8 +232,9 @@ TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points
   SECTION("sign trees from the first query") {
     run.options.tree_after = 0;
     ground_truth_run(tally, run);
-    INFO("points " << tally.points << " mismatches " << tally.mismatches << " tree cells " << run.cache.tree_cells
-                   << " zero patches " << run.cache.zero_patches << " pointwise " << run.cache.pointwise);
+    INFO("points " << tally.points << " mismatches " << tally.mismatches << " tree cells "
+                   << run.cache.tree_cells << " zero patches " << run.cache.zero_patches
+                   << " pointwise " << run.cache.pointwise);
     CHECK(tally.points >= 10000);
     CHECK(tally.mismatches == 0);
     // Most points are answered by a tree cell, the near-parabolic ones pointwise.
@@ -222,14 +249,15 @@ TEST_CASE("Certified labels equal the exact-rational ground truth (>= 1e4 points
     CHECK(tally.mismatches == 0);
     CHECK(run.cache.tree_cells > 1000);
   }
-  for (SurfaceLabel l : {SurfaceLabel::Convex, SurfaceLabel::Concave, SurfaceLabel::Saddle, SurfaceLabel::Parabolic,
-                         SurfaceLabel::Developable, SurfaceLabel::Flat, SurfaceLabel::Degenerate})
+  for (SurfaceLabel l :
+       {SurfaceLabel::Convex, SurfaceLabel::Concave, SurfaceLabel::Saddle, SurfaceLabel::Parabolic,
+        SurfaceLabel::Developable, SurfaceLabel::Flat, SurfaceLabel::Degenerate})
     CHECK(tally.labels[l] > 0);
 }
 
-
-TEST_CASE("Analytic labels: sphere convex, flipped concave, saddle, developable, flat, monkey saddle",
-          "[algorithms][classify]") {
+TEST_CASE(
+    "Analytic labels: sphere convex, flipped concave, saddle, developable, flat, monkey saddle",
+    "[algorithms][classify]") {
   std::mt19937_64 rng(42);
   PointClassifier sphere(analytic::sphere_octant(1.0)), inner(analytic::sphere_octant(1.0), true);
   PointClassifier saddle(analytic::saddle()), cyl(analytic::cylinder()), plane(analytic::plane());
@@ -244,7 +272,8 @@ TEST_CASE("Analytic labels: sphere convex, flipped concave, saddle, developable,
     CHECK(saddle.classify(a, b).label == SurfaceLabel::Saddle);
     CHECK(cyl.classify(4 * a, b).label == SurfaceLabel::Developable);
     CHECK(plane.classify(a, b).label == SurfaceLabel::Flat);
-    // Torus: outer half (tube angle in (-90, 90) deg, v in (3, 4) or (0, 1)) convex, inner half saddle.
+    // Torus: outer half (tube angle in (-90, 90) deg, v in (3, 4) or (0, 1)) convex, inner half
+    // saddle.
     const double v = 4 * b;
     const SurfaceLabel lt = torus.classify(4 * a, v).label;
     if ((v > 0 && v < 1) || (v > 3 && v < 4)) CHECK(lt == SurfaceLabel::Convex);
@@ -275,11 +304,13 @@ TEST_CASE("Labels are invariant under exact translations, signed permutations an
     Mat3 perm;
     perm << 0, 0, -1, 1, 0, 0, 0, -1, 0;  // det +1: a rotation, exact on any data
     variants.push_back(s.transformed(perm, Vec3::Zero()));
-    for (int e : {-20, -7, 9, 20}) variants.push_back(s.transformed(std::ldexp(1.0, e) * Mat3::Identity(), Vec3::Zero()));
+    for (int e : {-20, -7, 9, 20})
+      variants.push_back(s.transformed(std::ldexp(1.0, e) * Mat3::Identity(), Vec3::Zero()));
     for (const NurbsSurface& v : variants) {
       PointClassifier c(v);
       int mismatches = 0;
-      for (std::size_t k = 0; k < pts.size(); ++k) mismatches += c.classify(pts[k].u, pts[k].v).label != ref[k];
+      for (std::size_t k = 0; k < pts.size(); ++k)
+        mismatches += c.classify(pts[k].u, pts[k].v).label != ref[k];
       CHECK(mismatches == 0);
     }
     // flip_normal swaps convex and concave and nothing else.
@@ -294,7 +325,8 @@ TEST_CASE("Labels are invariant under exact translations, signed permutations an
   }
 }
 
-TEST_CASE("A rounded rotation keeps every label whose K is not tiny", "[algorithms][classify][invariance]") {
+TEST_CASE("A rounded rotation keeps every label whose K is not tiny",
+          "[algorithms][classify][invariance]") {
   std::mt19937_64 rng(44);
   Mat3 rot;  // rotation by atan(4/3) about z, entries rounded
   rot << 0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1;
