@@ -33,7 +33,7 @@ const char* to_string(RegionLabel l);
 struct RegionPiece {
   int surface = 0;
   int patch_u = 0, patch_v = 0;  ///< Bezier patch (span indices) it belongs to
-  std::vector<Vec2> uv;         ///< convex polygon, counter-clockwise
+  std::vector<Vec2> uv;          ///< convex polygon, counter-clockwise
   RegionLabel label = RegionLabel::Undecided;
   Certificate certificate = Certificate::Interval;
   /// For developable pieces: the non-zero principal curvature bends away from n
@@ -79,8 +79,11 @@ struct RegionTotals {
 struct RegionStats {
   long cells = 0, interval = 0, exact = 0, undecided = 0, strips = 0, patches = 0;
   long developable_patches = 0, flat_patches = 0, exact_edge_proofs = 0;
+  /// Exact decisions not tried because a patch's exact budget was spent (those cells
+  /// were split further by intervals or counted undecided).
+  long exact_skipped = 0;
   double undecided_area_param = 0;  ///< sum over patches, in patch-local units
-  double largest_undecided = 0;      ///< largest undecided cell edge, patch-local units
+  double largest_undecided = 0;     ///< largest undecided cell edge, patch-local units
   double seconds = 0;
 };
 

@@ -53,8 +53,12 @@ struct CurveStrip {
   double below_area() const { return (a1 - a0) * (0.5 * (g0 + g1) - delta - lo); }
   double above_area() const { return (a1 - a0) * (hi - 0.5 * (g0 + g1) - delta); }
   /// The chord's end points as (s, t).
-  std::pair<double, double> start() const { return transposed ? std::make_pair(g0, a0) : std::make_pair(a0, g0); }
-  std::pair<double, double> end() const { return transposed ? std::make_pair(g1, a1) : std::make_pair(a1, g1); }
+  std::pair<double, double> start() const {
+    return transposed ? std::make_pair(g0, a0) : std::make_pair(a0, g0);
+  }
+  std::pair<double, double> end() const {
+    return transposed ? std::make_pair(g1, a1) : std::make_pair(a1, g1);
+  }
 };
 
 /// A cell edge (axis-aligned segment) on which f vanishes identically.
@@ -67,11 +71,26 @@ struct SignMapOptions {
   double tolerance = 1e-4;
   /// A monotone cell needing more samples than this is split instead.
   int max_samples_per_cell = 48;
+  /// Exact work allowed per sign map, in coefficient operations of exact de Casteljau
+  /// splits (a cell of degree (m, n) costs (m+1)(n+1)(m+n+2)). Cells whose exact
+  /// coefficients would exceed it are not decided exactly: they are split further by
+  /// intervals or end undecided (counted in stats.exact_skipped), never guessed.
+  double exact_budget = 5e5;
+  /// At most this many quadtree nodes are examined; the cells still pending then are
+  /// undecided (counted in stats.nodes_skipped). Bounds time and memory where the
+  /// polynomial cannot be resolved (an enclosure too loose for its values).
+  long max_nodes = 1L << 18;
+  /// The same bound in interval work: a node of degree (m, n) costs (m+1)(n+1)(m+n+2)
+  /// coefficient operations (its split and derivatives), so high-degree polynomials
+  /// get fewer nodes.
+  double work_budget = 1e8;
 };
 
 struct SignMapStats {
   long cells_interval = 0, cells_exact = 0, cells_undecided = 0, strips = 0, monotone_cells = 0;
   long exact_edge_proofs = 0, nodes = 0;
+  long exact_skipped = 0;  ///< exact decisions not tried because of options.exact_budget
+  long nodes_skipped = 0;  ///< cells left undecided because of max_nodes / work_budget
   int max_depth = 0;
 };
 
@@ -89,6 +108,7 @@ using ExactPolynomial = std::function<const Bernstein2<Exact>&()>;
 
 /// @pre every exact coefficient lies in the matching interval of `f`
 /// @throws std::invalid_argument when options.tolerance is outside [1e-12, 0.5]
-SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact, const SignMapOptions& options = {});
+SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact,
+                 const SignMapOptions& options = {});
 
 }  // namespace regionmill

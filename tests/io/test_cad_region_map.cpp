@@ -1,0 +1,73 @@
+// The region map on OCCT's sample parts: faces that used to throw or run for minutes.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+
+#include "algorithms/region_map.h"
+#include "cad_oracle.h"
+#include "io/surface_reader.h"
+
+using namespace regionmill;
+using namespace regionmill::test;
+
+namespace {
+
+/// One face of `m` as a model of its own (what `classify --faces` maps).
+Model face(const Model& m, int i) {
+  Model one = m;
+  one.surfaces = {m.surfaces[static_cast<std::size_t>(i)]};
+  return one;
+}
+
+void check_totals(const RegionMap& map) {
+  const RegionTotals& t = map.totals;
+  REQUIRE(t.total() > 0);
+  const double sum =
+      (t.convex + t.concave + t.saddle + t.developable + t.flat + t.undecided) / t.total();
+  CHECK(std::fabs(sum - 1) < 1e-12);
+  for (double a : {t.convex, t.concave, t.saddle, t.developable, t.flat, t.undecided})
+    CHECK(a >= 0);
+}
+
+}  // namespace
+
+TEST_CASE("cad region map: hammer.iges faces whose seam points rounded past the last knot",
+          "[cad][region_map]") {
+  // discontinuities() evaluated u0 + 1 * (u1 - u0), one ulp above the last knot
+  // 0.717049977 (face 0): "parameter outside the domain".
+  const Model m = read_model(occt_data("iges/hammer.iges"));
+  for (int i : {0, 1, 3, 6, 8, 12, 14, 35, 39, 42}) {
+    INFO("face " << i);
+    RegionMap map;
+    REQUIRE_NOTHROW(map = compute_region_map(face(m, i)));
+    check_totals(map);
+  }
+}
+
+TEST_CASE("cad region map: hammer.iges ruled and nearly developable faces are decided quickly",
+          "[cad][region_map]") {
+  // Faces of degree 1 in u: kappa = -M'^2, a double zero along M' = 0 (faces 20, 38, 43
+  // took minutes with hundreds of thousands of undecided cells); face 30's interval
+  // numerators decided no cell (tight exact-rounded enclosure now).
+  const Model m = read_model(occt_data("iges/hammer.iges"));
+  for (int i : {20, 30, 38, 43}) {
+    INFO("face " << i);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RegionMap map = compute_region_map(face(m, i));
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    check_totals(map);
+    CHECK(map.totals.undecided <= 1e-6 * map.totals.total());
+    CHECK(map.totals.saddle >= 0.99 * map.totals.total());  // K = -M'^2 <= 0
+    CHECK(sec < 20);
+  }
+}
+
+TEST_CASE("cad region map: the whole hammer.iges in bounded time", "[cad][region_map]") {
+  const Model m = read_model(occt_data("iges/hammer.iges"));
+  const auto t0 = std::chrono::steady_clock::now();
+  RegionMap map;
+  REQUIRE_NOTHROW(map = compute_region_map(m));
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  check_totals(map);
+  CHECK(sec < 60);
+}
