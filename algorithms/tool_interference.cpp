@@ -1,6 +1,7 @@
 #include "algorithms/tool_interference.h"
 
 #include "kernel/parallel_for.h"
+#include "kernel/trim_clip.h"
 #include "kernel/trim_loops.h"
 
 #include <CGAL/AABB_traits.h>
@@ -9,6 +10,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -198,6 +200,7 @@ struct InterferenceChecker::Impl {
   InterferenceOptions o;
   double chordal = 0;
   std::vector<Triangle3> triangles;
+  std::map<int, std::unique_ptr<TrimClipper>> clippers;  ///< per trimmed surface, while meshing
   Tree tree;
   Vec3 lo, hi;
 
@@ -267,23 +270,50 @@ struct InterferenceChecker::Impl {
       auto at = [&](int i, int j) {
         return cgal(pts[static_cast<std::size_t>(i * (x.nv + 1) + j)]);
       };
+      // Trimmed faces: the cells' triangles clipped to the trims in (u, v), so that the
+      // mesh is the trimmed face and no phantom material beyond it (a blade root's cells
+      // would otherwise reach into the neighbouring faces' tool space).
+      const TrimClipper* clip = nullptr;
+      if (!ms.trims.empty()) {
+        auto found = clippers.find(x.surface);
+        if (found == clippers.end())
+          found = clippers.emplace(x.surface, std::make_unique<TrimClipper>(ms)).first;
+        clip = found->second.get();
+      }
+      auto push = [&](const Point3& a, const Point3& b, const Point3& c) {
+        const Triangle3 t(a, b, c);
+        if (!t.is_degenerate()) triangles.push_back(t);
+      };
       for (int i = 0; i < x.nu; ++i)
         for (int j = 0; j < x.nv; ++j) {
-          // Trimmed faces keep the cells with a corner inside the trims (a cell on the
-          // trim edge is kept: more material, never less).
-          if (!ms.trims.empty()) {
-            bool any = false;
-            for (int di = 0; di <= 1 && !any; ++di)
-              for (int dj = 0; dj <= 1 && !any; ++dj)
-                any = inside_trims(
-                    ms, Vec2(param(x.u0, x.u1, i + di, x.nu), param(x.v0, x.v1, j + dj, x.nv)));
-            if (!any) continue;
+          const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+          for (const auto& tri : corner) {
+            if (clip) {
+              UVTriangle uv;
+              for (int k = 0; k < 3; ++k)
+                uv[static_cast<std::size_t>(k)] = Vec2(param(x.u0, x.u1, i + tri[k][0], x.nu),
+                                                       param(x.v0, x.v1, j + tri[k][1], x.nv));
+              const TrimClipper::Side side = clip->side(uv);
+              if (side == TrimClipper::Side::outside) continue;
+              if (side == TrimClipper::Side::crossed) {
+                for (const UVTriangle& q : clip->clip(uv)) {
+                  std::array<Point3, 3> p;
+                  for (int k = 0; k < 3; ++k) {
+                    const Vec3 e = ms.surface.evaluate(q[static_cast<std::size_t>(k)].x(),
+                                                       q[static_cast<std::size_t>(k)].y());
+                    p[static_cast<std::size_t>(k)] = cgal(e);
+                  }
+                  push(p[0], p[1], p[2]);
+                }
+                continue;
+              }
+            }
+            push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
+                 at(i + tri[2][0], j + tri[2][1]));
           }
-          for (const Triangle3& t : {Triangle3(at(i, j), at(i + 1, j), at(i + 1, j + 1)),
-                                     Triangle3(at(i, j), at(i + 1, j + 1), at(i, j + 1))})
-            if (!t.is_degenerate()) triangles.push_back(t);
         }
     }
+    clippers.clear();
     tree.insert(triangles.begin(), triangles.end());
     tree.build();
   }

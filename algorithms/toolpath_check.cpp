@@ -10,8 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <thread>
+
+#include "kernel/trim_clip.h"
 
 namespace regionmill {
 namespace {
@@ -891,21 +894,44 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
       box_hi = box_hi.cwiseMax(p);
     }
     auto at = [&](long i, long j) { return pts[static_cast<std::size_t>(i * (mv + 1) + j)]; };
+    // Trimmed faces: the cells' triangles clipped to the trim loops in (u, v) (kernel's
+    // TrimClipper, shared like surface evaluation: it defines the face), so that the mesh
+    // is the face's material, no more (phantom gouges) and no less (missed ones).
+    const std::unique_ptr<TrimClipper> clip =
+        ms.trims.empty() ? nullptr : std::make_unique<TrimClipper>(ms);
+    auto uv_at = [&](long i, long j) {
+      return Vec2(
+          i == mu ? st.u1
+                  : st.u0 + (st.u1 - st.u0) * static_cast<double>(i) / static_cast<double>(mu),
+          j == mv ? st.v1
+                  : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) / static_cast<double>(mv));
+    };
+    auto push = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+      const Triangle3 t(cgal(a), cgal(b), cgal(c));
+      if (t.is_degenerate()) return;
+      triangles.push_back(t);
+      triangle_surface.push_back(f);
+    };
     for (long i = 0; i < mu; ++i)
       for (long j = 0; j < mv; ++j) {
-        // Trimmed faces keep the cells whose centre is inside the trims.
-        if (!ms.trims.empty()) {
-          const Vec2 c(
-              st.u0 + (st.u1 - st.u0) * (static_cast<double>(i) + 0.5) / static_cast<double>(mu),
-              st.v0 + (st.v1 - st.v0) * (static_cast<double>(j) + 0.5) / static_cast<double>(mv));
-          if (!inside_loops(ms.trims, c)) continue;
-        }
-        const Point3 p00 = cgal(at(i, j)), p10 = cgal(at(i + 1, j)), p01 = cgal(at(i, j + 1)),
-                     p11 = cgal(at(i + 1, j + 1));
-        for (const Triangle3& t : {Triangle3(p00, p10, p11), Triangle3(p00, p11, p01)}) {
-          if (t.is_degenerate()) continue;
-          triangles.push_back(t);
-          triangle_surface.push_back(f);
+        const long corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+        for (const auto& tri : corner) {
+          if (clip) {
+            const UVTriangle uv{uv_at(i + tri[0][0], j + tri[0][1]),
+                                uv_at(i + tri[1][0], j + tri[1][1]),
+                                uv_at(i + tri[2][0], j + tri[2][1])};
+            const TrimClipper::Side side = clip->side(uv);
+            if (side == TrimClipper::Side::outside) continue;
+            if (side == TrimClipper::Side::crossed) {
+              for (const UVTriangle& q : clip->clip(uv))
+                push(ms.surface.evaluate(q[0].x(), q[0].y()),
+                     ms.surface.evaluate(q[1].x(), q[1].y()),
+                     ms.surface.evaluate(q[2].x(), q[2].y()));
+              continue;
+            }
+          }
+          push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
+               at(i + tri[2][0], j + tri[2][1]));
         }
       }
   }

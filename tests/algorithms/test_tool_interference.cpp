@@ -159,3 +159,32 @@ TEST_CASE("Interference: passes under a plate split, tilt and report what they c
     for (const Vec3& s : p.cc) CHECK(std::abs(s.x()) < 1.5);
   }
 }
+
+TEST_CASE("Interference: the mesh of a trimmed face is the face, not its cells", "[interference]") {
+  // Floor [-2, 2]^2 with a round hole of radius 0.8 at the origin (u, v centre (0.5, 0.5),
+  // radius 0.2): the bilinear floor's grid has a few large cells, which the hole crosses.
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  TrimLoop outer, hole;
+  outer.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+  hole.outer = false;
+  for (int k = 0; k < 96; ++k) {
+    const double t = -2 * 3.14159265358979323846 * k / 96;
+    hole.uv.push_back(Vec2(0.5, 0.5) + 0.2 * Vec2(std::cos(t), std::sin(t)));
+  }
+  m.surfaces[0].trims = {outer, hole};
+  InterferenceOptions o;
+  o.tolerance = 0.01;
+  const InterferenceChecker c(m, o);
+  // The 96-gon's inradius is 0.8 cos(pi / 96) = 0.79957.
+  CHECK_FALSE(c.sphere_collides(Vec3(0, 0, 0), 0.75));
+  CHECK_FALSE(c.sphere_collides(Vec3(0.3, -0.2, 0.1), 0.4));
+  CHECK(c.sphere_collides(Vec3(0, 0, 0), 0.83));
+  CHECK(c.sphere_collides(Vec3(0.9, 0, 0), 0.2));
+  // A flat end standing in the hole, its face below the floor: clear; moved under the
+  // floor's material: it collides.
+  CHECK_FALSE(c.flat_collides(Vec3(0, 0, -0.5), Vec3::UnitZ(), 0.7));
+  CHECK(c.flat_collides(Vec3(0.5, 0, -0.5), Vec3::UnitZ(), 0.7));
+  // No triangle of the mesh lies in the hole: a ball through the middle passes.
+  CHECK_FALSE(c.ball_collides(Vec3(0, 0, -1), Vec3::UnitZ(), 0.7));
+}

@@ -251,3 +251,44 @@ TEST_CASE("verify: the holder gouges a face above the part unless the tool ends 
   o.gouge_all_faces = false;
   CHECK(check_toolpath(m, tp, o).max_gouge < 1e-12);
 }
+
+TEST_CASE("verify: the gouge mesh of a trimmed face is the face, not its cells", "[verify]") {
+  // The plane [0, 3]^2 with a round hole of radius 0.6 at (1.5, 1.5) ((u, v) radius 0.2).
+  Model m = one_surface(analytic::plane());
+  TrimLoop outer, hole;
+  outer.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+  hole.outer = false;
+  for (int k = 0; k < 128; ++k) {
+    const double t = -2 * kPi * k / 128;
+    hole.uv.push_back(Vec2(0.5, 0.5) + 0.2 * Vec2(std::cos(t), std::sin(t)));
+  }
+  m.surfaces[0].trims = {outer, hole};
+  const double rho = 0.25, h = 0.012;
+  auto one_ball = [&](const Vec3& tip) {
+    ToolpathDescription tp;
+    tp.has_ball = true;
+    tp.ball = {ToolKind::Ball, rho, 2};
+    tp.scallop = h;
+    CheckPass p;
+    p.surface = 0;
+    p.tool = ToolKind::Ball;
+    p.cl.push_back({tip, Vec3::UnitZ()});
+    p.cl.push_back({tip + Vec3(0, 0.01, 0), Vec3::UnitZ()});
+    tp.passes.push_back(p);
+    return tp;
+  };
+  ToolpathCheckOptions o;
+  o.exempt_inaccessible = false;
+  // In the hole, 0.3 from its edge, 0.1 below the face: nothing to gouge.
+  const ToolpathCheckResult in_hole = check_toolpath(m, one_ball(Vec3(1.8, 1.5, -0.1)), o);
+  CHECK(in_hole.max_gouge < 1e-12);
+  CHECK(in_hole.gouging_positions == 0);
+  // 0.1 beyond the edge, over material: the ball dips 0.1 into it.
+  const ToolpathCheckResult in_material = check_toolpath(m, one_ball(Vec3(2.2, 1.5, -0.1)), o);
+  CHECK(in_material.max_gouge == Approx(0.1).margin(1e-6));
+  // Straddling the edge (ball centre over the hole, 0.05 from its edge, 0.15 above the
+  // face): the nearest material is the edge point, sqrt(0.05^2 + 0.15^2) from the centre.
+  // The hole's 128-gon lies inside the circle by at most 0.6 (1 - cos(pi / 128)).
+  const ToolpathCheckResult straddle = check_toolpath(m, one_ball(Vec3(2.05, 1.5, -0.1)), o);
+  CHECK(straddle.max_gouge == Approx(rho - std::sqrt(0.025)).margin(2e-4));
+}

@@ -1,6 +1,7 @@
 // The CLI on CAD files: info's per-face summary and --faces for every command.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
@@ -175,4 +176,35 @@ TEST_CASE("cli: --help names the CAD formats and --faces", "[apps][cad]") {
     CHECK(h.status == 0);
     CHECK_THAT(h.out, Catch::Contains("--faces LIST"));
   }
+}
+
+TEST_CASE(
+    "cli: mill a freeform face of Ventilator.stp; verify finds no gouge and no scallop over h",
+    "[apps][mill][cad][shared]") {
+  const std::string part = REGIONMILL_SHARED_DATA "/Ventilator.stp";
+  if (!std::ifstream(part)) {
+    WARN("../shared/data not beside the source tree: Ventilator.stp not milled");
+    return;
+  }
+  // Face 23 is a fan blade; its neighbours are the trimmed hub and blade faces. The
+  // check meshes of those faces are clipped to their trims: whole grid cells reached
+  // past a blade's root and showed gouges 0.4 deep that were not material.
+  const std::string dir = scratch().file("ventilator-23");
+  const CliResult r = run_cli({"mill", part, "--faces", "23", "--tool-radius", "0.4", "--scallop",
+                               "0.02", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const json rep = json::parse(slurp(dir + "/report.json"));
+  REQUIRE(rep["passes"].size() > 3);
+  for (const auto& p : rep["passes"]) CHECK(int(p["surface"]) == 23);
+  const CliResult v =
+      run_cli({"verify", part, "--toolpath", dir + "/report.json", "--json", "--quiet"});
+  INFO(v.out << v.err);
+  CHECK(v.status == 0);
+  const json j = json::parse(v.out);
+  CHECK(long(j["gouge"]["gouging_positions"]) == 0);
+  CHECK(double(j["gouge"]["max_depth"]) <= double(j["gouge"]["tolerance"]));
+  CHECK(long(j["gouge"]["tool_positions"]) > 100);
+  CHECK(double(j["scallop"]["max"]) <= 0.02);
+  CHECK(long(j["coverage"]["samples"]) > 5000);
 }

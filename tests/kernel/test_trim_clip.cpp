@@ -1,0 +1,197 @@
+// TrimClipper: (u, v) triangles clipped to a trimmed domain. The clipped areas are
+// checked against an independent computation: the star outline is star-shaped about its
+// centre, so triangle ∩ star = the union of triangle ∩ (fan triangle of the star), each a
+// convex-convex intersection computed by Sutherland-Hodgman here; the hole is convex.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "kernel/trim_clip.h"
+#include "kernel/trim_loops.h"
+
+using namespace regionmill;
+
+namespace {
+
+/// The bilinear plane over [0, s]^2 in (u, v), so that the parameter rectangle scales.
+ModelSurface square_face(double s) {
+  return ModelSurface{"square",
+                      NurbsSurface(1, 1, {0, 0, s, s}, {0, 0, s, s},
+                                   {Vec3(0, 0, 0), Vec3(0, s, 0), Vec3(s, 0, 0), Vec3(s, s, 0)})};
+}
+
+TrimLoop star(Vec2 c, double r0, double a, int n) {
+  TrimLoop l;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * M_PI * k / n;
+    l.uv.push_back(c + (r0 + a * std::cos(5 * t)) * Vec2(std::cos(t), std::sin(t)));
+  }
+  return l;
+}
+TrimLoop hole(Vec2 c, double r, int n) {
+  TrimLoop l;
+  l.outer = false;
+  for (int k = 0; k < n; ++k) {
+    const double t = -2 * M_PI * k / n;
+    l.uv.push_back(c + r * Vec2(std::cos(t), std::sin(t)));
+  }
+  return l;
+}
+
+using Poly = std::vector<Vec2>;
+double area(const Poly& p) {
+  double s = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec2& a = p[k];
+    const Vec2& b = p[(k + 1) % p.size()];
+    s += a.x() * b.y() - a.y() * b.x();
+  }
+  return s / 2;
+}
+/// Convex subject clipped by a convex counter-clockwise window.
+Poly clip_convex(Poly subject, const Poly& window) {
+  for (std::size_t k = 0; k < window.size() && !subject.empty(); ++k) {
+    const Vec2 a = window[k], b = window[(k + 1) % window.size()];
+    auto in = [&](const Vec2& p) { return (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x(); };
+    Poly out;
+    for (std::size_t i = 0; i < subject.size(); ++i) {
+      const Vec2 p = subject[i], q = subject[(i + 1) % subject.size()];
+      const double fp = in(p), fq = in(q);
+      if (fp >= 0) out.push_back(p);
+      if ((fp >= 0) != (fq >= 0)) out.push_back(p + (q - p) * (fp / (fp - fq)));
+    }
+    subject = out;
+  }
+  return subject;
+}
+Poly ccw(const UVTriangle& t) {
+  Poly p{t[0], t[1], t[2]};
+  if (area(p) < 0) std::swap(p[1], p[2]);
+  return p;
+}
+/// Area of t ∩ (star \ hole), independently of TrimClipper.
+double truth(const UVTriangle& t, const TrimLoop& outer, const Vec2& c, const TrimLoop& h) {
+  double a = 0;
+  for (std::size_t k = 0; k < outer.uv.size(); ++k) {
+    const Poly fan{c, outer.uv[k], outer.uv[(k + 1) % outer.uv.size()]};
+    a += area(clip_convex(ccw(t), fan));
+  }
+  Poly hp(h.uv.rbegin(), h.uv.rend());  // counter-clockwise
+  return a - area(clip_convex(ccw(t), hp));
+}
+double area(const std::vector<UVTriangle>& ts) {
+  double a = 0;
+  for (const UVTriangle& t : ts) a += area(Poly{t[0], t[1], t[2]});
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("trim clip: grid cells of a star with a hole add up to the trimmed area", "[trim_clip]") {
+  for (const double s : {1e-6, 1.0, 1e6}) {
+    CAPTURE(s);
+    ModelSurface f = square_face(s);
+    const Vec2 c(0.5 * s, 0.5 * s);
+    f.trims = {star(c, 0.3 * s, 0.12 * s, 400), hole(c + Vec2(0.05 * s, 0), 0.08 * s, 64)};
+    const TrimClipper clip(f);
+    REQUIRE(clip.trimmed());
+    const int n = 23;  // cells of a grid not aligned with the loops
+    double total = 0;
+    long inside = 0, outside = 0, crossed = 0, mismatched = 0;
+    double worst = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec2 p00(s * i / n, s * j / n), p11(s * (i + 1) / n, s * (j + 1) / n);
+        const Vec2 p10(p11.x(), p00.y()), p01(p00.x(), p11.y());
+        for (const UVTriangle& t : {UVTriangle{p00, p10, p11}, UVTriangle{p00, p11, p01}}) {
+          const std::vector<UVTriangle> kept = clip.clip(t);
+          const double a = area(kept);
+          total += a;
+          // Orientation kept: every piece counter-clockwise like t.
+          for (const UVTriangle& k : kept) CHECK(area(Poly{k[0], k[1], k[2]}) > 0);
+          const double want = truth(t, f.trims[0], c, f.trims[1]);
+          worst = std::max(worst, std::abs(a - want) / (s * s));
+          switch (clip.side(t)) {
+            case TrimClipper::Side::inside:
+              ++inside;
+              mismatched += !(kept.size() == 1 && std::abs(a - area(ccw(t))) < 1e-15 * s * s);
+              break;
+            case TrimClipper::Side::outside:
+              ++outside;
+              mismatched += !kept.empty();
+              break;
+            case TrimClipper::Side::crossed:
+              ++crossed;
+              break;
+          }
+        }
+      }
+    CHECK(worst < 1e-13);
+    CHECK(std::abs(total - trimmed_uv_area(f)) < 1e-12 * s * s);
+    CHECK(mismatched == 0);
+    CHECK(inside > 0);
+    CHECK(outside > 0);
+    CHECK(crossed > 0);
+  }
+}
+
+TEST_CASE("trim clip: random triangles against the star, every kept point inside", "[trim_clip]") {
+  ModelSurface f = square_face(1.0);
+  const Vec2 c(0.5, 0.5);
+  f.trims = {star(c, 0.3, 0.12, 150), hole(c + Vec2(-0.04, 0.03), 0.1, 17)};
+  const TrimClipper clip(f);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1), W(0, 1);
+  double worst = 0;
+  long outside_points = 0;
+  for (int k = 0; k < 400; ++k) {
+    const UVTriangle t{Vec2(U(rng), U(rng)), Vec2(U(rng), U(rng)), Vec2(U(rng), U(rng))};
+    const std::vector<UVTriangle> kept = clip.clip(t);
+    worst = std::max(worst, std::abs(std::abs(area(kept)) - truth(t, f.trims[0], c, f.trims[1])));
+    // Clockwise input stays clockwise.
+    const double st = area(Poly{t[0], t[1], t[2]});
+    for (const UVTriangle& q : kept) {
+      CHECK(area(Poly{q[0], q[1], q[2]}) * st > 0);
+      // Points well inside each kept piece are inside the trimmed face.
+      for (int m = 0; m < 5; ++m) {
+        double a = W(rng) * 0.9 + 0.05, b = W(rng) * 0.9 + 0.05;
+        if (a + b > 0.95) a = 0.95 - a, b = 0.95 - b;
+        const Vec2 p = q[0] + a * (q[1] - q[0]) + b * (q[2] - q[0]);
+        const Vec2 centroid = (q[0] + q[1] + q[2]) / 3;
+        const Vec2 pin = centroid + 0.999 * (p - centroid);
+        outside_points += !inside_trims(f, pin);
+      }
+    }
+  }
+  CHECK(worst < 1e-13);
+  CHECK(outside_points == 0);
+}
+
+TEST_CASE("trim clip: untrimmed faces and degenerate triangles", "[trim_clip]") {
+  const ModelSurface f = square_face(2.0);
+  const TrimClipper clip(f);
+  CHECK_FALSE(clip.trimmed());
+  const UVTriangle in{Vec2(0.1, 0.1), Vec2(1.9, 0.2), Vec2(1.0, 1.9)};
+  CHECK(clip.side(in) == TrimClipper::Side::inside);
+  REQUIRE(clip.clip(in).size() == 1);
+  // Half outside the parameter rectangle: the rectangle clips it.
+  const UVTriangle half{Vec2(1.0, 0.5), Vec2(3.0, 0.5), Vec2(1.0, 1.5)};
+  CHECK(clip.side(half) == TrimClipper::Side::crossed);
+  // Legs 2 and 1 (area 1); the corner beyond u = 2 has legs 1 and 0.5.
+  CHECK(area(clip.clip(half)) == Approx(0.75).epsilon(1e-12));
+  const UVTriangle flat{Vec2(0.1, 0.1), Vec2(0.5, 0.5), Vec2(0.9, 0.9)};
+  CHECK(clip.clip(flat).empty());
+  // A loop edge along a cell side does not split the cell.
+  ModelSurface g = square_face(1.0);
+  TrimLoop box;
+  box.uv = {Vec2(0, 0), Vec2(0.5, 0), Vec2(0.5, 1), Vec2(0, 1)};
+  g.trims = {box};
+  const TrimClipper cg(g);
+  const UVTriangle left{Vec2(0, 0), Vec2(0.5, 0), Vec2(0.5, 0.5)};
+  const UVTriangle right{Vec2(0.5, 0), Vec2(1, 0), Vec2(1, 0.5)};
+  CHECK(cg.side(left) == TrimClipper::Side::inside);
+  CHECK(cg.side(right) == TrimClipper::Side::outside);
+  CHECK(cg.clip(left).size() == 1);
+  CHECK(cg.clip(right).empty());
+}
