@@ -71,6 +71,58 @@ struct IsoPiece {
   Intervals ranges;
 };
 
+/// Per iso curve (sorted by iso value), the running-parameter intervals to cut. On a
+/// trimmed surface each range is restricted to the shadow of the face in the band between
+/// the curve's neighbours at the same t (band_shadow): the step-over bound holds between
+/// neighbouring curves, so both must run wherever the face lies between them. Clipping
+/// each curve to the face itself would leave the corners between a curve's end, its
+/// neighbour and a slanted trim edge uncovered (scallops of several h next to the trims).
+/// The extension beyond the trims stays within one strip; the interference check keeps
+/// it off the neighbouring faces. [i0, i1]: the iso parameter's range; a closed surface
+/// (its last boundary curve dropped as the first one again) wraps around.
+std::vector<Intervals> cut_ranges(const ModelSurface& ms, char d,
+                                  const std::vector<IsoPiece>& curves, double i0, double i1) {
+  std::vector<Intervals> out(curves.size());
+  if (ms.trims.empty()) {
+    for (std::size_t k = 0; k < curves.size(); ++k) out[k] = curves[k].ranges;
+    return out;
+  }
+  std::vector<double> br;
+  for (const IsoPiece& c : curves)
+    for (const ParamInterval& r : c.ranges) br.insert(br.end(), {r.lo, r.hi});
+  std::sort(br.begin(), br.end());
+  br.erase(std::unique(br.begin(), br.end()), br.end());
+  const bool closed = !curves.empty() && curves.back().iso < i1;
+  std::vector<std::vector<std::pair<double, double>>> parts(curves.size());
+  std::vector<std::size_t> active;
+  for (std::size_t e = 0; e + 1 < br.size(); ++e) {
+    const double e0 = br[e], e1 = br[e + 1], mid = 0.5 * (e0 + e1);
+    active.clear();
+    for (std::size_t k = 0; k < curves.size(); ++k)
+      for (const ParamInterval& r : curves[k].ranges)
+        if (r.lo <= mid && mid <= r.hi) {
+          active.push_back(k);
+          break;
+        }
+    for (std::size_t p = 0; p < active.size(); ++p) {
+      const std::size_t k = active[p];
+      const double w0 = p > 0 ? curves[active[p - 1]].iso : i0;
+      const double w1 = p + 1 < active.size() ? curves[active[p + 1]].iso : i1;
+      auto add = [&](double a, double b) {
+        for (const auto& x : band_shadow(ms, d, a, b, e0, e1)) parts[k].push_back(x);
+      };
+      add(std::min(w0, curves[k].iso), std::max(w1, curves[k].iso));
+      if (closed && p == 0 && active.size() > 1) add(curves[active.back()].iso, i1);
+    }
+  }
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    std::sort(parts[k].begin(), parts[k].end());
+    for (const auto& [a, b] : parts[k])
+      if (b > a) push_merged(out[k], a, b);
+  }
+  return out;
+}
+
 /// A piece of an iso curve with one tool.
 struct ToolPiece {
   double lo, hi;
@@ -774,23 +826,27 @@ MillResult Planner::run() {
     t_phase = Clock::now();
     const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
     res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
-    for (const IsoPiece& ip : bo)
-      for (const ParamInterval& r : ip.ranges)
-        for (const auto& [a, b] : clip_iso_line(*c.ms, d, ip.iso, r.lo, r.hi)) {
-          ToolPiece tp{a, b, ToolKind::Ball, PassReason::Convex};
-          res.summary.ball_only_length += sample(c, d, ip.iso, tp, file).length();
-        }
+    const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+    const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, d, bo, ob.front(), ob.back());
+    for (std::size_t k = 0; k < bo.size(); ++k)
+      for (const ParamInterval& r : bo_cut[k]) {
+        ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
+        res.summary.ball_only_length += sample(c, d, bo[k].iso, tp, file).length();
+      }
 
     res.summary.seconds_ball_only += since(t_phase);
     // Zig-zag: every other iso value runs backwards.
     int parity = 0;
-    for (const IsoPiece& ip : curves) {
+    const std::vector<Intervals> cut =
+        adaptive ? cut_ranges(*c.ms, d, curves, ob.front(), ob.back()) : bo_cut;
+    for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+      const IsoPiece& ip = curves[ci];
       t_phase = Clock::now();
       std::vector<ToolPiece> pieces;
-      for (const ParamInterval& r : ip.ranges)
-        for (const auto& [a, b] : clip_iso_line(*c.ms, d, ip.iso, r.lo, r.hi))
-          for (const ToolPiece& tp : split_piece(c, d, ip.iso, a, b, res.summary.undecided_pieces))
-            pieces.push_back(tp);
+      for (const ParamInterval& r : cut[ci])
+        for (const ToolPiece& tp :
+             split_piece(c, d, ip.iso, r.lo, r.hi, res.summary.undecided_pieces))
+          pieces.push_back(tp);
       res.summary.seconds_split += since(t_phase);
       t_phase = Clock::now();
       std::vector<ToolPiece> final_pieces;
@@ -975,8 +1031,8 @@ MillResult Planner::run() {
     std::map<int, std::size_t> model_of;
     for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
       model_of[static_cast<int>(index_.empty() ? si : index_[si])] = si;
-    const SurfacePointFn evaluate =
-        [&](int file, const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
+    const SurfacePointFn evaluate = [&](int file,
+                                        const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
       const auto it = model_of.find(file);
       if (it == model_of.end()) return std::nullopt;
       const ModelSurface& ms = model_.surfaces[it->second];
@@ -995,10 +1051,10 @@ MillResult Planner::run() {
     for (Pass& p : ball_passes) all.push_back(std::move(p));
     flat_passes.clear(), ball_passes.clear();
     (void)nflat;
-    InterferenceResult ir =
-        resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
-                             // Conservative for surfaces bending away by up to 1 / rho.
-                             ball_stepover(rho_, h_cusp_, 1 / rho_));
+    InterferenceResult ir = resolve_interference(
+        std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
+        // Conservative for surfaces bending away by up to 1 / rho.
+        ball_stepover(rho_, h_cusp_, 1 / rho_));
     std::vector<Pass> converted;
     for (Pass& p : ir.passes) {
       if (p.tool == ToolKind::Flat)

@@ -1,6 +1,7 @@
 #include "kernel/trim_loops.h"
 
 #include <algorithm>
+#include <tuple>
 
 namespace regionmill {
 
@@ -84,6 +85,53 @@ std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface
     if (!inside_trims(surface, mid)) continue;
     if (!out.empty() && out.back().second == a)
       out.back().second = b;
+    else
+      out.emplace_back(a, b);
+  }
+  return out;
+}
+
+std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, char direction,
+                                                   double w0, double w1, double lo, double hi) {
+  if (surface.trims.empty() || !(lo < hi)) return {{lo, hi}};
+  // A point (t, w) of the face in the band: the segment from it to the band's edge at
+  // the same t either stays in the face (t is in the edge line's clip) or meets a loop
+  // edge inside the band (t is in the shadow of that edge's part in the band).
+  std::vector<std::pair<double, double>> parts = clip_iso_line(surface, direction, w0, lo, hi);
+  if (w1 > w0)
+    for (const auto& p : clip_iso_line(surface, direction, w1, lo, hi)) parts.push_back(p);
+  const int run = direction == 'u' ? 0 : 1, fixed = 1 - run;
+  for (const TrimLoop& loop : surface.trims) {
+    const std::size_t n = loop.uv.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = loop.uv[i];
+      const Vec2& b = loop.uv[(i + 1) % n];
+      // The edge's part with w in [w0, w1] and t in [lo, hi] (Liang-Barsky on s in [0, 1]).
+      double s0 = 0, s1 = 1;
+      bool empty = false;
+      for (const auto& [axis, l, h] : {std::tuple<int, double, double>{fixed, w0, w1},
+                                       std::tuple<int, double, double>{run, lo, hi}}) {
+        const double p = a[axis], d = b[axis] - a[axis];
+        if (d == 0) {
+          if (p < l || p > h) empty = true;
+          continue;
+        }
+        double x = (l - p) / d, y = (h - p) / d;
+        if (x > y) std::swap(x, y);
+        s0 = std::max(s0, x);
+        s1 = std::min(s1, y);
+      }
+      if (empty || s0 > s1) continue;
+      const double t0 = a[run] + s0 * (b[run] - a[run]), t1 = a[run] + s1 * (b[run] - a[run]);
+      const double x = std::max(lo, std::min(t0, t1)), y = std::min(hi, std::max(t0, t1));
+      if (y > x) parts.emplace_back(x, y);
+    }
+  }
+  std::sort(parts.begin(), parts.end());
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [a, b] : parts) {
+    if (!out.empty() && a <= out.back().second)
+      out.back().second = std::max(out.back().second, b);
     else
       out.emplace_back(a, b);
   }

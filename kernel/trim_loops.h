@@ -33,4 +33,15 @@ namespace regionmill {
 std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface, char direction,
                                                      double iso, double lo, double hi);
 
+/// The shadow of the band w0 <= w <= w1 (w the iso parameter: v for direction 'u', u for
+/// 'v') of the trimmed face on the running parameter: the t in [lo, hi] for which some
+/// point (t, w), w in [w0, w1], lies in the trimmed face, as increasing intervals.
+/// An iso curve at w in [w0, w1] that runs over the shadow serves every point of the face
+/// between it and its neighbours w0 and w1 at the same t, which is what the planner's
+/// step-over bound is about; one clipped to the face itself would leave the corners
+/// between its end, its neighbour's and a slanted trim edge uncovered.
+/// Without trims: {[lo, hi]}. @pre w0 <= w1
+std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, char direction,
+                                                   double w0, double w1, double lo, double hi);
+
 }  // namespace regionmill

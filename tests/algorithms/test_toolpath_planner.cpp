@@ -3,12 +3,15 @@
 // strategies' lengths, symbolic vs AABB trimming, and the step-over formulas.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "algorithms/parabolic_proximity.h"
+#include "algorithms/toolpath_check.h"
 #include "algorithms/toolpath_planner.h"
 #include "kernel/analytic_surfaces.h"
+#include "kernel/trim_loops.h"
 
 using namespace regionmill;
 
@@ -200,4 +203,107 @@ TEST_CASE("Planner options are validated", "[toolpath]") {
   CHECK_THROWS_AS(plan_toolpath(m, options(1, 0)), std::invalid_argument);
   CHECK_THROWS_AS(plan_toolpath(m, options(1, 2)), std::invalid_argument);  // h >= rho
   CHECK_THROWS_AS(plan_toolpath(Model{}, options(1, 0.01)), std::invalid_argument);
+}
+
+TEST_CASE("Trimmed faces: iso curves cover the face up to slanted trims, verify passes",
+          "[toolpath][trims]") {
+  // A sphere octant (all flat end) and the saddle (all ball end), each trimmed to a
+  // triangle and a star whose edges run slant to the iso curves. Curves clipped to the
+  // face itself leave the corners between a curve's end, its neighbour's and the trim
+  // edge uncovered: scallops above h next to the trims.
+  struct Case {
+    const char* name;
+    NurbsSurface s;
+    double r, h;
+  };
+  long cut_back_over = 0;
+  for (Case cs : {Case{"sphere", analytic::sphere_octant(5), 0.5, 0.01},
+                  Case{"saddle", analytic::saddle(), 0.2, 0.004}}) {
+    for (int shape = 0; shape < 2; ++shape) {
+      CAPTURE(cs.name, shape);
+      Model m = model_of(cs.s, cs.name);
+      const NurbsSurface& s = m.surfaces[0].surface;
+      const double u0 = s.knots_u().front(), u1 = s.knots_u().back();
+      const double v0 = s.knots_v().front(), v1 = s.knots_v().back();
+      auto at = [&](double a, double b) { return Vec2(u0 + a * (u1 - u0), v0 + b * (v1 - v0)); };
+      TrimLoop loop;
+      if (shape == 0) {
+        loop.uv = {at(0.1, 0.15), at(0.9, 0.3), at(0.35, 0.92)};
+      } else {
+        for (int k = 0; k < 90; ++k) {
+          const double t = 2 * 3.14159265358979323846 * k / 90;
+          const double rr = 0.33 + 0.1 * std::cos(5 * t);
+          loop.uv.push_back(at(0.5 + rr * std::cos(t), 0.5 + rr * std::sin(t)));
+        }
+      }
+      m.surfaces[0].trims = {loop};
+      MillOptions o = options(cs.r, cs.h);
+      const MillResult res = plan_toolpath(m, o);
+      REQUIRE_FALSE(res.toolpath.passes.empty());
+      // Every CC point lies in the face or within one strip of it: no farther from the face
+      // (sampled on a fine grid) than the widest step-over of the pass's tool.
+      const double widest_flat = o.flat_stepover_cap * 2 * cs.r,
+                   widest_ball = ball_stepover(cs.r, cs.h, 0.0);
+      std::vector<Vec3> face;
+      for (int i = 0; i <= 300; ++i)
+        for (int j = 0; j <= 300; ++j) {
+          const Vec2 q = at(i / 300.0, j / 300.0);
+          if (inside_trims(m.surfaces[0], q)) face.push_back(s.evaluate(q.x(), q.y()));
+        }
+      long outside = 0, total = 0, far = 0;
+      double farthest = 0;
+      for (const Pass& p : res.toolpath.passes)
+        for (std::size_t k = 0; k < p.uv.size(); ++k) {
+          const double widest = p.tool == ToolKind::Flat ? widest_flat : widest_ball;
+          ++total;
+          if (inside_trims(m.surfaces[0], p.uv[k])) continue;
+          ++outside;
+          double d = 1e300;
+          for (const Vec3& x : face) d = std::min(d, (x - p.cc[k]).squaredNorm());
+          farthest = std::max(farthest, std::sqrt(d));
+          far += std::sqrt(d) > widest;
+        }
+      INFO("farthest CC point outside the face: " << farthest);
+      CHECK(far == 0);
+      CHECK(outside > 0);  // slanted trims: curves run past them
+      CHECK(outside < total / 3);
+      ToolpathDescription tp;
+      tp.flat = res.toolpath.flat;
+      tp.ball = res.toolpath.ball;
+      tp.scallop = cs.h;
+      for (const Pass& p : res.toolpath.passes) {
+        (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
+        tp.passes.push_back({p.surface, p.tool, p.cl});
+      }
+      ToolpathCheckOptions co;
+      co.exempt_inaccessible = false;
+      const ToolpathCheckResult v = check_toolpath(m, tp, co);
+      INFO("max scallop " << v.max_scallop << ", above h " << v.over_limit << ", uncovered "
+                          << v.uncovered);
+      CHECK(v.skipped_trimmed > 0);  // the samples outside the trims are not the face
+      CHECK(v.max_scallop <= cs.h);
+      CHECK(v.uncovered == 0);
+      CHECK(v.max_gouge <= v.gouge_tolerance);
+      // The same passes cut back to the face itself (runs of CC points inside the trims).
+      ToolpathDescription cut = tp;
+      cut.passes.clear();
+      for (const Pass& p : res.toolpath.passes) {
+        CheckPass run{p.surface, p.tool, {}};
+        for (std::size_t k = 0; k <= p.uv.size(); ++k) {
+          if (k < p.uv.size() && inside_trims(m.surfaces[0], p.uv[k])) {
+            run.cl.push_back(p.cl[k]);
+            continue;
+          }
+          if (!run.cl.empty()) cut.passes.push_back(run);
+          run.cl.clear();
+        }
+      }
+      const ToolpathCheckResult vc = check_toolpath(m, cut, co);
+      INFO("cut back: max scallop " << vc.max_scallop << ", above h " << vc.over_limit);
+      cut_back_over += vc.over_limit;
+    }
+  }
+  // What the extension is for: cut back to the face, the saddle's passes leave scallops
+  // above h next to its trims (the sphere's flat end, wider, happens to cover them).
+  CHECK(cut_back_over > 0);
 }
