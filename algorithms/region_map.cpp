@@ -286,7 +286,7 @@ class PatchWork {
       tight = rounded(exact());
       f = &tight;
     }
-    SignMapOptions smo{o_.tolerance};
+    SignMapOptions smo = sign_map_options();
     if (!exact_ok_) smo.exact_budget = -1;
     const SignMap sm = sign_map(*f, exact, smo);
     account(sm);
@@ -360,6 +360,13 @@ class PatchWork {
     return {Vec2(s0, t0), Vec2(s1, t0), Vec2(s1, t1), Vec2(s0, t1)};
   }
 
+  SignMapOptions sign_map_options() const {
+    SignMapOptions smo{o_.tolerance};
+    smo.exact_budget = o_.exact_budget;
+    smo.max_nodes = o_.max_nodes;
+    return smo;
+  }
+
   void account(const SignMap& sm) {
     out_.stats.cells += static_cast<long>(sm.cells.size());
     out_.stats.interval += sm.stats.cells_interval;
@@ -368,6 +375,7 @@ class PatchWork {
     out_.stats.strips += sm.stats.strips;
     out_.stats.exact_edge_proofs += sm.stats.exact_edge_proofs;
     out_.stats.exact_skipped += sm.stats.exact_skipped;
+    out_.stats.nodes_skipped += sm.stats.nodes_skipped;
     out_.stats.undecided_area_param += sm.area(SignClass::Undecided);
     for (const SignCell& c : sm.cells)
       if (c.sign == SignClass::Undecided)
@@ -578,7 +586,11 @@ class PatchWork {
                 mean_curvature_numerator(extract_bezier_patch<Exact>(s_, a_, b_)));
           return *eta_exact;
         },
-        SignMapOptions{o_.tolerance});
+        sign_map_options());
+    // Only the budget counters: its undecided cells are in the undecided area, and a
+    // budget that left them open must be visible as such.
+    out_.stats.exact_skipped += sm.stats.exact_skipped;
+    out_.stats.nodes_skipped += sm.stats.nodes_skipped;
     auto label = [&](Sign eta_sign, const Poly& p, Certificate c) {
       if (eta_sign == Sign::Zero) return add_piece(p, RegionLabel::Flat, Certificate::Exact, false);
       const bool away = (eta_sign == Sign::Negative) != flip_;
@@ -812,6 +824,9 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     throw std::invalid_argument("region map: tolerance must be in [1e-9, 0.1]");
   if (!(options.chord_tolerance > 0 && options.chord_tolerance < 1))
     throw std::invalid_argument("region map: chord tolerance must be in (0, 1)");
+  if (std::isnan(options.exact_budget))
+    throw std::invalid_argument("region map: exact budget must be a number");
+  if (options.max_nodes < 0) throw std::invalid_argument("region map: max_nodes must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   RegionMap out;
   out.per_surface.resize(model.surfaces.size());

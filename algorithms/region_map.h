@@ -22,6 +22,13 @@ struct RegionMapOptions {
   double chord_tolerance = 1e-5;
   /// Reverse every surface's normal (XOR with each surface's flip_normal).
   bool flip_normals = false;
+  /// Budgets of each sign map (one per Bezier patch, one more per developable patch
+  /// for the sign of H), as in SignMapOptions: exact work (<= 0: no exact decisions)
+  /// and quadtree nodes (>= 0). Cells a budget leaves open are split further by
+  /// intervals or undecided, counted in stats.exact_skipped / stats.nodes_skipped,
+  /// never guessed.
+  double exact_budget = SignMapOptions{}.exact_budget;
+  long max_nodes = SignMapOptions{}.max_nodes;
 };
 
 enum class RegionLabel { Convex, Concave, Saddle, Developable, Flat, Undecided };
@@ -79,9 +86,12 @@ struct RegionTotals {
 struct RegionStats {
   long cells = 0, interval = 0, exact = 0, undecided = 0, strips = 0, patches = 0;
   long developable_patches = 0, flat_patches = 0, exact_edge_proofs = 0;
-  /// Exact decisions not tried because a patch's exact budget was spent (those cells
-  /// were split further by intervals or counted undecided).
+  /// Exact decisions not tried because a patch's exact budget was spent, or the patch
+  /// is mapped by intervals alone (those cells were split further by intervals or
+  /// counted undecided).
   long exact_skipped = 0;
+  /// Cells left undecided because a sign map's node or work budget was spent.
+  long nodes_skipped = 0;
   double undecided_area_param = 0;  ///< sum over patches, in patch-local units
   double largest_undecided = 0;     ///< largest undecided cell edge, patch-local units
   double seconds = 0;

@@ -108,7 +108,8 @@ struct ToolpathCheckOptions {
   /// Check gouges against every surface of the model (the tool must not cut a face it
   /// does not mill either); false: only against ToolpathDescription::faces.
   bool gouge_all_faces = true;
-  /// Reverse every normal once more (the CLI's --flip-normals).
+  /// Reverse every normal once more, after ToolpathDescription::flip_normals (the CLI
+  /// never sets it: its --flip-normals may only restate the report's flip_normals).
   bool flip_normals = false;
   /// Accessibility of the samples that fail (uncovered, or scallop > h): such a sample is
   /// exempt (counted as inaccessible, not as a failure) when every tool position

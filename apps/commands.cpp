@@ -216,7 +216,9 @@ const std::vector<Command>& commands() {
         "independent scallop and gouge check of a toolpath",
         "Checks the toolpath in --toolpath FILE (report.json of 'regionmill mill') against\n"
         "SURFACE without the planner's code: the faces, tools, flip_normals and scallop\n"
-        "height h come from the report. Samples the milled faces densely (trims honoured)\n"
+        "height h come from the report (--flip-normals may only restate the report's\n"
+        "flip_normals: given for a report planned without it, verify exits 2). Samples the\n"
+        "milled faces densely (trims honoured)\n"
         "and measures at each sample the scallop: the distance along the normal to the\n"
         "swept tool solids (ball: spheres and holder; flat end: cylinders), samples with no\n"
         "tool within 10 h being uncovered; and for every tool position the depth to which\n"

@@ -89,9 +89,15 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (args.value("--density")) o.samples_per_stepover = positive_option(args, "--density", 0, 1000);
   // The tool length defaults to the one the planner checked interference with.
   if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
-  o.flip_normals = args.has("--flip-normals");
   // The report is read first: a bad report is cheaper to find than a large model.
   const ToolpathReport report = read_toolpath_report(*report_path);
+  // The normals are the ones the toolpath was planned for (the report's flip_normals),
+  // so o.flip_normals (one more reversal) stays false: --flip-normals may only restate
+  // the report, as reversing them again would check the tool against the wrong side.
+  if (args.has("--flip-normals") && !report.toolpath.flip_normals)
+    throw InputError(*report_path, "flip_normals",
+                     "false, but --flip-normals was given (verify takes the normals from the "
+                     "report): re-plan with 'mill --flip-normals' or drop the flag");
   if (!args.value("--tool-length")) o.tool_length = report.toolpath.tool_length;
   o.exempt_inaccessible = !args.has("--no-exemption");
   const LoadedModel m = load_model(args);

@@ -89,6 +89,8 @@ std::string write_classification_json(const Model& model, const RegionMap& map, 
                               {"exact_edge_proofs", s.exact_edge_proofs},
                               {"undecided_area", map.totals.undecided},
                               {"largest_undecided_cell", s.largest_undecided},
+                              {"exact_skipped", s.exact_skipped},
+                              {"nodes_skipped", s.nodes_skipped},
                               {"patches", s.patches},
                               {"developable_patches", s.developable_patches},
                               {"flat_patches", s.flat_patches}};

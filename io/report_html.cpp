@@ -340,7 +340,9 @@ std::string certificate_section(const json& c) {
        "coefficients of the curvature numerators, or, when the intervals straddled zero, by exact "
        "rational (GMP) arithmetic; cells neither could decide at the tolerance are "
        "<i>undecided</i> and "
-       "counted, not guessed.</p>\n"
+       "counted, not guessed. So are the cells a work budget left open: a cell whose exact "
+       "decision was not tried is split further by intervals or ends undecided, and the cells "
+       "past the node budget are undecided; they are in the undecided area.</p>\n"
     << table_head("classification.json certificates") << row("cells", c, doc, "certificates.cells")
     << row("decided by interval arithmetic", c, doc, "certificates.interval")
     << row("decided by exact arithmetic", c, doc, "certificates.exact")
@@ -348,6 +350,8 @@ std::string certificate_section(const json& c) {
     << row("undecided area", c, doc, "certificates.undecided_area", units + "²")
     << row("largest undecided cell (edge, patch-local)", c, doc,
            "certificates.largest_undecided_cell")
+    << row("exact decisions not tried (budget or degree)", c, doc, "certificates.exact_skipped")
+    << row("cells left undecided (node budget spent)", c, doc, "certificates.nodes_skipped")
     << row("curve strips", c, doc, "certificates.strips")
     << row("edge proofs by exact arithmetic", c, doc, "certificates.exact_edge_proofs")
     << row("Bezier patches", c, doc, "certificates.patches")

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "algorithms/point_curvature.h"
 #include "algorithms/region_map.h"
@@ -131,6 +132,64 @@ TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles", "[al
     CHECK(p.kind == "unresolved");
     CHECK(p.xyz.norm() < 1e-3);
   }
+}
+
+TEST_CASE("Region map budgets: the cells a budget leaves open are undecided and counted",
+          "[algorithms][regions][budget]") {
+  // Default budgets: the sphere and the torus get all the work they need.
+  const RegionMap sphere = compute_region_map(model_of(analytic::sphere_octant(2)), {1e-4});
+  CHECK(sphere.stats.exact_skipped == 0);
+  CHECK(sphere.stats.nodes_skipped == 0);
+  const double R = 2, r = 1, area = 4 * M_PI * M_PI * R * r;
+  const RegionMap full = compute_region_map(model_of(analytic::torus(R, r)), {1e-4});
+  CHECK(full.stats.exact_skipped == 0);
+  CHECK(full.stats.nodes_skipped == 0);
+  REQUIRE(full.stats.exact_edge_proofs > 0);  // the circles on the knot lines: proved exactly
+
+  // No exact work: the K = 0 knot lines cannot be proved, the cells along them end
+  // undecided. (At a coarse tolerance: at 1e-4 they split until the node budget, for
+  // minutes.)
+  const RegionMap coarse = compute_region_map(model_of(analytic::torus(R, r)), {0.1});
+  CHECK(coarse.stats.exact_skipped == 0);
+  RegionMapOptions no_exact;
+  no_exact.tolerance = 0.1;
+  no_exact.exact_budget = 0;
+  const RegionMap ne = compute_region_map(model_of(analytic::torus(R, r)), no_exact);
+  CHECK(ne.stats.exact_skipped > 0);
+  CHECK(ne.stats.exact_edge_proofs == 0);
+  CHECK(coarse.totals.undecided == 0);
+  CHECK(ne.totals.undecided > 0.01 * area);
+  CHECK(ne.totals.total() == Approx(area).epsilon(1e-6));
+
+  // No nodes at all: every Bezier patch's root cell is undecided (16 patches), nothing
+  // is guessed, and the whole area is undecided.
+  RegionMapOptions no_nodes;
+  no_nodes.max_nodes = 0;
+  const RegionMap nn = compute_region_map(model_of(analytic::torus(R, r)), no_nodes);
+  CHECK(nn.stats.patches == 16);
+  CHECK(nn.stats.nodes_skipped == 16);
+  CHECK(nn.stats.undecided == 16);
+  CHECK(nn.totals.undecided == Approx(area).epsilon(1e-6));
+  CHECK(nn.totals.convex == 0);
+  CHECK(nn.totals.saddle == 0);
+
+  // A few nodes: the patches along the traced circles run out, the rest is decided.
+  RegionMapOptions few;
+  few.tolerance = 1e-3;
+  few.max_nodes = 8;
+  const RegionMap fw = compute_region_map(model_of(rotated_torus(R, r)), few);
+  const RegionMap fw_full = compute_region_map(model_of(rotated_torus(R, r)), {1e-3});
+  CHECK(fw_full.stats.nodes_skipped == 0);
+  CHECK(fw.stats.nodes_skipped > 0);
+  CHECK(fw.stats.undecided >= fw.stats.nodes_skipped);
+  CHECK(fw.totals.undecided > 10 * fw_full.totals.undecided);
+  CHECK(fw.totals.undecided < fw.totals.total());
+  CHECK(fw.totals.convex + fw.totals.saddle > 0);
+
+  RegionMapOptions bad;
+  bad.max_nodes = -1;
+  CHECK_THROWS_AS(compute_region_map(model_of(analytic::sphere_octant(2)), bad),
+                  std::invalid_argument);
 }
 
 TEST_CASE("Monge patch z = x^3 + y^2: one parabolic line x = 0", "[algorithms][regions]") {

@@ -123,8 +123,12 @@ TEST_CASE("cli report: the teapot report is one file with classify's numbers", "
        {"regions.convex.area", "regions.convex.fraction", "regions.concave.area",
         "regions.saddle.area", "regions.saddle.fraction", "regions.undecided.area",
         "regions.total_area", "certificates.cells", "certificates.interval", "certificates.exact",
-        "certificates.undecided", "certificates.undecided_area", "tolerance"})
+        "certificates.undecided", "certificates.undecided_area", "certificates.exact_skipped",
+        "certificates.nodes_skipped", "tolerance"})
     check_field(html, want, "classification.json", f);
+  // The teapot at the default tolerance needs no more work than the budgets allow.
+  CHECK(want["certificates"]["exact_skipped"].get<long>() == 0);
+  CHECK(want["certificates"]["nodes_skipped"].get<long>() == 0);
   const std::size_t curves = want["parabolic_curves"].size();
   CHECK(curves > 3);
   CHECK(cell(html, "classification.json:count parabolic_curves[]").first == std::to_string(curves));

@@ -1,8 +1,12 @@
 // `regionmill verify` through the program: exit 0 / 3 / 2, the summary and --json.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -36,6 +40,26 @@ std::string plane_report(double rho, int n, double h, int skip = -1) {
       {"parameters", {{"scallop", h}, {"strategy", "ball-only"}}},
       {"passes", passes}};
   return j.dump(1);
+}
+
+/// `mill` of the Monge patch (ball only) into dir; its report.json.
+std::string mill_monge(const std::string& surface, const std::string& dir, bool flip) {
+  std::vector<std::string> args = {"mill",      surface, "--tool-radius", "0.1",
+                                   "--scallop", "0.002", "--strategy",    "ball-only",
+                                   "--out",     dir,     "--quiet"};
+  if (flip) args.push_back("--flip-normals");
+  const CliResult r = run_cli(args);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  return dir + "/report.json";
+}
+
+std::vector<std::string> files_in(const std::string& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
 }
 
 }  // namespace
@@ -141,4 +165,50 @@ TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps
   const CliResult help = run_cli({"verify", "--help"});
   CHECK(help.status == 0);
   CHECK(help.out.find("3 when the check fails") != std::string::npos);
+}
+
+TEST_CASE("cli: verify takes the normals from the report; --flip-normals may only agree",
+          "[apps][verify][flip]") {
+  const std::string surface = scratch().write("verify_monge.json", monge_json());
+  // Planned with --flip-normals (the tool on the other side of the patch): the flag is
+  // redundant for verify, which gives the same result with or without it.
+  const std::string flipped = mill_monge(surface, scratch().file("verify-flip"), true);
+  REQUIRE(nlohmann::json::parse(slurp(flipped))["flip_normals"] == true);
+  const CliResult plain = run_cli({"verify", surface, "--toolpath", flipped, "--json", "--quiet"});
+  const CliResult flag =
+      run_cli({"verify", surface, "--toolpath", flipped, "--flip-normals", "--json", "--quiet"});
+  INFO(plain.err << flag.err);
+  CHECK(plain.status == 0);
+  CHECK(flag.status == plain.status);
+  nlohmann::json a = nlohmann::json::parse(plain.out), b = nlohmann::json::parse(flag.out);
+  CHECK(a["passed"].get<bool>());
+  CHECK(a["gouge"]["max_depth"].get<double>() <= a["gouge"]["tolerance"].get<double>());
+  CHECK(a["coverage"]["samples"].get<long>() > 1000);
+  // The same numbers; the mean is a sum in a thread-dependent order (last digits).
+  CHECK(b["scallop"]["mean"].get<double>() ==
+        Approx(a["scallop"]["mean"].get<double>()).epsilon(1e-12));
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("seconds");
+    (*j)["scallop"].erase("mean");
+  }
+  CHECK(a == b);
+
+  // Planned without it: the flag contradicts the report, exit 2 with one line naming
+  // the report, and nothing written.
+  const std::string dir = scratch().file("verify-noflip");
+  const std::string upright = mill_monge(surface, dir, false);
+  const std::vector<std::string> before = files_in(dir),
+                                 scratch_before = files_in(scratch().file(""));
+  const CliResult bad = run_cli({"verify", surface, "--toolpath", upright, "--flip-normals"});
+  CHECK(bad.status == 2);
+  CHECK(bad.out.empty());
+  CHECK(std::count(bad.err.begin(), bad.err.end(), '\n') == 1);
+  CHECK(bad.err.find(upright) != std::string::npos);
+  CHECK(bad.err.find("flip_normals") != std::string::npos);
+  CHECK(bad.err.find("--flip-normals") != std::string::npos);
+  CHECK(bad.err.find("re-plan") != std::string::npos);
+  CHECK(files_in(dir) == before);
+  CHECK(files_in(scratch().file("")) == scratch_before);
+  // Without the flag the same toolpath verifies.
+  CHECK(run_cli({"verify", surface, "--toolpath", upright, "--quiet"}).status == 0);
 }

@@ -55,6 +55,41 @@ TEST_CASE("classification.json carries the region map", "[io][regions]") {
   CHECK(j["timing"]["seconds"].get<double>() >= 0);
 }
 
+TEST_CASE("classification.json counts the cells a budget left undecided", "[io][regions][budget]") {
+  const Model m = torus_model();
+  auto doc = [&](const RegionMap& map) {
+    return nlohmann::json::parse(write_classification_json(m, map, {"torus.json", {1e-3}}));
+  };
+  // A coarse tolerance keeps the run without exact work short.
+  const nlohmann::json full = doc(compute_region_map(m, {0.1}));
+  CHECK(full["certificates"]["exact_skipped"].get<long>() == 0);
+  CHECK(full["certificates"]["nodes_skipped"].get<long>() == 0);
+  CHECK(full["regions"]["undecided"]["area"].get<double>() == 0);
+
+  RegionMapOptions no_exact;
+  no_exact.tolerance = 0.1;
+  no_exact.exact_budget = 0;
+  const RegionMap ne = compute_region_map(m, no_exact);
+  const nlohmann::json je = doc(ne);
+  CHECK(je["certificates"]["exact_skipped"].get<long>() == ne.stats.exact_skipped);
+  CHECK(je["certificates"]["exact_skipped"].get<long>() > 0);
+  CHECK(je["certificates"]["nodes_skipped"].get<long>() == 0);
+  // The knot-line circles are not proved: their cells are in the undecided area.
+  CHECK(je["regions"]["undecided"]["fraction"].get<double>() > 0.01);
+
+  RegionMapOptions no_nodes;
+  no_nodes.tolerance = 1e-3;
+  no_nodes.max_nodes = 0;
+  const RegionMap nn = compute_region_map(m, no_nodes);
+  const nlohmann::json jn = doc(nn);
+  CHECK(jn["certificates"]["nodes_skipped"].get<long>() == nn.stats.nodes_skipped);
+  CHECK(jn["certificates"]["nodes_skipped"].get<long>() == 16);  // every patch's root
+  CHECK(jn["certificates"]["undecided"].get<long>() == 16);
+  CHECK(jn["regions"]["undecided"]["fraction"].get<double>() == Approx(1.0));
+  CHECK(jn["certificates"]["undecided_area"].get<double>() ==
+        Approx(jn["regions"]["total_area"].get<double>()));
+}
+
 TEST_CASE("parabolic.obj: one polyline per curve, valid indices", "[io][regions]") {
   const RegionMap map = compute_region_map(torus_model(), {1e-3});
   const std::string obj = write_parabolic_obj(map.curves);

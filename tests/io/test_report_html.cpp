@@ -103,6 +103,36 @@ TEST_CASE("report html: table cells are the classification.json fields", "[io][r
   CHECK(html.find("id=\"mesh\"") == std::string::npos);
 }
 
+TEST_CASE("report html: the budget counters are classification.json's", "[io][report][budget]") {
+  // Default budgets: both 0, shown as classification.json has them.
+  const std::string html = write_report_html(torus().docs);
+  CHECK(cell(html, "classification.json:certificates.exact_skipped").first == "0");
+  CHECK(cell(html, "classification.json:certificates.nodes_skipped").first == "0");
+  // No exact work and 4 nodes per patch: both budgets cut, and the report says how often.
+  Torus t;
+  t.model = torus().model;
+  RegionMapOptions o;
+  o.tolerance = 1e-3;
+  o.exact_budget = 0;
+  o.max_nodes = 4;
+  t.map = compute_region_map(t.model, o);
+  REQUIRE(t.map.stats.exact_skipped > 0);
+  REQUIRE(t.map.stats.nodes_skipped > 0);
+  t.docs = torus().docs;
+  t.docs.classification_json = write_classification_json(t.model, t.map, {"torus.json", o});
+  t.docs.regions_svg = write_regions_svg(t.model, t.map, {120, 4, "torus"});
+  const std::string cut = write_report_html(t.docs);
+  const nlohmann::json c = nlohmann::json::parse(t.docs.classification_json);
+  CHECK(c["certificates"]["nodes_skipped"].get<long>() == t.map.stats.nodes_skipped);
+  CHECK(cell(cut, "classification.json:certificates.exact_skipped").first ==
+        std::to_string(t.map.stats.exact_skipped));
+  CHECK(cell(cut, "classification.json:certificates.nodes_skipped").first ==
+        std::to_string(t.map.stats.nodes_skipped));
+  CHECK(std::strtod(cell(cut, "classification.json:certificates.undecided_area").first.c_str(),
+                    nullptr) > 0);
+  CHECK(cut.find("cells left undecided (node budget spent)") != std::string::npos);
+}
+
 TEST_CASE("report html: self-contained, SVG inline and balanced, no URL", "[io][report]") {
   const std::string html = write_report_html(torus().docs);
   CHECK(html.rfind("<!DOCTYPE html>", 0) == 0);
