@@ -12,6 +12,7 @@
 #include "algorithms/curvature_numerators.h"
 #include "algorithms/surface_area.h"
 #include "kernel/bernstein_roots.h"
+#include "kernel/parallel_for.h"
 #include "kernel/trim_loops.h"
 
 namespace regionmill {
@@ -832,13 +833,61 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   out.per_surface.resize(model.surfaces.size());
   std::vector<Segment> segs;
   std::vector<PatchEdges> edges;
+  // One job per Bezier patch, on all cores; each fills its own map, segments and edges,
+  // merged afterwards in patch order (the result does not depend on the threads).
+  struct Job {
+    int si, a, b;
+    std::shared_ptr<const NurbsSurface> s;
+  };
+  std::vector<Job> jobs;
   for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
     const ModelSurface& ms = model.surfaces[si];
-    const bool flip = ms.flip_normal != options.flip_normals;
     const auto sp = std::make_shared<const NurbsSurface>(ms.surface);
     for (int a = 0; a < ms.surface.knots_u().span_count(); ++a)
       for (int b = 0; b < ms.surface.knots_v().span_count(); ++b)
-        PatchWork(sp, static_cast<int>(si), a, b, flip, options, out, segs, edges, &ms.trims).run();
+        jobs.push_back({static_cast<int>(si), a, b, sp});
+  }
+  struct Part {
+    RegionMap map;
+    std::vector<Segment> segs;
+    std::vector<PatchEdges> edges;
+  };
+  std::vector<Part> parts(jobs.size());
+  parallel_for(jobs.size(), options.threads, [&](unsigned, std::size_t k) {
+    const Job& j = jobs[k];
+    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(j.si)];
+    Part& p = parts[k];
+    p.map.per_surface.resize(model.surfaces.size());
+    PatchWork(j.s, j.si, j.a, j.b, ms.flip_normal != options.flip_normals, options, p.map, p.segs,
+              p.edges, &ms.trims)
+        .run();
+  });
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    Part& p = parts[k];
+    const std::size_t si = static_cast<std::size_t>(jobs[k].si);
+    RegionTotals& t = out.per_surface[si];
+    const RegionTotals& q = p.map.per_surface[si];
+    t.convex += q.convex;
+    t.concave += q.concave;
+    t.saddle += q.saddle;
+    t.developable += q.developable;
+    t.developable_bends_away += q.developable_bends_away;
+    t.flat += q.flat;
+    t.undecided += q.undecided;
+    RegionStats& st = out.stats;
+    const RegionStats& ps = p.map.stats;
+    st.cells += ps.cells, st.interval += ps.interval, st.exact += ps.exact;
+    st.undecided += ps.undecided, st.strips += ps.strips, st.patches += ps.patches;
+    st.developable_patches += ps.developable_patches, st.flat_patches += ps.flat_patches;
+    st.exact_edge_proofs += ps.exact_edge_proofs, st.exact_skipped += ps.exact_skipped;
+    st.nodes_skipped += ps.nodes_skipped;
+    st.undecided_area_param += ps.undecided_area_param;
+    st.largest_undecided = std::max(st.largest_undecided, ps.largest_undecided);
+    for (RegionPiece& x : p.map.pieces) out.pieces.push_back(std::move(x));
+    for (SingularPoint& x : p.map.singular_points) out.singular_points.push_back(std::move(x));
+    for (Segment& x : p.segs) segs.push_back(std::move(x));
+    for (PatchEdges& x : p.edges) edges.push_back(std::move(x));
+    p = Part{};
   }
   for (const RegionTotals& t : out.per_surface) {
     out.totals.convex += t.convex;

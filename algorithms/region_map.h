@@ -29,6 +29,9 @@ struct RegionMapOptions {
   /// never guessed.
   double exact_budget = SignMapOptions{}.exact_budget;
   long max_nodes = SignMapOptions{}.max_nodes;
+  /// Worker threads over the Bezier patches; 0 means std::thread::hardware_concurrency().
+  /// The result does not depend on it.
+  unsigned threads = 0;
 };
 
 enum class RegionLabel { Convex, Concave, Saddle, Developable, Flat, Undecided };

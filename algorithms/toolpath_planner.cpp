@@ -170,6 +170,65 @@ struct SurfaceContext {
   }
 };
 
+/// The squared distance ||X_a w_b - X_b w_a||^2 of two iso-curve spans and (w_a w_b)^2, in
+/// Bernstein form over a local range [lo, hi] (widened by 1e-15 so that rounding cannot
+/// shrink it). Polynomial curves (both weights exactly 1) take the short way:
+/// sum (X_a - X_b)^2, of half the degree, and no weight polynomial.
+struct StripPolynomials {
+  Bernstein<Interval> dist{0};
+  std::optional<Bernstein<Interval>> ww2;  ///< empty: identically 1
+
+  StripPolynomials() = default;
+  StripPolynomials(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi) {
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
+    auto unit = [](const Bernstein<Interval>& w) {
+      for (const Interval& x : w.coefficients())
+        if (!(x.inf() == 1 && x.sup() == 1)) return false;
+      return true;
+    };
+    const bool polynomial = unit(ca[3]) && unit(cb[3]);
+    HomogeneousCurve a, b;
+    for (std::size_t k = 0; k < (polynomial ? 3u : 4u); ++k) {
+      a[k] = ca[k].restrict(l, h);
+      b[k] = cb[k].restrict(l, h);
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Bernstein<Interval> diff = polynomial ? a[k] - b[k] : a[k] * b[3] - b[k] * a[3];
+      dist = k == 0 ? diff * diff : dist + diff * diff;
+    }
+    if (!polynomial) {
+      const Bernstein<Interval> ww = a[3] * b[3];
+      ww2 = ww * ww;
+    }
+  }
+  /// Coefficient range of dist - s2 * ww2.
+  std::pair<Interval, Interval> range(const Interval& s2) const {
+    const std::vector<Interval>& dc = dist.coefficients();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < dc.size(); ++i) {
+      const Interval f = ww2 ? dc[i] - s2 * ww2->coefficients()[i] : dc[i] - s2;
+      lo = std::min(lo, f.inf());
+      hi = std::max(hi, f.sup());
+    }
+    return {Interval(lo), Interval(hi)};
+  }
+  /// The two halves of the range.
+  std::pair<StripPolynomials, StripPolynomials> halves() const {
+    const Interval half(0.5);
+    std::pair<StripPolynomials, StripPolynomials> out;
+    auto [dl, dr] = dist.split(half);
+    out.first.dist = std::move(dl);
+    out.second.dist = std::move(dr);
+    if (ww2) {
+      auto [wl, wr] = ww2->split(half);
+      out.first.ww2 = std::move(wl);
+      out.second.ww2 = std::move(wr);
+    }
+    return out;
+  }
+};
+
 class Planner {
  public:
   Planner(const Model& model, const MillOptions& o, const std::vector<std::size_t>& index,
@@ -182,9 +241,8 @@ class Planner {
   // ---- step-over ----
   double allowed_stepover(SurfaceContext& c, char d, int run_span, double x0, double x1, double ia,
                           double ib, bool adaptive, bool* could_be_flat = nullptr) const;
-  bool strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
-                   const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
-                   bool adaptive, Intervals& out) const;
+  bool strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
+                   double hi, double ia, double ib, bool adaptive, Intervals& out) const;
   std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive,
                                    long& floor_hits) const;
   // ---- split, trim, sample ----
@@ -322,54 +380,21 @@ double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
   return -H + std::sqrt(std::max(0.0, H * H - K));
 }
 
-// Lower end of the coefficient range of D with step-over sigma (> 0: D > 0 everywhere).
-double f_plus_range(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi,
-                    double sigma) {
-  [[maybe_unused]] RoundingGuard<Interval> guard;
-  const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
-  HomogeneousCurve a, b;
-  for (std::size_t k = 0; k < 4; ++k) {
-    a[k] = ca[k].restrict(l, h);
-    b[k] = cb[k].restrict(l, h);
-  }
-  Bernstein<Interval> dist(0);
-  for (std::size_t k = 0; k < 3; ++k) {
-    const Bernstein<Interval> diff = a[k] * b[3] - b[k] * a[3];
-    dist = k == 0 ? diff * diff : dist + diff * diff;
-  }
-  const Bernstein<Interval> ww = a[3] * b[3];
-  const Bernstein<Interval> f = dist - (Interval(sigma) * Interval(sigma)) * (ww * ww);
-  return f.coefficient_range().first.inf();
-}
-
 // D(s) = ||X_a w_b - X_b w_a||^2 - sigma^2 w_a^2 w_b^2 on [lo, hi] (local to span j):
-// every coefficient <= 0 proves the two curves closer than sigma there.
-bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCurve& ca,
-                          const HomogeneousCurve& cb, double lo, double hi, double ia, double ib,
-                          bool adaptive, Intervals& out) const {
+// every coefficient <= 0 proves the two curves closer than sigma there, every one > 0
+// farther. The two polynomials are formed once per strip and span and split in half down
+// the recursion (a split is exact up to the intervals' rounding), not formed again from
+// the curves on every sub-range.
+bool Planner::strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
+                          double hi, double ia, double ib, bool adaptive, Intervals& out) const {
   CoefficientSign sign;
-  double sigma = 0;
   bool could_be_flat = false;
+  // Curves that coincide here (a closed surface's seam, a collapsed edge) need nothing.
+  if (sp.dist.coefficient_range().second.sup() <= 0) return false;
+  const double sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive, &could_be_flat);
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
-    const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
-    HomogeneousCurve a, b;
-    for (std::size_t k = 0; k < 4; ++k) {
-      a[k] = ca[k].restrict(l, h);
-      b[k] = cb[k].restrict(l, h);
-    }
-    Bernstein<Interval> dist(0);
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Bernstein<Interval> diff = a[k] * b[3] - b[k] * a[3];
-      dist = k == 0 ? diff * diff : dist + diff * diff;
-    }
-    // Curves that coincide here (a closed surface's seam, a collapsed edge) need nothing.
-    if (dist.coefficient_range().second.sup() <= 0) return false;
-    sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive, &could_be_flat);
-    const Bernstein<Interval> ww = a[3] * b[3];
-    const Interval s2 = Interval(sigma) * Interval(sigma);
-    const Bernstein<Interval> f = dist - s2 * (ww * ww);
-    const auto [mn, mx] = f.coefficient_range();
+    const auto [mn, mx] = sp.range(Interval(sigma) * Interval(sigma));
     sign = mx.sup() <= 0  ? CoefficientSign::Negative
            : mn.inf() > 0 ? CoefficientSign::Positive
                           : CoefficientSign::Mixed;
@@ -382,15 +407,19 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const HomogeneousCur
     // whose step-over is wider. Only if even the widest flat step-over fails is this final.
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const double top = o_.flat_stepover_cap * 2 * o_.tool_radius;
-    if (!(f_plus_range(ca, cb, lo, hi, top) > 0)) sign = CoefficientSign::Mixed;
+    if (!(sp.range(Interval(top) * Interval(top)).first.inf() > 0)) sign = CoefficientSign::Mixed;
   }
   if (sign == CoefficientSign::Positive || hi - lo <= o_.min_subrange) {
-    push_merged(out, g0 + lo * (g1 - g0), hi >= 1 ? g1 : g0 + hi * (g1 - g0));
+    // Widened by 1e-14 of the span: the polynomials' halves are the exact halves of the
+    // (widened) top range, the doubles lo, mid, hi their rounded ends.
+    const double a = std::max(0.0, lo - 1e-14), b = std::min(1.0, hi + 1e-14);
+    push_merged(out, g0 + a * (g1 - g0), b >= 1 ? g1 : g0 + b * (g1 - g0));
     return true;
   }
   const double mid = 0.5 * (lo + hi);
-  const bool l = strip_needs(c, d, j, ca, cb, lo, mid, ia, ib, adaptive, out);
-  const bool r = strip_needs(c, d, j, ca, cb, mid, hi, ia, ib, adaptive, out);
+  const auto [left, right] = sp.halves();
+  const bool l = strip_needs(c, d, j, left, lo, mid, ia, ib, adaptive, out);
+  const bool r = strip_needs(c, d, j, right, mid, hi, ia, ib, adaptive, out);
   return l || r;
 }
 
@@ -426,7 +455,7 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
         const double hi = std::min(1.0, (std::min(r.hi, g1) - g0) / (g1 - g0));
         if (!(hi > lo)) continue;
         const HomogeneousCurve ca = c.sb.iso_span(d, s.ia, j), cb = c.sb.iso_span(d, s.ib, j);
-        strip_needs(c, d, j, ca, cb, lo, hi, s.ia, s.ib, adaptive, need);
+        strip_needs(c, d, j, StripPolynomials(ca, cb, lo, hi), lo, hi, s.ia, s.ib, adaptive, need);
       }
     }
     if (need.empty()) continue;
@@ -813,7 +842,20 @@ MillResult Planner::run() {
     }
   });
   res.summary.seconds_iso_curves = since(t_phase);
-  for (std::size_t si = 0; si < model_.surfaces.size(); ++si) {
+  // Per surface, on all cores: split, trim, sample. Each surface fills its own result,
+  // merged in surface order below (the toolpath does not depend on the threads).
+  struct SurfaceOut {
+    MillResult res;
+    std::vector<Pass> flat_passes, ball_passes;
+  };
+  std::vector<SurfaceOut> outs(model_.surfaces.size());
+  const auto t_surfaces = Clock::now();
+  parallel_for(model_.surfaces.size(), 0, [&](unsigned, std::size_t si) {
+    // These shadow the whole run's: the body below writes only its surface's share.
+    MillResult& res = outs[si].res;
+    std::vector<Pass>& flat_passes = outs[si].flat_passes;
+    std::vector<Pass>& ball_passes = outs[si].ball_passes;
+    auto t_phase = Clock::now();
     const int file = static_cast<int>(index_.empty() ? si : index_[si]);
     SurfacePlan& sp = plans[si];
     SurfaceContext& c = *sp.c;
@@ -1015,6 +1057,50 @@ MillResult Planner::run() {
       for (Pass& p : flat_here) flat_passes.push_back(std::move(p));
       for (Pass& p : ball_here) ball_passes.push_back(std::move(p));
     }
+  });
+  {
+    // The per-surface phases' wall time, shared out in proportion to their CPU time.
+    const double wall = since(t_surfaces);
+    double cpu = 0;
+    MillSummary& S = res.summary;
+    for (SurfaceOut& o : outs) {
+      const MillSummary& s = o.res.summary;
+      cpu += s.seconds_ball_only + s.seconds_split + s.seconds_trimming + s.seconds_sampling;
+      res.directions.push_back(o.res.directions.front());
+      S.iso_gap_floor_hits += s.iso_gap_floor_hits;
+      S.iso_curves += s.iso_curves;
+      S.ball_only_iso_curves += s.ball_only_iso_curves;
+      S.ball_only_length += s.ball_only_length;
+      S.undecided_pieces += s.undecided_pieces;
+      S.collapsed_pieces += s.collapsed_pieces;
+      S.seconds_ball_only += s.seconds_ball_only;
+      S.seconds_split += s.seconds_split;
+      S.seconds_trimming += s.seconds_trimming;
+      S.seconds_sampling += s.seconds_sampling;
+      GougeReport& g = o.res.gouge;
+      res.gouge.flat_pieces_checked += g.flat_pieces_checked;
+      res.gouge.symbolic_unresolved += g.symbolic_unresolved;
+      for (auto* v : {&g.symbolic, &g.aabb, &g.strict}) {
+        std::vector<TrimInterval>& to = v == &g.symbolic ? res.gouge.symbolic
+                                        : v == &g.aabb   ? res.gouge.aabb
+                                                         : res.gouge.strict;
+        to.insert(to.end(), v->begin(), v->end());
+      }
+      const CrossCheck& x = o.res.cross_check;
+      res.cross_check.matched += x.matched;
+      res.cross_check.symbolic_only += x.symbolic_only;
+      res.cross_check.aabb_only += x.aabb_only;
+      res.cross_check.max_boundary_difference =
+          std::max(res.cross_check.max_boundary_difference, x.max_boundary_difference);
+      for (Pass& p : o.res.unreachable) res.unreachable.push_back(std::move(p));
+      for (Pass& p : o.flat_passes) flat_passes.push_back(std::move(p));
+      for (Pass& p : o.ball_passes) ball_passes.push_back(std::move(p));
+      o = SurfaceOut{};
+    }
+    if (cpu > 0)
+      for (double* x :
+           {&S.seconds_ball_only, &S.seconds_split, &S.seconds_trimming, &S.seconds_sampling})
+        *x *= wall / cpu;
   }
   for (const Pass& p : flat_passes) res.summary.planned_flat_length += p.length();
   for (const Pass& p : ball_passes) res.summary.planned_ball_length += p.length();

@@ -2,6 +2,7 @@
 #include "apps/mill.h"
 
 #include <filesystem>
+#include <future>
 #include <ostream>
 #include <sstream>
 
@@ -156,17 +157,23 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const std::vector<Move> moves = link_toolpath(r.toolpath, lo);
     ToolpathReportInfo info{args.positionals.at(0), m.index, o};
     // Everything is generated before anything is written: a failure leaves no new file.
-    const std::string apt = write_apt(r.toolpath, moves);
+    // The four documents are independent: generated side by side (megabytes of text).
+    auto apt_job = std::async(std::launch::async, [&] { return write_apt(r.toolpath, moves); });
+    auto svg_job = std::async(std::launch::async, [&] { return toolpath_svg_text(m, r); });
+    auto json_job = std::async(std::launch::async, [&] { return write_toolpath_json(r, info); });
     std::string ngc;
+    std::string ngc_error;
     try {
       ngc = write_gcode(r.toolpath, moves, g);
     } catch (const std::invalid_argument& e) {
-      // The toolpath is fine; this machine cannot reach it.
-      throw UsageError(std::string("the G-code machine cannot follow the toolpath: ") + e.what(),
-                       "mill");
+      ngc_error = e.what();
     }
-    const std::string svg = toolpath_svg_text(m, r);
-    const std::string report_json = write_toolpath_json(r, info);
+    const std::string apt = apt_job.get();
+    const std::string svg = svg_job.get();
+    const std::string report_json = json_job.get();
+    if (!ngc_error.empty())
+      // The toolpath is fine; this machine cannot reach it.
+      throw UsageError("the G-code machine cannot follow the toolpath: " + ngc_error, "mill");
     // --report: report.html from this plan's documents (its region map, report.json and
     // toolpath.svg as written here; nothing is planned again).
     std::string html;
