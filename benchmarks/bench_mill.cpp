@@ -54,6 +54,8 @@ void BM_MillTeapot(benchmark::State& state) {
 BENCHMARK(BM_MillTeapot)
     ->ArgsProduct({{3, 4}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
+    // Wall time: the planner runs on all cores (the main thread's CPU time undercounts).
+    ->UseRealTime()
     ->Iterations(1);
 
 }  // namespace
