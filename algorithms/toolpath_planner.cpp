@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -756,6 +757,8 @@ MillResult Planner::run() {
     throw std::invalid_argument("plan_toolpath: min_iso_gap / min_subrange out of range");
   if (!(o_.feed_flat > 0) || !(o_.feed_ball > 0))
     throw std::invalid_argument("plan_toolpath: feeds must be > 0");
+  if (o_.max_check_positions < 0)
+    throw std::invalid_argument("plan_toolpath: max_check_positions must be >= 0");
   if (!index_.empty() && index_.size() != model_.surfaces.size())
     throw std::invalid_argument("plan_toolpath: one file index per surface");
   chordal_ = o_.chordal > 0 ? o_.chordal : 0.1 * o_.scallop;
@@ -1111,6 +1114,23 @@ MillResult Planner::run() {
     io.tolerance = o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
     io.tool_length = o_.tool_length;
     io.max_tilt = o_.max_tilt;
+    if (o_.max_check_positions > 0) {
+      // The positions resolve_interference() will test, before it starts (the sub-
+      // position spacing of the smaller tool; bisections and axis searches come on top).
+      const double spacing = std::sqrt(8 * io.tolerance * std::min(o_.tool_radius, rho_));
+      double n = 0;
+      for (const std::vector<Pass>* group : {&flat_passes, &ball_passes})
+        for (const Pass& p : *group) n += static_cast<double>(p.cl.size()) + p.length() / spacing;
+      if (n > static_cast<double>(o_.max_check_positions)) {
+        char msg[400];
+        std::snprintf(msg, sizeof msg,
+                      "the interference check would test about %.3g tool positions (limit %ld): "
+                      "a larger scallop or tool, fewer faces, or no interference check makes "
+                      "it smaller",
+                      n, o_.max_check_positions);
+        throw ToolpathLimitError(msg);
+      }
+    }
     const auto t_check = Clock::now();
     const InterferenceChecker checker(obstacles_, io);
     // Surface points for positions moved across their iso curve (file index -> model).

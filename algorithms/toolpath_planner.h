@@ -4,6 +4,7 @@
 // regions, ball end on the rest, and local-gouge trimming against the parabolic
 // curves, decided symbolically (Bernstein subdivision of Q(u, w)) and by the AABB tree
 // with exact predicates, cross-checked.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,18 @@ struct MillOptions {
   double tool_length = 0;
   /// Largest tilt of a ball-end axis off the surface normal, radians (60°).
   double max_tilt = 1.0471975511965976;
+  /// Bound on the interference check's work: the tool positions it would test (CL points
+  /// and sub-positions sqrt(8 t R) apart along the planned passes, estimated before it
+  /// starts). Above it plan_toolpath throws ToolpathLimitError rather than run for hours
+  /// (a tool and scallop tiny against the part). 0: no bound. About 10 µs per position.
+  long max_check_positions = 5'000'000;
+};
+
+/// The planned toolpath is larger than a MillOptions bound allows; the message says how
+/// large, the bound, and what makes it smaller.
+class ToolpathLimitError : public std::length_error {
+ public:
+  using std::length_error::length_error;
 };
 
 /// One u-interval (running parameter) of a flat piece that moves to the ball end.

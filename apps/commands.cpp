@@ -193,6 +193,9 @@ const std::vector<Command>& commands() {
           "tool solid above the tip for the interference check\n"
           "(default: unbounded, up to the model's box)"},
          {"--max-tilt", "DEG", "largest ball-axis tilt off the normal (default 60)"},
+         {"--max-check-positions", "N",
+          "refuse (exit 2) a toolpath whose interference check would test\n"
+          "more than about N tool positions (default 5000000; 0: no bound)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
         "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"

@@ -1,6 +1,7 @@
 // `regionmill mill`: parse, plan, link, write.
 #include "apps/mill.h"
 
+#include <cmath>
 #include <filesystem>
 #include <future>
 #include <ostream>
@@ -120,13 +121,26 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!(deg <= 90)) throw UsageError("--max-tilt must be in (0, 90] degrees", "mill");
     o.max_tilt = deg * 3.14159265358979323846 / 180;
   }
+  if (const std::string* n = args.value("--max-check-positions")) {
+    const ParsedDouble d = parse_double(*n);
+    if (d.status != NumberStatus::Ok || !(d.value >= 0 && d.value <= 1e15) ||
+        d.value != std::floor(d.value))
+      throw UsageError("--max-check-positions must be a whole number >= 0, not '" + *n + "'",
+                       "mill");
+    o.max_check_positions = static_cast<long>(d.value);
+  }
   const bool quiet = args.has("--quiet");
   const bool report = report_requested(args, "mill");
 
   const LoadedModel m = load_model(args);
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
   // With --faces the rest of the part is still there: the tool must clear it too.
-  const MillResult r = plan_toolpath(m.model, o, m.index, m.selection ? &m.whole : nullptr);
+  MillResult r;
+  try {
+    r = plan_toolpath(m.model, o, m.index, m.selection ? &m.whole : nullptr);
+  } catch (const ToolpathLimitError& e) {
+    throw UsageError(std::string(e.what()) + " (or raise --max-check-positions)", "mill");
+  }
   const MillSummary& s = r.summary;
   if (const std::string* dir = args.value("--out")) {
     std::error_code ec;

@@ -203,6 +203,33 @@ TEST_CASE("Planner options are validated", "[toolpath]") {
   CHECK_THROWS_AS(plan_toolpath(m, options(1, 0)), std::invalid_argument);
   CHECK_THROWS_AS(plan_toolpath(m, options(1, 2)), std::invalid_argument);  // h >= rho
   CHECK_THROWS_AS(plan_toolpath(Model{}, options(1, 0.01)), std::invalid_argument);
+  MillOptions bad = options(1, 0.01);
+  bad.max_check_positions = -1;
+  CHECK_THROWS_AS(plan_toolpath(m, bad), std::invalid_argument);
+}
+
+TEST_CASE("A bound on the interference check's work: refused before it starts", "[toolpath]") {
+  // Sphere octant of radius 5, r 0.5, h 0.01: the check tests a few thousand positions.
+  const Model m = model_of(analytic::sphere_octant(5), "sphere");
+  MillOptions o = options(0.5, 0.01);
+  const MillResult ok = plan_toolpath(m, o);
+  const long tested = ok.interference.positions_checked;
+  REQUIRE(tested > 100);
+  // The estimate counts CL points and sub-positions along the planned passes; the check
+  // itself tests those and, where the state changes, bisection points: the estimate is
+  // the right size (within 2x of what was tested).
+  o.max_check_positions = tested * 2;
+  CHECK_NOTHROW(plan_toolpath(m, o));
+  o.max_check_positions = tested / 3;
+  try {
+    plan_toolpath(m, o);
+    FAIL("no ToolpathLimitError");
+  } catch (const ToolpathLimitError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("tool positions (limit " + std::to_string(tested / 3)));
+  }
+  // Without the check there is nothing to bound.
+  o.interference = false;
+  CHECK_NOTHROW(plan_toolpath(m, o));
 }
 
 TEST_CASE("Trimmed faces: iso curves cover the face up to slanted trims, verify passes",

@@ -178,3 +178,24 @@ TEST_CASE("cli: mill --faces keeps the tool clear of the faces it does not mill"
   CHECK(double(j["gouge"]["max_depth"]) <= double(j["gouge"]["tolerance"]));
   CHECK(long(j["gouge"]["tool_positions"]) > 1000);
 }
+
+TEST_CASE("cli: mill refuses a toolpath over --max-check-positions, writing nothing",
+          "[apps][mill][malformed]") {
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("teapot-limit");
+  const CliResult r =
+      run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
+               "--max-check-positions", "1000", "--out", dir, "--quiet"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::StartsWith("regionmill: the interference check would test about "));
+  CHECK_THAT(r.err, Catch::Contains("(limit 1000)"));
+  CHECK_THAT(r.err, Catch::Contains("--max-check-positions"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/report.json"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/toolpath.apt"));
+  for (const char* bad : {"-1", "1.5", "x"}) {
+    const CliResult b = run_cli({"mill", teapot, "--tool-radius", "0.16", "--scallop", "0.008",
+                                 "--max-check-positions", bad});
+    CHECK(b.status == 2);
+    CHECK_THAT(b.err, Catch::Contains("--max-check-positions must be a whole number"));
+  }
+}
