@@ -136,7 +136,8 @@ struct Staged {
   double K;
 };
 
-Staged run_stages(const NurbsSurface& s, double u, double v) {
+/// The static filter and the interval stage; nothing when both leave a sign open.
+std::optional<Staged> filtered_stages(const NurbsSurface& s, double u, double v) {
   {
     FpFlagGuard guard;
     PointNumerators<Bounded> pb = point_numerators<Bounded>(s, u, v);
@@ -145,17 +146,19 @@ Staged run_stages(const NurbsSurface& s, double u, double v) {
     FpFlagGuard::touch(kv, km, lv, lm);
     if (!guard.tripped()) {
       if (const std::optional<Decision> d = decide(pb))
-        return {*d, Certificate::StaticFilter, informational_k(values_of(pb))};
+        return Staged{*d, Certificate::StaticFilter, informational_k(values_of(pb))};
     }
   }
-  const double K = informational_k(point_numerators<double>(s, u, v));
-  {
-    [[maybe_unused]] RoundingGuard<Interval> guard;
-    if (const std::optional<Decision> d = decide(point_numerators<Interval>(s, u, v)))
-      return {*d, Certificate::Interval, K};
-  }
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  if (const std::optional<Decision> d = decide(point_numerators<Interval>(s, u, v)))
+    return Staged{*d, Certificate::Interval, informational_k(point_numerators<double>(s, u, v))};
+  return std::nullopt;
+}
+
+Staged exact_stage(const NurbsSurface& s, double u, double v) {
   const std::optional<Decision> d = decide(point_numerators<Exact>(s, u, v));
-  return {*d, Certificate::Exact, K};  // exact arithmetic always decides
+  // exact arithmetic always decides
+  return {*d, Certificate::Exact, informational_k(point_numerators<double>(s, u, v))};
 }
 
 }  // namespace
@@ -173,6 +176,16 @@ struct PointClassifier::PatchTree {
   };
   double u0, u1, v0, v1;
   bool zero = false;  ///< kappa == 0 identically (exact proof)
+  /// The nodes subdivide the intervals of the patch's *exact* kappa coefficients (each
+  /// exact rational rounded outward to doubles), not the interval-computed numerators:
+  /// relative to the coefficients' own size, so that nearly flat or nearly developable
+  /// patches (K ~ 1e-37 relative) are decided by interval subdivision after one exact
+  /// computation per patch. Their decided cells carry the certificate Exact.
+  bool tight = false;
+  bool exact_counted = false;  ///< the exact coefficients were computed (and counted)
+  /// Tight trees: the root's intervals, kept for points in cells left open (evaluated at
+  /// the point's local parameter enclosure before exact arithmetic at the point).
+  std::unique_ptr<Bernstein2<Interval>> tight_kappa;
   PatchShape shape = PatchShape::Generic;
   bool normal_nonzero = false;  ///< zero patches: a component of n has one strict sign on the patch
   /// The patch's numerators: exact coefficients for cells the intervals cannot decide
@@ -213,6 +226,7 @@ struct PointClassifier::PatchTree {
         Node& c = nodes[static_cast<std::size_t>(first + hs + 2 * ht)];
         Bernstein2<Interval>& g = ht == 0 ? sv.first : sv.second;
         c.state = state_of(g);
+        c.certificate = nodes[static_cast<std::size_t>(k)].certificate;
         if (c.state == Pending) c.kappa = std::make_unique<Bernstein2<Interval>>(std::move(g));
       }
     }
@@ -228,12 +242,6 @@ bool mixed_for_certain(const Bernstein2<Interval>& f) {
     neg = neg || certainly_negative(c);
   }
   return pos && neg;
-}
-/// True when no coefficient has a certain sign.
-bool all_straddle(const Bernstein2<Interval>& f) {
-  for (const Interval& c : f.coefficients())
-    if (certainly_positive(c) || certainly_negative(c)) return false;
-  return true;
 }
 }  // namespace
 
@@ -280,6 +288,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
     if (tree->shape != PatchShape::Generic) {
       tree->zero = true;
       ++cache_stats_.patch_exact_proofs;
+      ++cache_stats_.zero_patch_proofs;
       for (const Bernstein2<Interval>& c : pc.enclosure().n) {
         const CoefficientSign cs = c.coefficient_sign();
         if (cs == CoefficientSign::Positive || cs == CoefficientSign::Negative)
@@ -289,24 +298,31 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
       tree->nodes.resize(1);
       const Bernstein2<Interval>& f = pc.enclosure().kappa;
       tree->nodes[0].state = PatchTree::state_of(f);
-      if (tree->nodes[0].state == PatchTree::Pending && !mixed_for_certain(f)) {
-        // Every coefficient interval straddles 0 or agrees with the others: the exact
-        // coefficients may all have one sign (the patch's exact numerators are cached).
-        ++cache_stats_.patch_exact_proofs;
-        const CoefficientSign es = pc.exact().kappa.coefficient_sign();
-        if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-          tree->nodes[0].state =
-              es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-          tree->nodes[0].certificate = Certificate::Exact;
-        }
-      }
-      // Kept for exact cell proofs (its exact numerators are computed at most once).
-      tree->curvature = std::move(curvature);
-      if (tree->nodes[0].state == PatchTree::Pending)
-        tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
       tree->grid_level = std::min(options_.tree_depth, 6);
       tree->grid.assign(std::size_t{1} << (2 * tree->grid_level), -1);
       tree->answers.assign(tree->grid.size(), 0);
+      // Kept for the exact coefficients (computed at most once).
+      tree->curvature = std::move(curvature);
+      if (tree->nodes[0].state == PatchTree::Pending) {
+        if (exact_seen_[k]) {
+          // A point here already needed exact arithmetic: the intervals are too wide for
+          // this patch; subdivide its exact coefficients.
+          tighten(*tree);
+        } else {
+          tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
+          if (!mixed_for_certain(f)) {
+            // Every coefficient interval straddles 0 or agrees with the others: the exact
+            // coefficients may all have one sign.
+            const CoefficientSign es = exact_kappa(*tree).coefficient_sign();
+            if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+              tree->nodes[0].state =
+                  es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+              tree->nodes[0].certificate = Certificate::Exact;
+              tree->nodes[0].kappa.reset();
+            }
+          }
+        }
+      }
     }
   }
   PatchTree& t = *tree;
@@ -367,6 +383,30 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
       slot = nullptr;
     }
   }
+  if ((ilo != ihi || jlo != jhi) && ihi - ilo <= 1 && jhi - jlo <= 1) {
+    // On a grid line within rounding (cell centres of dyadic grids land there): the point
+    // lies in the closed grid cells its enclosure meets; if they are all decided with one
+    // sign, that is its sign. No byte is updated (the answer is not one cell's).
+    std::uint8_t all = 0xff, any = 0;
+    bool known = true;
+    for (int i = ilo; i <= ihi && known; ++i)
+      for (int j = jlo; j <= jhi; ++j) {
+        const std::uint8_t a = t.answers[static_cast<std::size_t>(i * (last + 1) + j)];
+        if (!a) {
+          known = false;
+          break;
+        }
+        all &= a;
+        any |= a;
+      }
+    if (known && (all & PatchTree::kAnswerPositive) == (any & PatchTree::kAnswerPositive)) {
+      Located r{(all & PatchTree::kAnswerPositive) ? Located::Positive : Located::Negative, &t, -1,
+                k};
+      r.certificate = (any & PatchTree::kAnswerExact) ? Certificate::Exact : Certificate::Interval;
+      r.label = (all >> 3) == (any >> 3) ? static_cast<signed char>((all >> 3) - 1) : -1;
+      return r;
+    }
+  }
   for (;; ++depth) {
     PatchTree::Node* n = &t.nodes[static_cast<std::size_t>(node)];
     if (slot &&
@@ -377,7 +417,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
     if (n->state == PatchTree::Positive || n->state == PatchTree::Negative)
       return decided(node, depth);
     if (n->state == PatchTree::Pending) {
-      const int st = settle(t, k, node, depth, s0, s1, t0, t1);
+      const int st = settle(t, node, depth);
       n = &t.nodes[static_cast<std::size_t>(node)];
       if (st != PatchTree::Internal) {
         if (slot && depth <= g && st != PatchTree::Unresolved) *slot = node;
@@ -408,32 +448,63 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
   }
 }
 
-int PointClassifier::settle(PatchTree& t, std::size_t k, int node, int depth, double s0, double s1,
-                            double t0, double t1) {
+const Bernstein2<Exact>& PointClassifier::exact_kappa(PatchTree& t) {
+  // One exact computation per patch (cached in its PatchCurvature), counted once.
+  if (!t.exact_counted) ++cache_stats_.patch_exact_proofs;
+  t.exact_counted = true;
+  return t.curvature->exact().kappa;
+}
+
+void PointClassifier::tighten(PatchTree& t) {
+  const Bernstein2<Exact>& e = exact_kappa(t);
+  t.tight = true;
+  t.nodes.clear();
+  t.nodes.resize(1);
+  std::fill(t.grid.begin(), t.grid.end(), -1);
+  std::fill(t.answers.begin(), t.answers.end(), std::uint8_t{0});
+  PatchTree::Node& root = t.nodes[0];
+  root.certificate = Certificate::Exact;
+  const CoefficientSign es = e.coefficient_sign();
+  if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+    root.state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+    return;
+  }
+  std::vector<Interval> c;
+  c.reserve(e.coefficients().size());
+  for (const Exact& x : e.coefficients()) {
+    const std::pair<double, double> i = CGAL::to_interval(x);  // contains x
+    c.emplace_back(i.first, i.second);
+  }
+  Bernstein2<Interval> tight(e.degree_u(), e.degree_v(), std::move(c));
+  root.state = PatchTree::state_of(tight);
+  if (root.state == PatchTree::Pending) {
+    t.tight_kappa = std::make_unique<Bernstein2<Interval>>(tight);
+    root.kappa = std::make_unique<Bernstein2<Interval>>(std::move(tight));
+  }
+}
+
+std::optional<Sign> PointClassifier::tight_sign(const Located& loc, double u, double v) {
+  if (!loc.tree || !loc.tree->tight_kappa) return std::nullopt;
+  const PatchTree& t = *loc.tree;
+  const auto [slo, shi] = local_parameter(u, t.u0, t.u1);
+  const auto [tlo, thi] = local_parameter(v, t.v0, t.v1);
+  Interval x;
+  {
+    [[maybe_unused]] RoundingGuard<Interval> guard;
+    // Encloses kappa over the box that contains the point's exact local parameters.
+    x = t.tight_kappa->evaluate(Interval(slo, shi), Interval(tlo, thi));
+  }
+  if (certainly_positive(x)) return Sign::Positive;
+  if (certainly_negative(x)) return Sign::Negative;
+  return std::nullopt;
+}
+
+int PointClassifier::settle(PatchTree& t, int node, int depth) {
   PatchTree::Node* n = &t.nodes[static_cast<std::size_t>(node)];
   if (n->state != PatchTree::Pending) return n->state;
-  // The intervals do not decide the cell. Unless they show coefficients of both signs
-  // (a zero curve runs through), its exact coefficients may: kappa of one sign but
-  // below the intervals' rounding (nearly flat or nearly developable faces). Tried at
-  // the last level, and from depth 2 on where no coefficient has a certain sign (so
-  // that one proof covers many points of such a face); only on patches where a point
-  // already needed exact arithmetic: elsewhere the pointwise intervals decide, and a
-  // cell's exact coefficients cost milliseconds.
-  const bool last = depth >= options_.tree_depth;
-  if (depth >= 2 && t.curvature && exact_seen_[k] &&
-      (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
-    ++cache_stats_.cell_exact_proofs;
-    const CoefficientSign es = t.curvature->exact()
-                                   .kappa.restrict(Exact(s0), Exact(s1), Exact(t0), Exact(t1))
-                                   .coefficient_sign();
-    if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-      n->state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-      n->certificate = Certificate::Exact;
-      n->kappa.reset();
-      return n->state;
-    }
-  }
-  if (last) {
+  // The intervals do not decide the cell: split it, down to the last level, where the
+  // cell is left to the pointwise stages (next to K = 0).
+  if (depth >= options_.tree_depth) {
     n->state = PatchTree::Unresolved;
     n->kappa.reset();
     return n->state;
@@ -457,7 +528,7 @@ PointClassifier::Located PointClassifier::straddling(PatchTree& t, std::size_t k
     const std::array<double, 4> cb = {hs ? sm : box[0], hs ? box[1] : sm, ht ? tm : box[2],
                                       ht ? box[3] : tm};
     const int child = t.nodes[static_cast<std::size_t>(node)].first_child + c;
-    const int st = settle(t, k, child, depth + 1, cb[0], cb[1], cb[2], cb[3]);
+    const int st = settle(t, child, depth + 1);
     Located r{Located::Pointwise, &t, -1, k};
     if (st == PatchTree::Internal) {
       r = straddling(t, k, child, depth + 1, cb, enc);
@@ -480,44 +551,84 @@ PointClassifier::Located PointClassifier::straddling(PatchTree& t, std::size_t k
   return out;
 }
 
-void PointClassifier::count_pointwise(Certificate c, const Located& loc) {
+void PointClassifier::count_pointwise(Certificate c) {
   stats_.count(c);
   ++cache_stats_.pointwise;
-  if (c != Certificate::Exact) return;
-  ++cache_stats_.pointwise_exact;
+  if (c == Certificate::Exact) ++cache_stats_.pointwise_exact;
+}
+
+bool PointClassifier::prepare_exact(const Located& loc) {
+  if (options_.tree_after < 0) return false;
+  // Exact arithmetic at one point costs about as much as the patch's exact coefficients,
+  // which may decide this point and its neighbours: build the patch's tree now (or
+  // rebuild it from the exact coefficients) and locate the point again. Developable
+  // patches are then answered by their one exact proof.
   exact_seen_[loc.patch] = true;
-  // Exact arithmetic costs about as much as the patch's tree: build it at the next query
-  // (developable patches are then answered by their one exact proof).
-  if (options_.tree_after >= 0 && !loc.tree)
+  if (!loc.tree) {
     queries_[loc.patch] = std::max(queries_[loc.patch], options_.tree_after);
+    return true;
+  }
+  if (loc.tree->zero || loc.tree->tight) return false;
+  tighten(*loc.tree);
+  return true;
 }
 
 CertifiedSign PointClassifier::kappa_sign(double u, double v) {
   check_parameter(*surface_, u, v);
-  const Located loc = locate(u, v);
-  switch (loc.kind) {
-    case Located::Positive:
-    case Located::Negative:
-      ++cache_stats_.tree_cells;
-      stats_.count(loc.certificate);
-      return {loc.kind == Located::Positive ? Sign::Positive : Sign::Negative, loc.certificate};
-    case Located::Zero:
-      ++cache_stats_.zero_patches;
-      stats_.count(Certificate::Exact);
-      return {Sign::Zero, Certificate::Exact};
-    case Located::Pointwise:
-      break;
+  for (bool retried = false;; retried = true) {
+    const Located loc = locate(u, v);
+    switch (loc.kind) {
+      case Located::Positive:
+      case Located::Negative:
+        ++cache_stats_.tree_cells;
+        stats_.count(loc.certificate);
+        return {loc.kind == Located::Positive ? Sign::Positive : Sign::Negative, loc.certificate};
+      case Located::Zero:
+        ++cache_stats_.zero_patches;
+        stats_.count(Certificate::Exact);
+        return {Sign::Zero, Certificate::Exact};
+      case Located::Pointwise:
+        break;
+    }
+    // (Once retried, the filtered stages already failed at this point.)
+    std::optional<Staged> st = retried ? std::nullopt : filtered_stages(*surface_, u, v);
+    if (!st) {
+      if (!retried && prepare_exact(loc)) continue;
+      if (const std::optional<Sign> ts = tight_sign(loc, u, v)) {
+        stats_.count(Certificate::Exact);
+        ++cache_stats_.pointwise;
+        ++cache_stats_.pointwise_tight;
+        return {*ts, Certificate::Exact};
+      }
+      st = exact_stage(*surface_, u, v);
+    }
+    count_pointwise(st->c);
+    return {st->d.kappa, st->c};
   }
-  const Staged st = run_stages(*surface_, u, v);
-  count_pointwise(st.c, loc);
-  return {st.d.kappa, st.c};
 }
 
 PointLabel PointClassifier::classify(double u, double v) {
+  return answer(u, v, true);
+}
+
+CertifiedLabel PointClassifier::label(double u, double v) {
+  const PointLabel l = answer(u, v, false);
+  return {l.label, l.certificate};
+}
+
+PointLabel PointClassifier::answer(double u, double v, bool with_k) {
   check_parameter(*surface_, u, v);
-  const Located loc = locate(u, v);
+  Located loc = locate(u, v);
+  std::optional<Staged> filtered;
+  bool filter_failed = false;  // the filtered stages ran and left a sign open
+  if (loc.kind == Located::Pointwise) {
+    filtered = filtered_stages(*surface_, u, v);
+    filter_failed = !filtered;
+    if (filter_failed && prepare_exact(loc)) loc = locate(u, v);
+  }
   const auto informational = [&] {
-    return informational_k(point_numerators<double>(*surface_, u, v));
+    return with_k ? informational_k(point_numerators<double>(*surface_, u, v))
+                  : std::numeric_limits<double>::quiet_NaN();
   };
   if (loc.kind == Located::Negative) {
     ++cache_stats_.tree_cells;
@@ -535,8 +646,20 @@ PointLabel PointClassifier::classify(double u, double v) {
     return {loc.tree->shape == PatchShape::Flat ? SurfaceLabel::Flat : SurfaceLabel::Developable,
             Certificate::Exact, informational()};
   }
-  const Staged st = run_stages(*surface_, u, v);
-  count_pointwise(st.c, loc);
+  // Tree answers without a label, zero patches whose normal may vanish, and points the
+  // tree leaves open: pointwise.
+  if (!filtered && !filter_failed) filtered = filtered_stages(*surface_, u, v);
+  if (!filtered && loc.kind == Located::Pointwise) {
+    // K < 0 needs no L' sign: the patch's exact coefficients may prove it.
+    if (tight_sign(loc, u, v) == Sign::Negative) {
+      stats_.count(Certificate::Exact);
+      ++cache_stats_.pointwise;
+      ++cache_stats_.pointwise_tight;
+      return {SurfaceLabel::Saddle, Certificate::Exact, informational()};
+    }
+  }
+  const Staged st = filtered ? *filtered : exact_stage(*surface_, u, v);
+  count_pointwise(st.c);
   const Decision& d = st.d;
   if (d.degenerate)
     return {SurfaceLabel::Degenerate, st.c, std::numeric_limits<double>::quiet_NaN()};

@@ -27,6 +27,12 @@ struct PointLabel {
   double K;
 };
 
+/// A label and the stage that decided it, without K (PointClassifier::label).
+struct CertifiedLabel {
+  SurfaceLabel label;
+  Certificate certificate;
+};
+
 struct PointClassifierOptions {
   /// Queries in one Bezier patch after which the patch gets a certified sign tree
   /// (0: at the first query; negative: never, every point goes through the three
@@ -46,10 +52,17 @@ struct PointClassifierStats {
       0;                        ///< on a patch where kappa == 0 identically (proved exactly once)
   std::uint64_t pointwise = 0;  ///< through the pointwise stages (counted by stage in stats())
   std::uint64_t pointwise_exact = 0;  ///< ... of which exact arithmetic decided
+  /// ... of which (kappa_sign) the patch's exact coefficients, in intervals, evaluated at
+  /// the point decided (certificate Exact; no exact arithmetic at the point)
+  std::uint64_t pointwise_tight = 0;
   std::uint64_t trees = 0, tree_nodes = 0;
-  /// Exact coefficient sign tests: of whole patches (kappa == 0 identically, or of one
-  /// sign too small for intervals) and of cells at the tree's last level.
-  std::uint64_t patch_exact_proofs = 0, cell_exact_proofs = 0;
+  /// Patches whose exact kappa coefficients were computed (once each): to prove
+  /// kappa == 0 identically, or one sign too small for the intervals, or for a tree
+  /// subdividing their intervals (PatchTree::tight) after a point needed exact arithmetic.
+  std::uint64_t patch_exact_proofs = 0;
+  /// ... of which proved kappa == 0 identically (developable or flat patches: a zero needs
+  /// exact arithmetic, once per patch)
+  std::uint64_t zero_patch_proofs = 0;
 };
 
 /// Stateful classifier: caches the exact shape (generic/developable/flat) of the
@@ -74,6 +87,11 @@ class PointClassifier {
   /// Points on an interior knot line take the patch that KnotVector::find_span picks
   /// (the one on the greater side).
   PointLabel classify(double u, double v);
+  /// The same label and certificate as classify() without the informational K: a query
+  /// that a sign-tree cell or a zero patch answers evaluates nothing (classify() still
+  /// evaluates K in double for its PointLabel::K).
+  /// @throws NurbsError (Parameter) when (u, v) is outside the domain or not finite.
+  CertifiedLabel label(double u, double v);
   /// Certified sign of K alone.
   /// @throws NurbsError (Parameter)
   CertifiedSign kappa_sign(double u, double v);
@@ -91,12 +109,21 @@ class PointClassifier {
   struct Located;
   Located locate(double u, double v);
   /// Decides or expands a pending node (returns its PatchTree::State).
-  int settle(PatchTree& t, std::size_t patch, int node, int depth, double s0, double s1, double t0,
-             double t1);
+  int settle(PatchTree& t, int node, int depth);
+  /// Rebuilds a patch's tree from the exact kappa coefficients (one exact computation).
+  void tighten(PatchTree& t);
+  /// The patch's exact kappa coefficients (computed once, counted in patch_exact_proofs).
+  const Bernstein2<Exact>& exact_kappa(PatchTree& t);
+  /// Before exact arithmetic at a point the tree did not answer: builds or tightens the
+  /// patch's tree; true when locating the point again may now answer it.
+  bool prepare_exact(const Located& loc);
+  /// kappa's sign at (u, v) from a tight tree's exact coefficients, if they decide it.
+  std::optional<Sign> tight_sign(const Located& loc, double u, double v);
   /// The answer for an enclosure that meets several children of an expanded node.
   Located straddling(PatchTree& t, std::size_t patch, int node, int depth,
                      std::array<double, 4> box, std::array<double, 4> enclosure);
-  void count_pointwise(Certificate c, const Located& loc);
+  void count_pointwise(Certificate c);
+  PointLabel answer(double u, double v, bool with_k);
   std::shared_ptr<const NurbsSurface> surface_;
   bool flip_;
   PointClassifierOptions options_;

@@ -194,6 +194,7 @@ BENCHMARK(BM_OcctGaussianCurvature)->ArgName("grid")->Arg(9)->Arg(32);
 std::string stage_shares(int grid) {
   const Workload& w = workload(grid);
   std::string out;
+  std::uint64_t all_queries = 0, all_exact = 0, all_zero = 0;
   for (const auto& [part, counts] : w.per_part) {
     std::map<int, std::unique_ptr<PointClassifier>> cls;
     for (const Query& q : w.points) {
@@ -214,7 +215,7 @@ std::string stage_shares(int grid) {
       t.pointwise += c->cache_stats().pointwise;
       t.pointwise_exact += c->cache_stats().pointwise_exact;
       t.patch_exact_proofs += c->cache_stats().patch_exact_proofs;
-      t.cell_exact_proofs += c->cache_stats().cell_exact_proofs;
+      t.zero_patch_proofs += c->cache_stats().zero_patch_proofs;
     }
     // ... and a second pass over the same points, as the timed "tree" benchmark runs.
     for (const Query& q : w.points)
@@ -228,16 +229,28 @@ std::string stage_shares(int grid) {
         "  %-20s %3d B-spline faces, %6d points: tree cell %6.2f %%, zero patch %6.2f %%, "
         "pointwise "
         "%6.2f %% (exact %.3f %%); exact computations %.3f %% of queries "
-        "(%llu pointwise + %llu patch + %llu cell proofs); second pass: pointwise %.3f %%\n",
+        "(%llu pointwise + %llu patches, %llu of them K == 0); second pass: pointwise %.3f %%\n",
         part.c_str(), counts.first, counts.second, 100.0 * t.tree_cells / n,
         100.0 * t.zero_patches / n, 100.0 * t.pointwise / n, 100.0 * t.pointwise_exact / n,
-        100.0 * (t.pointwise_exact + t.patch_exact_proofs + t.cell_exact_proofs) / n,
+        100.0 * static_cast<double>(t.pointwise_exact + t.patch_exact_proofs) / n,
         static_cast<unsigned long long>(t.pointwise_exact),
         static_cast<unsigned long long>(t.patch_exact_proofs),
-        static_cast<unsigned long long>(t.cell_exact_proofs),
+        static_cast<unsigned long long>(t.zero_patch_proofs),
         100.0 * static_cast<double>(after - t.pointwise) / n);
     out += line;
+    all_queries += s.total();
+    all_exact += t.pointwise_exact + t.patch_exact_proofs;
+    all_zero += t.zero_patch_proofs;
   }
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "  all parts: exact computations %.3f %% of %llu queries (%llu, of which %llu "
+                "prove K == 0 on a patch)\n",
+                100.0 * static_cast<double>(all_exact) / static_cast<double>(all_queries),
+                static_cast<unsigned long long>(all_queries),
+                static_cast<unsigned long long>(all_exact),
+                static_cast<unsigned long long>(all_zero));
+  out += line;
   return out;
 }
 

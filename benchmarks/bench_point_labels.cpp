@@ -60,6 +60,7 @@ void BM_PlainDoubleLabel(benchmark::State& state) {
 }
 BENCHMARK(BM_PlainDoubleLabel);
 
+/// PointClassifier::label (the label and its certificate; classify() also evaluates K).
 /// Arg 1: default options (sign trees on densely queried patches, built while timed);
 /// arg 2: the same after one untimed pass over the points (the trees' cells exist);
 /// arg 0: the pointwise stages only (PointClassifierOptions::tree_after = -1).
@@ -71,11 +72,11 @@ void BM_CertifiedLabel(benchmark::State& state) {
   for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface, false, o);
   const std::vector<Query>& q = queries();
   if (state.range(0) == 2)
-    for (const Query& x : q) benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
+    for (const Query& x : q) benchmark::DoNotOptimize(cls[x.surface].label(x.u, x.v));
   std::size_t i = 0;
   for (auto _ : state) {
     const Query& x = q[i++ & (q.size() - 1)];
-    benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
+    benchmark::DoNotOptimize(cls[x.surface].label(x.u, x.v));
   }
   state.SetItemsProcessed(state.iterations());
   SignStats total;
@@ -87,12 +88,28 @@ void BM_CertifiedLabel(benchmark::State& state) {
   std::uint64_t tree = 0, proofs = 0;
   for (const PointClassifier& c : cls) {
     tree += c.cache_stats().tree_cells;
-    proofs += c.cache_stats().cell_exact_proofs + c.cache_stats().patch_exact_proofs;
+    proofs += c.cache_stats().patch_exact_proofs;
   }
   state.counters["exact_proofs"] = static_cast<double>(proofs);
   state.counters["tree%"] = 100.0 * static_cast<double>(tree) / n;
 }
 BENCHMARK(BM_CertifiedLabel)->ArgName("trees")->Arg(1)->Arg(2)->Arg(0);
+
+/// PointClassifier::classify (label, certificate and K in double), trees warm.
+void BM_CertifiedClassifyWithK(benchmark::State& state) {
+  const Model& m = teapot();
+  std::vector<PointClassifier> cls;
+  for (const ModelSurface& s : m.surfaces) cls.emplace_back(s.surface, false);
+  const std::vector<Query>& q = queries();
+  for (const Query& x : q) benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & (q.size() - 1)];
+    benchmark::DoNotOptimize(cls[x.surface].classify(x.u, x.v));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CertifiedClassifyWithK);
 
 void BM_IntervalOnlyKappa(benchmark::State& state) {
   const Model& m = teapot();
@@ -143,6 +160,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
             "%.2f\n",
             names[arg], cert / 1e6, plain / 1e6, cert / plain);
     }
+    const double with_k = rate_["BM_CertifiedClassifyWithK"];
+    if (plain > 0 && with_k > 0)
+      std::printf(
+          "certified labels + K in double (classify, trees warm): %.2f M/s, ratio to plain = "
+          "%.2f\n",
+          with_k / 1e6, with_k / plain);
   }
 
  private:

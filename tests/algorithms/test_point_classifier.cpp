@@ -90,6 +90,7 @@ struct Run {
   PointClassifierOptions options;
   SignStats stats;
   PointClassifierStats cache;
+  PointClassifierStats kappa;  ///< of the kappa_sign classifiers
 };
 
 Sign kappa_sign_of(SurfaceLabel l) {
@@ -107,15 +108,19 @@ Sign kappa_sign_of(SurfaceLabel l) {
 void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool flip, Tally& tally,
                    Run& run) {
   PointClassifier c(s, flip, run.options);
-  PointClassifier k(s, flip, run.options);  // kappa_sign alone: its own tree state
+  PointClassifier k(s, flip, run.options);     // kappa_sign alone: its own tree state
+  PointClassifier bare(s, flip, run.options);  // label() alone (no K evaluated)
   PointClassifier shapes(s, flip);
   for (const Sample& p : pts) {
     const PointLabel l = c.classify(p.u, p.v);
     const Sign ks = k.kappa_sign(p.u, p.v).sign;
+    const CertifiedLabel bl = bare.label(p.u, p.v);
     const SurfaceLabel t = exact_truth(shapes, s, p.u, p.v, flip);
     ++tally.points;
     ++tally.labels[t];
-    if (l.label != t || ks != kappa_sign_of(t)) {
+    // The same queries in the same order: label() takes classify()'s path, certificate too.
+    if (l.label != t || ks != kappa_sign_of(t) || bl.label != t ||
+        bl.certificate != l.certificate) {
       ++tally.mismatches;
       UNSCOPED_INFO("u=" << p.u << " v=" << p.v << " got " << to_string(l.label) << " truth "
                          << to_string(t));
@@ -127,6 +132,10 @@ void check_surface(const NurbsSurface& s, const std::vector<Sample>& pts, bool f
   run.cache.zero_patches += cs.zero_patches;
   run.cache.pointwise += cs.pointwise;
   run.cache.trees += cs.trees;
+  const PointClassifierStats& ks = k.cache_stats();
+  run.kappa.pointwise_tight += ks.pointwise_tight;
+  run.kappa.pointwise_exact += ks.pointwise_exact;
+  run.kappa.patch_exact_proofs += ks.patch_exact_proofs;
 }
 
 std::vector<Sample> random_points(const NurbsSurface& s, std::mt19937_64& rng, int n) {
@@ -234,13 +243,19 @@ TEST_CASE(
     ground_truth_run(tally, run);
     INFO("points " << tally.points << " mismatches " << tally.mismatches << " tree cells "
                    << run.cache.tree_cells << " zero patches " << run.cache.zero_patches
-                   << " pointwise " << run.cache.pointwise);
+                   << " pointwise " << run.cache.pointwise << " kappa_sign: tight "
+                   << run.kappa.pointwise_tight << " exact " << run.kappa.pointwise_exact
+                   << " exact patches " << run.kappa.patch_exact_proofs);
     CHECK(tally.points >= 10000);
     CHECK(tally.mismatches == 0);
     // Most points are answered by a tree cell, the near-parabolic ones pointwise.
     CHECK(run.cache.tree_cells > 5000);
     CHECK(run.cache.zero_patches > 500);
     CHECK(run.cache.pointwise > 500);
+    // Points next to K = 0 the tree left open: some decided by the patch's exact
+    // coefficients in intervals (tight trees), the nearest by exact arithmetic.
+    CHECK(run.kappa.pointwise_tight > 100);
+    CHECK(run.kappa.pointwise_exact > 100);
   }
   SECTION("shallow trees after a few queries") {
     run.options.tree_after = 5;

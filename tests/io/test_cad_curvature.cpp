@@ -308,10 +308,11 @@ TEST_CASE("cad: teapot_occt_export.stp gives the teapot's labels at the same (u,
   CHECK(counts["degenerate"] > 0);
 }
 
-TEST_CASE("cad: sign trees decide nearly flat faces by exact cell coefficients (hammer.iges)", "[cad][classify]") {
+TEST_CASE("cad: sign trees decide nearly flat faces by exact coefficients (hammer.iges)", "[cad][classify]") {
   // The hammer's small rational faces whose K is ~1e-37 relative: interval numerators cannot
-  // decide their signs anywhere, so every tree answer there rests on an exact proof (of the
-  // patch or of a cell). Compared with exact rational evaluation at every point.
+  // decide their signs anywhere, so every tree answer there rests on the patch's exact
+  // coefficients (one sign on the patch, or subdivided in intervals: a tight tree).
+  // Compared with exact rational evaluation at every point.
   const CadModel m = read_cad_model(occt_data("iges/hammer.iges"), CadFormat::Iges);
   PointClassifierOptions tree_first;
   tree_first.tree_after = 0;
@@ -332,7 +333,7 @@ TEST_CASE("cad: sign trees decide nearly flat faces by exact cell coefficients (
           UNSCOPED_INFO("face " << f << " u " << u << " v " << v);
         }
       }
-    exact_proofs += static_cast<long>(tree.cache_stats().cell_exact_proofs + tree.cache_stats().patch_exact_proofs);
+    exact_proofs += static_cast<long>(tree.cache_stats().patch_exact_proofs);
     tree_answers += static_cast<long>(tree.cache_stats().tree_cells + tree.cache_stats().zero_patches);
   }
   INFO("points " << points << " tree answers " << tree_answers << " exact proofs " << exact_proofs);
