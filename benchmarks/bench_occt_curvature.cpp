@@ -7,7 +7,8 @@
 // Our classifier answers densely queried patches from a certified sign tree
 // (PointClassifierOptions::tree_after): "tree" times the queries once the trees exist,
 // "cold" times whole passes with fresh classifiers (tree building included, amortised
-// over the pass), "pointwise" the three pointwise stages alone.
+// over the pass), "other points" queries elsewhere on the faces once the trees exist,
+// "pointwise" the three pointwise stages alone.
 //
 //   build/benchmarks/bench_occt_curvature     (prints the ratios and the share of
 //                                               signs that needed exact arithmetic)
@@ -54,6 +55,8 @@ struct Query {
 struct Workload {
   std::vector<Face> faces;
   std::vector<Query> points;
+  /// Other points of the same faces: the grid shifted by (0.31, 0.27) of a cell.
+  std::vector<Query> shifted;
   std::size_t nonzero = 0;                              ///< points where K != 0
   std::map<std::string, std::pair<int, int>> per_part;  ///< faces, points
 };
@@ -99,6 +102,13 @@ Workload make_workload(int grid) {
           out.points.push_back({static_cast<int>(out.faces.size()) - 1, u, v});
           ++points;
         }
+      for (int i = 0; i < grid; ++i)
+        for (int j = 0; j < grid; ++j) {
+          const double u = u0 + (u1 - u0) * (i + 0.81) / grid,
+                       v = v0 + (v1 - v0) * (j + 0.77) / grid;
+          if (inside_trims(ms, Vec2(u, v)))
+            out.shifted.push_back({static_cast<int>(out.faces.size()) - 1, u, v});
+        }
     }
     out.per_part[rel] = {faces, points};
   }
@@ -128,11 +138,12 @@ void pass(std::vector<PointClassifier>& cls, const Workload& w) {
     benchmark::DoNotOptimize(cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v));
 }
 
-void time_queries(benchmark::State& state, std::vector<PointClassifier>& cls, const Workload& w) {
+void time_queries(benchmark::State& state, std::vector<PointClassifier>& cls,
+                  const std::vector<Query>& points) {
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = w.points[i];
-    if (++i == w.points.size()) i = 0;
+    const Query& q = points[i];
+    if (++i == points.size()) i = 0;
     benchmark::DoNotOptimize(cls[static_cast<std::size_t>(q.face)].kappa_sign(q.u, q.v));
   }
   state.SetItemsProcessed(state.iterations());
@@ -143,9 +154,19 @@ void BM_CertifiedKappaSign_Tree(benchmark::State& state) {
   const Workload& w = workload(static_cast<int>(state.range(0)));
   std::vector<PointClassifier> cls = classifiers(w, {});
   pass(cls, w);
-  time_queries(state, cls, w);
+  time_queries(state, cls, w.points);
 }
 BENCHMARK(BM_CertifiedKappaSign_Tree)->ArgName("grid")->Arg(9)->Arg(32);
+
+/// Trees built by one pass over the grid, then queries at other points (the shifted grid):
+/// cells there may still be split, and points next to K = 0 are new.
+void BM_CertifiedKappaSign_TreeOtherPoints(benchmark::State& state) {
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  std::vector<PointClassifier> cls = classifiers(w, {});
+  pass(cls, w);
+  time_queries(state, cls, w.shifted);
+}
+BENCHMARK(BM_CertifiedKappaSign_TreeOtherPoints)->ArgName("grid")->Arg(9)->Arg(32);
 
 /// Whole passes with fresh classifiers: tree building amortised over the pass.
 void BM_CertifiedKappaSign_Cold(benchmark::State& state) {
@@ -168,7 +189,7 @@ void BM_CertifiedKappaSign_Pointwise(benchmark::State& state) {
   PointClassifierOptions o;
   o.tree_after = -1;
   std::vector<PointClassifier> cls = classifiers(w, o);
-  time_queries(state, cls, w);
+  time_queries(state, cls, w.points);
 }
 BENCHMARK(BM_CertifiedKappaSign_Pointwise)->ArgName("grid")->Arg(9)->Arg(32);
 
@@ -275,10 +296,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
           "grid %d x %d per face (%zu points, %zu with K != 0): OCCT GeomLProp_SLProps %.3f M "
           "points/s\n",
           grid, grid, w.points.size(), w.nonzero, occt / 1e6);
-      for (const char* m : {"Tree", "Cold", "Pointwise"}) {
+      for (const char* m : {"Tree", "TreeOtherPoints", "Cold", "Pointwise"}) {
         const double ours = rate_[std::string("BM_CertifiedKappaSign_") + m + g];
         if (ours > 0)
-          std::printf("  certified (%-9s) %8.3f M points/s, ratio certified/OCCT = %.3f\n", m,
+          std::printf("  certified (%-15s) %8.3f M points/s, ratio certified/OCCT = %.3f\n", m,
                       ours / 1e6, ours / occt);
       }
       std::printf("  how the signs were obtained (default options, one pass):\n%s",
