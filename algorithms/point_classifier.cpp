@@ -136,8 +136,10 @@ struct Staged {
   double K;
 };
 
-/// The static filter and the interval stage; nothing when both leave a sign open.
-std::optional<Staged> filtered_stages(const NurbsSurface& s, double u, double v) {
+/// The static filter and the interval stage; nothing when both leave a sign open
+/// (*kappa_open: the sign of kappa is among them, not only L' or n).
+std::optional<Staged> filtered_stages(const NurbsSurface& s, double u, double v,
+                                      bool* kappa_open = nullptr) {
   {
     FpFlagGuard guard;
     PointNumerators<Bounded> pb = point_numerators<Bounded>(s, u, v);
@@ -150,8 +152,10 @@ std::optional<Staged> filtered_stages(const NurbsSurface& s, double u, double v)
     }
   }
   [[maybe_unused]] RoundingGuard<Interval> guard;
-  if (const std::optional<Decision> d = decide(point_numerators<Interval>(s, u, v)))
+  const PointNumerators<Interval> pi = point_numerators<Interval>(s, u, v);
+  if (const std::optional<Decision> d = decide(pi))
     return Staged{*d, Certificate::Interval, informational_k(point_numerators<double>(s, u, v))};
+  if (kappa_open) *kappa_open = !proven_sign(pi.kappa);
   return std::nullopt;
 }
 
@@ -175,16 +179,14 @@ struct PointClassifier::PatchTree {
     std::unique_ptr<Bernstein2<Interval>> kappa;  ///< Pending cells: kappa restricted to the cell
   };
   double u0, u1, v0, v1;
-  bool zero = false;  ///< kappa == 0 identically (exact proof)
-  /// The nodes subdivide the intervals of the patch's *exact* kappa coefficients (each
-  /// exact rational rounded outward to doubles), not the interval-computed numerators:
-  /// relative to the coefficients' own size, so that nearly flat or nearly developable
-  /// patches (K ~ 1e-37 relative) are decided by interval subdivision after one exact
-  /// computation per patch. Their decided cells carry the certificate Exact.
-  bool tight = false;
+  bool zero = false;           ///< kappa == 0 identically (exact proof)
   bool exact_counted = false;  ///< the exact coefficients were computed (and counted)
-  /// Tight trees: the root's intervals, kept for points in cells left open (evaluated at
-  /// the point's local parameter enclosure before exact arithmetic at the point).
+  /// Once the patch's exact kappa coefficients are known (a point here needed exact
+  /// arithmetic, or the root's sign was tried exactly): each rounded outward to a double
+  /// interval. Their rounding is relative to their own size, unlike the interval-computed
+  /// numerators', so nearly flat or nearly developable patches (K ~ 1e-37 relative) are
+  /// decided by them in intervals: restricted to cells the loose intervals cannot decide,
+  /// and evaluated at points in cells left open. Those answers carry the certificate Exact.
   std::unique_ptr<Bernstein2<Interval>> tight_kappa;
   PatchShape shape = PatchShape::Generic;
   bool normal_nonzero = false;  ///< zero patches: a component of n has one strict sign on the patch
@@ -242,6 +244,12 @@ bool mixed_for_certain(const Bernstein2<Interval>& f) {
     neg = neg || certainly_negative(c);
   }
   return pos && neg;
+}
+/// True when no coefficient has a certain sign.
+bool all_straddle(const Bernstein2<Interval>& f) {
+  for (const Interval& c : f.coefficients())
+    if (certainly_positive(c) || certainly_negative(c)) return false;
+  return true;
 }
 }  // namespace
 
@@ -304,22 +312,19 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
       // Kept for the exact coefficients (computed at most once).
       tree->curvature = std::move(curvature);
       if (tree->nodes[0].state == PatchTree::Pending) {
-        if (exact_seen_[k]) {
-          // A point here already needed exact arithmetic: the intervals are too wide for
-          // this patch; subdivide its exact coefficients.
-          tighten(*tree);
-        } else {
-          tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
-          if (!mixed_for_certain(f)) {
-            // Every coefficient interval straddles 0 or agrees with the others: the exact
-            // coefficients may all have one sign.
-            const CoefficientSign es = exact_kappa(*tree).coefficient_sign();
-            if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-              tree->nodes[0].state =
-                  es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-              tree->nodes[0].certificate = Certificate::Exact;
-              tree->nodes[0].kappa.reset();
-            }
+        tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
+        // Every coefficient interval straddles 0 or agrees with the others (the exact
+        // coefficients may all have one sign), or a point here already needed exact
+        // arithmetic (the intervals are too wide for this patch): the exact coefficients.
+        if (!mixed_for_certain(f) || exact_seen_[k]) {
+          const CoefficientSign es = exact_kappa(*tree).coefficient_sign();
+          if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+            tree->nodes[0].state =
+                es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+            tree->nodes[0].certificate = Certificate::Exact;
+            tree->nodes[0].kappa.reset();
+          } else {
+            make_tight(*tree);
           }
         }
       }
@@ -417,7 +422,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
     if (n->state == PatchTree::Positive || n->state == PatchTree::Negative)
       return decided(node, depth);
     if (n->state == PatchTree::Pending) {
-      const int st = settle(t, node, depth);
+      const int st = settle(t, node, depth, s0, s1, t0, t1);
       n = &t.nodes[static_cast<std::size_t>(node)];
       if (st != PatchTree::Internal) {
         if (slot && depth <= g && st != PatchTree::Unresolved) *slot = node;
@@ -455,32 +460,16 @@ const Bernstein2<Exact>& PointClassifier::exact_kappa(PatchTree& t) {
   return t.curvature->exact().kappa;
 }
 
-void PointClassifier::tighten(PatchTree& t) {
+void PointClassifier::make_tight(PatchTree& t) {
+  if (t.tight_kappa) return;
   const Bernstein2<Exact>& e = exact_kappa(t);
-  t.tight = true;
-  t.nodes.clear();
-  t.nodes.resize(1);
-  std::fill(t.grid.begin(), t.grid.end(), -1);
-  std::fill(t.answers.begin(), t.answers.end(), std::uint8_t{0});
-  PatchTree::Node& root = t.nodes[0];
-  root.certificate = Certificate::Exact;
-  const CoefficientSign es = e.coefficient_sign();
-  if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-    root.state = es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-    return;
-  }
   std::vector<Interval> c;
   c.reserve(e.coefficients().size());
   for (const Exact& x : e.coefficients()) {
     const std::pair<double, double> i = CGAL::to_interval(x);  // contains x
     c.emplace_back(i.first, i.second);
   }
-  Bernstein2<Interval> tight(e.degree_u(), e.degree_v(), std::move(c));
-  root.state = PatchTree::state_of(tight);
-  if (root.state == PatchTree::Pending) {
-    t.tight_kappa = std::make_unique<Bernstein2<Interval>>(tight);
-    root.kappa = std::make_unique<Bernstein2<Interval>>(std::move(tight));
-  }
+  t.tight_kappa = std::make_unique<Bernstein2<Interval>>(e.degree_u(), e.degree_v(), std::move(c));
 }
 
 std::optional<Sign> PointClassifier::tight_sign(const Located& loc, double u, double v) {
@@ -499,12 +488,35 @@ std::optional<Sign> PointClassifier::tight_sign(const Located& loc, double u, do
   return std::nullopt;
 }
 
-int PointClassifier::settle(PatchTree& t, int node, int depth) {
+int PointClassifier::settle(PatchTree& t, int node, int depth, double s0, double s1, double t0,
+                            double t1) {
   PatchTree::Node* n = &t.nodes[static_cast<std::size_t>(node)];
   if (n->state != PatchTree::Pending) return n->state;
-  // The intervals do not decide the cell: split it, down to the last level, where the
-  // cell is left to the pointwise stages (next to K = 0).
-  if (depth >= options_.tree_depth) {
+  // The intervals do not decide the cell. Unless they show coefficients of both signs
+  // (a zero curve runs through), the exact coefficients may: kappa of one sign but below
+  // the intervals' rounding (nearly flat or nearly developable faces). Tried at the last
+  // level, and from depth 2 on where no coefficient has a certain sign (so that one test
+  // covers many points of such a face), on patches whose exact coefficients are known.
+  const bool last = depth >= options_.tree_depth;
+  if (depth >= 2 && t.tight_kappa &&
+      (last ? !mixed_for_certain(*n->kappa) : all_straddle(*n->kappa))) {
+    PatchTree::State st;
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      // The cell's box is dyadic (exact doubles): the restriction encloses the exact one.
+      st = PatchTree::state_of(
+          t.tight_kappa->restrict(Interval(s0), Interval(s1), Interval(t0), Interval(t1)));
+    }
+    if (st != PatchTree::Pending) {
+      n->state = st;
+      n->certificate = Certificate::Exact;
+      n->kappa.reset();
+      return n->state;
+    }
+  }
+  // Otherwise split the cell, down to the last level, where it is left to the pointwise
+  // stages (next to K = 0).
+  if (last) {
     n->state = PatchTree::Unresolved;
     n->kappa.reset();
     return n->state;
@@ -528,7 +540,7 @@ PointClassifier::Located PointClassifier::straddling(PatchTree& t, std::size_t k
     const std::array<double, 4> cb = {hs ? sm : box[0], hs ? box[1] : sm, ht ? tm : box[2],
                                       ht ? box[3] : tm};
     const int child = t.nodes[static_cast<std::size_t>(node)].first_child + c;
-    const int st = settle(t, child, depth + 1);
+    const int st = settle(t, child, depth + 1, cb[0], cb[1], cb[2], cb[3]);
     Located r{Located::Pointwise, &t, -1, k};
     if (st == PatchTree::Internal) {
       r = straddling(t, k, child, depth + 1, cb, enc);
@@ -568,8 +580,8 @@ bool PointClassifier::prepare_exact(const Located& loc) {
     queries_[loc.patch] = std::max(queries_[loc.patch], options_.tree_after);
     return true;
   }
-  if (loc.tree->zero || loc.tree->tight) return false;
-  tighten(*loc.tree);
+  if (loc.tree->zero || loc.tree->tight_kappa) return false;
+  make_tight(*loc.tree);
   return true;
 }
 
@@ -591,9 +603,12 @@ CertifiedSign PointClassifier::kappa_sign(double u, double v) {
         break;
     }
     // (Once retried, the filtered stages already failed at this point.)
-    std::optional<Staged> st = retried ? std::nullopt : filtered_stages(*surface_, u, v);
+    bool kappa_open = false;
+    std::optional<Staged> st =
+        retried ? std::nullopt : filtered_stages(*surface_, u, v, &kappa_open);
     if (!st) {
-      if (!retried && prepare_exact(loc)) continue;
+      // (A tree helps with kappa only: L' or n are needed only by labels.)
+      if (!retried && kappa_open && prepare_exact(loc)) continue;
       if (const std::optional<Sign> ts = tight_sign(loc, u, v)) {
         stats_.count(Certificate::Exact);
         ++cache_stats_.pointwise;
@@ -622,9 +637,10 @@ PointLabel PointClassifier::answer(double u, double v, bool with_k) {
   std::optional<Staged> filtered;
   bool filter_failed = false;  // the filtered stages ran and left a sign open
   if (loc.kind == Located::Pointwise) {
-    filtered = filtered_stages(*surface_, u, v);
+    bool kappa_open = false;
+    filtered = filtered_stages(*surface_, u, v, &kappa_open);
     filter_failed = !filtered;
-    if (filter_failed && prepare_exact(loc)) loc = locate(u, v);
+    if (filter_failed && kappa_open && prepare_exact(loc)) loc = locate(u, v);
   }
   const auto informational = [&] {
     return with_k ? informational_k(point_numerators<double>(*surface_, u, v))

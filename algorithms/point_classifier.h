@@ -58,7 +58,7 @@ struct PointClassifierStats {
   std::uint64_t trees = 0, tree_nodes = 0;
   /// Patches whose exact kappa coefficients were computed (once each): to prove
   /// kappa == 0 identically, or one sign too small for the intervals, or for a tree
-  /// subdividing their intervals (PatchTree::tight) after a point needed exact arithmetic.
+  /// deciding cells and points in intervals after a point needed exact arithmetic.
   std::uint64_t patch_exact_proofs = 0;
   /// ... of which proved kappa == 0 identically (developable or flat patches: a zero needs
   /// exact arithmetic, once per patch)
@@ -109,15 +109,15 @@ class PointClassifier {
   struct Located;
   Located locate(double u, double v);
   /// Decides or expands a pending node (returns its PatchTree::State).
-  int settle(PatchTree& t, int node, int depth);
-  /// Rebuilds a patch's tree from the exact kappa coefficients (one exact computation).
-  void tighten(PatchTree& t);
+  int settle(PatchTree& t, int node, int depth, double s0, double s1, double t0, double t1);
+  /// Computes PatchTree::tight_kappa (one exact computation for the patch).
+  void make_tight(PatchTree& t);
   /// The patch's exact kappa coefficients (computed once, counted in patch_exact_proofs).
   const Bernstein2<Exact>& exact_kappa(PatchTree& t);
-  /// Before exact arithmetic at a point the tree did not answer: builds or tightens the
-  /// patch's tree; true when locating the point again may now answer it.
+  /// Before exact arithmetic at a point the tree did not answer: builds the patch's tree
+  /// or gives it the exact coefficients; true when locating the point again may help.
   bool prepare_exact(const Located& loc);
-  /// kappa's sign at (u, v) from a tight tree's exact coefficients, if they decide it.
+  /// kappa's sign at (u, v) from the patch's exact coefficients, if known and deciding.
   std::optional<Sign> tight_sign(const Located& loc, double u, double v);
   /// The answer for an enclosure that meets several children of an expanded node.
   Located straddling(PatchTree& t, std::size_t patch, int node, int depth,
