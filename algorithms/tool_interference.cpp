@@ -4,9 +4,6 @@
 #include "kernel/trim_clip.h"
 #include "kernel/trim_loops.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
@@ -14,10 +11,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <stdexcept>
 #include <thread>
+#include <unordered_map>
 
 namespace regionmill {
 
@@ -27,9 +29,6 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = K::Point_3;
 using Triangle3 = K::Triangle_3;
 using Segment3 = K::Segment_3;
-using TriangleIterator = std::vector<Triangle3>::const_iterator;
-using Primitive = CGAL::AABB_triangle_primitive<K, TriangleIterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -38,24 +37,6 @@ Point3 cgal(const Vec3& p) {
 }
 Vec3 vec(const Point3& p) {
   return {p.x(), p.y(), p.z()};
-}
-
-/// Does the segment [p, q] meet the box [lo, hi]? (Slab test.)
-bool segment_meets_box(const Vec3& p, const Vec3& q, const Vec3& lo, const Vec3& hi) {
-  double t0 = 0, t1 = 1;
-  const Vec3 d = q - p;
-  for (int i = 0; i < 3; ++i) {
-    if (std::fabs(d[i]) < 1e-300) {
-      if (p[i] < lo[i] || p[i] > hi[i]) return false;
-      continue;
-    }
-    double a = (lo[i] - p[i]) / d[i], b = (hi[i] - p[i]) / d[i];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return false;
-  }
-  return true;
 }
 
 /// Distance along p + s d (s >= 0, unit d) to the exit of the box; 0 when outside.
@@ -128,78 +109,276 @@ bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a,
   return !(pos && neg);  // all edges turn one way around the origin: it is inside
 }
 
-/// AABB traversal that stops at the first triangle inside the shrunk tool solid.
-struct FirstHit {
+/// A node of the bounding-volume hierarchy over the check mesh: its box, the box's half
+/// diagonal (for the round test), and either two children (the left one next in the
+/// array, the right one at `right`) or `count` triangles from `first`. 64 bytes.
+struct BvhNode {
+  double lo[3], hi[3];
+  double half;  ///< |hi - lo| / 2
+  int right_or_first;
+  int count;  ///< 0: inner node
+};
+
+/// The shrunk tool solid of one query, with its exact triangle test and a conservative
+/// box test (a box it rejects holds no point of the solid).
+struct ToolSolid {
   // The solid: points within `rad` of the segment [p, q] (capsule), or, for the flat
-  // end, the cylinder tip + s a + q, s0 < s < s1, |q| < rad.
+  // end, the cylinder tip + s a + q, s0 < s < s1, |q| < rad (inside that capsule, with
+  // p = tip + s0 a and q = tip + s1 a).
   bool flat = false;
   Vec3 p, q, tip, a, e1, e2;
   double s0 = 0, s1 = 0, rad = 0;
-  bool hit = false;
+  /// The capsule where no triangle is within rad of p (the caller knows: the ball alone
+  /// is clear): boxes wholly below p along the segment are skipped. Their triangles'
+  /// nearest segment point is p, and hits() decides them by the very test that found
+  /// the ball clear, so the answer is the same.
+  bool above_p = false;
+  // Derived once per query for the box tests.
+  Vec3 d, inv_d;
+  double len2 = 0, inv_len2 = 0, len = 0;
 
-  bool go_further() const { return !hit; }
-
-  template <class Query, class Prim>
-  void intersection(const Query&, const Prim& primitive) {
-    const Triangle3& t = *primitive.id();
-    if (flat) {
-      hit = triangle_meets_cylinder(t, tip, a, e1, e2, s0, s1, rad);
-    } else {
-      // Where the whole triangle lies below the start (along the segment) or above its
-      // end, the nearest point of the segment is that end: one point distance. Most
-      // candidates are the milled surface around the contact, below the ball centre.
-      const Vec3 d = q - p;
-      const double len2 = d.squaredNorm();
-      double lo_s = kInf, hi_s = -kInf, near2 = kInf, diam2 = 0;
-      Vec3 v[3];
-      for (int i = 0; i < 3; ++i) v[i] = vec(t.vertex(i));
-      for (int i = 0; i < 3; ++i) {
-        const double si = (v[i] - p).dot(d);
-        lo_s = std::min(lo_s, si);
-        hi_s = std::max(hi_s, si);
-        const double f = len2 > 0 ? std::clamp(si / len2, 0.0, 1.0) : 0.0;
-        near2 = std::min(near2, (v[i] - (p + f * d)).squaredNorm());
-        diam2 = std::max(diam2, (v[i] - v[(i + 1) % 3]).squaredNorm());
-      }
-      // Cheap exclusion (most candidates: the milled surface around the contact, just
-      // outside the ball). g = squared distance to the segment has a 2-Lipschitz
-      // gradient, so at x = sum l_i v_i on the triangle g(x) >= sum l_i g(v_i) -
-      // sum l_i |v_i - x|^2 >= min g(v_i) - R^2, R <= diam / sqrt(3) the radius of the
-      // vertices' enclosing circle (Jung). The margin covers the rounding of the sums.
-      if (near2 - diam2 / 3 >= rad * rad * (1 + 1e-12) + 1e-300) {
-        hit = false;
-        return;
-      }
-      if (hi_s <= 0)
-        hit = CGAL::squared_distance(cgal(p), t) < rad * rad;
-      else if (lo_s >= len2)
-        hit = CGAL::squared_distance(cgal(q), t) < rad * rad;
-      else
-        hit = squared_segment_triangle(Segment3(cgal(p), cgal(q)), t) < rad * rad;
-    }
+  void prepare() {
+    d = q - p;
+    len2 = d.squaredNorm();
+    len = std::sqrt(len2);
+    inv_len2 = len2 > 0 ? 1 / len2 : 0;
+    for (int i = 0; i < 3; ++i) inv_d[i] = std::fabs(d[i]) < 1e-300 ? 0.0 : 1 / d[i];
   }
 
-  template <class Query, class Node>
-  bool do_intersect(const Query&, const Node& node) const {
-    const CGAL::Bbox_3& b = node.bbox();
-    const Vec3 lo(b.xmin() - rad, b.ymin() - rad, b.zmin() - rad),
-        hi(b.xmax() + rad, b.ymax() + rad, b.zmax() + rad);
-    if (!segment_meets_box(p, q, lo, hi)) return false;
+  /// Does the triangle meet the solid? (The test decides; the box tests only prune.)
+  bool hits(const Triangle3& t) const {
+    if (flat) return triangle_meets_cylinder(t, tip, a, e1, e2, s0, s1, rad);
+    // Where the whole triangle lies below the start (along the segment) or above its
+    // end, the nearest point of the segment is that end: one point distance. Most
+    // candidates are the milled surface around the contact, below the ball centre.
+    double lo_s = kInf, hi_s = -kInf, near2 = kInf, diam2 = 0;
+    Vec3 v[3];
+    for (int i = 0; i < 3; ++i) v[i] = vec(t.vertex(i));
+    for (int i = 0; i < 3; ++i) {
+      const double si = (v[i] - p).dot(d);
+      lo_s = std::min(lo_s, si);
+      hi_s = std::max(hi_s, si);
+      const double f = len2 > 0 ? std::clamp(si / len2, 0.0, 1.0) : 0.0;
+      near2 = std::min(near2, (v[i] - (p + f * d)).squaredNorm());
+      diam2 = std::max(diam2, (v[i] - v[(i + 1) % 3]).squaredNorm());
+    }
+    // Cheap exclusion (most candidates: the milled surface around the contact, just
+    // outside the ball). g = squared distance to the segment has a 2-Lipschitz
+    // gradient, so at x = sum l_i v_i on the triangle g(x) >= sum l_i g(v_i) -
+    // sum l_i |v_i - x|^2 >= min g(v_i) - R^2, R <= diam / sqrt(3) the radius of the
+    // vertices' enclosing circle (Jung). The margin covers the rounding of the sums.
+    if (near2 - diam2 / 3 >= rad * rad * (1 + 1e-12) + 1e-300) return false;
+    if (hi_s <= 0) return CGAL::squared_distance(cgal(p), t) < rad * rad;
+    if (lo_s >= len2) return CGAL::squared_distance(cgal(q), t) < rad * rad;
+    return squared_segment_triangle(Segment3(cgal(p), cgal(q)), t) < rad * rad;
+  }
+
+  /// May the node's box hold a point of the solid? False only when it provably does
+  /// not; the relative margins 1e-12 cover the rounding of these few operations.
+  bool may_meet(const BvhNode& n) const {
+    if (len2 == 0) {
+      // The ball alone: its centre's exact distance from the box.
+      double d2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const double e = std::max({n.lo[i] - p[i], 0.0, p[i] - n.hi[i]});
+        d2 += e * e;
+      }
+      return d2 <= rad * rad * (1 + 1e-12);
+    }
     // Round, not square: the box's centre farther from the segment than rad plus its
     // half diagonal cannot meet the capsule (nor the flat end's cylinder inside it).
     // Tight for the small boxes near the leaves, which the dilated-box test below admits
     // wherever the tool's bounding cube, not the tool, reaches the surface (a ball
-    // resting on a slanted face): 2.6x fewer triangle tests on the teapot.
-    const Vec3 c(0.5 * (b.xmin() + b.xmax()), 0.5 * (b.ymin() + b.ymax()),
-                 0.5 * (b.zmin() + b.zmax()));
-    const Vec3 half(0.5 * (b.xmax() - b.xmin()), 0.5 * (b.ymax() - b.ymin()),
-                    0.5 * (b.zmax() - b.zmin()));
-    const Vec3 d = q - p;
-    const double len2 = d.squaredNorm();
-    const double f = len2 > 0 ? std::clamp((c - p).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const double reach = rad + half.norm();
+    // resting on a slanted face). Cheapest first: no division.
+    const Vec3 c(0.5 * (n.lo[0] + n.hi[0]), 0.5 * (n.lo[1] + n.hi[1]), 0.5 * (n.lo[2] + n.hi[2]));
+    const double f = std::clamp((c - p).dot(d) * inv_len2, 0.0, 1.0);
+    const double reach = rad + n.half;
     if ((c - (p + f * d)).squaredNorm() > reach * reach * (1 + 1e-12)) return false;
+    if (above_p) {
+      // The box's extent along d: all of it at s <= 0, every vertex's s_i = (v_i - p) . d
+      // in hits() is <= 0 too; the margin (relative 1e-9) covers both roundings.
+      const double cs = (c - p).dot(d);
+      const double ext =
+          0.5 * ((n.hi[0] - n.lo[0]) * std::fabs(d.x()) + (n.hi[1] - n.lo[1]) * std::fabs(d.y()) +
+                 (n.hi[2] - n.lo[2]) * std::fabs(d.z()));
+      if (cs + ext + 1e-9 * ((c - p).norm() + n.half) * len <= 0) return false;
+    }
+    if (flat) {
+      // The box's extent along the axis: wholly at s <= s0 (the milled surface under the
+      // flat end's face) or s >= s1, it misses the open slab s0 < s < s1.
+      const Vec3 h(0.5 * (n.hi[0] - n.lo[0]), 0.5 * (n.hi[1] - n.lo[1]), 0.5 * (n.hi[2] - n.lo[2]));
+      const double cs = (c - tip).dot(a);
+      const double ext =
+          h.x() * std::fabs(a.x()) + h.y() * std::fabs(a.y()) + h.z() * std::fabs(a.z());
+      const double margin = 1e-12 * (std::fabs(cs) + ext + std::fabs(s0) + std::fabs(s1));
+      if (cs + ext + margin <= s0 || cs - ext - margin >= s1) return false;
+    }
+    // The segment against the box dilated by rad (slab test).
+    const double r = rad * (1 + 1e-12);
+    double t0 = 0, t1 = 1;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = n.lo[i] - r, hi = n.hi[i] + r;
+      if (inv_d[i] == 0) {
+        if (p[i] < lo || p[i] > hi) return false;
+        continue;
+      }
+      double u = (lo - p[i]) * inv_d[i], w = (hi - p[i]) * inv_d[i];
+      if (u > w) std::swap(u, w);
+      // Widened by a relative 1e-12: the products round where a division would not.
+      const double slack = 1e-12 * (std::fabs(u) + std::fabs(w));
+      t0 = std::max(t0, u - slack);
+      t1 = std::min(t1, w + slack);
+      if (t0 > t1) return false;
+    }
     return true;
+  }
+};
+
+/// Bounding-volume hierarchy over triangles (median splits on the longest axis of the
+/// centroids, up to kLeaf triangles a leaf), stored depth first. Replaces CGAL's
+/// AABB_tree here: the nodes carry their round bound, the queries' per-node test starts
+/// with it and needs no division, and the traversal is a loop over a flat array.
+class Bvh {
+ public:
+  static constexpr int kLeaf = 4;
+
+  /// Reorders `tris` into the tree's leaf order.
+  void build(std::vector<Triangle3>& tris) {
+    nodes_.clear();
+    const std::size_t n = tris.size();
+    if (n == 0) return;
+    std::vector<Leaf> in(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Leaf& l = in[i];
+      l.index = static_cast<int>(i);
+      for (int k = 0; k < 3; ++k) {
+        const double a = tris[i].vertex(0)[k], b = tris[i].vertex(1)[k], c = tris[i].vertex(2)[k];
+        l.lo[k] = std::min({a, b, c});
+        l.hi[k] = std::max({a, b, c});
+        l.centroid[k] = (a + b + c) / 3;
+      }
+    }
+    // The two halves below the root on two threads, then joined: [root, left, right].
+    const int end = static_cast<int>(n);
+    if (end <= kLeaf) {
+      build(in, nodes_, 0, end);
+    } else {
+      const int mid = split(in, 0, end);
+      std::vector<BvhNode> left, right;
+      std::thread other([&] { build(in, right, mid, end); });
+      build(in, left, 0, mid);
+      other.join();
+      nodes_.reserve(1 + left.size() + right.size());
+      nodes_.push_back(join(left[0], right[0]));
+      const int off_left = 1, off_right = 1 + static_cast<int>(left.size());
+      nodes_.back().right_or_first = off_right;
+      for (const auto& [part, off] : {std::pair{&left, off_left}, std::pair{&right, off_right}})
+        for (BvhNode x : *part) {
+          if (x.count == 0) x.right_or_first += off;
+          nodes_.push_back(x);
+        }
+    }
+    std::vector<Triangle3> sorted;
+    sorted.reserve(n);
+    for (const Leaf& l : in) sorted.push_back(tris[static_cast<std::size_t>(l.index)]);
+    tris = std::move(sorted);
+  }
+
+  /// Does some triangle meet the solid? Stops at the first that does.
+  bool any(const std::vector<Triangle3>& tris, const ToolSolid& s) const {
+    if (nodes_.empty()) return false;
+    int stack[96];  // depth <= log2(n) + 1 (median splits)
+    int top = 0, i = 0;
+    for (;;) {
+      const BvhNode& n = nodes_[static_cast<std::size_t>(i)];
+      if (s.may_meet(n)) {
+        if (n.count == 0) {
+          stack[top++] = n.right_or_first;
+          ++i;
+          continue;
+        }
+        for (int k = 0; k < n.count; ++k)
+          if (s.hits(tris[static_cast<std::size_t>(n.right_or_first + k)])) return true;
+      }
+      if (top == 0) return false;
+      i = stack[--top];
+    }
+  }
+
+ private:
+  std::vector<BvhNode> nodes_;
+
+  /// A triangle while building: its box, centroid and index (permuted into leaf order).
+  struct Leaf {
+    double lo[3], hi[3], centroid[3];
+    int index;
+  };
+  using Input = std::vector<Leaf>;
+
+  static void finish(BvhNode& b) {
+    const double dx = b.hi[0] - b.lo[0], dy = b.hi[1] - b.lo[1], dz = b.hi[2] - b.lo[2];
+    // Rounding of the square root: never below the true half diagonal.
+    b.half = 0.5 * std::sqrt(dx * dx + dy * dy + dz * dz) * (1 + 1e-15);
+  }
+  static BvhNode join(const BvhNode& x, const BvhNode& y) {
+    BvhNode b;
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(x.lo[k], y.lo[k]);
+      b.hi[k] = std::max(x.hi[k], y.hi[k]);
+    }
+    b.count = 0;
+    finish(b);
+    return b;
+  }
+
+  /// Splits order[begin, end) at its middle along the longest axis of the centroids.
+  static int split(Input& in, int begin, int end) {
+    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
+    for (int i = begin; i < end; ++i) {
+      const Leaf& l = in[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 3; ++k) {
+        clo[k] = std::min(clo[k], l.centroid[k]);
+        chi[k] = std::max(chi[k], l.centroid[k]);
+      }
+    }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(
+        in.begin() + begin, in.begin() + mid, in.begin() + end,
+        [axis](const Leaf& x, const Leaf& y) { return x.centroid[axis] < y.centroid[axis]; });
+    return mid;
+  }
+
+  /// The subtree over order[begin, end), depth first into `out` (indices local to it);
+  /// boxes from the children's boxes.
+  static int build(Input& in, std::vector<BvhNode>& out, int begin, int end) {
+    const int at = static_cast<int>(out.size());
+    out.emplace_back();
+    if (end - begin <= kLeaf) {
+      BvhNode b;
+      for (int k = 0; k < 3; ++k) b.lo[k] = kInf, b.hi[k] = -kInf;
+      for (int i = begin; i < end; ++i) {
+        const Leaf& l = in[static_cast<std::size_t>(i)];
+        for (int k = 0; k < 3; ++k) {
+          b.lo[k] = std::min(b.lo[k], l.lo[k]);
+          b.hi[k] = std::max(b.hi[k], l.hi[k]);
+        }
+      }
+      b.right_or_first = begin;
+      b.count = end - begin;
+      finish(b);
+      out[static_cast<std::size_t>(at)] = b;
+      return at;
+    }
+    const int mid = split(in, begin, end);
+    const int left = build(in, out, begin, mid);
+    const int right = build(in, out, mid, end);
+    BvhNode b = join(out[static_cast<std::size_t>(left)], out[static_cast<std::size_t>(right)]);
+    b.right_or_first = right;
+    out[static_cast<std::size_t>(at)] = b;
+    return at;
   }
 };
 
@@ -216,7 +395,7 @@ struct InterferenceChecker::Impl {
   double chordal = 0;
   std::vector<Triangle3> triangles;
   std::map<int, std::unique_ptr<TrimClipper>> clippers;  ///< per trimmed surface, while meshing
-  Tree tree;
+  Bvh tree;
   Vec3 lo, hi;
 
   /// Mesh sizes per knot-span patch from sampled second derivatives: the chord error
@@ -266,10 +445,22 @@ struct InterferenceChecker::Impl {
       chordal *= 1.25;
       g = grids(m, chordal);
     }
-    triangles.reserve(static_cast<std::size_t>(count(g)));
-    lo = Vec3::Constant(kInf);
-    hi = Vec3::Constant(-kInf);
+    // Trim clippers first (read only afterwards), then the patches on all cores, each
+    // into its own list; the lists are joined in patch order, as one loop would make them.
     for (const PatchGrid& x : g) {
+      const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
+      if (!ms.trims.empty() && !clippers.count(x.surface))
+        clippers.emplace(x.surface, std::make_unique<TrimClipper>(ms));
+    }
+    std::vector<std::vector<Triangle3>> parts(g.size());
+    std::vector<Vec3> part_lo(g.size(), Vec3::Constant(kInf)),
+        part_hi(g.size(), Vec3::Constant(-kInf));
+    parallel_for(g.size(), 0, [&](unsigned, std::size_t gi) {
+      const PatchGrid& x = g[gi];
+      std::vector<Triangle3>& triangles = parts[gi];
+      Vec3& lo = part_lo[gi];
+      Vec3& hi = part_hi[gi];
+      triangles.reserve(static_cast<std::size_t>(2 * x.nu * x.nv));
       const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
       std::vector<Vec3> pts(static_cast<std::size_t>((x.nu + 1) * (x.nv + 1)));
       auto param = [](double a, double b, int i, int n) {
@@ -289,13 +480,7 @@ struct InterferenceChecker::Impl {
       // Trimmed faces: the cells' triangles clipped to the trims in (u, v), so that the
       // mesh is the trimmed face and no phantom material beyond it (a blade root's cells
       // would otherwise reach into the neighbouring faces' tool space).
-      const TrimClipper* clip = nullptr;
-      if (!ms.trims.empty()) {
-        auto found = clippers.find(x.surface);
-        if (found == clippers.end())
-          found = clippers.emplace(x.surface, std::make_unique<TrimClipper>(ms)).first;
-        clip = found->second.get();
-      }
+      const TrimClipper* clip = ms.trims.empty() ? nullptr : clippers.find(x.surface)->second.get();
       auto push = [&](const Point3& a, const Point3& b, const Point3& c) {
         const Triangle3 t(a, b, c);
         if (!t.is_degenerate()) triangles.push_back(t);
@@ -328,10 +513,20 @@ struct InterferenceChecker::Impl {
                  at(i + tri[2][0], j + tri[2][1]));
           }
         }
+    });
+    std::size_t total = 0;
+    for (const std::vector<Triangle3>& t : parts) total += t.size();
+    triangles.reserve(total);
+    lo = Vec3::Constant(kInf);
+    hi = Vec3::Constant(-kInf);
+    for (std::size_t gi = 0; gi < g.size(); ++gi) {
+      triangles.insert(triangles.end(), parts[gi].begin(), parts[gi].end());
+      lo = lo.cwiseMin(part_lo[gi]);
+      hi = hi.cwiseMax(part_hi[gi]);
     }
+    parts.clear();
     clippers.clear();
-    tree.insert(triangles.begin(), triangles.end());
-    tree.build();
+    tree.build(triangles);
   }
 
   /// The top of the holder axis starting at p along a.
@@ -341,12 +536,20 @@ struct InterferenceChecker::Impl {
     return r;
   }
 
-  bool capsule(const Vec3& p, const Vec3& q, double rad) const {
+  /// Does some triangle meet the solid? The hierarchy, or (exhaustive) every triangle.
+  bool any(const ToolSolid& h) const {
+    if (!o.exhaustive) return tree.any(triangles, h);
+    return std::any_of(triangles.begin(), triangles.end(),
+                       [&](const Triangle3& t) { return h.hits(t); });
+  }
+
+  bool capsule(const Vec3& p, const Vec3& q, double rad, bool above_p = false) const {
     if (triangles.empty() || !(rad > 0)) return false;
-    FirstHit h;
+    ToolSolid h;
     h.p = p, h.q = q, h.rad = rad;
-    tree.traversal(0, h);
-    return h.hit;
+    h.above_p = above_p;
+    h.prepare();
+    return any(h);
   }
 };
 
@@ -379,7 +582,7 @@ bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, doubl
   const Impl& m = *impl_;
   const double t = m.o.tolerance;
   if (m.triangles.empty() || !(radius > t)) return false;
-  FirstHit h;
+  ToolSolid h;
   h.flat = true;
   h.tip = tip, h.a = axis;
   h.e1 = axis.unitOrthogonal();
@@ -389,8 +592,8 @@ bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, doubl
   if (!(h.s1 > h.s0)) return false;
   h.rad = radius - t;
   h.p = tip + t * axis, h.q = tip + h.s1 * axis;
-  m.tree.traversal(0, h);
-  return h.hit;
+  h.prepare();
+  return m.any(h);
 }
 
 bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, double radius) const {
@@ -399,20 +602,33 @@ bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, do
   return m.capsule(centre, centre + top * axis, radius - m.o.tolerance);
 }
 
+bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis,
+                                          double radius) const {
+  const Impl& m = *impl_;
+  const double top = m.reach(centre, axis, 2 * radius);
+  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true);
+}
+
 bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) const {
   return impl_->capsule(centre, centre, radius - impl_->o.tolerance);
 }
 
-std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, double radius,
-                                                         const Vec3& normal,
-                                                         const Vec3& hint) const {
-  const InterferenceOptions& o = impl_->o;
+namespace {
+
+/// clear_ball_axis() over tests with the checker's answers (`ball(c, a)`: ball and
+/// holder along a collide; `sphere(c)`: the ball alone does; `holder(c, a)`: ball(c, a)
+/// where sphere(c) is false), so that the resolver can answer repeated positions from
+/// its memo.
+template <class Ball, class Sphere, class Holder>
+std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre, const Vec3& normal,
+                               const Vec3& hint, Ball&& ball, Sphere&& sphere, Holder&& holder) {
   // The capsule along the normal first: clear (the common case), it answers alone; the
   // ball alone is tested only when it is not (the capsule contains the ball).
-  if (!ball_collides(centre, normal, radius)) return normal;
-  if (sphere_collides(centre, radius)) return std::nullopt;
+  if (!ball(centre, normal)) return normal;
+  if (sphere(centre)) return std::nullopt;
   const double cos_max = std::cos(o.max_tilt) - 1e-12;
-  if (hint.dot(normal) >= cos_max && !ball_collides(centre, hint, radius)) return hint;
+  // From here on the ball alone is clear: the holder tests skip the ball's half below.
+  if (hint.dot(normal) >= cos_max && !holder(centre, hint)) return hint;
   // The cone, least tilt first.
   // The grid of the cone is fixed (azimuth 0 towards +z, else any fixed direction off
   // the normal): `verify` tests the same tool-axis model. Least tilt first; within a
@@ -432,10 +648,26 @@ std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, dou
       const int s = start + (j + 1) / 2 * (j % 2 == 1 ? 1 : -1);
       const double ph = 2 * pi * s / o.azimuths;
       const Vec3 a = std::cos(th) * normal + std::sin(th) * (std::cos(ph) * e1 + std::sin(ph) * e2);
-      if (!ball_collides(centre, a, radius)) return a;
+      if (!holder(centre, a)) return a;
     }
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, double radius,
+                                                         const Vec3& normal,
+                                                         const Vec3& hint) const {
+  return clear_axis(
+      impl_->o, centre, normal, hint,
+      [&](const Vec3& c, const Vec3& a) { return ball_collides(c, a, radius); },
+      [&](const Vec3& c) { return sphere_collides(c, radius); },
+      [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, radius); });
+}
+
+const InterferenceOptions& InterferenceChecker::options() const {
+  return impl_->o;
 }
 
 namespace {
@@ -473,6 +705,57 @@ struct Resolver {
   InterferenceReport rep;
   std::vector<Pass> out, inaccessible;
 
+  /// The checker's answers at positions already asked about (the same ball centre and
+  /// axis, bit for bit): a ball pass that meets the model is asked along the planned axis
+  /// by the first scan, then per sample again when it is resolved, and the ball alone
+  /// at the same centres by the accessibility refinement and by clear_axis(). A memo
+  /// returns the same answers without the queries.
+  struct Key {
+    std::array<double, 6> x;
+    bool operator==(const Key& o) const { return x == o.x; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::size_t h = 1469598103934665603ull;
+      for (double v : k.x) {
+        std::uint64_t b;
+        std::memcpy(&b, &v, sizeof b);
+        h = (h ^ b) * 1099511628211ull;
+        h ^= h >> 29;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<Key, bool, KeyHash> holder_memo, sphere_memo;
+
+  /// ck.ball_collides(centre, axis, ball.radius), memoised; `ball_clear`: the ball
+  /// alone is known clear there (ck.holder_collides(), the same answer).
+  bool holder_collides(const Vec3& centre, const Vec3& axis, bool ball_clear = false) {
+    const Key k{{centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z()}};
+    const auto it = holder_memo.find(k);
+    if (it != holder_memo.end()) return it->second;
+    const bool r = ball_clear ? ck.holder_collides(centre, axis, ball.radius)
+                              : ck.ball_collides(centre, axis, ball.radius);
+    holder_memo.emplace(k, r);
+    return r;
+  }
+  /// ck.sphere_collides(centre, ball.radius), memoised.
+  bool ball_alone_collides(const Vec3& centre) {
+    const Key k{{centre.x(), centre.y(), centre.z(), 0, 0, 0}};
+    const auto it = sphere_memo.find(k);
+    if (it != sphere_memo.end()) return it->second;
+    const bool r = ck.sphere_collides(centre, ball.radius);
+    sphere_memo.emplace(k, r);
+    return r;
+  }
+  std::optional<Vec3> clear_ball_axis(const Vec3& centre, const Vec3& normal, const Vec3& hint) {
+    return clear_axis(
+        ck.options(), centre, normal, hint,
+        [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a); },
+        [&](const Vec3& c) { return ball_alone_collides(c); },
+        [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, true); });
+  }
+
   /// The ball-end position at a sample of a pass (ball CL from the planner, or a flat
   /// CL handed over: tip at the CC point, axis the normal).
   struct BallPose {
@@ -486,7 +769,7 @@ struct Resolver {
     const Vec3 axis = s.cl.axis;
     const Vec3 centre =
         from_flat ? Vec3(s.cc + ball.radius * axis) : Vec3(s.cl.tip + ball.radius * axis);
-    const std::optional<Vec3> a = ck.clear_ball_axis(centre, ball.radius, axis, hint);
+    const std::optional<Vec3> a = clear_ball_axis(centre, axis, hint);
     BallPose p;
     if (!a) return p;
     p.ok = true;
@@ -508,7 +791,7 @@ struct Resolver {
       if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
       axis.normalize();
       ++rep.positions_checked;
-      if (ck.ball_collides(tip + ball.radius * axis, axis, ball.radius)) return false;
+      if (holder_collides(tip + ball.radius * axis, axis)) return false;
     }
     return true;
   }
@@ -530,7 +813,7 @@ struct Resolver {
         if (!sn) continue;
         const Vec3 centre = sn->first + ball.radius * sn->second;
         ++rep.positions_checked;
-        const std::optional<Vec3> a = ck.clear_ball_axis(centre, ball.radius, sn->second, hint);
+        const std::optional<Vec3> a = clear_ball_axis(centre, sn->second, hint);
         if (!a) continue;
         ++rep.shifted;
         s.uv = uv;
@@ -724,6 +1007,13 @@ struct Resolver {
   }
 
   void resolve(const Pass& p) {
+    resolve_pass(p);
+    // Nothing repeats across passes: free the memo (every pass has its resolver).
+    holder_memo = {};
+    sphere_memo = {};
+  }
+
+  void resolve_pass(const Pass& p) {
     if (p.cl.empty()) return;
     const bool is_flat = p.tool == ToolKind::Flat;
     const double spacing = is_flat ? spacing_flat : spacing_ball;
@@ -736,7 +1026,7 @@ struct Resolver {
       for (std::size_t i = 0; i < d.s.size() && !holder; ++i) {
         const Sample& x = d.s[i];
         ++rep.positions_checked;
-        holder = ck.ball_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis, ball.radius);
+        holder = holder_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis);
       }
       if (!holder) {
         out.push_back(p);
@@ -746,13 +1036,13 @@ struct Resolver {
       std::vector<Sample> s;
       std::vector<bool> ok(d.s.size());
       for (std::size_t i = 0; i < d.s.size(); ++i)
-        ok[i] = !ck.sphere_collides(d.s[i].cl.tip + ball.radius * d.s[i].cl.axis, ball.radius);
+        ok[i] = !ball_alone_collides(d.s[i].cl.tip + ball.radius * d.s[i].cl.axis);
       for (std::size_t i = 0; i < d.s.size(); ++i) {
         s.push_back(d.s[i]);
         if (i + 1 < d.s.size() && ok[i] != ok[i + 1]) {
           const bool want = ok[i];
           auto [a, b] = bisect(p, d.where[i], d.where[i + 1], res, [&](const Sample& x) {
-            return !ck.sphere_collides(x.cl.tip + ball.radius * x.cl.axis, ball.radius) == want;
+            return !ball_alone_collides(x.cl.tip + ball.radius * x.cl.axis) == want;
           });
           s.push_back(a);
           s.push_back(b);
@@ -829,6 +1119,9 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
                                 &isos[{passes[k].surface, passes[k].direction}],
                                 0,
                                 0,
+                                0,
+                                {},
+                                {},
                                 {},
                                 {},
                                 {}});

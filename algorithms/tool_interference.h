@@ -5,8 +5,8 @@
 // rim) and far parts of its own surface (a ball in a concave neck narrower than itself).
 //
 // The check: a triangle mesh of every surface (exact surface points on a (u, v) grid per
-// knot span, chordal error about `mesh_chordal`), an AABB tree over it, and boolean
-// tests of the tool solid shrunk by the tolerance t:
+// knot span, chordal error about `mesh_chordal`), a bounding-volume hierarchy of boxes
+// over it, and boolean tests of the tool solid shrunk by the tolerance t:
 //  * flat end, radius r, tip T, axis a: { T + s a + q : t < s < L, q . a = 0, |q| < r - t }
 //    (a triangle meets it iff its piece inside the slab t < s < L, projected along a,
 //    comes within r - t of the axis);
@@ -51,10 +51,15 @@ struct InterferenceOptions {
   int azimuths = 16;
   /// Upper bound on the mesh size: the chordal error grows when it would be exceeded.
   long max_triangles = 2'000'000;
+  /// Test every triangle of the mesh, without the bounding-volume hierarchy: the same
+  /// answers, slowly (the reference the tests hold the hierarchy's pruning to).
+  bool exhaustive = false;
 };
 
-/// The AABB tree over a mesh of the model, built once (expensive), queried per tool
-/// position (cheap, thread-safe).
+/// A bounding-volume hierarchy (boxes) over a mesh of the model, built once (on all
+/// cores), queried per tool position (cheap, thread-safe). The hierarchy only prunes:
+/// every triangle whose box may reach the shrunk tool solid gets the exact test, so the
+/// answers are those of testing every triangle (InterferenceOptions::exhaustive).
 class InterferenceChecker {
  public:
   /// @throws std::invalid_argument when the model is empty or an option is out of range.
@@ -69,6 +74,10 @@ class InterferenceChecker {
   bool ball_collides(const Vec3& centre, const Vec3& axis, double radius) const;
   /// Does the ball alone (no holder) penetrate deeper than t? Then no axis helps.
   bool sphere_collides(const Vec3& centre, double radius) const;
+  /// ball_collides() where the caller knows sphere_collides(centre, radius) is false:
+  /// the same answer, faster (the solid's half below the centre is the ball's and is
+  /// not searched again). Where the ball does collide, the answer is unspecified.
+  bool holder_collides(const Vec3& centre, const Vec3& axis, double radius) const;
   /// A clear axis for a ball end at `centre`: `preferred` if clear, else `hint` (the
   /// previous position's axis) if within max_tilt of `normal` and clear, else the
   /// least-tilted clear axis of the cone around `normal`; nullopt when there is none.
@@ -76,6 +85,7 @@ class InterferenceChecker {
                                       const Vec3& hint) const;
 
   double tolerance() const;
+  const InterferenceOptions& options() const;
   double mesh_chordal() const;  ///< the chordal error used
   long triangles() const;
 

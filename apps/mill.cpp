@@ -1,11 +1,15 @@
 // `regionmill mill`: parse, plan, link, write.
 #include "apps/mill.h"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <filesystem>
 #include <future>
 #include <ostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "algorithms/toolpath_linking.h"
 #include "algorithms/toolpath_planner.h"
@@ -87,6 +91,12 @@ std::string interference_line(const MillResult& r) {
 }
 
 int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  // Planning and the documents allocate and free many blocks of a megabyte and more,
+  // which glibc maps and unmaps one by one, so every reuse faults the pages in again
+  // (costly in a virtual machine). Keep freed memory in the heap for reuse instead (it is
+  // returned at exit): on the teapot about a fifth fewer page faults.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   MillOptions o;
   o.tool_radius = positive(args, "--tool-radius", 0, true);
   o.ball_radius = positive(args, "--ball-radius", o.tool_radius, false);
@@ -205,11 +215,22 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       docs.toolpath_svg = svg;
       html = write_report_html(docs);
     }
-    write_file_atomically((d / "toolpath.apt").string(), apt);
-    write_file_atomically((d / "toolpath.ngc").string(), ngc);
-    write_file_atomically((d / "toolpath.svg").string(), svg);
-    write_file_atomically((d / "report.json").string(), report_json);
-    if (report) write_file_atomically((d / "report.html").string(), html);
+    // Written side by side too (each write ends with an fsync); a failure is reported in
+    // this order, after every write has ended.
+    const std::pair<const char*, const std::string*> files[] = {{"toolpath.apt", &apt},
+                                                                {"toolpath.ngc", &ngc},
+                                                                {"toolpath.svg", &svg},
+                                                                {"report.json", &report_json},
+                                                                {"report.html", &html}};
+    std::vector<std::future<void>> writes;
+    for (const auto& [name, text] : files) {
+      if (!report && text == &html) continue;
+      const std::string path = (d / name).string();
+      writes.push_back(
+          std::async(std::launch::async, [path, text] { write_file_atomically(path, *text); }));
+    }
+    for (std::future<void>& w : writes) w.wait();
+    for (std::future<void>& w : writes) w.get();
   }
   const double total = s.total_length();
   out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";

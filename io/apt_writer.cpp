@@ -1,6 +1,5 @@
 #include "io/apt_writer.h"
 
-#include <sstream>
 #include <stdexcept>
 
 #include "io/number_text.h"
@@ -27,12 +26,20 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
   for (char c : o.partno)
     if (c < 0x20 || c > 0x7e)
       throw std::invalid_argument("write_apt: partno must be printable ASCII");
-  std::ostringstream s;
-  s << "PARTNO/" << o.partno << "\n"
-    << "UNITS/" << apt_units(tp.units) << "\n"
-    << "MULTAX/ON\n";
+  // One string, appended to (an ostringstream's per-insertion overhead was most of
+  // the time for a few megabytes of GOTO lines).
+  std::string s;
+  s.reserve(64 + moves.size() * 112);
+  s += "PARTNO/" + o.partno + "\n";
+  s += "UNITS/" + apt_units(tp.units) + "\n";
+  s += "MULTAX/ON\n";
+  auto put = [&](double x) { append_double(s, x); };
   auto xyz = [&](const Vec3& v) {
-    return format_double(v.x()) + "," + format_double(v.y()) + "," + format_double(v.z());
+    put(v.x());
+    s += ',';
+    put(v.y());
+    s += ',';
+    put(v.z());
   };
   bool loaded = false;
   double feed = -1;  // the FEDRAT in force; none yet
@@ -42,9 +49,12 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
       const Tool& t = m.tool_kind == ToolKind::Flat ? tp.flat : tp.ball;
       const double corner = t.kind == ToolKind::Ball ? t.radius : 0.0;
       if (o.comments)
-        s << "PPRINT/TOOL " << t.number << " " << upper(to_string(t.kind)) << " END\n";
-      s << "CUTTER/" << format_double(2 * t.radius) << "," << format_double(corner) << "\n"
-        << "LOADTL/" << m.tool << "\n";
+        s += "PPRINT/TOOL " + std::to_string(t.number) + " " + upper(to_string(t.kind)) + " END\n";
+      s += "CUTTER/";
+      put(2 * t.radius);
+      s += ',';
+      put(corner);
+      s += "\nLOADTL/" + std::to_string(m.tool) + "\n";
       loaded = true;
       feed = -1;  // a new tool starts without a feed
       continue;
@@ -57,21 +67,30 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
                                     " of " + std::to_string(tp.passes.size()));
       pass = m.pass;
       const Pass& p = tp.passes[static_cast<std::size_t>(pass)];
-      if (o.comments)
-        s << "PPRINT/PASS " << pass << " SURFACE " << p.surface << " " << upper(to_string(p.tool))
-          << " " << upper(to_string(p.reason)) << " ALONG "
-          << (p.direction == 'u' ? "U AT V=" : "V AT U=") << format_double(p.iso) << "\n";
+      if (o.comments) {
+        s += "PPRINT/PASS " + std::to_string(pass) + " SURFACE " + std::to_string(p.surface) + " " +
+             upper(to_string(p.tool)) + " " + upper(to_string(p.reason)) + " ALONG " +
+             (p.direction == 'u' ? "U AT V=" : "V AT U=");
+        put(p.iso);
+        s += '\n';
+      }
     }
     if (m.kind == MoveKind::Rapid || m.kind == MoveKind::Retract) {
-      s << "RAPID\n";  // applies to the next motion only
+      s += "RAPID\n";  // applies to the next motion only
     } else if (m.feed != feed) {
-      s << "FEDRAT/" << format_double(m.feed) << "\n";
+      s += "FEDRAT/";
+      put(m.feed);
+      s += '\n';
       feed = m.feed;
     }
-    s << "GOTO/" << xyz(m.tip) << "," << xyz(m.axis) << "\n";
+    s += "GOTO/";
+    xyz(m.tip);
+    s += ',';
+    xyz(m.axis);
+    s += '\n';
   }
-  s << "END\nFINI\n";
-  return s.str();
+  s += "END\nFINI\n";
+  return s;
 }
 
 }  // namespace regionmill

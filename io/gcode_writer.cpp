@@ -1,8 +1,10 @@
 #include "io/gcode_writer.h"
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -29,16 +31,19 @@ Vec3 a_point(const AcTableKinematics& k) {
 }
 
 /// Fixed-point text (G-code has no exponents) without trailing zeros; never "-0".
+/// (std::to_chars: the same correctly rounded digits as printf's %.*f, without its
+/// locale and format parsing; a few megabytes of G-code are mostly these numbers.)
 std::string fixed(double x, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, x);
-  std::string s = b;
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
+  char b[400];  // |x| up to 1.8e308 with 15 decimals
+  const std::to_chars_result r =
+      std::to_chars(b, b + sizeof b, x, std::chars_format::fixed, decimals);
+  const char* end = r.ptr;
+  if (std::memchr(b, '.', static_cast<std::size_t>(end - b))) {
+    while (end[-1] == '0') --end;
+    if (end[-1] == '.') --end;
   }
-  if (s == "-0") s = "0";
-  return s;
+  if (end - b == 2 && b[0] == '-' && b[1] == '0') return "0";
+  return std::string(b, static_cast<std::size_t>(end - b));
 }
 
 void check_options(const GcodeOptions& o) {

@@ -38,12 +38,24 @@ ParsedInteger parse_integer(std::string_view token) {
 }
 
 std::string format_double(double x) {
-  if (std::isnan(x)) return "nan";  // never "-nan": the sign of a NaN carries no meaning here
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::string s;
+  append_double(s, x);
+  return s;
+}
+
+void append_double(std::string& out, double x) {
+  if (std::isnan(x)) {
+    out += "nan";  // never "-nan": the sign of a NaN carries no meaning here
+    return;
+  }
+  if (std::isinf(x)) {
+    out += x > 0 ? "inf" : "-inf";
+    return;
+  }
   char buf[64];
   // Shortest text that reads back to the same double.
   const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
+  out.append(buf, r.ptr);
 }
 
 std::string_view trim(std::string_view s) {

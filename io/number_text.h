@@ -31,6 +31,8 @@ ParsedInteger parse_integer(std::string_view token);
 /// The shortest decimal text that reads back to exactly `x` (std::to_chars),
 /// independent of the locale. "nan", "inf", "-inf" for the non-finite values.
 std::string format_double(double x);
+/// Appends format_double(x) to `out` (no temporary string: for writers of large files).
+void append_double(std::string& out, double x);
 
 /// `s` without leading and trailing spaces, tabs, carriage returns and newlines.
 std::string_view trim(std::string_view s);

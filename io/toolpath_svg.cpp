@@ -1,6 +1,7 @@
 #include "io/toolpath_svg.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -31,10 +32,11 @@ std::string esc(const std::string& s) {
   return o;
 }
 
+/// Two decimals (std::to_chars: the digits of printf's %.2f, without its overhead).
 std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", x);
-  return b;
+  char b[400];  // |x| up to 1.8e308
+  const std::to_chars_result r = std::to_chars(b, b + sizeof b, x, std::chars_format::fixed, 2);
+  return std::string(b, r.ptr);
 }
 
 void check_colour(const std::string& c) {

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "algorithms/tool_interference.h"
+#include "kernel/analytic_surfaces.h"
 
 using namespace regionmill;
 
@@ -187,4 +189,155 @@ TEST_CASE("Interference: the mesh of a trimmed face is the face, not its cells",
   CHECK(c.flat_collides(Vec3(0.5, 0, -0.5), Vec3::UnitZ(), 0.7));
   // No triangle of the mesh lies in the hole: a ball through the middle passes.
   CHECK_FALSE(c.ball_collides(Vec3(0, 0, -1), Vec3::UnitZ(), 0.7));
+}
+
+TEST_CASE("Interference: the hierarchy answers as testing every triangle",
+          "[toolpath][interference]") {
+  // The hierarchy only prunes; its answers must be those of the exact test applied to
+  // every triangle, for tool solids of every kind near a curved mesh (a torus: convex
+  // outside, saddle-shaped inside, and a far side for a holder to reach).
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  InterferenceOptions o;
+  o.tolerance = 2e-3;
+  const InterferenceChecker tree(m, o);
+  o.exhaustive = true;
+  const InterferenceChecker all(m, o);
+  REQUIRE(tree.triangles() == all.triangles());
+  const NurbsSurface& s = m.surfaces[0].surface;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  long collide[3] = {0, 0, 0}, clear[3] = {0, 0, 0};
+  long holders_colliding = 0, holders_clear = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double u = s.knots_u().front() + unit(rng) * (s.knots_u().back() - s.knots_u().front());
+    const double v = s.knots_v().front() + unit(rng) * (s.knots_v().back() - s.knots_v().front());
+    const SurfaceDerivatives d = s.derivatives(u, v);
+    Vec3 n = d.normal().normalized();
+    if (k % 2) n = -n;  // inside the tube too
+    const double rho = 0.05 + 0.3 * unit(rng);
+    // Depths around the tolerance: the chordal error and t decide here, not the tree.
+    const double depth = o.tolerance * 3 * sym(rng);
+    const Vec3 centre = d.s + (rho - depth) * n;
+    Vec3 axis = (n + 0.6 * Vec3(sym(rng), sym(rng), sym(rng))).normalized();
+    const bool sphere = tree.sphere_collides(centre, rho);
+    CHECK(sphere == all.sphere_collides(centre, rho));
+    const bool ball = tree.ball_collides(centre, axis, rho);
+    CHECK(ball == all.ball_collides(centre, axis, rho));
+    // Where the ball alone is clear, the holder test that skips the ball's lower half
+    // answers the same, with the hierarchy or without.
+    if (!sphere) {
+      CHECK(tree.holder_collides(centre, axis, rho) == ball);
+      CHECK(all.holder_collides(centre, axis, rho) == ball);
+      ++(ball ? holders_colliding : holders_clear);
+    }
+    // A flat face tilted off the normal digs its rim in: mostly along the normal.
+    const Vec3 tip = d.s + depth * n;
+    const Vec3 flat_axis = k % 4 < 3 ? n : axis;
+    const bool flat = tree.flat_collides(tip, flat_axis, rho);
+    CHECK(flat == all.flat_collides(tip, flat_axis, rho));
+    const bool got[3] = {sphere, ball, flat};
+    for (int i = 0; i < 3; ++i) ++(got[i] ? collide : clear)[i];
+  }
+  // Both answers occur for every kind of solid (else the comparison proves little).
+  for (int i = 0; i < 3; ++i) {
+    INFO("solid " << i << ": " << collide[i] << " collide, " << clear[i] << " clear");
+    CHECK(collide[i] > 20);
+    CHECK(clear[i] > 20);
+  }
+  CHECK(holders_colliding > 20);
+  CHECK(holders_clear > 20);
+}
+
+TEST_CASE("Interference: a tool exactly t deep is clear, a hair deeper collides, tree or not",
+          "[toolpath][interference]") {
+  // The floor z = 0 has exact vertices: a ball centre at rho - t and a flat face at -t
+  // touch the shrunk solid's boundary exactly, where the box pruning's rounding margins
+  // must not cut off the triangle the exact test decides on.
+  const double H = 0.5, rho = 0.125, t = 1.0 / 512;  // binary fractions: exact sums
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker tree(slot(0.25, H), o);
+  o.exhaustive = true;
+  const InterferenceChecker all(slot(0.25, H), o);
+  const Vec3 up = Vec3::UnitZ();
+  for (const double x : {1.0, 1.37, -1.6}) {
+    const Vec3 touch(x, 0.3, rho - t), deeper(x, 0.3, std::nextafter(rho - t, 0.0));
+    CHECK_FALSE(tree.sphere_collides(touch, rho));
+    CHECK_FALSE(all.sphere_collides(touch, rho));
+    CHECK(tree.sphere_collides(deeper, rho));
+    CHECK(all.sphere_collides(deeper, rho));
+    CHECK_FALSE(tree.ball_collides(touch, up, rho));
+    CHECK_FALSE(all.ball_collides(touch, up, rho));
+    CHECK(tree.ball_collides(deeper, up, rho));
+    CHECK(all.ball_collides(deeper, up, rho));
+    const Vec3 face(x, 0.3, -t), sunk(x, 0.3, std::nextafter(-t, -1.0));
+    CHECK_FALSE(tree.flat_collides(face, up, rho));
+    CHECK_FALSE(all.flat_collides(face, up, rho));
+    CHECK(tree.flat_collides(sunk, up, rho));
+    CHECK(all.flat_collides(sunk, up, rho));
+  }
+  // Beside the plate's edge at exactly rho - t from it (the holder's side): clear.
+  const Vec3 beside(0.25 + rho - t, 0, rho);
+  CHECK_FALSE(tree.ball_collides(beside, up, rho));
+  CHECK_FALSE(all.ball_collides(beside, up, rho));
+  const Vec3 closer(std::nextafter(0.25 + rho - t, 0.0), 0, rho);
+  CHECK(tree.ball_collides(closer, up, rho));
+  CHECK(all.ball_collides(closer, up, rho));
+  // The ball alone is clear there: the holder test answers the same.
+  REQUIRE_FALSE(tree.sphere_collides(closer, rho));
+  CHECK_FALSE(tree.holder_collides(beside, up, rho));
+  CHECK(tree.holder_collides(closer, up, rho));
+  // Resting exactly t deep on the floor the ball is clear, and so is its holder.
+  CHECK_FALSE(tree.holder_collides(Vec3(1, 0.3, rho - t), up, rho));
+}
+
+TEST_CASE("Interference: resolved passes are the same with the hierarchy and without",
+          "[toolpath][interference]") {
+  // resolve_interference() asks repeated positions once (its memo): the passes and
+  // counters must equal those of a checker that tests every triangle every time.
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker tree(slot(0.7, H), o);
+  o.exhaustive = true;
+  const InterferenceChecker all(slot(0.7, H), o);
+  Pass flat, ball;
+  for (Pass* p : {&flat, &ball}) {
+    p->surface = 0;
+    p->direction = 'u';
+    p->iso = 0.5;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p->uv.push_back(Vec2((x + 2) / 4, 0.5));
+      p->cc.push_back(Vec3(x, 0.05, 0));
+      p->cl.push_back({Vec3(x, 0.05, 0), Vec3::UnitZ()});
+    }
+    p->t0 = p->uv.front().x(), p->t1 = p->uv.back().x();
+  }
+  flat.tool = ToolKind::Flat;
+  flat.reason = PassReason::Convex;
+  ball.tool = ToolKind::Ball;
+  ball.reason = PassReason::Saddle;
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult a = resolve_interference({flat, ball}, ft, bt, tree);
+  const InterferenceResult b = resolve_interference({flat, ball}, ft, bt, all);
+  CHECK(a.report.tilted > 0);
+  CHECK(a.report.flat_to_ball > 0);
+  CHECK(a.report.positions_checked == b.report.positions_checked);
+  CHECK(a.report.flat_to_ball == b.report.flat_to_ball);
+  CHECK(a.report.tilted == b.report.tilted);
+  CHECK(a.report.inaccessible == b.report.inaccessible);
+  CHECK(a.report.max_tilt_used == b.report.max_tilt_used);
+  REQUIRE(a.passes.size() == b.passes.size());
+  for (std::size_t i = 0; i < a.passes.size(); ++i) {
+    const Pass &p = a.passes[i], &q = b.passes[i];
+    CHECK(p.tool == q.tool);
+    REQUIRE(p.cl.size() == q.cl.size());
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      CHECK(p.cl[k].tip == q.cl[k].tip);
+      CHECK(p.cl[k].axis == q.cl[k].axis);
+    }
+  }
+  CHECK(a.inaccessible.size() == b.inaccessible.size());
 }
