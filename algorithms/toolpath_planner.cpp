@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include "algorithms/curvature_numerators.h"
 #include "algorithms/gouge_classifier.h"
@@ -48,6 +49,37 @@ double flat_stepover(double r, double h, double kappa, double cap) {
   if (std::isnan(kappa) || std::isinf(kappa)) return 0;
   if (kappa <= 0) return top;
   return std::min(std::sqrt(8 * h / kappa), top);
+}
+
+/// An axis-aligned box that contains the rational Bezier curve c (homogeneous, every
+/// weight > 0): the box of its projected control points (convex hull property), in
+/// outward-rounded interval arithmetic. Empty optional: a weight not certainly > 0.
+static std::optional<std::pair<Vec3, Vec3>> hull_box(const HomogeneousCurve& c) {
+  [[maybe_unused]] RoundingGuard<Interval> guard;
+  const std::size_t n = c[3].coefficients().size();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Interval w = c[3].coefficients()[i];
+    if (!(w.inf() > 0)) return std::nullopt;
+    for (int q = 0; q < 3; ++q) {
+      const Interval x = c[static_cast<std::size_t>(q)].coefficients()[i] / w;
+      lo[q] = std::min(lo[q], x.inf());
+      hi[q] = std::max(hi[q], x.sup());
+    }
+  }
+  if (!(lo.allFinite() && hi.allFinite())) return std::nullopt;
+  return std::make_pair(lo, hi);
+}
+
+bool curve_piece_far(const HomogeneousCurve& c, const GougeClassifier& tree, double r) {
+  const auto box = hull_box(c);
+  if (!box) return false;
+  const auto& [lo, hi] = *box;
+  // The ball around the box's centre through its corners, grown by relative 1e-9
+  // against the rounding of centre and radius, must be clear of r.
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double half = 0.5 * (hi - lo).norm();
+  return !tree.closer_than(centre, r * (1 + 1e-9) + half * (1 + 1e-9));
 }
 
 namespace {
@@ -178,6 +210,9 @@ struct SurfaceContext {
 struct StripPolynomials {
   Bernstein<Interval> dist{0};
   std::optional<Bernstein<Interval>> ww2;  ///< empty: identically 1
+  /// The two bounding curves themselves over the same range (homogeneous, weights > 0):
+  /// their control points' hulls contain the pieces the two passes will run over.
+  HomogeneousCurve a, b;
 
   StripPolynomials() = default;
   StripPolynomials(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi) {
@@ -189,8 +224,7 @@ struct StripPolynomials {
       return true;
     };
     const bool polynomial = unit(ca[3]) && unit(cb[3]);
-    HomogeneousCurve a, b;
-    for (std::size_t k = 0; k < (polynomial ? 3u : 4u); ++k) {
+    for (std::size_t k = 0; k < 4; ++k) {
       a[k] = ca[k].restrict(l, h);
       b[k] = cb[k].restrict(l, h);
     }
@@ -226,6 +260,10 @@ struct StripPolynomials {
       out.first.ww2 = std::move(wl);
       out.second.ww2 = std::move(wr);
     }
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::tie(out.first.a[k], out.second.a[k]) = a[k].split(half);
+      std::tie(out.first.b[k], out.second.b[k]) = b[k].split(half);
+    }
     return out;
   }
 };
@@ -241,7 +279,8 @@ class Planner {
  private:
   // ---- step-over ----
   double allowed_stepover(SurfaceContext& c, char d, int run_span, double x0, double x1, double ia,
-                          double ib, bool adaptive, bool* could_be_flat = nullptr) const;
+                          double ib, bool adaptive, bool* could_be_flat = nullptr,
+                          const StripPolynomials* curves = nullptr) const;
   bool strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
                    double hi, double ia, double ib, bool adaptive, Intervals& out) const;
   std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive,
@@ -253,6 +292,8 @@ class Planner {
                       const GougeClassifier& tree) const;
   Vec3 unit_normal(SurfaceContext& c, char d, double iso, double t, double lo, double hi) const;
   Pass sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const;
+  /// The CL length of these iso curves over their cut ranges (cut_ranges).
+  double path_length(SurfaceContext& c, char d, const std::vector<IsoPiece>& curves) const;
   Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
 
   double sampled_bend_away(SurfaceContext& c, double u, double v) const;
@@ -265,6 +306,9 @@ class Planner {
   mutable std::atomic<long> sampled_boxes_{0};
   std::vector<std::size_t> index_;
   double rho_ = 0, chordal_ = 0, h_cusp_ = 0;
+  /// The local-gouge distance: r, plus how far the true parabolic set may lie from its
+  /// polylines (their chord error and band), so that r from the polylines is r from R.
+  double r_gouge_ = 0;
   Segments segments_;
   std::unique_ptr<GougeClassifier> tree_, strict_tree_;
 };
@@ -272,8 +316,26 @@ class Planner {
 // ---------------------------------------------------------------- step-over
 
 double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, double x1, double ia,
-                                 double ib, bool adaptive, bool* could_be_flat) const {
+                                 double ib, bool adaptive, bool* could_be_flat,
+                                 const StripPolynomials* curves) const {
   if (could_be_flat) *could_be_flat = false;
+  // The flat end's step-over needs both bounding passes cut by the flat end over this
+  // range: every point of both curve pieces at least r from R (then neither the symbolic
+  // nor the AABB trimming moves any of it to the ball end). Tested on boxes that contain
+  // the pieces themselves (their control hulls), far tighter than the strip's box.
+  std::optional<bool> curves_far;
+  auto pieces_far = [&]() {
+    if (!curves_far) {
+      bool far = curves != nullptr;
+      for (int side = 0; side < 2 && far; ++side) {
+        const HomogeneousCurve& hc = side == 0 ? curves->a : curves->b;
+        far = (!tree_ || curve_piece_far(hc, *tree_, r_gouge_)) &&
+              (!strict_tree_ || curve_piece_far(hc, *strict_tree_, r_gouge_));
+      }
+      curves_far = far;
+    }
+    return *curves_far;
+  };
   const char other = d == 'u' ? 'v' : 'u';
   const std::vector<double>& ob = c.sb.breaks(other);
   double sigma = std::numeric_limits<double>::infinity();
@@ -300,10 +362,11 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
         !(tree_ && half < o_.tool_radius && tree_->closer_than(centre, o_.tool_radius - half)))
       *could_be_flat = true;
     if (adaptive && bb.certainly_convex) {
-      // The flat end cuts this strip only if every point of it is at least r from R.
-      const bool far =
-          !tree_ || !tree_->closer_than(centre, o_.tool_radius * (1 + 1e-9) + half * (1 + 1e-9));
-      if (far && (!strict_tree_ || !strict_tree_->closer_than(centre, o_.tool_radius + half)))
+      // The flat end's step-over needs the flat end on both passes: the box certainly
+      // convex (no kappa root: both pieces are labelled convex) and both pieces proven
+      // at least r from R (the gouge trimming keeps them). Gouging is decided at the CC
+      // points, so the strip between them need not be r from R as well.
+      if (pieces_far())
         s = std::max(s, flat_stepover(o_.tool_radius, h_cusp_, kmax, o_.flat_stepover_cap));
     }
     sigma = std::min(sigma, s);
@@ -392,7 +455,7 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const StripPolynomia
   bool could_be_flat = false;
   // Curves that coincide here (a closed surface's seam, a collapsed edge) need nothing.
   if (sp.dist.coefficient_range().second.sup() <= 0) return false;
-  const double sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive, &could_be_flat);
+  const double sigma = allowed_stepover(c, d, j, lo, hi, ia, ib, adaptive, &could_be_flat, &sp);
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const auto [mn, mx] = sp.range(Interval(sigma) * Interval(sigma));
@@ -629,7 +692,7 @@ Intervals Planner::aabb_near(SurfaceContext& c, char d, double iso, double lo, d
     }
   }
   const int n = std::clamp(static_cast<int>(std::ceil(8 * length / o_.tool_radius)), 16, 20000);
-  auto near = [&](double t) { return tree.closer_than(point(t), o_.tool_radius); };
+  auto near = [&](double t) { return tree.closer_than(point(t), r_gouge_); };
   auto boundary = [&](double a, double b, bool near_a) {
     while (b - a > o_.trim_resolution) {
       const double m = 0.5 * (a + b);
@@ -661,6 +724,24 @@ Intervals Planner::aabb_near(SurfaceContext& c, char d, double iso, double lo, d
 
 Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, double lo,
                           double hi) const {
+  const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+  const double towards = 0.5 * (ob.front() + ob.back());
+  {
+    // The running derivative vanishes (the iso curve collapses to a point here: a pole,
+    // an apex): n has the limit from inside the surface across the iso curve. With
+    // S_t(w) ~ (w - iso) S_uv, that is sign(w - iso) S_uv x S_v (iso = v) or
+    // sign(w - iso) S_u x S_uv (iso = u).
+    const Vec2 q = uv(d, iso, t);
+    const SurfaceDerivatives sd = c.surface->derivatives(q.x(), q.y());
+    const Vec3& st = d == 'u' ? sd.su : sd.sv;
+    const Vec3& sw = d == 'u' ? sd.sv : sd.su;
+    if (st.norm() <= 1e-9 * sw.norm() && sw.norm() > 0) {
+      const Vec3 m = (towards >= iso ? 1.0 : -1.0) *
+                     (d == 'u' ? Vec3(sd.suv.cross(sd.sv)) : Vec3(sd.su.cross(sd.suv)));
+      const double l = m.norm();
+      if (l > 0 && std::isfinite(l)) return (c.flip ? -m : m) / l;
+    }
+  }
   for (int attempt = 0; attempt < 8; ++attempt) {
     const Vec2 q = uv(d, iso, t);
     const Vec3 n = c.surface->derivatives(q.x(), q.y()).normal();
@@ -668,6 +749,14 @@ Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, doubl
     if (l > 0 && std::isfinite(l)) return (c.flip ? -n : n) / l;
     // n = 0 (a collapsed edge): the limit from inside the piece.
     t = t + (0.5 * (lo + hi) - t) * 1e-10 * std::pow(10.0, attempt);
+  }
+  // Still none: nudge across the iso curve.
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const double w = iso + (towards - iso) * 1e-10 * std::pow(10.0, attempt);
+    const Vec2 q = uv(d, w, 0.5 * (lo + hi));
+    const Vec3 n = c.surface->derivatives(q.x(), q.y()).normal();
+    const double l = n.norm();
+    if (l > 0 && std::isfinite(l)) return (c.flip ? -n : n) / l;
   }
   return Vec3::UnitZ();
 }
@@ -736,6 +825,17 @@ Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p,
   return pass;
 }
 
+double Planner::path_length(SurfaceContext& c, char d, const std::vector<IsoPiece>& curves) const {
+  const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+  const std::vector<Intervals> cut = cut_ranges(*c.ms, d, curves, ob.front(), ob.back());
+  double length = 0;
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    for (const ParamInterval& r : cut[k])
+      length +=
+          sample(c, d, curves[k].iso, {r.lo, r.hi, ToolKind::Ball, PassReason::Convex}, 0).length();
+  return length;
+}
+
 // ---------------------------------------------------------------- the run
 
 MillResult Planner::run() {
@@ -798,6 +898,29 @@ MillResult Planner::run() {
   for (const SingularPoint& sp : res.regions.singular_points)
     if (sp.kind != "degenerate") segments_.push_back({sp.xyz, sp.xyz});
   res.gouge.segments = static_cast<long>(segments_.size());
+  {
+    // The polylines' vertices lie within `band` (parameters) of the true curves and
+    // their chords within chord_tolerance * diag: the flat end keeps r plus that from
+    // them. The parameter band is turned into xyz with twice the largest sampled
+    // first derivative of the surfaces.
+    double band = 0;
+    for (const ParabolicCurve& pc : res.regions.curves) band = std::max(band, pc.band);
+    double lip = 0;
+    if (band > 0)
+      for (const ModelSurface& ms : model_.surfaces) {
+        const NurbsSurface& S = ms.surface;
+        const double u0 = S.knots_u().front(), u1 = S.knots_u().back();
+        const double v0 = S.knots_v().front(), v1 = S.knots_v().back();
+        for (int i = 0; i <= 32; ++i)
+          for (int j = 0; j <= 32; ++j) {
+            const SurfaceDerivatives sd =
+                S.derivatives(u0 + (u1 - u0) * i / 32.0, v0 + (v1 - v0) * j / 32.0);
+            if (std::isfinite(sd.su.norm()) && std::isfinite(sd.sv.norm()))
+              lip = std::max({lip, sd.su.norm(), sd.sv.norm()});
+          }
+      }
+    r_gouge_ = o_.tool_radius + ro.chord_tolerance * diag + 2 * band * lip;
+  }
   if (!segments_.empty()) tree_ = std::make_unique<GougeClassifier>(segments_);
   if (o_.gouge_check == GougeCheck::Strict) {
     TessellationOptions to;
@@ -813,9 +936,10 @@ MillResult Planner::run() {
   // planning runs in order below.
   struct SurfacePlan {
     std::unique_ptr<SurfaceContext> c;
-    char d = 'u';
+    char d = 'u', ball_only_d = 'u';
     long floor_hits = 0;
     std::vector<IsoPiece> curves, ball_only_curves;
+    std::vector<Intervals> cut;  ///< per curve, the running ranges it is cut over
   };
   std::vector<SurfacePlan> plans(model_.surfaces.size());
   t_phase = Clock::now();
@@ -823,13 +947,20 @@ MillResult Planner::run() {
     SurfacePlan& sp = plans[si];
     sp.c = std::make_unique<SurfaceContext>(model_.surfaces[si], o_.flip_normals);
     SurfaceContext& c = *sp.c;
-    // Direction: the one with fewer passes (iso curves) under this strategy.
+    // Direction: the one with fewer passes (iso curves) under this strategy; ties: the
+    // shorter toolpath (its CL length over the cut ranges, before trimming and
+    // interference). The shorter direction alone can need several times the passes (many
+    // short ones: more linking moves and checking), so it only breaks ties.
     sp.d = o_.direction;
+    auto shorter_v = [&](const std::vector<IsoPiece>& cu, const std::vector<IsoPiece>& cv) {
+      if (cv.size() != cu.size()) return cv.size() < cu.size();
+      return path_length(c, 'v', cv) < path_length(c, 'u', cu);
+    };
     if (sp.d == 'a') {
       long fu = 0, fv = 0;
       std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu),
                             cv = iso_curves(c, 'v', adaptive, fv);
-      if (cv.size() < cu.size()) {
+      if (shorter_v(cu, cv)) {
         sp.d = 'v', sp.curves = std::move(cv), sp.floor_hits = fv;
       } else {
         sp.d = 'u', sp.curves = std::move(cu), sp.floor_hits = fu;
@@ -839,9 +970,17 @@ MillResult Planner::run() {
     }
     // The ball-only toolpath of the same h, for the comparison (the same curves as
     // paper and ball-only; adaptive has its own).
+    // Its direction is the one the ball-only strategy itself would pick (auto: fewer
+    // ball-only passes), not necessarily the adaptive toolpath's.
     if (adaptive) {
       long ignored = 0;
-      sp.ball_only_curves = iso_curves(c, sp.d, false, ignored);
+      sp.ball_only_curves = iso_curves(c, o_.direction == 'a' ? 'u' : sp.d, false, ignored);
+      sp.ball_only_d = o_.direction == 'a' ? 'u' : sp.d;
+      if (o_.direction == 'a') {
+        std::vector<IsoPiece> bv = iso_curves(c, 'v', false, ignored);
+        if (shorter_v(sp.ball_only_curves, bv))
+          sp.ball_only_curves = std::move(bv), sp.ball_only_d = 'v';
+      }
     }
   });
   res.summary.seconds_iso_curves = since(t_phase);
@@ -872,11 +1011,13 @@ MillResult Planner::run() {
     const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
     res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
     const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
-    const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, d, bo, ob.front(), ob.back());
+    const char bd = adaptive ? sp.ball_only_d : d;
+    const std::vector<double>& bob = c.sb.breaks(bd == 'u' ? 'v' : 'u');
+    const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, bd, bo, bob.front(), bob.back());
     for (std::size_t k = 0; k < bo.size(); ++k)
       for (const ParamInterval& r : bo_cut[k]) {
         ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
-        res.summary.ball_only_length += sample(c, d, bo[k].iso, tp, file).length();
+        res.summary.ball_only_length += sample(c, bd, bo[k].iso, tp, file).length();
       }
 
     res.summary.seconds_ball_only += since(t_phase);
@@ -884,6 +1025,7 @@ MillResult Planner::run() {
     int parity = 0;
     const std::vector<Intervals> cut =
         adaptive ? cut_ranges(*c.ms, d, curves, ob.front(), ob.back()) : bo_cut;
+    sp.cut = cut;
     for (std::size_t ci = 0; ci < curves.size(); ++ci) {
       const IsoPiece& ip = curves[ci];
       t_phase = Clock::now();
@@ -915,8 +1057,8 @@ MillResult Planner::run() {
             if (!(b > a)) continue;
             ProximityOptions po;
             po.resolution = o_.trim_resolution;
-            const ProximityResult pr = near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b,
-                                                      segments_, o_.tool_radius, po);
+            const ProximityResult pr =
+                near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b, segments_, r_gouge_, po);
             res.gouge.symbolic_unresolved += pr.unresolved;
             for (const ParamInterval& x : pr.near) push_merged(sym, x.lo, x.hi);
           }
@@ -997,8 +1139,7 @@ MillResult Planner::run() {
             keep.tool = near_pole.front().tool;
             keep.reason = near_pole.front().reason;
           }
-          if (keep.tool == ToolKind::Flat && tree_ &&
-              tree_->closer_than(pass.cc.front(), o_.tool_radius))
+          if (keep.tool == ToolKind::Flat && tree_ && tree_->closer_than(pass.cc.front(), r_gouge_))
             keep = {tp.lo, tp.hi, ToolKind::Ball, PassReason::NearParabolic};
           Pass point = sample(c, d, ip.iso, keep, file);
           point.uv.resize(1), point.cc.resize(1), point.cl.resize(1);
@@ -1157,10 +1298,122 @@ MillResult Planner::run() {
     for (Pass& p : ball_passes) all.push_back(std::move(p));
     flat_passes.clear(), ball_passes.clear();
     (void)nflat;
+    // What the check's intermediate passes take as a pass's neighbours (every iso value
+    // of its surface and direction), and the planned flat ranges per curve.
+    std::map<std::pair<int, char>, std::vector<double>> family;
+    std::map<std::pair<int, double>, Intervals> flat_ranges;
+    for (const Pass& p : all) {
+      family[{p.surface, p.direction}].push_back(p.iso);
+      if (p.tool == ToolKind::Flat)
+        flat_ranges[{p.surface, p.iso}].push_back({std::min(p.t0, p.t1), std::max(p.t0, p.t1)});
+    }
+    for (auto& [key, w] : family) {
+      std::sort(w.begin(), w.end());
+      w.erase(std::unique(w.begin(), w.end()), w.end());
+    }
+    const double s_ball = ball_stepover(rho_, h_cusp_, 1 / rho_);
     InterferenceResult ir = resolve_interference(
         std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
         // Conservative for surfaces bending away by up to 1 / rho.
-        ball_stepover(rho_, h_cusp_, 1 / rho_));
+        s_ball);
+    {
+      // The check adds ball passes across the strips of flat positions it hands to the
+      // ball end, up to the next iso value of the surface. Elber-Cohen curves run only
+      // where they are needed: the next iso value may belong to a curve that does not run
+      // here, and the strip's real neighbour lies beyond it (its far half uncut). Such
+      // strips get the missing ball passes here, at the ball's step-over across the
+      // planned strip up to its middle, and go through the check as ball passes.
+      // (--ball-axis z: not added; the check's own intermediate passes are 5-axis too.)
+      std::vector<Pass> extra;
+      for (const std::vector<Pass>* group : {&ir.passes, &ir.inaccessible})
+        for (const Pass& q : *group) {
+          if (o_.ball_axis != BallAxis::Normal) break;
+          if (q.tool != ToolKind::Ball || q.uv.empty()) continue;
+          const auto mit = model_of.find(q.surface);
+          if (mit == model_of.end()) continue;
+          SurfacePlan& sp = plans[mit->second];
+          if (q.direction != sp.d) continue;
+          const auto fr = flat_ranges.find({q.surface, q.iso});
+          if (fr == flat_ranges.end()) continue;
+          const auto cit = std::lower_bound(sp.curves.begin(), sp.curves.end(), q.iso,
+                                            [](const IsoPiece& a, double x) { return a.iso < x; });
+          if (cit == sp.curves.end() || cit->iso != q.iso) continue;
+          const std::size_t k = static_cast<std::size_t>(cit - sp.curves.begin());
+          const std::vector<double>& w = family[{q.surface, q.direction}];
+          const std::size_t pos =
+              static_cast<std::size_t>(std::lower_bound(w.begin(), w.end(), q.iso) - w.begin());
+          SurfaceContext& c = *sp.c;
+          const char d = sp.d;
+          auto running = [&](const Vec2& x) { return d == 'u' ? x.x() : x.y(); };
+          auto inside = [](const Intervals& v, double t) {
+            for (const ParamInterval& x : v)
+              if (x.lo <= t && t <= x.hi) return true;
+            return false;
+          };
+          for (int side : {-1, 1}) {
+            const double fam =
+                side < 0 ? (pos > 0 ? w[pos - 1] : NAN) : (pos + 1 < w.size() ? w[pos + 1] : NAN);
+            // Per sample: the strip's real neighbour on this side (NaN: none, or the one
+            // the check used); runs of samples with one neighbour.
+            std::vector<double> nb(q.uv.size(), NAN);
+            for (std::size_t i = 0; i < q.uv.size(); ++i) {
+              const double t = running(q.uv[i]);
+              if (!inside(fr->second, t)) continue;
+              for (std::size_t m = k;;) {
+                if (side < 0 ? m == 0 : m + 1 >= sp.curves.size()) break;
+                m = side < 0 ? m - 1 : m + 1;
+                if (inside(sp.cut[m], t)) {
+                  if (sp.curves[m].iso != fam) nb[i] = sp.curves[m].iso;
+                  break;
+                }
+              }
+            }
+            for (std::size_t i = 0; i < nb.size();) {
+              if (std::isnan(nb[i])) {
+                ++i;
+                continue;
+              }
+              std::size_t e = i;
+              while (e + 1 < nb.size() && nb[e + 1] == nb[i]) ++e;
+              const double other = nb[i];
+              // The run widened to the samples on either side (the strip's change of
+              // neighbour lies between two samples).
+              const double ta = running(q.uv[i > 0 ? i - 1 : i]);
+              const double tb = running(q.uv[e + 1 < nb.size() ? e + 1 : e]);
+              double width = 0;
+              for (std::size_t m = i; m <= e; ++m) {
+                const double t = running(q.uv[m]);
+                const Vec2 a = uv(d, q.iso, t), b = uv(d, other, t);
+                width = std::max(
+                    width,
+                    (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm());
+              }
+              const int parts = static_cast<int>(std::ceil(width / s_ball));
+              for (int m = 1; m <= (parts + 1) / 2 && m < parts; ++m) {
+                const double iso = q.iso + (other - q.iso) * m / parts;
+                const ToolPiece tp{std::min(ta, tb), std::max(ta, tb), ToolKind::Ball,
+                                   PassReason::Interference};
+                if (!(tp.hi > tp.lo)) continue;
+                extra.push_back(sample(c, d, iso, tp, q.surface));
+              }
+              i = e + 1;
+            }
+          }
+        }
+      if (!extra.empty()) {
+        const long added = static_cast<long>(extra.size());
+        InterferenceResult ex = resolve_interference(std::move(extra), res.toolpath.flat,
+                                                     res.toolpath.ball, checker, evaluate, s_ball);
+        for (Pass& p : ex.passes) ir.passes.push_back(std::move(p));
+        for (Pass& p : ex.inaccessible) ir.inaccessible.push_back(std::move(p));
+        ir.report.positions_checked += ex.report.positions_checked;
+        ir.report.tilted += ex.report.tilted;
+        ir.report.inaccessible += ex.report.inaccessible;
+        ir.report.shifted += ex.report.shifted;
+        ir.report.intermediate_passes += added;
+        ir.report.max_tilt_used = std::max(ir.report.max_tilt_used, ex.report.max_tilt_used);
+      }
+    }
     std::vector<Pass> converted;
     for (Pass& p : ir.passes) {
       if (p.tool == ToolKind::Flat)

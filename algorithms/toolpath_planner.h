@@ -42,7 +42,8 @@ struct MillOptions {
   GougeCheck gouge_check = GougeCheck::Paper;
   BallAxis ball_axis = BallAxis::Normal;
   /// 'u' (passes run along u, iso curves v = const), 'v', or 'a' (auto: per surface the
-  /// direction with fewer passes).
+  /// direction with fewer passes under this strategy; ties: the shorter planned toolpath).
+  /// The adaptive strategy's ball-only comparison picks its own direction the same way.
   char direction = 'a';
   /// Largest distance between the CL path's polyline and the exact CL curve, and
   /// between the CC polyline and the surface curve; 0 means scallop / 10. It comes out
@@ -173,5 +174,14 @@ MillResult plan_toolpath(const Model& model, const MillOptions& options,
 double ball_stepover(double rho, double h, double kappa);
 /// The flat end's: sqrt(8 h / kappa), at most cap * 2 r (kappa <= 0: the cap).
 double flat_stepover(double r, double h, double kappa, double cap);
+
+class GougeClassifier;
+/// True only if every point of the rational Bezier curve piece c (homogeneous, every
+/// weight > 0) is at least r from every primitive of the tree, proven on the box of its
+/// projected control points (convex hull property; interval arithmetic): the ball around
+/// the box's centre through its corners, grown by r, is clear. False when unproven. The
+/// planner gives a strip the flat end's step-over only where both bounding passes pass
+/// this test (then trimming moves none of them to the ball end).
+bool curve_piece_far(const HomogeneousCurve& c, const GougeClassifier& tree, double r);
 
 }  // namespace regionmill

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include "algorithms/gouge_classifier.h"
+#include "algorithms/iso_curve.h"
 #include "algorithms/parabolic_proximity.h"
 #include "algorithms/toolpath_check.h"
 #include "algorithms/toolpath_planner.h"
@@ -333,4 +335,123 @@ TEST_CASE("Trimmed faces: iso curves cover the face up to slanted trims, verify 
   // What the extension is for: cut back to the face, the saddle's passes leave scallops
   // above h next to its trims (the sphere's flat end, wider, happens to cover them).
   CHECK(cut_back_over > 0);
+}
+
+TEST_CASE("Far-from-R test on curve pieces never admits a piece within r (brute force)",
+          "[toolpath]") {
+  // Iso-curve pieces of a torus (rational: weights != 1) against random segments: a piece
+  // curve_piece_far() admits has every point at least r from every segment, checked by
+  // the exact scan on dense samples and independently by Bernstein subdivision of
+  // Q(u, w) (near_intervals); and the test is not vacuous.
+  const NurbsSurface torus = analytic::torus(2, 1);
+  const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(torus));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1), X(-3.2, 3.2), Z(-1.2, 1.2), L(-0.3, 0.3);
+  std::vector<std::array<Vec3, 2>> segs;
+  for (int k = 0; k < 60; ++k) {
+    const Vec3 a(X(rng), X(rng), Z(rng));
+    segs.push_back({a, a + Vec3(L(rng), L(rng), L(rng))});
+  }
+  segs.push_back({Vec3(1, 1, 0.5), Vec3(1, 1, 0.5)});  // a point
+  const GougeClassifier tree(segs);
+  const double r = 0.3;
+  long admitted = 0, refused = 0, refused_far = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const char d = trial % 2 ? 'u' : 'v';
+    const char other = d == 'u' ? 'v' : 'u';
+    const std::vector<double>& ob = sb.breaks(other);
+    const std::vector<double>& rb = sb.breaks(d);
+    const double iso = ob.front() + U(rng) * (ob.back() - ob.front());
+    const int j = std::min(sb.spans(d) - 1, static_cast<int>(U(rng) * sb.spans(d)));
+    double lo = U(rng), hi = U(rng);
+    if (lo > hi) std::swap(lo, hi);
+    if (trial % 3 == 0) hi = std::min(1.0, lo + 0.02);  // short pieces as in the recursion
+    if (!(hi > lo)) continue;
+    const HomogeneousCurve full = sb.iso_span(d, iso, j);
+    HomogeneousCurve piece;
+    {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      for (std::size_t q = 0; q < 4; ++q) piece[q] = full[q].restrict(Interval(lo), Interval(hi));
+    }
+    const bool far = curve_piece_far(piece, tree, r);
+    const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+    bool near_sample = false;
+    for (int k = 0; k <= 200 && !near_sample; ++k) {
+      const double t = g0 + (lo + (hi - lo) * k / 200.0) * (g1 - g0);
+      const Vec3 p = d == 'u' ? torus.evaluate(t, iso) : torus.evaluate(iso, t);
+      near_sample = tree.brute_force_closer_than(p, r);
+    }
+    if (far) {
+      ++admitted;
+      CHECK_FALSE(near_sample);
+      const ProximityResult pr =
+          near_intervals(full, g0, g1, g0 + lo * (g1 - g0), g0 + hi * (g1 - g0), segs, r);
+      CHECK(pr.near.empty());
+    } else {
+      ++refused;
+      refused_far += !near_sample;
+    }
+  }
+  CHECK(admitted > 50);
+  CHECK(refused > 50);
+  INFO("refused although no sample is near: " << refused_far);
+  CHECK(refused_far < refused);
+}
+
+TEST_CASE("Auto direction: fewer passes; the ball-only comparison is its own", "[toolpath]") {
+  // On the torus u and v give different pass counts and lengths.
+  const Model m = model_of(analytic::torus(2, 1), "torus");
+  MillOptions o = options(0.3, 0.01);
+  o.interference = false;
+  auto planned = [](const MillResult& x) {
+    return x.summary.planned_flat_length + x.summary.planned_ball_length;
+  };
+  for (MillStrategy st : {MillStrategy::Adaptive, MillStrategy::BallOnly}) {
+    o.strategy = st;
+    o.direction = 'u';
+    const MillResult ru = plan_toolpath(m, o);
+    o.direction = 'v';
+    const MillResult rv = plan_toolpath(m, o);
+    o.direction = 'a';
+    const MillResult a = plan_toolpath(m, o);
+    const long nu = ru.summary.iso_curves, nv = rv.summary.iso_curves;
+    CAPTURE(to_string(st), nu, nv, planned(ru), planned(rv));
+    REQUIRE(nu != nv);  // otherwise the length breaks the tie and this tests less
+    const MillResult& fewer = nv < nu ? rv : ru;
+    CHECK(a.summary.iso_curves == std::min(nu, nv));
+    CHECK(planned(a) == Approx(planned(fewer)).epsilon(1e-9));
+    if (st == MillStrategy::BallOnly) {
+      // The adaptive run's ball-only length is what the ball-only strategy plans.
+      o.strategy = MillStrategy::Adaptive;
+      // (Within 1e-5: the ball-only strategy's passes are split at the roots of kappa,
+      // whose ends add CL points.)
+      CHECK(plan_toolpath(m, o).summary.ball_only_length == Approx(planned(a)).epsilon(1e-5));
+    }
+  }
+}
+
+TEST_CASE("Torus, adaptive: the flat step-over next to the parabolic circles holds (verify)",
+          "[toolpath]") {
+  // Flat strips reach up to their bounding passes' distance r from R: the scallop
+  // between every pair of neighbouring passes stays below h, no gouge.
+  const Model m = model_of(analytic::torus(2, 1), "torus");
+  const double h = 0.01;
+  MillOptions o = options(0.3, h);
+  const MillResult res = plan_toolpath(m, o);
+  REQUIRE(res.summary.flat_passes > 0);
+  ToolpathDescription tp;
+  tp.flat = res.toolpath.flat;
+  tp.ball = res.toolpath.ball;
+  tp.scallop = h;
+  for (const Pass& p : res.toolpath.passes) {
+    (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
+    tp.passes.push_back({p.surface, p.tool, p.cl});
+  }
+  ToolpathCheckOptions co;
+  co.exempt_inaccessible = false;
+  const ToolpathCheckResult v = check_toolpath(m, tp, co);
+  INFO("max scallop " << v.max_scallop << ", above h " << v.over_limit);
+  CHECK(v.max_scallop <= h);
+  CHECK(v.uncovered == 0);
+  CHECK(v.max_gouge <= v.gouge_tolerance);
 }
