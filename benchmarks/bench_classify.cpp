@@ -1,5 +1,7 @@
 // Teapot classification (region map + parabolic curves) at tolerances 1e-3 .. 1e-6,
-// with the share of quadtree cells decided by interval vs exact arithmetic.
+// with the share of quadtree cells decided by interval vs exact arithmetic; and how the
+// time grows with the number of patches: the same teapot with every patch split k x k
+// by knot insertion (32 k^2 Bezier patches, the same geometry).
 //
 //   build/benchmarks/bench_classify
 #include <benchmark/benchmark.h>
@@ -22,6 +24,7 @@ void BM_ClassifyTeapot(benchmark::State& state) {
   RegionMapOptions o;
   o.tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
   o.flip_normals = true;
+  o.threads = 1;
   RegionMap last;
   for (auto _ : state) {
     last = compute_region_map(teapot(), o);
@@ -38,6 +41,42 @@ void BM_ClassifyTeapot(benchmark::State& state) {
   state.counters["undecided_frac"] = last.totals.undecided / last.totals.total();
 }
 BENCHMARK(BM_ClassifyTeapot)->DenseRange(3, 6)->Unit(benchmark::kMillisecond);
+
+/// The teapot with every patch split into k x k patches (knots at i / k, single).
+Model split_teapot(int k) {
+  Model m = teapot();
+  for (ModelSurface& ms : m.surfaces)
+    for (int i = 1; i < k; ++i) {
+      ms.surface = ms.surface.insert_knot_u(static_cast<double>(i) / k);
+      ms.surface = ms.surface.insert_knot_v(static_cast<double>(i) / k);
+    }
+  return m;
+}
+
+void BM_ClassifyTeapotPatches(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const Model m = split_teapot(k);
+  RegionMapOptions o;
+  o.tolerance = 1e-4;  // relative to each patch: finer in model units as k grows
+  o.flip_normals = true;
+  o.threads = 1;
+  RegionMap last;
+  for (auto _ : state) {
+    last = compute_region_map(m, o);
+    double sink = last.totals.convex;
+    benchmark::DoNotOptimize(sink);
+  }
+  long patches = 0;
+  for (const ModelSurface& ms : m.surfaces) patches += ms.surface.patch_count();
+  state.counters["patches"] = static_cast<double>(patches);
+  state.counters["cells"] = static_cast<double>(last.stats.cells);
+  state.counters["area"] = last.totals.total();
+}
+// k = 4 and 8 are left out: the knot insertion rounds the control points, so the lines
+// where K vanishes exactly on the teapot (patch edges: the rim's inflection line, the
+// apexes) become nearly parabolic and the quadtree refines along them to its depth
+// limit (k = 4: 490 k cells, 187 s; k = 8: 748 k cells, 281 s on one core).
+BENCHMARK(BM_ClassifyTeapotPatches)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
