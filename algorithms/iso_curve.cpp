@@ -119,6 +119,7 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   const Interval n2 = dot(n, n);
   if (!(n2.inf() > 0)) {
     out.bend_away_max = std::numeric_limits<double>::infinity();
+    out.bend_away_across = {out.bend_away_max, out.bend_away_max};
     return out;
   }
   const Interval nn = CGAL::sqrt(n2);
@@ -131,6 +132,15 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   // Bend-away curvatures are -k1, -k2; the larger is -H + sqrt(H^2 - K).
   const Interval kmax = -H + CGAL::sqrt(disc);
   out.bend_away_max = kmax.sup();
+  // Across curves running along s: the direction w = -F S_s + E S_t (perpendicular to
+  // S_s), I(w) = E n2, II(w) = (L F^2 - 2 M F E + N E^2) / |n| (L, M, N against the
+  // unnormalised n); along t symmetrically with w = G S_s - F S_t. Bend-away is -II / I.
+  const Interval across_s = -(L * F * F - Interval(2) * M * F * E + N * E * E) / (nn * E * n2);
+  const Interval across_t = -(L * G * G - Interval(2) * M * F * G + N * F * F) / (nn * G * n2);
+  out.bend_away_across = {E.inf() > 0 ? std::min(across_s.sup(), out.bend_away_max)
+                                      : out.bend_away_max,
+                          G.inf() > 0 ? std::min(across_t.sup(), out.bend_away_max)
+                                      : out.bend_away_max};
   out.certainly_convex = K.inf() > 0 && L.sup() < 0;
   out.possibly_convex = K.sup() > 0 && L.inf() < 0;
   return out;

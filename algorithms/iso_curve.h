@@ -23,6 +23,11 @@ struct BoxBounds {
   /// Upper bound of the largest principal curvature measured "bending away from the
   /// (possibly flipped) normal" (positive on convex regions); +inf when n may vanish.
   double bend_away_max = 0;
+  /// Upper bounds of the normal curvature "bending away" across the iso curves: in the
+  /// tangent direction perpendicular to S_u (curves running along u; index 0) or to S_v
+  /// (along v; index 1). The scallop between neighbouring passes lies in that normal
+  /// section. Never above bend_away_max (both bound it); +inf when n may vanish.
+  std::array<double, 2> bend_away_across = {0, 0};
   /// K > 0 and L' < 0 (flipped as the normal is) everywhere in the box.
   bool certainly_convex = false;
   /// K > 0 and L' < 0 somewhere in the box is not excluded.

@@ -349,7 +349,9 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
     const BoxBounds bb =
         d == 'u' ? cell_bounds(c, j, k, x0, x1, y0, y1) : cell_bounds(c, k, j, y0, y1, x0, x1);
-    const double kmax = bb.bend_away_max;
+    // The scallop lies in the normal section across the passes: its curvature, not the
+    // largest principal one, sets the step-over.
+    const double kmax = bb.bend_away_across[d == 'u' ? 0 : 1];
     double s = ball_stepover(rho_, h_cusp_, kmax);
     Vec3 lo, hi;
     for (int q = 0; q < 3; ++q) {
@@ -390,6 +392,7 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
   out.certainly_convex = true;
   out.possibly_convex = false;
   out.bend_away_max = -std::numeric_limits<double>::infinity();
+  out.bend_away_across = {out.bend_away_max, out.bend_away_max};
   bool first = true;
   for (int i = i0; i <= i1; ++i)
     for (int j = j0; j <= j1; ++j) {
@@ -412,11 +415,14 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
               k = std::max(k, sampled_bend_away(c, u0 + (i + p / 4.0) / G * (u1 - u0),
                                                 v0 + (j + q / 4.0) / G * (v1 - v0)));
           bb.bend_away_max = 2 * k;
+          bb.bend_away_across = {bb.bend_away_max, bb.bend_away_max};
           ++sampled_boxes_;
         }
         cell = bb;
       }
       out.bend_away_max = std::max(out.bend_away_max, cell->bend_away_max);
+      for (std::size_t q = 0; q < 2; ++q)
+        out.bend_away_across[q] = std::max(out.bend_away_across[q], cell->bend_away_across[q]);
       out.certainly_convex = out.certainly_convex && cell->certainly_convex;
       out.possibly_convex = out.possibly_convex || cell->possibly_convex;
       for (std::size_t q = 0; q < 3; ++q)

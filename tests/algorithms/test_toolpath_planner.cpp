@@ -455,3 +455,62 @@ TEST_CASE("Torus, adaptive: the flat step-over next to the parabolic circles hol
   CHECK(v.uncovered == 0);
   CHECK(v.max_gouge <= v.gouge_tolerance);
 }
+
+TEST_CASE("Curvature across the passes: bounds the normal section's curvature, tight on small boxes",
+          "[toolpath]") {
+  // box_bounds().bend_away_across[0] bounds the bend-away normal curvature in the tangent
+  // direction perpendicular to S_u (passes running along u), [1] perpendicular to S_v.
+  // Checked against the curvature of those normal sections sampled in double on random
+  // boxes (rational torus, Monge patches z = x^3 - 3 x y^2 and z = x^2 - y^2); never above
+  // the principal bound; on a cylinder 1 / r across the straight rulings and 0 across the
+  // circles.
+  auto across = [](const SurfaceDerivatives& d, int q) {
+    const Vec3 n = d.normal().normalized();
+    const double E = d.su.dot(d.su), F = d.su.dot(d.sv), G = d.sv.dot(d.sv);
+    const double L = d.suu.dot(n), M = d.suv.dot(n), N = d.svv.dot(n);
+    // w = -F S_u + E S_v (perpendicular to S_u) or G S_u - F S_v (to S_v).
+    const double a = q == 0 ? -F : G, b = q == 0 ? E : -F;
+    return -(L * a * a + 2 * M * a * b + N * b * b) / (E * a * a + 2 * F * a * b + G * b * b);
+  };
+  const NurbsSurface torus = analytic::torus(2, 1), monkey = analytic::monkey_saddle(),
+                     saddle = analytic::saddle();
+  for (const NurbsSurface* s : {&torus, &monkey, &saddle}) {
+    const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(*s));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> U(0, 1);
+    long boxes = 0, below = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      const int a = std::min(sb.spans('u') - 1, static_cast<int>(U(rng) * sb.spans('u')));
+      const int b = std::min(sb.spans('v') - 1, static_cast<int>(U(rng) * sb.spans('v')));
+      const double w = trial % 2 ? 1.0 / 64 : 1.0 / 8;
+      const double s0 = U(rng) * (1 - w), t0 = U(rng) * (1 - w);
+      const BoxBounds bb = sb.box_bounds(a, b, s0, s0 + w, t0, t0 + w, false);
+      if (!std::isfinite(bb.bend_away_max)) continue;
+      ++boxes;
+      const std::vector<double>& bu = sb.breaks('u');
+      const std::vector<double>& bv = sb.breaks('v');
+      for (int q = 0; q < 2; ++q) {
+        CHECK(bb.bend_away_across[q] <= bb.bend_away_max);
+        for (int i = 0; i <= 6; ++i)
+          for (int j = 0; j <= 6; ++j) {
+            const double u = bu[a] + (s0 + w * i / 6) * (bu[a + 1] - bu[a]);
+            const double v = bv[b] + (t0 + w * j / 6) * (bv[b + 1] - bv[b]);
+            const double k = across(s->derivatives(u, v), q);
+            CHECK(k <= bb.bend_away_across[q] + 1e-9 * (1 + std::fabs(k)));
+          }
+        below += bb.bend_away_across[q] < bb.bend_away_max - 0.05 * std::fabs(bb.bend_away_max);
+      }
+    }
+    CHECK(boxes > 200);
+    // Useful: in one of the two directions at least, well below the principal bound.
+    CHECK(below >= boxes / 2);
+  }
+  // Cylinder of radius 1: across straight rulings the circle's 1, across circles 0.
+  const NurbsSurface cyl = analytic::cylinder(1.0, 2.0);
+  const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(cyl));
+  // u around the circle, v along the rulings; the normal points outward (bends away).
+  const BoxBounds bb = sb.box_bounds(0, 0, 0.25, 0.26, 0.5, 0.51, false);
+  CHECK(std::fabs(bb.bend_away_across[0]) < 1e-3);          // passes along the circles
+  CHECK(bb.bend_away_across[1] == Approx(1).epsilon(0.15));  // passes along the rulings
+  CHECK(bb.bend_away_across[1] >= 1);
+}
