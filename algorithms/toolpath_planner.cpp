@@ -283,8 +283,10 @@ class Planner {
                           const StripPolynomials* curves = nullptr) const;
   bool strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
                    double hi, double ia, double ib, bool adaptive, Intervals& out) const;
-  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive,
-                                   long& floor_hits) const;
+  /// The iso curves; empty (not computed to the end) when there would be more than
+  /// `limit` of them.
+  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive, long& floor_hits,
+                                   std::size_t limit = SIZE_MAX) const;
   // ---- split, trim, sample ----
   std::vector<ToolPiece> split_piece(SurfaceContext& c, char d, double iso, double lo, double hi,
                                      long& undecided) const;
@@ -494,7 +496,7 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const StripPolynomia
 }
 
 std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adaptive,
-                                          long& floor_hits) const {
+                                          long& floor_hits, std::size_t limit) const {
   const char other = d == 'u' ? 'v' : 'u';
   const std::vector<double>& rb = c.sb.breaks(d);
   const std::vector<double>& ob = c.sb.breaks(other);
@@ -535,6 +537,8 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adapti
     }
     const double im = 0.5 * (s.ia + s.ib);
     out.push_back({im, need});
+    // The curves only grow: past the limit, this direction has lost already.
+    if (out.size() - 1 > limit) return {};
     work.push_back({s.ia, im, need});
     work.push_back({im, s.ib, std::move(need)});
   }
@@ -602,7 +606,7 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
     auto label_at = [&](double t0, double t1) {
       const double t = 0.5 * (t0 + t1);
       const Vec2 q = uv(d, iso, t);
-      const PointLabel pl = c.classifier.classify(q.x(), q.y());
+      const CertifiedLabel pl = c.classifier.label(q.x(), q.y());
       int ms = 0;
       if (pl.label == SurfaceLabel::Developable) {
         const double s = (q.x() - pc.u0()) / (pc.u1() - pc.u0()),
@@ -964,9 +968,11 @@ MillResult Planner::run() {
     };
     if (sp.d == 'a') {
       long fu = 0, fv = 0;
+      // v is planned only as far as it can still win (a closed surface drops one curve
+      // at the end, hence the one extra).
       std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu),
-                            cv = iso_curves(c, 'v', adaptive, fv);
-      if (shorter_v(cu, cv)) {
+                            cv = iso_curves(c, 'v', adaptive, fv, cu.size());
+      if (!cv.empty() && shorter_v(cu, cv)) {
         sp.d = 'v', sp.curves = std::move(cv), sp.floor_hits = fv;
       } else {
         sp.d = 'u', sp.curves = std::move(cu), sp.floor_hits = fu;
@@ -983,8 +989,9 @@ MillResult Planner::run() {
       sp.ball_only_curves = iso_curves(c, o_.direction == 'a' ? 'u' : sp.d, false, ignored);
       sp.ball_only_d = o_.direction == 'a' ? 'u' : sp.d;
       if (o_.direction == 'a') {
-        std::vector<IsoPiece> bv = iso_curves(c, 'v', false, ignored);
-        if (shorter_v(sp.ball_only_curves, bv))
+        std::vector<IsoPiece> bv =
+            iso_curves(c, 'v', false, ignored, sp.ball_only_curves.size());
+        if (!bv.empty() && shorter_v(sp.ball_only_curves, bv))
           sp.ball_only_curves = std::move(bv), sp.ball_only_d = 'v';
       }
     }
