@@ -210,12 +210,12 @@ struct SurfaceContext {
 struct StripPolynomials {
   Bernstein<Interval> dist{0};
   std::optional<Bernstein<Interval>> ww2;  ///< empty: identically 1
-  /// The two bounding curves themselves over the same range (homogeneous, weights > 0):
-  /// their control points' hulls contain the pieces the two passes will run over.
-  HomogeneousCurve a, b;
 
   StripPolynomials() = default;
-  StripPolynomials(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi) {
+  StripPolynomials(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi)
+      : full_{&ca, &cb},
+        lo_(lo),
+        hi_(hi) {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
     auto unit = [](const Bernstein<Interval>& w) {
@@ -224,6 +224,7 @@ struct StripPolynomials {
       return true;
     };
     const bool polynomial = unit(ca[3]) && unit(cb[3]);
+    HomogeneousCurve a, b;
     for (std::size_t k = 0; k < 4; ++k) {
       a[k] = ca[k].restrict(l, h);
       b[k] = cb[k].restrict(l, h);
@@ -236,6 +237,7 @@ struct StripPolynomials {
       const Bernstein<Interval> ww = a[3] * b[3];
       ww2 = ww * ww;
     }
+    pieces_.emplace(std::array<HomogeneousCurve, 2>{std::move(a), std::move(b)});
   }
   /// Coefficient range of dist - s2 * ww2.
   std::pair<Interval, Interval> range(const Interval& s2) const {
@@ -260,12 +262,33 @@ struct StripPolynomials {
       out.first.ww2 = std::move(wl);
       out.second.ww2 = std::move(wr);
     }
-    for (std::size_t k = 0; k < 4; ++k) {
-      std::tie(out.first.a[k], out.second.a[k]) = a[k].split(half);
-      std::tie(out.first.b[k], out.second.b[k]) = b[k].split(half);
-    }
+    const double mid = 0.5 * (lo_ + hi_);
+    out.first.full_ = out.second.full_ = full_;
+    out.first.lo_ = lo_, out.first.hi_ = mid;
+    out.second.lo_ = mid, out.second.hi_ = hi_;
     return out;
   }
+  /// The bounding curve `side` (0: a, 1: b) over this range (homogeneous, weights > 0):
+  /// its control points' hull contains the piece the pass will run over. Restricted from
+  /// the whole span only when asked (the flat end's far test), not at every halving.
+  const HomogeneousCurve& piece(int side) const {
+    if (!pieces_) {
+      [[maybe_unused]] RoundingGuard<Interval> guard;
+      const Interval l(std::max(0.0, lo_ - 1e-15)), h(std::min(1.0, hi_ + 1e-15));
+      std::array<HomogeneousCurve, 2> p;
+      for (std::size_t q = 0; q < 2; ++q)
+        for (std::size_t k = 0; k < 4; ++k) p[q][k] = (*full_[q])[k].restrict(l, h);
+      pieces_ = std::move(p);
+    }
+    return (*pieces_)[static_cast<std::size_t>(side)];
+  }
+
+ private:
+  /// The span's two curves (not owned: a strip's polynomials live while its caller's
+  /// curves do).
+  std::array<const HomogeneousCurve*, 2> full_{nullptr, nullptr};
+  double lo_ = 0, hi_ = 1;  ///< local range in the span
+  mutable std::optional<std::array<HomogeneousCurve, 2>> pieces_;
 };
 
 class Planner {
@@ -330,7 +353,7 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     if (!curves_far) {
       bool far = curves != nullptr;
       for (int side = 0; side < 2 && far; ++side) {
-        const HomogeneousCurve& hc = side == 0 ? curves->a : curves->b;
+        const HomogeneousCurve& hc = curves->piece(side);
         far = (!tree_ || curve_piece_far(hc, *tree_, r_gouge_)) &&
               (!strict_tree_ || curve_piece_far(hc, *strict_tree_, r_gouge_));
       }
