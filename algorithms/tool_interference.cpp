@@ -111,12 +111,13 @@ bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a,
 
 /// A node of the bounding-volume hierarchy over the check mesh: its box, the box's half
 /// diagonal (for the round test), and either two children (the left one next in the
-/// array, the right one at `right`) or `count` triangles from `first`. 64 bytes.
+/// array, the right one at `right`) or `count` triangles from `first` (in the top tree
+/// over the patches, count -1: the patch `right_or_first`). 64 bytes.
 struct BvhNode {
   double lo[3], hi[3];
   double half;  ///< |hi - lo| / 2
   int right_or_first;
-  int count;  ///< 0: inner node
+  int count;  ///< 0: inner node, -1: a patch (Bvh's top tree)
 };
 
 /// The shrunk tool solid of one query, with its exact triangle test and a conservative
@@ -234,86 +235,93 @@ struct ToolSolid {
   }
 };
 
-/// Bounding-volume hierarchy over triangles (median splits on the longest axis of the
-/// centroids, up to kLeaf triangles a leaf), stored depth first. Replaces CGAL's
-/// AABB_tree here: the nodes carry their round bound, the queries' per-node test starts
-/// with it and needs no division, and the traversal is a loop over a flat array.
+struct PatchGrid {
+  int surface;
+  double u0, u1, v0, v1;
+  int nu, nv;
+};
+
+/// One patch grid's part of the hierarchy: its nodes depth first (child and triangle
+/// indices local to the patch) and its triangles in leaf order.
+struct PatchTree {
+  std::vector<BvhNode> nodes;
+  std::vector<Triangle3> tris;
+};
+
+/// Bounding-volume hierarchy over the check mesh, built from the mesh's structure
+/// without sorting triangles: per patch grid a subtree of halved cell rectangles
+/// (GridTree), over the patches a small top tree of median splits. Every tree is stored
+/// depth first (the left child next). The patches keep their own nodes and triangles,
+/// as made: nothing is copied (fresh memory is dear: first touches cost more than the
+/// build). Replaces CGAL's AABB_tree here: the nodes carry their round bound, the
+/// queries' per-node test starts with it and needs no division, and the traversal is a
+/// loop over flat arrays.
 class Bvh {
  public:
   static constexpr int kLeaf = 4;
 
-  /// Reorders `tris` into the tree's leaf order.
-  void build(std::vector<Triangle3>& tris) {
-    nodes_.clear();
-    const std::size_t n = tris.size();
-    if (n == 0) return;
-    std::vector<Leaf> in(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      Leaf& l = in[i];
-      l.index = static_cast<int>(i);
-      for (int k = 0; k < 3; ++k) {
-        const double a = tris[i].vertex(0)[k], b = tris[i].vertex(1)[k], c = tris[i].vertex(2)[k];
-        l.lo[k] = std::min({a, b, c});
-        l.hi[k] = std::max({a, b, c});
-        l.centroid[k] = (a + b + c) / 3;
+  /// A triangle: its patch and its index there.
+  struct Ref {
+    int patch = -1, tri = -1;
+  };
+
+  /// Takes the patches' subtrees (those with triangles) and builds the top tree.
+  void assemble(std::vector<PatchTree>&& parts) {
+    top_.clear();
+    parts_.clear();
+    size_ = 0;
+    for (PatchTree& p : parts)
+      if (!p.nodes.empty()) {
+        size_ += static_cast<long>(p.tris.size());
+        parts_.push_back(std::move(p));
       }
-    }
-    // The two halves below the root on two threads, then joined: [root, left, right].
-    const int end = static_cast<int>(n);
-    if (end <= kLeaf) {
-      build(in, nodes_, 0, end);
-    } else {
-      const int mid = split(in, 0, end);
-      std::vector<BvhNode> left, right;
-      std::thread other([&] { build(in, right, mid, end); });
-      build(in, left, 0, mid);
-      other.join();
-      nodes_.reserve(1 + left.size() + right.size());
-      nodes_.push_back(join(left[0], right[0]));
-      const int off_left = 1, off_right = 1 + static_cast<int>(left.size());
-      nodes_.back().right_or_first = off_right;
-      for (const auto& [part, off] : {std::pair{&left, off_left}, std::pair{&right, off_right}})
-        for (BvhNode x : *part) {
-          if (x.count == 0) x.right_or_first += off;
-          nodes_.push_back(x);
-        }
-    }
-    std::vector<Triangle3> sorted;
-    sorted.reserve(n);
-    for (const Leaf& l : in) sorted.push_back(tris[static_cast<std::size_t>(l.index)]);
-    tris = std::move(sorted);
+    parts.clear();
+    if (parts_.empty()) return;
+    std::vector<int> ids(parts_.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<int>(k);
+    top_.reserve(2 * ids.size());
+    top(ids, 0, static_cast<int>(ids.size()));
   }
 
-  /// Does some triangle meet the solid? Stops at the first that does.
-  bool any(const std::vector<Triangle3>& tris, const ToolSolid& s) const {
-    if (nodes_.empty()) return false;
-    int stack[96];  // depth <= log2(n) + 1 (median splits)
+  long size() const { return size_; }
+  const Triangle3& at(Ref r) const {
+    return parts_[static_cast<std::size_t>(r.patch)].tris[static_cast<std::size_t>(r.tri)];
+  }
+  /// Is r a triangle of this mesh?
+  bool valid(Ref r) const {
+    return r.patch >= 0 && r.patch < static_cast<int>(parts_.size()) && r.tri >= 0 &&
+           r.tri < static_cast<int>(parts_[static_cast<std::size_t>(r.patch)].tris.size());
+  }
+
+  /// A triangle that meets the solid (the first found); patch -1 when none does.
+  Ref any(const ToolSolid& s) const {
+    if (top_.empty()) return {};
+    // Depth <= log2(patches) + 1 here, <= log2(nu) + log2(nv) + 2 <= 26 in a patch.
+    int stack[64];
     int top = 0, i = 0;
     for (;;) {
-      const BvhNode& n = nodes_[static_cast<std::size_t>(i)];
-      if (s.may_meet(n)) {
-        if (n.count == 0) {
-          stack[top++] = n.right_or_first;
-          ++i;
-          continue;
-        }
-        for (int k = 0; k < n.count; ++k)
-          if (s.hits(tris[static_cast<std::size_t>(n.right_or_first + k)])) return true;
+      const BvhNode& n = top_[static_cast<std::size_t>(i)];
+      if (n.count < 0) {
+        // A patch: its own tree (its root is this node's box).
+        const int t = any(parts_[static_cast<std::size_t>(n.right_or_first)], s);
+        if (t >= 0) return {n.right_or_first, t};
+      } else if (s.may_meet(n)) {
+        stack[top++] = n.right_or_first;
+        ++i;
+        continue;
       }
-      if (top == 0) return false;
+      if (top == 0) return {};
       i = stack[--top];
     }
   }
 
- private:
-  std::vector<BvhNode> nodes_;
-
-  /// A triangle while building: its box, centroid and index (permuted into leaf order).
-  struct Leaf {
-    double lo[3], hi[3], centroid[3];
-    int index;
-  };
-  using Input = std::vector<Leaf>;
+  /// Does some triangle meet the solid? Every triangle tested, no pruning.
+  bool any_exhaustive(const ToolSolid& s) const {
+    for (const PatchTree& p : parts_)
+      for (const Triangle3& t : p.tris)
+        if (s.hits(t)) return true;
+    return false;
+  }
 
   static void finish(BvhNode& b) {
     const double dx = b.hi[0] - b.lo[0], dy = b.hi[1] - b.lo[1], dz = b.hi[2] - b.lo[2];
@@ -331,61 +339,177 @@ class Bvh {
     return b;
   }
 
-  /// Splits order[begin, end) at its middle along the longest axis of the centroids.
-  static int split(Input& in, int begin, int end) {
-    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
-    for (int i = begin; i < end; ++i) {
-      const Leaf& l = in[static_cast<std::size_t>(i)];
-      for (int k = 0; k < 3; ++k) {
-        clo[k] = std::min(clo[k], l.centroid[k]);
-        chi[k] = std::max(chi[k], l.centroid[k]);
+ private:
+  std::vector<BvhNode> top_;  ///< leaves: count -1, right_or_first the patch
+  std::vector<PatchTree> parts_;
+  long size_ = 0;
+
+  /// One patch's tree: the index of a triangle that meets the solid, or -1.
+  static int any(const PatchTree& p, const ToolSolid& s) {
+    int stack[64];
+    int top = 0, i = 0;
+    for (;;) {
+      const BvhNode& n = p.nodes[static_cast<std::size_t>(i)];
+      if (s.may_meet(n)) {
+        if (n.count == 0) {
+          stack[top++] = n.right_or_first;
+          ++i;
+          continue;
+        }
+        for (int k = n.right_or_first; k < n.right_or_first + n.count; ++k)
+          if (s.hits(p.tris[static_cast<std::size_t>(k)])) return k;
       }
+      if (top == 0) return -1;
+      i = stack[--top];
     }
+  }
+
+  /// The top tree over parts_[ids[begin, end)]: median splits on the longest axis of the
+  /// patch roots' box centres, depth first into top_.
+  int top(std::vector<int>& ids, int begin, int end) {
+    const int at = static_cast<int>(top_.size());
+    if (end - begin == 1) {
+      const int k = ids[static_cast<std::size_t>(begin)];
+      BvhNode b = parts_[static_cast<std::size_t>(k)].nodes[0];
+      b.right_or_first = k;
+      b.count = -1;
+      top_.push_back(b);
+      return at;
+    }
+    auto centre = [&](int k, int axis) {
+      const BvhNode& r = parts_[static_cast<std::size_t>(k)].nodes[0];
+      return r.lo[axis] + r.hi[axis];
+    };
+    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
+    for (int i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) {
+        clo[k] = std::min(clo[k], centre(ids[static_cast<std::size_t>(i)], k));
+        chi[k] = std::max(chi[k], centre(ids[static_cast<std::size_t>(i)], k));
+      }
     int axis = 0;
     for (int k = 1; k < 3; ++k)
       if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     const int mid = begin + (end - begin) / 2;
-    std::nth_element(
-        in.begin() + begin, in.begin() + mid, in.begin() + end,
-        [axis](const Leaf& x, const Leaf& y) { return x.centroid[axis] < y.centroid[axis]; });
-    return mid;
-  }
-
-  /// The subtree over order[begin, end), depth first into `out` (indices local to it);
-  /// boxes from the children's boxes.
-  static int build(Input& in, std::vector<BvhNode>& out, int begin, int end) {
-    const int at = static_cast<int>(out.size());
-    out.emplace_back();
-    if (end - begin <= kLeaf) {
-      BvhNode b;
-      for (int k = 0; k < 3; ++k) b.lo[k] = kInf, b.hi[k] = -kInf;
-      for (int i = begin; i < end; ++i) {
-        const Leaf& l = in[static_cast<std::size_t>(i)];
-        for (int k = 0; k < 3; ++k) {
-          b.lo[k] = std::min(b.lo[k], l.lo[k]);
-          b.hi[k] = std::max(b.hi[k], l.hi[k]);
-        }
-      }
-      b.right_or_first = begin;
-      b.count = end - begin;
-      finish(b);
-      out[static_cast<std::size_t>(at)] = b;
-      return at;
-    }
-    const int mid = split(in, begin, end);
-    const int left = build(in, out, begin, mid);
-    const int right = build(in, out, mid, end);
-    BvhNode b = join(out[static_cast<std::size_t>(left)], out[static_cast<std::size_t>(right)]);
+    std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                     [&](int x, int y) { return centre(x, axis) < centre(y, axis); });
+    top_.emplace_back();
+    top(ids, begin, mid);
+    const int right = top(ids, mid, end);
+    BvhNode b = join(top_[static_cast<std::size_t>(at + 1)], top_[static_cast<std::size_t>(right)]);
     b.right_or_first = right;
-    out[static_cast<std::size_t>(at)] = b;
+    top_[static_cast<std::size_t>(at)] = b;
     return at;
   }
 };
 
-struct PatchGrid {
-  int surface;
-  double u0, u1, v0, v1;
-  int nu, nv;
+/// A patch grid's subtree (into a PatchTree): the cell rectangle halved recursively
+/// across its longer side in 3-D (measured on the grid points), down to leaves of at
+/// most two cells, <= Bvh::kLeaf triangles (one cell a leaf where clipping to the trims
+/// makes more). `cell(i, j, out)` appends cell (i, j)'s triangles: they are made in leaf
+/// order, so none is moved afterwards, and empty rectangles (trimmed away) get no node.
+template <class Cell>
+class GridTree {
+ public:
+  GridTree(const std::vector<Vec3>& pts, int nu, int nv, Cell& cell, PatchTree& out)
+      : pts_(pts), nv_(nv), cell_(cell), out_(out) {
+    if (nu > 0 && nv > 0) build(0, nu, 0, nv);
+  }
+
+ private:
+  const std::vector<Vec3>& pts_;
+  int nv_;
+  Cell& cell_;
+  PatchTree& out_;
+
+  const Vec3& at(int i, int j) const { return pts_[static_cast<std::size_t>(i * (nv_ + 1) + j)]; }
+
+  int leaf(std::size_t first, std::size_t end) {
+    BvhNode b;
+    for (int k = 0; k < 3; ++k) b.lo[k] = kInf, b.hi[k] = -kInf;
+    for (std::size_t t = first; t < end; ++t)
+      for (int v = 0; v < 3; ++v) {
+        const Point3& p = out_.tris[t].vertex(v);
+        for (int k = 0; k < 3; ++k) {
+          b.lo[k] = std::min(b.lo[k], p[k]);
+          b.hi[k] = std::max(b.hi[k], p[k]);
+        }
+      }
+    b.right_or_first = static_cast<int>(first);
+    b.count = static_cast<int>(end - first);
+    Bvh::finish(b);
+    out_.nodes.push_back(b);
+    return static_cast<int>(out_.nodes.size()) - 1;
+  }
+
+  /// An inner node at `at` over its children (the left one at at + 1).
+  void inner(int at, int right) {
+    BvhNode b = Bvh::join(out_.nodes[static_cast<std::size_t>(at + 1)],
+                          out_.nodes[static_cast<std::size_t>(right)]);
+    b.right_or_first = right;
+    out_.nodes[static_cast<std::size_t>(at)] = b;
+  }
+
+  /// The subtree over cells [i0, i1) x [j0, j1); its root's index, -1 when it has no
+  /// triangle.
+  int build(int i0, int i1, int j0, int j1) {
+    std::vector<Triangle3>& tris = out_.tris;
+    if ((i1 - i0) * (j1 - j0) <= 2) {
+      const std::size_t first = tris.size();
+      std::size_t mid = first;
+      for (int i = i0; i < i1; ++i)
+        for (int j = j0; j < j1; ++j) {
+          cell_(i, j, tris);
+          if (i == i0 && j == j0) mid = tris.size();
+        }
+      const std::size_t end = tris.size();
+      if (end == first) return -1;
+      if (end - first <= static_cast<std::size_t>(Bvh::kLeaf) || mid == first || mid == end)
+        return leaf(first, end);
+      const int at = static_cast<int>(out_.nodes.size());
+      out_.nodes.emplace_back();
+      leaf(first, mid);
+      inner(at, leaf(mid, end));
+      return at;
+    }
+    bool across_i;
+    if (i1 - i0 == 1) {
+      across_i = false;
+    } else if (j1 - j0 == 1) {
+      across_i = true;
+    } else {
+      // The rectangle's extent along i and along j: chords at its sides and middle.
+      const int im = (i0 + i1) / 2, jm = (j0 + j1) / 2;
+      double ei = 0, ej = 0;
+      for (int j : {j0, jm, j1}) ei = std::max(ei, (at(i1, j) - at(i0, j)).squaredNorm());
+      for (int i : {i0, im, i1}) ej = std::max(ej, (at(i, j1) - at(i, j0)).squaredNorm());
+      across_i = ei >= ej;
+    }
+    const int at = static_cast<int>(out_.nodes.size());
+    out_.nodes.emplace_back();
+    int left, right;
+    if (across_i) {
+      const int m = (i0 + i1) / 2;
+      left = build(i0, m, j0, j1);
+      right = build(m, i1, j0, j1);
+    } else {
+      const int m = (j0 + j1) / 2;
+      left = build(i0, i1, j0, m);
+      right = build(i0, i1, m, j1);
+    }
+    if (left < 0 && right < 0) {
+      out_.nodes.pop_back();
+      return -1;
+    }
+    if (left < 0 || right < 0) {
+      // One half trimmed away: the other takes this node's place.
+      out_.nodes.erase(out_.nodes.begin() + at);
+      for (std::size_t k = static_cast<std::size_t>(at); k < out_.nodes.size(); ++k)
+        if (out_.nodes[k].count == 0) --out_.nodes[k].right_or_first;
+      return at;
+    }
+    inner(at, right);
+    return at;
+  }
 };
 
 }  // namespace
@@ -393,7 +517,6 @@ struct PatchGrid {
 struct InterferenceChecker::Impl {
   InterferenceOptions o;
   double chordal = 0;
-  std::vector<Triangle3> triangles;
   std::map<int, std::unique_ptr<TrimClipper>> clippers;  ///< per trimmed surface, while meshing
   Bvh tree;
   Vec3 lo, hi;
@@ -446,21 +569,19 @@ struct InterferenceChecker::Impl {
       g = grids(m, chordal);
     }
     // Trim clippers first (read only afterwards), then the patches on all cores, each
-    // into its own list; the lists are joined in patch order, as one loop would make them.
+    // meshed straight into its subtree of the hierarchy (GridTree).
     for (const PatchGrid& x : g) {
       const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
       if (!ms.trims.empty() && !clippers.count(x.surface))
         clippers.emplace(x.surface, std::make_unique<TrimClipper>(ms));
     }
-    std::vector<std::vector<Triangle3>> parts(g.size());
+    std::vector<PatchTree> parts(g.size());
     std::vector<Vec3> part_lo(g.size(), Vec3::Constant(kInf)),
         part_hi(g.size(), Vec3::Constant(-kInf));
     parallel_for(g.size(), 0, [&](unsigned, std::size_t gi) {
       const PatchGrid& x = g[gi];
-      std::vector<Triangle3>& triangles = parts[gi];
       Vec3& lo = part_lo[gi];
       Vec3& hi = part_hi[gi];
-      triangles.reserve(static_cast<std::size_t>(2 * x.nu * x.nv));
       const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
       std::vector<Vec3> pts(static_cast<std::size_t>((x.nu + 1) * (x.nv + 1)));
       auto param = [](double a, double b, int i, int n) {
@@ -481,52 +602,50 @@ struct InterferenceChecker::Impl {
       // mesh is the trimmed face and no phantom material beyond it (a blade root's cells
       // would otherwise reach into the neighbouring faces' tool space).
       const TrimClipper* clip = ms.trims.empty() ? nullptr : clippers.find(x.surface)->second.get();
-      auto push = [&](const Point3& a, const Point3& b, const Point3& c) {
-        const Triangle3 t(a, b, c);
-        if (!t.is_degenerate()) triangles.push_back(t);
-      };
-      for (int i = 0; i < x.nu; ++i)
-        for (int j = 0; j < x.nv; ++j) {
-          const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
-          for (const auto& tri : corner) {
-            if (clip) {
-              UVTriangle uv;
-              for (int k = 0; k < 3; ++k)
-                uv[static_cast<std::size_t>(k)] = Vec2(param(x.u0, x.u1, i + tri[k][0], x.nu),
-                                                       param(x.v0, x.v1, j + tri[k][1], x.nv));
-              const TrimClipper::Side side = clip->side(uv);
-              if (side == TrimClipper::Side::outside) continue;
-              if (side == TrimClipper::Side::crossed) {
-                for (const UVTriangle& q : clip->clip(uv)) {
-                  std::array<Point3, 3> p;
-                  for (int k = 0; k < 3; ++k) {
-                    const Vec3 e = ms.surface.evaluate(q[static_cast<std::size_t>(k)].x(),
-                                                       q[static_cast<std::size_t>(k)].y());
-                    p[static_cast<std::size_t>(k)] = cgal(e);
-                  }
-                  push(p[0], p[1], p[2]);
+      // The triangles of cell (i, j).
+      auto cell = [&](int i, int j, std::vector<Triangle3>& triangles) {
+        auto push = [&](const Point3& a, const Point3& b, const Point3& c) {
+          const Triangle3 t(a, b, c);
+          if (!t.is_degenerate()) triangles.push_back(t);
+        };
+        const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+        for (const auto& tri : corner) {
+          if (clip) {
+            UVTriangle uv;
+            for (int k = 0; k < 3; ++k)
+              uv[static_cast<std::size_t>(k)] = Vec2(param(x.u0, x.u1, i + tri[k][0], x.nu),
+                                                     param(x.v0, x.v1, j + tri[k][1], x.nv));
+            const TrimClipper::Side side = clip->side(uv);
+            if (side == TrimClipper::Side::outside) continue;
+            if (side == TrimClipper::Side::crossed) {
+              for (const UVTriangle& q : clip->clip(uv)) {
+                std::array<Point3, 3> p;
+                for (int k = 0; k < 3; ++k) {
+                  const Vec3 e = ms.surface.evaluate(q[static_cast<std::size_t>(k)].x(),
+                                                     q[static_cast<std::size_t>(k)].y());
+                  p[static_cast<std::size_t>(k)] = cgal(e);
                 }
-                continue;
+                push(p[0], p[1], p[2]);
               }
+              continue;
             }
-            push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
-                 at(i + tri[2][0], j + tri[2][1]));
           }
+          push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
+               at(i + tri[2][0], j + tri[2][1]));
         }
+      };
+      parts[gi].tris.reserve(static_cast<std::size_t>(2 * x.nu * x.nv));
+      parts[gi].nodes.reserve(static_cast<std::size_t>(x.nu * x.nv));
+      GridTree<decltype(cell)>(pts, x.nu, x.nv, cell, parts[gi]);
     });
-    std::size_t total = 0;
-    for (const std::vector<Triangle3>& t : parts) total += t.size();
-    triangles.reserve(total);
     lo = Vec3::Constant(kInf);
     hi = Vec3::Constant(-kInf);
     for (std::size_t gi = 0; gi < g.size(); ++gi) {
-      triangles.insert(triangles.end(), parts[gi].begin(), parts[gi].end());
       lo = lo.cwiseMin(part_lo[gi]);
       hi = hi.cwiseMax(part_hi[gi]);
     }
-    parts.clear();
     clippers.clear();
-    tree.build(triangles);
+    tree.assemble(std::move(parts));
   }
 
   /// The top of the holder axis starting at p along a.
@@ -538,13 +657,28 @@ struct InterferenceChecker::Impl {
 
   /// Does some triangle meet the solid? The hierarchy, or (exhaustive) every triangle.
   bool any(const ToolSolid& h) const {
-    if (!o.exhaustive) return tree.any(triangles, h);
-    return std::any_of(triangles.begin(), triangles.end(),
-                       [&](const Triangle3& t) { return h.hits(t); });
+    if (o.exhaustive) return tree.any_exhaustive(h);
+    // The triangles that made this thread's last colliding queries collide, first: the
+    // cone search's neighbouring axes and a pass's next positions are mostly blocked by
+    // the same ones, and a triangle that meets the solid answers without a traversal.
+    // Any triangle of this mesh that meets it decides the same answer (the hierarchy
+    // only prunes), so entries left by another checker are harmless, only range checked.
+    thread_local std::array<Bvh::Ref, 4> recent;
+    for (std::size_t k = 0; k < recent.size(); ++k)
+      if (tree.valid(recent[k]) && h.hits(tree.at(recent[k]))) {
+        std::rotate(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(k),
+                    recent.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        return true;
+      }
+    const Bvh::Ref hit = tree.any(h);
+    if (hit.patch < 0) return false;
+    std::rotate(recent.begin(), recent.end() - 1, recent.end());
+    recent[0] = hit;
+    return true;
   }
 
   bool capsule(const Vec3& p, const Vec3& q, double rad, bool above_p = false) const {
-    if (triangles.empty() || !(rad > 0)) return false;
+    if (tree.size() == 0 || !(rad > 0)) return false;
     ToolSolid h;
     h.p = p, h.q = q, h.rad = rad;
     h.above_p = above_p;
@@ -575,13 +709,13 @@ double InterferenceChecker::mesh_chordal() const {
   return impl_->chordal;
 }
 long InterferenceChecker::triangles() const {
-  return static_cast<long>(impl_->triangles.size());
+  return impl_->tree.size();
 }
 
 bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, double radius) const {
   const Impl& m = *impl_;
   const double t = m.o.tolerance;
-  if (m.triangles.empty() || !(radius > t)) return false;
+  if (m.tree.size() == 0 || !(radius > t)) return false;
   ToolSolid h;
   h.flat = true;
   h.tip = tip, h.a = axis;

@@ -249,6 +249,98 @@ TEST_CASE("Interference: the hierarchy answers as testing every triangle",
   CHECK(holders_clear > 20);
 }
 
+TEST_CASE("Interference: the grid hierarchy over patches and trimmed faces answers exhaustively",
+          "[toolpath][interference]") {
+  // The hierarchy is built from the patch grids (a subtree per knot span, empty
+  // rectangles of trimmed faces dropped, cells clipped to trims as single leaves): its
+  // answers must be those of testing every triangle. A trimmed torus (a slanted outer
+  // loop and a hole: crossed cells and whole halves trimmed away), a sphere octant (its
+  // pole's degenerate triangles), and a one-cell floor with a hole (one cell, many
+  // triangles).
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  {
+    const NurbsSurface& s = m.surfaces[0].surface;
+    const double u0 = s.knots_u().front(), du = s.knots_u().back() - u0;
+    const double v0 = s.knots_v().front(), dv = s.knots_v().back() - v0;
+    auto uv = [&](double a, double b) { return Vec2(u0 + a * du, v0 + b * dv); };
+    TrimLoop outer, hole;
+    outer.uv = {uv(0, 0), uv(0.8, 0), uv(0.3, 1), uv(0, 1)};
+    hole.outer = false;
+    for (int k = 0; k < 40; ++k) {
+      const double t = -2 * 3.14159265358979323846 * k / 40;
+      hole.uv.push_back(uv(0.25 + 0.1 * std::cos(t), 0.5 + 0.2 * std::sin(t)));
+    }
+    m.surfaces[0].trims = {outer, hole};
+  }
+  m.surfaces.push_back(ModelSurface{"octant", analytic::sphere_octant(1), false, {}, ""});
+  m.surfaces.push_back(square(-3.5, -3.5, 3.5, 3.5, -1.05, false, "floor"));
+  {
+    TrimLoop outer, hole;
+    outer.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+    hole.outer = false;
+    for (int k = 0; k < 64; ++k) {
+      const double t = -2 * 3.14159265358979323846 * k / 64;
+      hole.uv.push_back(Vec2(0.6, 0.4) + 0.25 * Vec2(std::cos(t), std::sin(t)));
+    }
+    m.surfaces[2].trims = {outer, hole};
+  }
+  InterferenceOptions o;
+  o.tolerance = 4e-3;
+  const InterferenceChecker tree(m, o);
+  o.exhaustive = true;
+  const InterferenceChecker all(m, o);
+  REQUIRE(tree.triangles() == all.triangles());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  long collide[4] = {0, 0, 0, 0}, clear[4] = {0, 0, 0, 0};
+  long axes_found = 0, axes_none = 0;
+  for (int k = 0; k < 600; ++k) {
+    const NurbsSurface& s = m.surfaces[static_cast<std::size_t>(k % 3)].surface;
+    const double u = s.knots_u().front() + unit(rng) * (s.knots_u().back() - s.knots_u().front());
+    const double v = s.knots_v().front() + unit(rng) * (s.knots_v().back() - s.knots_v().front());
+    const SurfaceDerivatives d = s.derivatives(u, v);
+    if (!(d.normal().norm() > 1e-9)) continue;
+    Vec3 n = d.normal().normalized();
+    if (k % 2) n = -n;
+    const double rho = 0.05 + 0.4 * unit(rng);
+    const double depth = o.tolerance * 3 * sym(rng);
+    const Vec3 centre = d.s + (rho - depth) * n;
+    const Vec3 axis = (n + 0.8 * Vec3(sym(rng), sym(rng), sym(rng))).normalized();
+    const bool sphere = tree.sphere_collides(centre, rho);
+    CHECK(sphere == all.sphere_collides(centre, rho));
+    const bool ball = tree.ball_collides(centre, axis, rho);
+    CHECK(ball == all.ball_collides(centre, axis, rho));
+    bool holder = ball;
+    if (!sphere) {
+      holder = tree.holder_collides(centre, axis, rho);
+      CHECK(holder == all.holder_collides(centre, axis, rho));
+      CHECK(holder == ball);
+    }
+    const Vec3 tip = d.s + depth * n;
+    const Vec3 flat_axis = k % 4 < 2 ? n : axis;
+    const bool flat = tree.flat_collides(tip, flat_axis, rho);
+    CHECK(flat == all.flat_collides(tip, flat_axis, rho));
+    if (k % 5 == 0) {
+      // The cone search: the same axis, bit for bit, or none from both.
+      const std::optional<Vec3> a = tree.clear_ball_axis(centre, rho, n, axis);
+      const std::optional<Vec3> b = all.clear_ball_axis(centre, rho, n, axis);
+      REQUIRE(a.has_value() == b.has_value());
+      if (a) CHECK(*a == *b);
+      ++(a ? axes_found : axes_none);
+    }
+    const bool got[4] = {sphere, ball, holder && !sphere, flat};
+    for (int i = 0; i < 4; ++i) ++(got[i] ? collide : clear)[i];
+  }
+  for (int i = 0; i < 4; ++i) {
+    INFO("solid " << i << ": " << collide[i] << " collide, " << clear[i] << " clear");
+    CHECK(collide[i] > 20);
+    CHECK(clear[i] > 20);
+  }
+  CHECK(axes_found > 5);
+  CHECK(axes_none > 0);
+}
+
 TEST_CASE("Interference: a tool exactly t deep is clear, a hair deeper collides, tree or not",
           "[toolpath][interference]") {
   // The floor z = 0 has exact vertices: a ball centre at rho - t and a flat face at -t
