@@ -2,43 +2,165 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string_view>
+
 namespace regionmill {
 namespace {
 
 using ordered = nlohmann::ordered_json;
 
-ordered vec(const Vec2& v) {
-  return ordered::array({v.x(), v.y()});
-}
 ordered vec(const Vec3& v) {
   return ordered::array({v.x(), v.y(), v.z()});
 }
 
-ordered pass_json(const Pass& p, bool with_cl) {
-  ordered j;
-  j["surface"] = p.surface;
-  j["tool"] = to_string(p.tool);
-  j["reason"] = to_string(p.reason);
-  j["direction"] = std::string(1, p.direction);
-  j["iso"] = p.iso;
-  j["range"] = ordered::array({p.t0, p.t1});
-  ordered uv = ordered::array(), cc = ordered::array(), cl = ordered::array();
-  for (std::size_t k = 0; k < p.cc.size(); ++k) {
-    uv.push_back(vec(p.uv[k]));
-    cc.push_back(vec(p.cc[k]));
-    if (with_cl) {
-      const ClPoint& c = p.cl[k];
-      cl.push_back(
-          ordered::array({c.tip.x(), c.tip.y(), c.tip.z(), c.axis.x(), c.axis.y(), c.axis.z()}));
+// The passes are most of the document (megabytes of numbers): building them as a
+// DOM and dumping it was most of its time. They are written here straight into the
+// text, in exactly the layout of nlohmann's dump(1): one element a line, one space of
+// indent per level, "key": value, [] for an empty array.
+
+/// Writes x as nlohmann's serializer does: its Grisu2 text ("1.0" for integral values,
+/// "-0.0", "1e-300", "1.5e+20"), null for NaN and infinity. Needs 64 chars at p.
+char* put_number(char* p, double x) {
+  if (!std::isfinite(x)) {
+    std::memcpy(p, "null", 4);
+    return p + 4;
+  }
+  return nlohmann::detail::to_chars(p, p + 64, x);
+}
+
+char* put(char* p, std::string_view s) {
+  std::memcpy(p, s.data(), s.size());
+  return p + s.size();
+}
+
+/// A JSON string as dump() writes it: plain text as is, anything else through nlohmann
+/// (its escapes, and its exception for invalid UTF-8).
+void append_string(std::string& out, std::string_view s) {
+  for (const char c : s)
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
+      out += ordered(std::string(s)).dump();
+      return;
     }
+  out += '"';
+  out += s;
+  out += '"';
+}
+
+void append_int(std::string& out, long long v) {
+  char b[24];
+  const std::to_chars_result r = std::to_chars(b, b + sizeof b, v);
+  out.append(b, r.ptr);
+}
+
+/// One element of a point array at depth 4 (its numbers at depth 5), without a comma.
+template <typename... D>
+void append_point(std::string& out, D... x) {
+  constexpr std::size_t n = sizeof...(D);
+  char b[16 + n * 80];
+  char* p = put(b, "    [\n");
+  std::size_t k = 0;
+  for (const double v : {static_cast<double>(x)...}) {
+    p = put(p, "     ");
+    p = put_number(p, v);
+    p = put(p, ++k < n ? ",\n" : "\n");
   }
-  j["uv"] = std::move(uv);
-  j["cc"] = std::move(cc);
+  p = put(p, "    ]");
+  out.append(b, p);
+}
+
+/// The array of a pass's points (at depth 3): `point(k)` appends element k.
+template <typename F>
+void append_points(std::string& out, std::size_t n, F&& point) {
+  if (n == 0) {
+    out += "[]";
+    return;
+  }
+  out += "[\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) out += ",\n";
+    point(k);
+  }
+  out += "\n   ]";
+}
+
+/// One pass, an element of a top-level array (at depth 2); the same members, in the same
+/// order, as the DOM this replaced.
+void append_pass(std::string& out, const Pass& p, bool with_cl) {
+  out += "{\n   \"surface\": ";
+  append_int(out, p.surface);
+  out += ",\n   \"tool\": ";
+  append_string(out, to_string(p.tool));
+  out += ",\n   \"reason\": ";
+  append_string(out, to_string(p.reason));
+  out += ",\n   \"direction\": ";
+  append_string(out, std::string_view(&p.direction, 1));
+  {
+    char b[256];
+    char* q = put(b, ",\n   \"iso\": ");
+    q = put_number(q, p.iso);
+    q = put(q, ",\n   \"range\": [\n    ");
+    q = put_number(q, p.t0);
+    q = put(q, ",\n    ");
+    q = put_number(q, p.t1);
+    q = put(q, "\n   ],\n   \"uv\": ");
+    out.append(b, q);
+  }
+  const std::size_t n = p.cc.size();  // uv and cl have as many points
+  append_points(out, n, [&](std::size_t k) { append_point(out, p.uv[k].x(), p.uv[k].y()); });
+  out += ",\n   \"cc\": ";
+  append_points(out, n,
+                [&](std::size_t k) { append_point(out, p.cc[k].x(), p.cc[k].y(), p.cc[k].z()); });
   if (with_cl) {
-    j["cl"] = std::move(cl);
-    j["length"] = p.length();
+    out += ",\n   \"cl\": ";
+    append_points(out, n, [&](std::size_t k) {
+      const ClPoint& c = p.cl[k];
+      append_point(out, c.tip.x(), c.tip.y(), c.tip.z(), c.axis.x(), c.axis.y(), c.axis.z());
+    });
+    char b[96];
+    char* q = put(b, ",\n   \"length\": ");
+    q = put_number(q, p.length());
+    out.append(b, q);
   }
-  return j;
+  out += "\n  }";
+}
+
+/// A top-level array of passes (at depth 1).
+void append_passes(std::string& out, const std::vector<Pass>& passes, bool with_cl) {
+  if (passes.empty()) {
+    out += "[]";
+    return;
+  }
+  out += "[\n";
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    out += i > 0 ? ",\n  " : "  ";
+    append_pass(out, passes[i], with_cl);
+  }
+  out += "\n ]";
+}
+
+/// An upper bound on the text of the passes, so that it is written without reallocating:
+/// at most 24 characters a number (Grisu2's 17 digits, sign, point, exponent), its indent
+/// and ",\n"; a few bracket lines a point; the members of a pass.
+std::size_t passes_capacity(const std::vector<Pass>& passes, bool with_cl) {
+  std::size_t n = 0;
+  for (const Pass& p : passes) {
+    const std::size_t pts = p.cc.size();
+    n += 512 + pts * ((with_cl ? 11 : 5) * 32 + (with_cl ? 3 : 2) * 16);
+  }
+  return n;
+}
+
+/// The position of `"key": "@"` in the dump of the document: a top-level member (its
+/// key at one space of indent, after a newline, which no string value can contain).
+std::size_t placeholder(const std::string& dom, const char* key) {
+  const std::string mark = std::string("\n \"") + key + "\": \"@\"";
+  const std::size_t at = dom.find(mark);
+  if (at == std::string::npos) throw std::logic_error("toolpath json: no placeholder");
+  return at + mark.size() - 3;  // the opening quote of "@"
 }
 
 ordered intervals(const std::vector<TrimInterval>& v) {
@@ -87,12 +209,9 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
               {"max_tilt_degrees", o.max_tilt * 180 / 3.14159265358979323846},
               {"safe_sphere",
                {{"centre", vec(r.toolpath.safe_centre)}, {"radius", r.toolpath.safe_radius}}}};
-  ordered passes = ordered::array();
-  for (const Pass& p : r.toolpath.passes) passes.push_back(pass_json(p, true));
-  j["passes"] = std::move(passes);
-  ordered unreachable = ordered::array();
-  for (const Pass& p : r.unreachable) unreachable.push_back(pass_json(p, false));
-  j["unreachable"] = std::move(unreachable);
+  // Placeholders: the passes are written into the dump below.
+  j["passes"] = "@";
+  j["unreachable"] = "@";
   const double total = s.total_length();
   const double time = s.flat_time + s.ball_time;
   j["summary"] = ordered{
@@ -154,7 +273,19 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       ordered{{"matched", c.matched},     {"symbolic_only", c.symbolic_only},
               {"aabb_only", c.aabb_only}, {"max_boundary_difference", c.max_boundary_difference},
               {"tolerance", c.tolerance}, {"agree", c.agree}};
-  return j.dump(1) + "\n";
+  const std::string dom = j.dump(1);
+  const std::size_t at_passes = placeholder(dom, "passes"),
+                    at_unreachable = placeholder(dom, "unreachable");
+  std::string out;
+  out.reserve(dom.size() + passes_capacity(r.toolpath.passes, true) +
+              passes_capacity(r.unreachable, false) + 1);
+  out.append(dom, 0, at_passes);
+  append_passes(out, r.toolpath.passes, true);
+  out.append(dom, at_passes + 3, at_unreachable - (at_passes + 3));
+  append_passes(out, r.unreachable, false);
+  out.append(dom, at_unreachable + 3, std::string::npos);
+  out += '\n';
+  return out;
 }
 
 }  // namespace regionmill

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <type_traits>
 
 #include "io/number_text.h"
 #include "io/regions_svg.h"
@@ -32,11 +33,63 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-/// Two decimals (std::to_chars: the digits of printf's %.2f, without its overhead).
-std::string num(double x) {
+/// Two decimals, the text of std::to_chars(fixed, 2) (printf's %.2f). Most of the file is
+/// such numbers: when x * 100 is clearly off a tie, its rounding is that of the exact
+/// value and the digits come from an integer; to_chars does the rest (ties, huge values).
+char* put_fixed2(char* b, char* e, double x) {
+  const double y = std::fabs(x) * 100;
+  if (y < 1e9) {  // |y - 100 |x|| <= ulp(y) / 2 < 1e-7
+    const double f = std::floor(y);
+    if (std::fabs(y - f - 0.5) > 1e-6) {
+      const long long r = static_cast<long long>(f) + (y - f > 0.5 ? 1 : 0);
+      if (std::signbit(x)) *b++ = '-';  // as to_chars: "-0.00" for small negatives
+      b = std::to_chars(b, e, r / 100).ptr;
+      const int c = static_cast<int>(r % 100);
+      b[0] = '.';
+      b[1] = static_cast<char>('0' + c / 10);
+      b[2] = static_cast<char>('0' + c % 10);
+      return b + 3;
+    }
+  }
+  return std::to_chars(b, e, x, std::chars_format::fixed, 2).ptr;
+}
+
+/// A number printed with two decimals.
+struct Fixed2 {
+  double x;
+};
+
+/// The text being built: appends as an ostream would print, without its overhead (the
+/// passes are megabytes of numbers).
+struct SvgText {
+  std::string s;
+};
+
+SvgText& operator<<(SvgText& o, std::string_view v) {
+  o.s += v;
+  return o;
+}
+template <typename I, typename = std::enable_if_t<std::is_integral_v<I>>>
+SvgText& operator<<(SvgText& o, I v) {
+  static_assert(!std::is_same_v<I, bool> && !std::is_same_v<I, char>);
+  char b[24];
+  o.s.append(b, std::to_chars(b, b + sizeof b, v).ptr);
+  return o;
+}
+SvgText& operator<<(SvgText& o, Fixed2 v) {
   char b[400];  // |x| up to 1.8e308
-  const std::to_chars_result r = std::to_chars(b, b + sizeof b, x, std::chars_format::fixed, 2);
-  return std::string(b, r.ptr);
+  o.s.append(b, put_fixed2(b, b + sizeof b, v.x));
+  return o;
+}
+
+/// "x,y " of a point, two decimals each.
+void append_point(SvgText& o, double x, double y) {
+  char b[800];
+  char* p = put_fixed2(b, b + 400, x);
+  *p++ = ',';
+  p = put_fixed2(p, b + sizeof b - 1, y);
+  *p++ = ' ';
+  o.s.append(b, p);
 }
 
 void check_colour(const std::string& c) {
@@ -122,7 +175,16 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
   const int legend_width = pad + 2 * 200 + static_cast<int>(labels.size()) * 110;
   const int width = std::max(cols * cell + pad, legend_width),
             height = head + rows * cell + pad + legend;
-  std::ostringstream s;
+  SvgText s;
+  {
+    // Enough for the usual ~14 characters a point: no reallocation on the way.
+    std::size_t points = 0;
+    for (const Pass& p : tp.passes) points += p.uv.size() + 1;
+    for (const ToolpathSvgRegion& r : background) points += r.uv.size();
+    s.s.reserve(4096 +
+                300 * (panels.size() + labels.size() + tp.passes.size() + background.size()) +
+                16 * points);
+  }
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
     << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\">\n"
@@ -153,7 +215,7 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
       << ": " << esc(panels[i].name) << "</text>\n";
   }
   if (!background.empty()) {
-    s << "<g stroke-width=\"0.4\" opacity=\"" << num(o.background_opacity) << "\">\n";
+    s << "<g stroke-width=\"0.4\" opacity=\"" << Fixed2{o.background_opacity} << "\">\n";
     for (const ToolpathSvgRegion& r : background) {
       const auto it = panel_of.find(r.surface);
       if (it == panel_of.end() || r.uv.size() < 3) continue;
@@ -161,7 +223,7 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
         << "\" stroke=\"" << r.colour << "\" points=\"";
       for (const Vec2& q : r.uv) {
         const auto [x, y] = map_pt(it->second, q);
-        s << num(x) << "," << num(y) << " ";
+        append_point(s, x, y);
       }
       s << "\"/>\n";
     }
@@ -185,12 +247,12 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
       << (flat ? "" : " stroke-dasharray=\"4,2.5\"") << " points=\"";
     for (const Vec2& q : p.uv) {
       const auto [x, y] = map_pt(it->second, q);
-      s << num(x) << "," << num(y) << " ";
+      append_point(s, x, y);
     }
     // A one-point pass still shows as a dot.
     if (p.uv.size() == 1) {
       const auto [x, y] = map_pt(it->second, p.uv[0]);
-      s << num(x + 0.5) << "," << num(y) << " ";
+      append_point(s, x + 0.5, y);
     }
     s << "\"><title>pass " << k << ": " << to_string(p.tool) << ", " << to_string(p.reason)
       << "</title></polyline>\n";
@@ -210,12 +272,12 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
   for (std::size_t k = 0; k < labels.size(); ++k) {
     const int lx = pad + 400 + static_cast<int>(k) * 110;
     s << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"14\" height=\"14\" fill=\""
-      << labels[k].second << "\" opacity=\"" << num(o.background_opacity) << "\"/><text x=\""
+      << labels[k].second << "\" opacity=\"" << Fixed2{o.background_opacity} << "\"/><text x=\""
       << lx + 18 << "\" y=\"" << ly + 12 << "\" font-size=\"12\">" << esc(labels[k].first)
       << "</text>\n";
   }
   s << "</svg>\n";
-  return s.str();
+  return std::move(s.s);
 }
 
 }  // namespace regionmill

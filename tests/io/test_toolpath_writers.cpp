@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -329,6 +330,37 @@ TEST_CASE("G-code xyz: G0/G1 X Y Z only, units, refusals", "[gcode]") {
   o.ac.a_min = 10;
   o.ac.a_max = -10;
   CHECK_THROWS_AS(write_gcode(tp, moves, o), std::invalid_argument);
+}
+
+TEST_CASE("toolpath.svg: points have the digits of to_chars(fixed, 2), ties included", "[svg]") {
+  // u = v = j / 1024 - 1/2 over a panel [-1/2, 1/2]^2 of 220 px: exact multiples of 1/256
+  // px (the ties .125, .375, ... among them), negative ones too.
+  Toolpath tp;
+  Pass p;
+  p.tool = ToolKind::Flat;
+  for (int j = 0; j <= 1024; ++j) p.uv.emplace_back(j / 1024.0 - 0.5, 0.5 - j / 1024.0);
+  p.uv.emplace_back(-0.6123456789, 0.61);  // outside the panel: x < 0
+  tp.passes.push_back(p);
+  const ToolpathSvgPanel panel{0, "s", -0.5, 0.5, -0.5, 0.5};
+  const std::string svg = write_toolpath_svg(tp, {panel});
+  const std::string key = "<polyline class=\"flat\"";
+  const std::size_t at = svg.find("points=\"", svg.find(key));
+  REQUIRE(at != std::string::npos);
+  std::istringstream points(svg.substr(at + 8, svg.find('"', at + 8) - at - 8));
+  auto fixed2 = [](double x) {
+    char b[400];
+    return std::string(b, std::to_chars(b, b + sizeof b, x, std::chars_format::fixed, 2).ptr);
+  };
+  const int pad = 24, size = 220;  // the default layout: no title, one panel
+  std::size_t k = 0;
+  for (std::string xy; points >> xy; ++k) {
+    REQUIRE(k < p.uv.size());
+    const Vec2& q = p.uv[k];
+    const double x = pad + (q.x() - panel.u0) / (panel.u1 - panel.u0) * size,
+                 y = pad + size - (q.y() - panel.v0) / (panel.v1 - panel.v0) * size;
+    CHECK(xy == fixed2(x) + "," + fixed2(y));
+  }
+  CHECK(k == p.uv.size());
 }
 
 TEST_CASE("toolpath.svg: well-formed, flat solid, ball dashed, background, legend", "[svg]") {
