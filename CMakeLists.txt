@@ -26,8 +26,8 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 
-# OpenCASCADE reads STEP, IGES and BREP; only io/cad_reader.cpp includes it, and
-# regionmill_io links it privately. DataExchange's targets refer to Visualization
+# OpenCASCADE reads STEP, IGES and BREP; only io/occt/cad_reader_occt.cpp includes it,
+# and only the CAD module regionmill_cad (below) links it. DataExchange's targets refer to Visualization
 # and ApplicationFramework ones, so those components must be found too. OCCT's
 # config appends its own build's compile definitions to the calling directory;
 # they are not ours, so the directory's definitions are put back afterwards.
@@ -73,10 +73,27 @@ target_link_libraries(regionmill_algorithms PUBLIC regionmill_kernel)
 
 regionmill_library(regionmill_io io)
 target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_algorithms
-  PRIVATE nlohmann_json::nlohmann_json ${REGIONMILL_OCCT_LIBRARIES})
+  ${CMAKE_DL_LIBS} PRIVATE nlohmann_json::nlohmann_json)
+
+# The CAD module: the STEP/IGES/BREP reader and OpenCASCADE, loaded by read_cad_model()
+# (io/cad_reader.cpp) when a CAD file is read. Loading and binding OCCT's 18 shared
+# libraries cost every command about 50 ms of start-up before. The module carries its
+# own copy of the regionmill code it uses (static, position-independent), hidden.
+add_library(regionmill_cad MODULE ${CMAKE_CURRENT_SOURCE_DIR}/io/occt/cad_reader_occt.cpp)
+target_link_libraries(regionmill_cad PRIVATE regionmill_io regionmill_kernel
+  ${REGIONMILL_OCCT_LIBRARIES})
 # OCCT's imported targets carry no include directory; SYSTEM keeps its headers'
 # warnings out of ours.
-target_include_directories(regionmill_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(regionmill_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_compile_options(regionmill_cad PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})
+set_target_properties(regionmill_cad PROPERTIES CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(regionmill_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+# Where read_cad_model() looks for it (after $REGIONMILL_CAD_MODULE): this build tree,
+# then the install prefix.
+target_compile_definitions(regionmill_io PRIVATE
+  REGIONMILL_CAD_MODULE_BUILD_PATH="$<TARGET_FILE:regionmill_cad>"
+  REGIONMILL_CAD_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/regionmill/$<TARGET_FILE_NAME:regionmill_cad>")
 
 add_library(regionmill INTERFACE)
 add_library(regionmill::regionmill ALIAS regionmill)
@@ -89,6 +106,7 @@ set_target_properties(regionmill_cli PROPERTIES OUTPUT_NAME regionmill)
 target_compile_options(regionmill_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(regionmill_cli PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(regionmill_cli PRIVATE regionmill nlohmann_json::nlohmann_json)
+add_dependencies(regionmill_cli regionmill_cad)
 
 # ---- install: headers, libraries, CMake package ----
 install(TARGETS regionmill_kernel regionmill_algorithms regionmill_io regionmill
@@ -97,6 +115,7 @@ install(TARGETS regionmill_kernel regionmill_algorithms regionmill_io regionmill
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS regionmill_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS regionmill_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/regionmill)
 foreach(folder kernel algorithms io)
   install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/regionmill/${folder}
     FILES_MATCHING PATTERN "*.h")

@@ -7,6 +7,7 @@ foreach(src ${_b})
   target_link_libraries(${name} PRIVATE regionmill benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
   target_compile_definitions(${name} PRIVATE REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
 endforeach()
 # The side-by-side with OCCT's own curvature evaluates OCCT directly.
 if(TARGET bench_occt_curvature)

@@ -11,6 +11,7 @@ function(regionmill_test name)
   target_link_libraries(${name} PRIVATE regionmill Catch2::Catch2 nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
+  add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
   target_compile_definitions(${name} PRIVATE
     REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REGIONMILL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -208,3 +208,35 @@ TEST_CASE(
   CHECK(double(j["scallop"]["max"]) <= 0.02);
   CHECK(long(j["coverage"]["samples"]) > 5000);
 }
+
+TEST_CASE("cli: OpenCASCADE is loaded only to read a CAD file; without its module, exit 2",
+          "[apps][cad]") {
+  // The loader's own trace (LD_DEBUG=libs, on the program's stderr) names every shared
+  // library it loads: none of OCCT's for a .bpt, OCCT's TKernel for a STEP file.
+  struct Env {
+    const char* name;
+    Env(const char* n, const char* value) : name(n) { ::setenv(n, value, 1); }
+    ~Env() { ::unsetenv(name); }
+  };
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  {
+    const Env trace("LD_DEBUG", "libs");
+    const CliResult bpt = run_cli({"info", teapot});
+    CHECK(bpt.status == 0);
+    CHECK(bpt.err.find("libTKernel") == std::string::npos);
+    CHECK(bpt.err.find("libregionmill_cad") == std::string::npos);
+    const CliResult step = run_cli({"info", kLinkrods});
+    CHECK(step.status == 0);
+    CHECK(step.err.find("libregionmill_cad") != std::string::npos);
+    CHECK(step.err.find("libTKernel") != std::string::npos);
+  }
+  // $REGIONMILL_CAD_MODULE names the module: a missing one is an error for the CAD file
+  // (naming it and the module), not for the others.
+  const Env missing("REGIONMILL_CAD_MODULE", "/nonexistent/libregionmill_cad.so");
+  CHECK(run_cli({"info", teapot}).status == 0);
+  const CliResult r = run_cli({"info", kLinkrods});
+  CHECK(r.status == 2);
+  CHECK(r.err.find(kLinkrods) != std::string::npos);
+  CHECK(r.err.find("CAD module") != std::string::npos);
+  CHECK(r.err.find("/nonexistent/libregionmill_cad.so") != std::string::npos);
+}
