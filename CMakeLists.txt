@@ -107,6 +107,19 @@ target_compile_options(regionmill_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(regionmill_cli PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(regionmill_cli PRIVATE regionmill nlohmann_json::nlohmann_json)
 add_dependencies(regionmill_cli regionmill_cad)
+# The program allocates and frees millions of small blocks (Bernstein polynomials, passes,
+# memo entries) on both cores: tcmalloc's per-thread caches take about 7 % off the teapot
+# `mill` (interleaved runs: 0.97 against 1.045 s). glibc's malloc where it is missing, and
+# in sanitizer builds (ASan brings its own). Under valgrind, pass
+# --soname-synonyms=somalloc=*tcmalloc*.
+if(NOT REGIONMILL_SANITIZE)
+  find_library(REGIONMILL_TCMALLOC NAMES tcmalloc_minimal libtcmalloc_minimal.so.4)
+  if(REGIONMILL_TCMALLOC)
+    target_link_libraries(regionmill_cli PRIVATE ${REGIONMILL_TCMALLOC})
+  else()
+    message(STATUS "tcmalloc not found: regionmill uses glibc's malloc")
+  endif()
+endif()
 
 # ---- install: headers, libraries, CMake package ----
 install(TARGETS regionmill_kernel regionmill_algorithms regionmill_io regionmill

@@ -94,7 +94,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   // Planning and the documents allocate and free many blocks of a megabyte and more,
   // which glibc maps and unmaps one by one, so every reuse faults the pages in again
   // (costly in a virtual machine). Keep freed memory in the heap for reuse instead (it is
-  // returned at exit): on the teapot about a fifth fewer page faults.
+  // returned at exit): on the teapot about a fifth fewer page faults. (With tcmalloc, the
+  // program's allocator where it is installed, these only tune glibc's unused heap.)
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   MillOptions o;
