@@ -1,7 +1,9 @@
 #pragma once
 // STEP, IGES and BREP input through OpenCASCADE (OCCT 7.6). No OCCT type appears
-// here: the reader hands back our own Model, so OCCT stays a private dependency of
-// regionmill_io.
+// here: the reader hands back our own Model. OCCT is linked only into the CAD module
+// libregionmill_cad.so (io/occt/), which read_cad_model() loads on first use:
+// $REGIONMILL_CAD_MODULE when set, else the build tree's module, else the installed one
+// (lib/regionmill/ under the install prefix).
 //
 // Faces. Every face of the file's shape, in the order OCCT's
 // TopExp_Explorer(shape, TopAbs_FACE) visits them, becomes one ModelSurface; that
@@ -120,10 +122,12 @@ struct CadModel {
   double diagonal = 0.0;       ///< the part's bounding-box diagonal (OCCT's BRepBndLib)
 };
 
-/// Reads a STEP, IGES or BREP file (see the file comment for what is read and how).
+/// Reads a STEP, IGES or BREP file (see the file comment for what is read and how);
+/// loads the CAD module the first time.
 /// Units are OCCT's: millimetres (STEP and IGES are converted to them; BREP has no
 /// units and is taken as millimetres).
-/// @throws InputError with an empty place when the file cannot be opened or parsed,
+/// @throws InputError with an empty place when the CAD module cannot be loaded (the
+///         detail names every path tried), when the file cannot be opened or parsed,
 ///         holds no faces or OCCT failed to transfer some of its entities (the
 ///         detail names them); with place "face K (ENTITY)" when face K cannot be
 ///         converted; with the place where it happened for any OCCT exception.

@@ -1,6 +1,6 @@
 #pragma once
 // OCCT itself as the oracle for the CAD reader's tests: reads a part with OCCT's
-// own readers (independently of io/cad_reader.cpp) and lists its faces in
+// own readers (independently of io/occt/cad_reader_occt.cpp) and lists its faces in
 // TopExp_Explorer order, the order the reader promises.
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
