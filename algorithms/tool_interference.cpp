@@ -935,13 +935,21 @@ struct Resolver {
     if (!evaluate || !*evaluate || !isos || isos->size() < 2) return;
     const std::vector<double>& w = *isos;
     const auto it = std::lower_bound(w.begin(), w.end(), p.iso);
-    if (it == w.end() || *it != p.iso) return;
+    // The neighbouring iso values below and above: a planned pass's, or, for a pass the
+    // check added inside a strip (densify_strips), the strip's two curves.
+    const bool planned = it != w.end() && *it == p.iso;
+    if (!planned && (it == w.begin() || it == w.end())) return;
     const std::size_t k = static_cast<std::size_t>(it - w.begin());
+    const std::optional<double> below =
+        planned ? (k > 0 ? std::optional<double>(w[k - 1]) : std::nullopt) : w[k - 1];
+    const std::optional<double> above =
+        planned ? (k + 1 < w.size() ? std::optional<double>(w[k + 1]) : std::nullopt) : w[k];
     const double t = p.direction == 'u' ? s.uv.x() : s.uv.y();
     for (double f : {1.0 / 3, 2.0 / 3})
       for (int side : {-1, 1}) {
-        if ((side < 0 && k == 0) || (side > 0 && k + 1 == w.size())) continue;
-        const double iso = p.iso + f * (w[side < 0 ? k - 1 : k + 1] - p.iso);
+        const std::optional<double>& to = side < 0 ? below : above;
+        if (!to) continue;
+        const double iso = p.iso + f * (*to - p.iso);
         const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
         const auto sn = (*evaluate)(p.surface, uv);
         if (!sn) continue;

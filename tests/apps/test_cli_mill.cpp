@@ -152,6 +152,34 @@ TEST_CASE("cli: teapot mill + verify pass for paper and adaptive (global interfe
   CHECK(planned[1] < planned[0]);  // adaptive < paper, as planned (like for like)
 }
 
+TEST_CASE("cli: teapot mill + verify pass with the passes along u and along v", "[apps][mill][teapot]") {
+  // Either fixed direction: inaccessible positions of the ball passes the check adds
+  // inside strips handed to the ball end are moved across their iso curve too (towards
+  // the strip's curves); before, --direction v left scallops of 0.0085 > h next to the
+  // rim seam, where only such a pass ran.
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  for (const char* d : {"u", "v"}) {
+    const std::string dir = scratch().file(std::string("teapot-dir-") + d);
+    const CliResult r =
+        run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
+                 "--direction", d, "--out", dir, "--quiet"});
+    INFO(d << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
+    CHECK(long(rep["interference"]["intermediate_passes"]) > 0);
+    CHECK(long(rep["interference"]["shifted"]) > 0);
+    const CliResult v =
+        run_cli({"verify", teapot, "--toolpath", dir + "/report.json", "--json", "--quiet"});
+    INFO(v.out << v.err);
+    CHECK(v.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(v.out);
+    CHECK(long(j["scallop"]["over_limit"]) == 0);
+    CHECK(double(j["scallop"]["max"]) <= 0.008);
+    CHECK(double(j["gouge"]["max_depth"]) <= double(j["gouge"]["tolerance"]));
+    CHECK(long(j["coverage"]["uncovered"]) == 0);
+  }
+}
+
 TEST_CASE("cli: mill --faces keeps the tool clear of the faces it does not mill",
           "[apps][mill][teapot]") {
   // The teapot's upper body (faces 4-7) alone has nothing in the way; the spout and the
