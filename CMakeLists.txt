@@ -1,9 +1,8 @@
 cmake_minimum_required(VERSION 3.18)
 project(regionmill VERSION 0.1.0 LANGUAGES CXX)
 
-# Library targets: regionmill_kernel (value types, exact arithmetic),
-# regionmill_algorithms (curvature, classification), regionmill_io (readers/writers);
-# regionmill::regionmill is the umbrella that library users link.
+# Library targets, one per pipeline stage (below); regionmill::regionmill is the umbrella
+# that library users link.
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -54,26 +53,85 @@ endif()
 # floating-point operations across it.
 set(REGIONMILL_FP_FLAGS $<$<CXX_COMPILER_ID:GNU>:-frounding-math>)
 
-function(regionmill_library name folder)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+# The build tree offers the installed spelling <regionmill/<stage>/<name>.h>: each library
+# gets its own include root under build/include/<target>/regionmill/<stage>/ holding links
+# to its headers only, so a target sees the headers of the targets it links and no others
+# (the build, not a convention, keeps a stage from reaching a later one).
+set(REGIONMILL_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
+
+# regionmill_library(NAME STAGE FOLDER [FILES base...] [EXCLUDE base...]): a static library
+# of FOLDER's sources (all of them, only FILES, or all but EXCLUDE), its headers
+# included and installed as <regionmill/STAGE/...>.
+function(regionmill_library name stage folder)
+  cmake_parse_arguments(arg "" "" "FILES;EXCLUDE" ${ARGN})
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+  if(arg_FILES)
+    set(_src)
+    set(_hdr)
+    foreach(f ${arg_FILES})
+      if(EXISTS ${dir}/${f}.cpp)
+        list(APPEND _src ${dir}/${f}.cpp)
+      endif()
+      list(APPEND _hdr ${dir}/${f}.h)
+    endforeach()
+  else()
+    file(GLOB _src CONFIGURE_DEPENDS ${dir}/*.cpp)
+    file(GLOB _hdr CONFIGURE_DEPENDS ${dir}/*.h ${dir}/detail/*.h)
+    foreach(f ${arg_EXCLUDE})
+      list(REMOVE_ITEM _src ${dir}/${f}.cpp)
+      list(REMOVE_ITEM _hdr ${dir}/${f}.h)
+    endforeach()
+  endif()
   add_library(${name} ${_src})
   add_library(regionmill::${name} ALIAS ${name})
+  set(root ${REGIONMILL_INCLUDE_ROOT}/${name})
+  file(REMOVE_RECURSE ${root})
+  foreach(h ${_hdr})
+    file(RELATIVE_PATH rel ${dir} ${h})
+    get_filename_component(reldir ${rel} DIRECTORY)
+    file(MAKE_DIRECTORY ${root}/regionmill/${stage}/${reldir})
+    file(CREATE_LINK ${h} ${root}/regionmill/${stage}/${rel} SYMBOLIC)
+    install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/regionmill/${stage}/${reldir})
+  endforeach()
   target_include_directories(${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/regionmill>)
+    $<BUILD_INTERFACE:${root}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${name} PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${name})
 endfunction()
 
-regionmill_library(regionmill_kernel kernel)
+# The pipeline of the paper's Algorithm 1, one library per stage; each links only the
+# stages before it. verify is the independent check of a toolpath: it links the kernel and
+# the toolpath value types, never the planner.
+regionmill_library(regionmill_kernel kernel kernel)
 target_link_libraries(regionmill_kernel PUBLIC CGAL::CGAL Eigen3::Eigen)
 
-regionmill_library(regionmill_algorithms algorithms)
-target_link_libraries(regionmill_algorithms PUBLIC regionmill_kernel)
+regionmill_library(regionmill_classification classification algorithms/classification)
+target_link_libraries(regionmill_classification PUBLIC regionmill_kernel)
 
-regionmill_library(regionmill_io io)
-target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_algorithms
+regionmill_library(regionmill_mesh mesh algorithms/mesh)
+target_link_libraries(regionmill_mesh PUBLIC regionmill_classification)
+
+regionmill_library(regionmill_gouge gouge algorithms/gouge)
+target_link_libraries(regionmill_gouge PUBLIC regionmill_mesh)
+
+regionmill_library(regionmill_toolpath_types toolpath algorithms/toolpath FILES toolpath)
+target_link_libraries(regionmill_toolpath_types PUBLIC regionmill_kernel)
+
+regionmill_library(regionmill_toolpath toolpath algorithms/toolpath EXCLUDE toolpath)
+target_link_libraries(regionmill_toolpath PUBLIC regionmill_toolpath_types regionmill_gouge)
+
+regionmill_library(regionmill_verify verify algorithms/verify)
+target_link_libraries(regionmill_verify PUBLIC regionmill_toolpath_types regionmill_kernel)
+
+regionmill_library(regionmill_io io io)
+target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_classification
+  regionmill_mesh regionmill_gouge regionmill_toolpath regionmill_verify
   ${CMAKE_DL_LIBS} PRIVATE nlohmann_json::nlohmann_json)
+
+set(REGIONMILL_LIBRARIES regionmill_kernel regionmill_classification regionmill_mesh
+  regionmill_gouge regionmill_toolpath_types regionmill_toolpath regionmill_verify
+  regionmill_io)
 
 # The CAD module: the STEP/IGES/BREP reader and OpenCASCADE, loaded by read_cad_model()
 # (io/cad_reader.cpp) when a CAD file is read. Loading and binding OCCT's 18 shared
@@ -97,7 +155,7 @@ target_compile_definitions(regionmill_io PRIVATE
 
 add_library(regionmill INTERFACE)
 add_library(regionmill::regionmill ALIAS regionmill)
-target_link_libraries(regionmill INTERFACE regionmill_kernel regionmill_algorithms regionmill_io)
+target_link_libraries(regionmill INTERFACE ${REGIONMILL_LIBRARIES})
 
 # The command-line program: parses, calls the libraries, reports.
 file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
@@ -122,17 +180,13 @@ if(NOT REGIONMILL_SANITIZE)
 endif()
 
 # ---- install: headers, libraries, CMake package ----
-install(TARGETS regionmill_kernel regionmill_algorithms regionmill_io regionmill
+install(TARGETS ${REGIONMILL_LIBRARIES} regionmill
   EXPORT regionmillTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS regionmill_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS regionmill_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/regionmill)
-foreach(folder kernel algorithms io)
-  install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/regionmill/${folder}
-    FILES_MATCHING PATTERN "*.h")
-endforeach()
 install(EXPORT regionmillTargets NAMESPACE regionmill::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
 include(CMakePackageConfigHelpers)

@@ -9,19 +9,19 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "algorithms/point_classifier.h"
-#include "algorithms/region_map.h"
-#include "apps/commands.h"
-#include "apps/report.h"
-#include "io/atomic_file.h"
-#include "io/classification_json.h"
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/points_csv.h"
-#include "io/polyline_obj.h"
-#include "io/regions_svg.h"
-#include "io/report_html.h"
-#include "io/surface_reader.h"
+#include <regionmill/classification/point_classifier.h>
+#include <regionmill/classification/region_map.h>
+#include "commands.h"
+#include "report.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/points_csv.h>
+#include <regionmill/io/polyline_obj.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/io/report_html.h>
+#include <regionmill/io/surface_reader.h>
 
 namespace regionmill::cli {
 

@@ -1,4 +1,4 @@
-#include "apps/cli_args.h"
+#include "cli_args.h"
 
 #include <algorithm>
 #include <charconv>

@@ -1,16 +1,16 @@
-#include "apps/commands.h"
+#include "commands.h"
 
-#include "apps/mesh.h"
-#include "apps/mill.h"
-#include "apps/report.h"
-#include "apps/verify.h"
+#include "mesh.h"
+#include "mill.h"
+#include "report.h"
+#include "verify.h"
 
 #include <algorithm>
 #include <ostream>
 
-#include "io/input_error.h"
-#include "io/points_csv.h"
-#include "io/surface_reader.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/points_csv.h>
+#include <regionmill/io/surface_reader.h>
 
 namespace regionmill::cli {
 

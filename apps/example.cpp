@@ -3,9 +3,9 @@
 #include <ostream>
 #include <utility>
 
-#include "apps/commands.h"
-#include "io/surface_json.h"
-#include "kernel/analytic_surfaces.h"
+#include "commands.h"
+#include <regionmill/io/surface_json.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 namespace regionmill::cli {
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "apps/commands.h"
-#include "kernel/trim_loops.h"
+#include "commands.h"
+#include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill::cli {
 

@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
-#include "apps/cli_args.h"
-#include "apps/commands.h"
-#include "io/atomic_file.h"
-#include "io/input_error.h"
-#include "io/number_text.h"
+#include "cli_args.h"
+#include "commands.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
 
 #ifndef REGIONMILL_VERSION
 #error "REGIONMILL_VERSION must be defined by the build"

@@ -1,5 +1,5 @@
 // `regionmill mesh SURFACE [--chordal T] [--format F] [--faces LIST] [--out DIR]`.
-#include "apps/mesh.h"
+#include "mesh.h"
 
 #include <nlohmann/json.hpp>
 
@@ -14,15 +14,15 @@
 #include <utility>
 #include <vector>
 
-#include "algorithms/gouge_cross_check.h"
-#include "algorithms/region_map.h"
-#include "algorithms/tessellation.h"
-#include "apps/commands.h"
-#include "io/atomic_file.h"
-#include "io/input_error.h"
-#include "io/mesh_export.h"
-#include "io/number_text.h"
-#include "io/polyline_obj.h"
+#include <regionmill/gouge/gouge_cross_check.h>
+#include <regionmill/classification/region_map.h>
+#include <regionmill/mesh/tessellation.h>
+#include "commands.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/mesh_export.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/polyline_obj.h>
 
 namespace regionmill::cli {
 namespace {

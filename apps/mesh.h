@@ -5,7 +5,7 @@
 // declares the runner, with the signature every command has.
 #include <iosfwd>
 
-#include "apps/cli_args.h"
+#include "cli_args.h"
 
 namespace regionmill::cli {
 

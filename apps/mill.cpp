@@ -1,5 +1,5 @@
 // `regionmill mill`: parse, plan, link, write.
-#include "apps/mill.h"
+#include "mill.h"
 
 #include <malloc.h>
 
@@ -11,20 +11,20 @@
 #include <utility>
 #include <vector>
 
-#include "algorithms/toolpath_linking.h"
-#include "algorithms/toolpath_planner.h"
-#include "apps/commands.h"
-#include "apps/report.h"
-#include "io/apt_writer.h"
-#include "io/atomic_file.h"
-#include "io/classification_json.h"
-#include "io/gcode_writer.h"
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/regions_svg.h"
-#include "io/report_html.h"
-#include "io/toolpath_json.h"
-#include "io/toolpath_svg.h"
+#include <regionmill/toolpath/toolpath_linking.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "commands.h"
+#include "report.h"
+#include <regionmill/io/apt_writer.h>
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/gcode_writer.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/io/report_html.h>
+#include <regionmill/io/toolpath_json.h>
+#include <regionmill/io/toolpath_svg.h>
 
 namespace regionmill::cli {
 namespace {

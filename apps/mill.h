@@ -2,11 +2,11 @@
 // `regionmill mill SURFACE --tool-radius R --scallop H ...`: the toolpath (issue 5).
 #include <iosfwd>
 
-#include "apps/cli_args.h"
+#include "cli_args.h"
 
 namespace regionmill::cli {
 
-/// Plans the toolpath (algorithms/toolpath_planner.h), links it, and writes
+/// Plans the toolpath (algorithms/toolpath/toolpath_planner.h), links it, and writes
 /// toolpath.apt, toolpath.ngc, report.json and toolpath.svg to --out DIR (atomically);
 /// prints a summary (lengths, ratio to ball-only, times, cross-check).
 /// @throws UsageError for missing or bad options; InputError from the reader or for an

@@ -1,6 +1,6 @@
 // `regionmill report SURFACE [--tool-radius R --scallop H] --out DIR`: parse, compute
 // with the same library calls as classify / mesh / mill, write one report.html.
-#include "apps/report.h"
+#include "report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -8,19 +8,19 @@
 #include <filesystem>
 #include <ostream>
 
-#include "algorithms/gouge_cross_check.h"
-#include "algorithms/region_map.h"
-#include "algorithms/tessellation.h"
-#include "algorithms/toolpath_planner.h"
-#include "apps/commands.h"
-#include "io/atomic_file.h"
-#include "io/classification_json.h"
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/regions_svg.h"
-#include "io/report_html.h"
-#include "io/toolpath_json.h"
-#include "io/toolpath_svg.h"
+#include <regionmill/gouge/gouge_cross_check.h>
+#include <regionmill/classification/region_map.h>
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "commands.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/io/report_html.h>
+#include <regionmill/io/toolpath_json.h>
+#include <regionmill/io/toolpath_svg.h>
 
 #ifndef REGIONMILL_VERSION
 #define REGIONMILL_VERSION "unknown"

@@ -6,13 +6,13 @@
 #include <iosfwd>
 #include <string>
 
-#include "algorithms/region_map.h"
-#include "algorithms/toolpath_planner.h"
-#include "apps/cli_args.h"
-#include "apps/commands.h"
-#include "io/classification_json.h"
-#include "io/regions_svg.h"
-#include "io/report_html.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "cli_args.h"
+#include "commands.h"
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/io/report_html.h>
 
 namespace regionmill::cli {
 

@@ -1,5 +1,5 @@
 // `regionmill verify SURFACE --toolpath DIR/report.json`.
-#include "apps/verify.h"
+#include "verify.h"
 
 #include <nlohmann/json.hpp>
 
@@ -7,11 +7,11 @@
 #include <ostream>
 #include <sstream>
 
-#include "algorithms/toolpath_check.h"
-#include "apps/commands.h"
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/toolpath_report_reader.h"
+#include <regionmill/verify/toolpath_check.h>
+#include "commands.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/toolpath_report_reader.h>
 
 namespace regionmill::cli {
 

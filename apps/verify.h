@@ -4,7 +4,7 @@
 // this header only declares the runner, with the signature every command has.
 #include <iosfwd>
 
-#include "apps/cli_args.h"
+#include "cli_args.h"
 
 namespace regionmill::cli {
 
@@ -13,7 +13,7 @@ namespace regionmill::cli {
 constexpr int kExitCheckFailed = 3;
 
 /// Reads SURFACE (all faces: the report names the milled ones) and the report given by
-/// --toolpath, runs check_toolpath (algorithms/toolpath_check.h) and prints a short
+/// --toolpath, runs check_toolpath (algorithms/verify/toolpath_check.h) and prints a short
 /// summary, or with --json a JSON object, on `out`. Options: --scallop H (default: the
 /// report's), --gouge-tolerance T (default h / 2), --samples N (about N samples in all)
 /// or --density D (samples per step-over, default 6), --tool-length L (the tool solid

@@ -17,7 +17,7 @@ if(TARGET bench_occt_curvature)
     REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}")
 endif()
 # The robustness suite (issue 7): a plain program writing CSV and Markdown, not a
-# Google Benchmark one; its code is header-only so that tests/algorithms shares it.
+# Google Benchmark one; its code is header-only so that tests/classification shares it.
 add_executable(bench_robustness ${CMAKE_CURRENT_SOURCE_DIR}/robustness/bench_robustness.cpp)
 target_link_libraries(bench_robustness PRIVATE regionmill)
 target_compile_options(bench_robustness PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})

@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "algorithms/region_map.h"
-#include "io/surface_reader.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 

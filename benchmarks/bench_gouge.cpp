@@ -9,9 +9,9 @@
 #include <memory>
 #include <random>
 
-#include "algorithms/gouge_classifier.h"
-#include "algorithms/tessellation.h"
-#include "io/surface_reader.h"
+#include <regionmill/gouge/gouge_classifier.h>
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 

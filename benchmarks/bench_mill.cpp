@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <string>
 
-#include "algorithms/toolpath_planner.h"
-#include "io/surface_reader.h"
+#include <regionmill/toolpath/toolpath_planner.h>
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 

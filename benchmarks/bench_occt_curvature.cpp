@@ -32,9 +32,9 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/point_classifier.h"
-#include "io/cad_reader.h"
-#include "kernel/trim_loops.h"
+#include <regionmill/classification/point_classifier.h>
+#include <regionmill/io/cad_reader.h>
+#include <regionmill/kernel/trim_loops.h>
 
 using namespace regionmill;
 

@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
-#include "algorithms/point_classifier.h"
-#include "algorithms/point_curvature.h"
-#include "io/surface_reader.h"
+#include <regionmill/classification/point_classifier.h>
+#include <regionmill/classification/point_curvature.h>
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 

@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/gouge_classifier.h"
-#include "algorithms/tessellation.h"
-#include "io/surface_reader.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/gouge/gouge_classifier.h>
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/io/surface_reader.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 namespace rm = regionmill;
 

@@ -18,7 +18,8 @@ foreach(f io/surface_json io/bpt_reader io/points_csv io/input_error io/number_t
 endforeach()
 add_library(regionmill_fuzz_code STATIC ${_fuzz_src})
 target_compile_options(regionmill_fuzz_code PRIVATE ${REGIONMILL_FUZZ_FLAGS})
-target_include_directories(regionmill_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(regionmill_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}
+  ${REGIONMILL_INCLUDE_ROOT}/regionmill_io)
 target_link_libraries(regionmill_fuzz_code PUBLIC regionmill_kernel
   PRIVATE nlohmann_json::nlohmann_json)
 

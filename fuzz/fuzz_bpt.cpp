@@ -4,8 +4,8 @@
 #include <string_view>
 
 #include "fuzz_support.h"
-#include "io/bpt_reader.h"
-#include "io/input_error.h"
+#include <regionmill/io/bpt_reader.h>
+#include <regionmill/io/input_error.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace regionmill;

@@ -6,8 +6,8 @@
 #include <string_view>
 
 #include "fuzz_support.h"
-#include "io/input_error.h"
-#include "io/points_csv.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/points_csv.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace regionmill;

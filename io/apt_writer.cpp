@@ -1,8 +1,8 @@
-#include "io/apt_writer.h"
+#include <regionmill/io/apt_writer.h>
 
 #include <stdexcept>
 
-#include "io/number_text.h"
+#include <regionmill/io/number_text.h>
 
 namespace regionmill {
 

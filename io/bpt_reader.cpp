@@ -1,13 +1,13 @@
-#include "io/bpt_reader.h"
+#include <regionmill/io/bpt_reader.h>
 
 #include <algorithm>
 #include <optional>
 #include <utility>
 #include <vector>
 
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/text_file.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/text_file.h>
 
 namespace regionmill {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

@@ -1,7 +1,7 @@
 // The CAD reader's OCCT-free part: formats, parameter maps, and read_cad_model(), which
 // loads the CAD module (libregionmill_cad.so, io/occt/) on first use. OpenCASCADE is
 // linked into that module only, so a run that reads no CAD file never loads it.
-#include "io/cad_reader.h"
+#include <regionmill/io/cad_reader.h>
 
 #include <dlfcn.h>
 
@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "io/input_error.h"
-#include "io/occt/cad_module.h"
+#include <regionmill/io/input_error.h>
+#include "occt/cad_module.h"
 
 namespace regionmill {
 namespace {

@@ -70,7 +70,7 @@
 #include <string>
 #include <vector>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

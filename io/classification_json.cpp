@@ -1,4 +1,4 @@
-#include "io/classification_json.h"
+#include <regionmill/io/classification_json.h>
 
 #include <nlohmann/json.hpp>
 

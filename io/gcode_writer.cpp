@@ -1,4 +1,4 @@
-#include "io/gcode_writer.h"
+#include <regionmill/io/gcode_writer.h>
 
 #include <array>
 #include <charconv>

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/toolpath.h"
-#include "algorithms/toolpath_linking.h"
+#include <regionmill/toolpath/toolpath.h>
+#include <regionmill/toolpath/toolpath_linking.h>
 
 namespace regionmill {
 

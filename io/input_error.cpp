@@ -1,4 +1,4 @@
-#include "io/input_error.h"
+#include <regionmill/io/input_error.h>
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "io/mesh_export.h"
+#include <regionmill/io/mesh_export.h>
 
 #include <CGAL/IO/Color.h>
 #include <CGAL/Surface_mesh/IO/OFF.h>
@@ -10,9 +10,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "io/atomic_file.h"
-#include "io/mesh_ply.h"
-#include "io/regions_svg.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/mesh_ply.h>
+#include <regionmill/io/regions_svg.h>
 
 namespace regionmill {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "algorithms/tessellation.h"
+#include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
 

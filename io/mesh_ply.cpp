@@ -1,4 +1,4 @@
-#include "io/mesh_ply.h"
+#include <regionmill/io/mesh_ply.h>
 
 #include <cmath>
 #include <cstdint>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/number_text.h"
-#include "io/regions_svg.h"
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/regions_svg.h>
 
 namespace regionmill {
 namespace {

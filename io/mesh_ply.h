@@ -9,7 +9,7 @@
 // after removals). K is NaN where n = 0; PLY readers disagree on NaN, so 0 is written there.
 #include <string>
 
-#include "algorithms/tessellation.h"
+#include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
 

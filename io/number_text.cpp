@@ -1,4 +1,4 @@
-#include "io/number_text.h"
+#include <regionmill/io/number_text.h>
 
 #include <charconv>
 #include <cmath>

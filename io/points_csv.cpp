@@ -1,4 +1,4 @@
-#include "io/points_csv.h"
+#include <regionmill/io/points_csv.h>
 
 #include <algorithm>
 #include <array>
@@ -6,9 +6,9 @@
 #include <climits>
 #include <optional>
 
-#include "io/input_error.h"
-#include "io/number_text.h"
-#include "io/text_file.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/text_file.h>
 
 namespace regionmill {
 

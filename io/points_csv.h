@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-#include "kernel/vec.h"
+#include <regionmill/kernel/vec.h>
 
 namespace regionmill {
 

@@ -1,8 +1,8 @@
-#include "io/polyline_obj.h"
+#include <regionmill/io/polyline_obj.h>
 
 #include <sstream>
 
-#include "io/number_text.h"
+#include <regionmill/io/number_text.h>
 
 namespace regionmill {
 

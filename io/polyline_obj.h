@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/region_map.h"
+#include <regionmill/classification/region_map.h>
 
 namespace regionmill {
 

@@ -1,4 +1,4 @@
-#include "io/regions_svg.h"
+#include <regionmill/io/regions_svg.h>
 
 #include <cmath>
 #include <cstdio>

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/region_map.h"
-#include "kernel/model.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

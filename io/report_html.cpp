@@ -1,4 +1,4 @@
-#include "io/report_html.h"
+#include <regionmill/io/report_html.h>
 
 #include <nlohmann/json.hpp>
 
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/number_text.h"
-#include "io/regions_svg.h"
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/regions_svg.h>
 
 namespace regionmill {
 namespace {

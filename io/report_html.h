@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

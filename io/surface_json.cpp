@@ -1,4 +1,4 @@
-#include "io/surface_json.h"
+#include <regionmill/io/surface_json.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "io/input_error.h"
-#include "io/text_file.h"
-#include "kernel/nurbs_error.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/text_file.h>
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

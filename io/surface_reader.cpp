@@ -1,13 +1,13 @@
-#include "io/surface_reader.h"
+#include <regionmill/io/surface_reader.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 
-#include "io/bpt_reader.h"
-#include "io/cad_reader.h"
-#include "io/input_error.h"
-#include "io/surface_json.h"
+#include <regionmill/io/bpt_reader.h>
+#include <regionmill/io/cad_reader.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/surface_json.h>
 
 namespace regionmill {
 

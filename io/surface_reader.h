@@ -2,7 +2,7 @@
 // One entry point for every surface file format the project reads.
 #include <string>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

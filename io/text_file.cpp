@@ -1,4 +1,4 @@
-#include "io/text_file.h"
+#include <regionmill/io/text_file.h>
 
 #include <cerrno>
 #include <cstring>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/input_error.h"
+#include <regionmill/io/input_error.h>
 
 namespace regionmill {
 

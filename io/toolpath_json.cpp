@@ -1,4 +1,4 @@
-#include "io/toolpath_json.h"
+#include <regionmill/io/toolpath_json.h>
 
 #include <nlohmann/json.hpp>
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/toolpath_planner.h"
+#include <regionmill/toolpath/toolpath_planner.h>
 
 namespace regionmill {
 

@@ -1,11 +1,11 @@
-#include "io/toolpath_report_reader.h"
+#include <regionmill/io/toolpath_report_reader.h>
 
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "io/input_error.h"
-#include "io/text_file.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/text_file.h>
 
 namespace regionmill {
 namespace {

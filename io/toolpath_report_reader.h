@@ -6,7 +6,7 @@
 // planner's own claims and are deliberately ignored.
 #include <string>
 
-#include "algorithms/toolpath_check.h"
+#include <regionmill/verify/toolpath_check.h>
 
 namespace regionmill {
 

@@ -1,4 +1,4 @@
-#include "io/toolpath_svg.h"
+#include <regionmill/io/toolpath_svg.h>
 
 #include <algorithm>
 #include <charconv>
@@ -9,8 +9,8 @@
 #include <string_view>
 #include <type_traits>
 
-#include "io/number_text.h"
-#include "io/regions_svg.h"
+#include <regionmill/io/number_text.h>
+#include <regionmill/io/regions_svg.h>
 
 namespace regionmill {
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/region_map.h"
-#include "algorithms/toolpath.h"
-#include "kernel/model.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/toolpath/toolpath.h>
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

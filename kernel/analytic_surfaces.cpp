@@ -1,6 +1,6 @@
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/kernel/analytic_surfaces.h>
 
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill::analytic {
 

@@ -6,7 +6,7 @@
 // Circles use the rational quadratic quarter arc with weights (1, 1, 2):
 // ((1 - t^2), 2t) / (1 + t^2) for t in [0, 1], which is exact with rational
 // weights (the usual cos 45 deg weight is irrational).
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill::analytic {
 

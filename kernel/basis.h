@@ -11,8 +11,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "kernel/knot_vector.h"
-#include "kernel/number_types.h"
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/number_types.h>
 
 namespace regionmill {
 

@@ -1,8 +1,8 @@
-#include "kernel/bernstein.h"
+#include <regionmill/kernel/bernstein.h>
 
 #include <stdexcept>
 
-#include "kernel/detail/bernstein_ops.h"
+#include <regionmill/kernel/detail/bernstein_ops.h>
 
 namespace regionmill {
 

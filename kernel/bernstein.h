@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "kernel/number_types.h"
+#include <regionmill/kernel/number_types.h>
 
 namespace regionmill {
 

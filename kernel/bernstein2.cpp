@@ -1,8 +1,8 @@
-#include "kernel/bernstein2.h"
+#include <regionmill/kernel/bernstein2.h>
 
 #include <stdexcept>
 
-#include "kernel/detail/bernstein_ops.h"
+#include <regionmill/kernel/detail/bernstein_ops.h>
 
 namespace regionmill {
 

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "kernel/bernstein.h"
+#include <regionmill/kernel/bernstein.h>
 
 namespace regionmill {
 

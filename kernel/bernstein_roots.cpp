@@ -1,4 +1,4 @@
-#include "kernel/bernstein_roots.h"
+#include <regionmill/kernel/bernstein_roots.h>
 
 #include <cmath>
 

@@ -4,7 +4,7 @@
 // signs for the Bernstein basis + de Casteljau subdivision).
 #include <vector>
 
-#include "kernel/bernstein.h"
+#include <regionmill/kernel/bernstein.h>
 
 namespace regionmill {
 

@@ -1,6 +1,6 @@
-#include "kernel/bezier_patch.h"
+#include <regionmill/kernel/bezier_patch.h>
 
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

@@ -4,8 +4,8 @@
 // Interval a rigorous enclosure of them.
 #include <vector>
 
-#include "kernel/knot_insertion.h"
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/knot_insertion.h>
+#include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill {
 

@@ -1,4 +1,4 @@
-#include "kernel/certified_sign.h"
+#include <regionmill/kernel/certified_sign.h>
 
 namespace regionmill {
 

@@ -3,8 +3,8 @@
 // rational arithmetic when it cannot (CGAL's filtered-predicate pattern).
 #include <cstdint>
 
-#include "kernel/bernstein.h"
-#include "kernel/bernstein2.h"
+#include <regionmill/kernel/bernstein.h>
+#include <regionmill/kernel/bernstein2.h>
 
 namespace regionmill {
 

@@ -4,9 +4,9 @@
 // enclosed (Interval) Bezier patches from a NURBS surface.
 #include <vector>
 
-#include "kernel/knot_vector.h"
-#include "kernel/number_types.h"
-#include "kernel/vec.h"
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/number_types.h>
+#include <regionmill/kernel/vec.h>
 
 namespace regionmill {
 

@@ -1,10 +1,10 @@
-#include "kernel/knot_vector.h"
+#include <regionmill/kernel/knot_vector.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

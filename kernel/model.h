@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill {
 

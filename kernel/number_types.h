@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kernel/static_filter.h"
+#include <regionmill/kernel/static_filter.h>
 
 namespace regionmill {
 

@@ -1,11 +1,11 @@
-#include "kernel/nurbs_curve.h"
+#include <regionmill/kernel/nurbs_curve.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "kernel/basis.h"
-#include "kernel/knot_insertion.h"
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/basis.h>
+#include <regionmill/kernel/knot_insertion.h>
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

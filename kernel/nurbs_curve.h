@@ -2,8 +2,8 @@
 // NURBS curve of any degree, rational or not; validated on construction.
 #include <vector>
 
-#include "kernel/knot_vector.h"
-#include "kernel/vec.h"
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/vec.h>
 
 namespace regionmill {
 

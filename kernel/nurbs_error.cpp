@@ -1,4 +1,4 @@
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

@@ -1,12 +1,12 @@
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/nurbs_surface.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "kernel/bezier_patch.h"
-#include "kernel/nurbs_error.h"
-#include "kernel/surface_derivatives.h"
+#include <regionmill/kernel/bezier_patch.h>
+#include <regionmill/kernel/nurbs_error.h>
+#include <regionmill/kernel/surface_derivatives.h>
 
 namespace regionmill {
 

@@ -3,9 +3,9 @@
 // construction, immutable afterwards.
 #include <vector>
 
-#include "kernel/knot_vector.h"
-#include "kernel/nurbs_curve.h"
-#include "kernel/vec.h"
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/nurbs_curve.h>
+#include <regionmill/kernel/vec.h>
 
 namespace regionmill {
 

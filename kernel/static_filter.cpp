@@ -1,4 +1,4 @@
-#include "kernel/static_filter.h"
+#include <regionmill/kernel/static_filter.h>
 
 #if !defined(__SSE2__)
 #include <cfenv>

@@ -3,8 +3,8 @@
 // number type: H = (w x, w y, w z, w) and its derivatives H_u ... H_vv are
 // polynomial in the control data, so they are exact in Exact and rigorously
 // enclosed in Interval (no quotient rule needed for the curvature signs).
-#include "kernel/basis.h"
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/basis.h>
+#include <regionmill/kernel/nurbs_surface.h>
 
 #include <type_traits>
 

@@ -1,9 +1,9 @@
-#include "kernel/trim_clip.h"
+#include <regionmill/kernel/trim_clip.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "kernel/trim_loops.h"
+#include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
 

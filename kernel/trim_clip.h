@@ -6,7 +6,7 @@
 #include <array>
 #include <vector>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

@@ -1,4 +1,4 @@
-#include "kernel/trim_loops.h"
+#include <regionmill/kernel/trim_loops.h>
 
 #include <algorithm>
 #include <tuple>

@@ -3,7 +3,7 @@
 // containment and iso-line clipping (the CAD reader, the planner and info use it).
 #include <vector>
 
-#include "kernel/model.h"
+#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

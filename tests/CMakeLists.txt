@@ -9,7 +9,9 @@ target_link_libraries(regionmill_catch_main PUBLIC Catch2::Catch2)
 function(regionmill_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:regionmill_catch_main>)
   target_link_libraries(${name} PRIVATE regionmill Catch2::Catch2 nlohmann_json::nlohmann_json)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # benchmarks/: the robustness suite's header-only code, shared with the benchmark.
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/benchmarks)
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
   add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
   target_compile_definitions(${name} PRIVATE
@@ -26,8 +28,9 @@ function(regionmill_test name)
   endif()
 endfunction()
 
-# tests/<folder>/*.cpp -> test_<folder>, mirroring the source folders.
-foreach(folder kernel algorithms io apps)
+# tests/<folder>/*.cpp -> test_<folder>, mirroring the source folders (the pipeline's
+# stages are algorithms/<stage>/ in the sources).
+foreach(folder kernel classification mesh gouge toolpath verify io apps)
   file(GLOB _t CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   # tests/io/test_cad_*.cpp check the CAD reader against OCCT itself: they include
   # OCCT and go into their own program, so the other io tests build without it.

@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill::test {
 

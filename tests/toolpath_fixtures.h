@@ -4,7 +4,7 @@
 // (+z) tool axes, in zig-zag order, grouped by tool.
 #include <cmath>
 
-#include "algorithms/toolpath.h"
+#include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill::test {
 

@@ -18,7 +18,7 @@
 #include <iostream>
 #include <string>
 
-#include "benchmarks/robustness/robustness_suite.h"
+#include "robustness_suite.h"
 
 using namespace regionmill;
 using namespace regionmill::robustness;

@@ -19,7 +19,7 @@
 // convex (kappa > 0, L' < 0), concave (kappa > 0, L' > 0).
 //
 // Header-only so that the benchmark program and the Catch2 test
-// (tests/algorithms/test_robustness_families.cpp) run the very same code; the
+// (tests/classification/test_robustness_families.cpp) run the very same code; the
 // library code of the project is not touched. Nothing here prints.
 #include <CGAL/Gmpq.h>
 
@@ -38,14 +38,14 @@
 #include <utility>
 #include <vector>
 
-#include "algorithms/curvature_numerators.h"
-#include "algorithms/point_classifier.h"
-#include "algorithms/point_curvature.h"
-#include "algorithms/region_map.h"
-#include "algorithms/tessellation.h"
-#include "kernel/analytic_surfaces.h"
-#include "kernel/model.h"
-#include "kernel/number_types.h"
+#include <regionmill/classification/curvature_numerators.h>
+#include <regionmill/classification/point_classifier.h>
+#include <regionmill/classification/point_curvature.h>
+#include <regionmill/classification/region_map.h>
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/model.h>
+#include <regionmill/kernel/number_types.h>
 
 namespace regionmill::robustness {
 

@@ -6,7 +6,7 @@
 // against a module left over from another version.
 #include <string>
 
-#include "io/cad_reader.h"
+#include <regionmill/io/cad_reader.h>
 
 namespace regionmill {
 

@@ -11,8 +11,8 @@
 #define OCC_CONVERT_SIGNALS
 #endif
 
-#include "io/cad_reader.h"
-#include "io/occt/cad_module.h"
+#include <regionmill/io/cad_reader.h>
+#include "cad_module.h"
 
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
@@ -88,9 +88,9 @@
 #include <sstream>
 #include <utility>
 
-#include "io/input_error.h"
-#include "kernel/trim_loops.h"
-#include "kernel/nurbs_error.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/kernel/trim_loops.h>
+#include <regionmill/kernel/nurbs_error.h>
 
 namespace regionmill {
 

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "kernel/bernstein.h"
+#include <regionmill/kernel/bernstein.h>
 
 namespace regionmill::detail {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
-#include "io/surface_reader.h"
-#include "kernel/trim_loops.h"
+#include <regionmill/io/surface_reader.h>
+#include <regionmill/kernel/trim_loops.h>
 
 using namespace regionmill;
 using namespace regionmill::test;

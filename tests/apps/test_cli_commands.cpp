@@ -7,8 +7,8 @@
 
 #include "../io/malformed_corpus.h"
 #include "cli_runner.h"
-#include "io/surface_json.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/io/surface_json.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 using namespace regionmill::test;

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "algorithms/point_classifier.h"
+#include <regionmill/classification/point_classifier.h>
 
 int main() {
   using namespace regionmill;

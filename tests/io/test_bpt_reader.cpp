@@ -1,9 +1,9 @@
-#include "io/bpt_reader.h"
+#include <regionmill/io/bpt_reader.h>
 
 #include <catch2/catch.hpp>
 
-#include "io/input_error.h"
-#include "io/surface_reader.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 

@@ -21,12 +21,12 @@
 #include <map>
 #include <sstream>
 
-#include "algorithms/point_classifier.h"
-#include "algorithms/point_curvature.h"
+#include <regionmill/classification/point_classifier.h>
+#include <regionmill/classification/point_curvature.h>
 #include "cad_oracle.h"
-#include "io/cad_reader.h"
-#include "io/surface_reader.h"
-#include "kernel/trim_loops.h"
+#include <regionmill/io/cad_reader.h>
+#include <regionmill/io/surface_reader.h>
+#include <regionmill/kernel/trim_loops.h>
 
 using namespace regionmill;
 using namespace regionmill::test;

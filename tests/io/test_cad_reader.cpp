@@ -47,12 +47,12 @@
 #include <random>
 #include <set>
 
-#include "algorithms/point_classifier.h"
+#include <regionmill/classification/point_classifier.h>
 #include "cad_oracle.h"
-#include "io/cad_reader.h"
-#include "io/input_error.h"
-#include "io/surface_reader.h"
-#include "kernel/trim_loops.h"
+#include <regionmill/io/cad_reader.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/surface_reader.h>
+#include <regionmill/kernel/trim_loops.h>
 #include "test_support.h"
 
 using namespace regionmill;

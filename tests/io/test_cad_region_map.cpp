@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "algorithms/region_map.h"
+#include <regionmill/classification/region_map.h>
 #include "cad_oracle.h"
-#include "io/surface_reader.h"
+#include <regionmill/io/surface_reader.h>
 
 using namespace regionmill;
 using namespace regionmill::test;

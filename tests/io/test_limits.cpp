@@ -15,14 +15,14 @@
 #include <thread>
 #include <vector>
 
-#include "io/atomic_file.h"
-#include "io/bpt_reader.h"
-#include "io/input_error.h"
-#include "io/points_csv.h"
-#include "io/surface_json.h"
-#include "kernel/knot_vector.h"
-#include "kernel/nurbs_error.h"
-#include "kernel/nurbs_surface.h"
+#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/bpt_reader.h>
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/points_csv.h>
+#include <regionmill/io/surface_json.h>
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/nurbs_error.h>
+#include <regionmill/kernel/nurbs_surface.h>
 
 using namespace regionmill;
 namespace fs = std::filesystem;

@@ -3,9 +3,9 @@
 #include <catch2/catch.hpp>
 #include <set>
 
-#include "io/input_error.h"
-#include "io/points_csv.h"
-#include "io/surface_reader.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/points_csv.h>
+#include <regionmill/io/surface_reader.h>
 #include "malformed_corpus.h"
 
 using namespace regionmill;

@@ -4,10 +4,10 @@
 
 #include <sstream>
 
-#include "algorithms/tessellation.h"
-#include "io/mesh_ply.h"
-#include "io/regions_svg.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/io/mesh_ply.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 

@@ -1,4 +1,4 @@
-#include "io/number_text.h"
+#include <regionmill/io/number_text.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>

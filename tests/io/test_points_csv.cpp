@@ -1,12 +1,12 @@
-#include "io/points_csv.h"
+#include <regionmill/io/points_csv.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "io/input_error.h"
-#include "io/number_text.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
 
 using namespace regionmill;
 

@@ -2,11 +2,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "algorithms/region_map.h"
-#include "io/classification_json.h"
-#include "io/polyline_obj.h"
-#include "io/regions_svg.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/polyline_obj.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 

@@ -8,11 +8,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "algorithms/region_map.h"
-#include "io/classification_json.h"
-#include "io/regions_svg.h"
-#include "io/report_html.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/classification/region_map.h>
+#include <regionmill/io/classification_json.h>
+#include <regionmill/io/regions_svg.h>
+#include <regionmill/io/report_html.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 

@@ -1,12 +1,12 @@
-#include "io/surface_json.h"
+#include <regionmill/io/surface_json.h>
 
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <functional>
 #include <string>
 
-#include "io/input_error.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 

@@ -1,4 +1,4 @@
-#include "io/surface_reader.h"
+#include <regionmill/io/surface_reader.h>
 
 #include <unistd.h>
 #include <catch2/catch.hpp>
@@ -7,9 +7,9 @@
 #include <fstream>
 #include <vector>
 
-#include "io/input_error.h"
-#include "io/surface_json.h"
-#include "kernel/analytic_surfaces.h"
+#include <regionmill/io/input_error.h>
+#include <regionmill/io/surface_json.h>
+#include <regionmill/kernel/analytic_surfaces.h>
 
 using namespace regionmill;
 

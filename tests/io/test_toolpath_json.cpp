@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/toolpath_json.h"
+#include <regionmill/io/toolpath_json.h>
 #include "toolpath_fixtures.h"
 
 using namespace regionmill;

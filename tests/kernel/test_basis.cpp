@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "kernel/basis.h"
+#include <regionmill/kernel/basis.h>
 #include "test_support.h"
 
 using namespace regionmill;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "kernel/bernstein2.h"
+#include <regionmill/kernel/bernstein2.h>
 #include "test_support.h"
 
 using namespace regionmill;

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <limits>
 
-#include "kernel/knot_vector.h"
-#include "kernel/nurbs_error.h"
+#include <regionmill/kernel/knot_vector.h>
+#include <regionmill/kernel/nurbs_error.h>
 
 using namespace regionmill;
 

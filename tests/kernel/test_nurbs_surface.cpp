@@ -3,9 +3,9 @@
 #include <limits>
 #include <random>
 
-#include "kernel/analytic_surfaces.h"
-#include "kernel/nurbs_error.h"
-#include "kernel/nurbs_surface.h"
+#include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/nurbs_error.h>
+#include <regionmill/kernel/nurbs_surface.h>
 #include "test_support.h"
 
 using namespace regionmill;

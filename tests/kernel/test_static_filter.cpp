@@ -2,8 +2,8 @@
 #include <cfenv>
 #include <random>
 
-#include "kernel/certified_sign.h"
-#include "kernel/number_types.h"
+#include <regionmill/kernel/certified_sign.h>
+#include <regionmill/kernel/number_types.h>
 #include "test_support.h"
 
 using namespace regionmill;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "kernel/trim_clip.h"
-#include "kernel/trim_loops.h"
+#include <regionmill/kernel/trim_clip.h>
+#include <regionmill/kernel/trim_loops.h>
 
 using namespace regionmill;
 

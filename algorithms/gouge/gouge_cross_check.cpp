@@ -1,0 +1,141 @@
+#include <regionmill/gouge/gouge_cross_check.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <regionmill/gouge/gouge_classifier.h>
+#include <regionmill/gouge/parabolic_proximity.h>
+
+namespace regionmill {
+namespace {
+
+using Segments = std::vector<std::array<Vec3, 2>>;
+
+double point_segment(const Vec3& p, const std::array<Vec3, 2>& s) {
+  const Vec3 d = s[1] - s[0];
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - s[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (p - (s[0] + t * d)).norm();
+}
+
+double distance_to(const Vec3& p, const Segments& segs) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : segs) best = std::min(best, point_segment(p, s));
+  return best;
+}
+
+double one_sided(const Segments& from, const Segments& to) {
+  double worst = 0;
+  if (to.empty()) return from.empty() ? 0 : std::numeric_limits<double>::infinity();
+  for (const auto& s : from)
+    for (const Vec3& p : {s[0], Vec3(0.5 * (s[0] + s[1])), s[1]})
+      worst = std::max(worst, distance_to(p, to));
+  return worst;
+}
+
+Segments symbolic_segments(const RegionMap& map) {
+  Segments out;
+  for (const ParabolicCurve& c : map.curves) {
+    const std::size_t n = c.xyz.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) out.push_back({c.xyz[i], c.xyz[i + 1]});
+    if (c.closed && n > 2) out.push_back({c.xyz[n - 1], c.xyz[0]});
+  }
+  return out;
+}
+
+// Largest distance from the polylines `from` (vertices and `samples` points per
+// segment) to the segments `to`; brute force, fine for the few thousand segments of a
+// model's parabolic set.
+double one_sided_sampled(const Segments& from, const Segments& to, int samples) {
+  if (from.empty()) return 0;
+  if (to.empty()) return std::numeric_limits<double>::infinity();
+  double worst = 0;
+  for (const auto& s : from)
+    for (int k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) / samples;
+      worst = std::max(worst, distance_to(Vec3((1 - t) * s[0] + t * s[1]), to));
+    }
+  return worst;
+}
+
+void append_curve(Segments& out, const std::vector<Vec3>& x, bool closed) {
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) out.push_back({x[i], x[i + 1]});
+  if (closed && x.size() > 2) out.push_back({x.back(), x.front()});
+}
+
+}  // namespace
+
+ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map, int samples) {
+  if (samples < 1) throw std::invalid_argument("parabolic_hausdorff: samples must be >= 1");
+  ParabolicHausdorff out;
+  const Segments ms = parabolic_segments(mesh), all = symbolic_segments(map);
+  Segments zero, jumps;
+  for (const ParabolicCurve& c : map.curves) {
+    if (c.kind == "discontinuity") {
+      ++out.discontinuity_curves;
+      out.discontinuity_length += c.length;
+      append_curve(jumps, c.xyz, c.closed);
+    } else {
+      append_curve(zero, c.xyz, c.closed);
+    }
+  }
+  out.mesh_to_symbolic = one_sided_sampled(ms, all, samples);
+  out.symbolic_to_mesh = one_sided_sampled(zero, ms, samples);
+  out.discontinuity_to_mesh = one_sided_sampled(jumps, ms, samples);
+  return out;
+}
+
+GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
+                                  const std::vector<Vec3>& points, double r) {
+  if (!(r > 0) || !std::isfinite(r))
+    throw std::invalid_argument("cross_check_gouge: r must be > 0");
+  GougeCrossCheck out;
+  out.radius = r;
+  const Segments ms = parabolic_segments(mesh), ss = symbolic_segments(map);
+  out.mesh_to_symbolic = one_sided(ms, ss);
+  out.symbolic_to_mesh = one_sided(ss, ms);
+  out.band = std::max(out.mesh_to_symbolic, out.symbolic_to_mesh);
+  if (ms.empty() && ss.empty()) {
+    out.points = out.agree = static_cast<long>(points.size());
+    return out;
+  }
+  const GougeClassifier tree(ms);
+  for (const Vec3& p : points) {
+    ++out.points;
+    const bool aabb = tree.closer_than(p, r);
+    // Symbolic: some segment certainly closer; undecided ones are counted apart.
+    int sym = -1;
+    for (const auto& s : ss) {
+      // Box pre-test: a segment whose box is farther than r cannot be closer.
+      double gap2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double lo = std::min(s[0][k], s[1][k]), hi = std::max(s[0][k], s[1][k]);
+        const double g = std::max({0.0, lo - p[k], p[k] - hi});
+        gap2 += g * g;
+      }
+      if (gap2 > r * r * (1 + 1e-12)) continue;
+      const int v = symbolic_point_closer(p, r, s);
+      if (v > 0) {
+        sym = 1;
+        break;
+      }
+      if (v == 0) sym = 0;
+    }
+    if (sym == 0) {
+      ++out.symbolic_undecided;
+      continue;
+    }
+    if ((sym > 0) == aabb) {
+      ++out.agree;
+      continue;
+    }
+    ++out.disagree;
+    const double d = distance_to(p, ss);
+    if (std::abs(d - r) > out.band * (1 + 1e-9) + 1e-12 * r) ++out.outside_band;
+  }
+  return out;
+}
+
+}  // namespace regionmill

@@ -1,0 +1,1297 @@
+#include <regionmill/toolpath/tool_interference.h>
+
+#include <regionmill/kernel/parallel_for.h>
+#include <regionmill/kernel/trim_clip.h>
+#include <regionmill/kernel/trim_loops.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+namespace regionmill {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = K::Point_3;
+using Triangle3 = K::Triangle_3;
+using Segment3 = K::Segment_3;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Point3 cgal(const Vec3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+Vec3 vec(const Point3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+/// Distance along p + s d (s >= 0, unit d) to the exit of the box; 0 when outside.
+double exit_distance(const Vec3& p, const Vec3& d, const Vec3& lo, const Vec3& hi) {
+  double t1 = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(d[i]) < 1e-300) continue;
+    t1 = std::min(t1, std::max((lo[i] - p[i]) / d[i], (hi[i] - p[i]) / d[i]));
+  }
+  return std::isfinite(t1) ? std::max(t1, 0.0) : 0.0;
+}
+
+double squared_segment_triangle(const Segment3& s, const Triangle3& t) {
+  if (CGAL::do_intersect(s, t)) return 0;
+  double d = std::min(CGAL::squared_distance(s.source(), t), CGAL::squared_distance(s.target(), t));
+  for (int i = 0; i < 3; ++i)
+    d = std::min(d, CGAL::squared_distance(s, Segment3(t.vertex(i), t.vertex((i + 1) % 3))));
+  return d;
+}
+
+/// Does the triangle meet { tip + s a + q : s0 < s < s1, |q| < rad }? Clip to the slab,
+/// project along a, and measure the polygon's distance from the axis.
+bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a, const Vec3& e1,
+                             const Vec3& e2, double s0, double s1, double rad) {
+  // Polygon in (s, x, y) coordinates.
+  struct P3 {
+    double s, x, y;
+  };
+  P3 poly[8], tmp[8];
+  int n = 3;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 d = vec(t.vertex(i)) - tip;
+    poly[i] = {d.dot(a), d.dot(e1), d.dot(e2)};
+  }
+  auto clip = [&](double level, bool keep_above) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const P3& p = poly[i];
+      const P3& q = poly[(i + 1) % n];
+      const bool pin = keep_above ? p.s > level : p.s < level;
+      const bool qin = keep_above ? q.s > level : q.s < level;
+      if (pin) tmp[m++] = p;
+      if (pin != qin) {
+        const double f = (level - p.s) / (q.s - p.s);
+        tmp[m++] = {level, p.x + f * (q.x - p.x), p.y + f * (q.y - p.y)};
+      }
+    }
+    n = m;
+    std::copy(tmp, tmp + m, poly);
+  };
+  clip(s0, true);
+  if (n == 0) return false;
+  clip(s1, false);
+  if (n == 0) return false;
+  // The origin inside the projected polygon (either orientation), or an edge near it.
+  bool pos = false, neg = false;
+  const double r2 = rad * rad;
+  for (int i = 0; i < n; ++i) {
+    const P3& p = poly[i];
+    const P3& q = poly[(i + 1) % n];
+    const double cr = p.x * q.y - p.y * q.x;
+    pos |= cr > 0;
+    neg |= cr < 0;
+    const double dx = q.x - p.x, dy = q.y - p.y, l2 = dx * dx + dy * dy;
+    double f = l2 > 0 ? -(p.x * dx + p.y * dy) / l2 : 0;
+    f = std::clamp(f, 0.0, 1.0);
+    const double cx = p.x + f * dx, cy = p.y + f * dy;
+    if (cx * cx + cy * cy < r2) return true;
+  }
+  return !(pos && neg);  // all edges turn one way around the origin: it is inside
+}
+
+/// A node of the bounding-volume hierarchy over the check mesh: its box, the box's half
+/// diagonal (for the round test), and either two children (the left one next in the
+/// array, the right one at `right`) or `count` triangles from `first` (in the top tree
+/// over the patches, count -1: the patch `right_or_first`). 64 bytes.
+struct BvhNode {
+  double lo[3], hi[3];
+  double half;  ///< |hi - lo| / 2
+  int right_or_first;
+  int count;  ///< 0: inner node, -1: a patch (Bvh's top tree)
+};
+
+/// The shrunk tool solid of one query, with its exact triangle test and a conservative
+/// box test (a box it rejects holds no point of the solid).
+struct ToolSolid {
+  // The solid: points within `rad` of the segment [p, q] (capsule), or, for the flat
+  // end, the cylinder tip + s a + q, s0 < s < s1, |q| < rad (inside that capsule, with
+  // p = tip + s0 a and q = tip + s1 a).
+  bool flat = false;
+  Vec3 p, q, tip, a, e1, e2;
+  double s0 = 0, s1 = 0, rad = 0;
+  /// The capsule where no triangle is within rad of p (the caller knows: the ball alone
+  /// is clear): boxes wholly below p along the segment are skipped. Their triangles'
+  /// nearest segment point is p, and hits() decides them by the very test that found
+  /// the ball clear, so the answer is the same.
+  bool above_p = false;
+  // Derived once per query for the box tests.
+  Vec3 d, inv_d;
+  double len2 = 0, inv_len2 = 0, len = 0;
+
+  void prepare() {
+    d = q - p;
+    len2 = d.squaredNorm();
+    len = std::sqrt(len2);
+    inv_len2 = len2 > 0 ? 1 / len2 : 0;
+    for (int i = 0; i < 3; ++i) inv_d[i] = std::fabs(d[i]) < 1e-300 ? 0.0 : 1 / d[i];
+  }
+
+  /// Does the triangle meet the solid? (The test decides; the box tests only prune.)
+  bool hits(const Triangle3& t) const {
+    if (flat) return triangle_meets_cylinder(t, tip, a, e1, e2, s0, s1, rad);
+    // Where the whole triangle lies below the start (along the segment) or above its
+    // end, the nearest point of the segment is that end: one point distance. Most
+    // candidates are the milled surface around the contact, below the ball centre.
+    double lo_s = kInf, hi_s = -kInf, near2 = kInf, diam2 = 0;
+    Vec3 v[3];
+    for (int i = 0; i < 3; ++i) v[i] = vec(t.vertex(i));
+    for (int i = 0; i < 3; ++i) {
+      const double si = (v[i] - p).dot(d);
+      lo_s = std::min(lo_s, si);
+      hi_s = std::max(hi_s, si);
+      const double f = len2 > 0 ? std::clamp(si / len2, 0.0, 1.0) : 0.0;
+      near2 = std::min(near2, (v[i] - (p + f * d)).squaredNorm());
+      diam2 = std::max(diam2, (v[i] - v[(i + 1) % 3]).squaredNorm());
+    }
+    // Cheap exclusion (most candidates: the milled surface around the contact, just
+    // outside the ball). g = squared distance to the segment has a 2-Lipschitz
+    // gradient, so at x = sum l_i v_i on the triangle g(x) >= sum l_i g(v_i) -
+    // sum l_i |v_i - x|^2 >= min g(v_i) - R^2, R <= diam / sqrt(3) the radius of the
+    // vertices' enclosing circle (Jung). The margin covers the rounding of the sums.
+    if (near2 - diam2 / 3 >= rad * rad * (1 + 1e-12) + 1e-300) return false;
+    if (hi_s <= 0) return CGAL::squared_distance(cgal(p), t) < rad * rad;
+    if (lo_s >= len2) return CGAL::squared_distance(cgal(q), t) < rad * rad;
+    return squared_segment_triangle(Segment3(cgal(p), cgal(q)), t) < rad * rad;
+  }
+
+  /// May the node's box hold a point of the solid? False only when it provably does
+  /// not; the relative margins 1e-12 cover the rounding of these few operations.
+  bool may_meet(const BvhNode& n) const {
+    if (len2 == 0) {
+      // The ball alone: its centre's exact distance from the box.
+      double d2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const double e = std::max({n.lo[i] - p[i], 0.0, p[i] - n.hi[i]});
+        d2 += e * e;
+      }
+      return d2 <= rad * rad * (1 + 1e-12);
+    }
+    // Round, not square: the box's centre farther from the segment than rad plus its
+    // half diagonal cannot meet the capsule (nor the flat end's cylinder inside it).
+    // Tight for the small boxes near the leaves, which the dilated-box test below admits
+    // wherever the tool's bounding cube, not the tool, reaches the surface (a ball
+    // resting on a slanted face). Cheapest first: no division.
+    const Vec3 c(0.5 * (n.lo[0] + n.hi[0]), 0.5 * (n.lo[1] + n.hi[1]), 0.5 * (n.lo[2] + n.hi[2]));
+    const double f = std::clamp((c - p).dot(d) * inv_len2, 0.0, 1.0);
+    const double reach = rad + n.half;
+    if ((c - (p + f * d)).squaredNorm() > reach * reach * (1 + 1e-12)) return false;
+    if (above_p) {
+      // The box's extent along d: all of it at s <= 0, every vertex's s_i = (v_i - p) . d
+      // in hits() is <= 0 too; the margin (relative 1e-9) covers both roundings.
+      const double cs = (c - p).dot(d);
+      const double ext =
+          0.5 * ((n.hi[0] - n.lo[0]) * std::fabs(d.x()) + (n.hi[1] - n.lo[1]) * std::fabs(d.y()) +
+                 (n.hi[2] - n.lo[2]) * std::fabs(d.z()));
+      if (cs + ext + 1e-9 * ((c - p).norm() + n.half) * len <= 0) return false;
+    }
+    if (flat) {
+      // The box's extent along the axis: wholly at s <= s0 (the milled surface under the
+      // flat end's face) or s >= s1, it misses the open slab s0 < s < s1.
+      const Vec3 h(0.5 * (n.hi[0] - n.lo[0]), 0.5 * (n.hi[1] - n.lo[1]), 0.5 * (n.hi[2] - n.lo[2]));
+      const double cs = (c - tip).dot(a);
+      const double ext =
+          h.x() * std::fabs(a.x()) + h.y() * std::fabs(a.y()) + h.z() * std::fabs(a.z());
+      const double margin = 1e-12 * (std::fabs(cs) + ext + std::fabs(s0) + std::fabs(s1));
+      if (cs + ext + margin <= s0 || cs - ext - margin >= s1) return false;
+    }
+    // The segment against the box dilated by rad (slab test).
+    const double r = rad * (1 + 1e-12);
+    double t0 = 0, t1 = 1;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = n.lo[i] - r, hi = n.hi[i] + r;
+      if (inv_d[i] == 0) {
+        if (p[i] < lo || p[i] > hi) return false;
+        continue;
+      }
+      double u = (lo - p[i]) * inv_d[i], w = (hi - p[i]) * inv_d[i];
+      if (u > w) std::swap(u, w);
+      // Widened by a relative 1e-12: the products round where a division would not.
+      const double slack = 1e-12 * (std::fabs(u) + std::fabs(w));
+      t0 = std::max(t0, u - slack);
+      t1 = std::min(t1, w + slack);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+};
+
+struct PatchGrid {
+  int surface;
+  double u0, u1, v0, v1;
+  int nu, nv;
+};
+
+/// One patch grid's part of the hierarchy: its nodes depth first (child and triangle
+/// indices local to the patch) and its triangles in leaf order.
+struct PatchTree {
+  std::vector<BvhNode> nodes;
+  std::vector<Triangle3> tris;
+};
+
+/// Bounding-volume hierarchy over the check mesh, built from the mesh's structure
+/// without sorting triangles: per patch grid a subtree of halved cell rectangles
+/// (GridTree), over the patches a small top tree of median splits. Every tree is stored
+/// depth first (the left child next). The patches keep their own nodes and triangles,
+/// as made: nothing is copied (fresh memory is dear: first touches cost more than the
+/// build). Replaces CGAL's AABB_tree here: the nodes carry their round bound, the
+/// queries' per-node test starts with it and needs no division, and the traversal is a
+/// loop over flat arrays.
+class Bvh {
+ public:
+  static constexpr int kLeaf = 4;
+
+  /// A triangle: its patch and its index there.
+  struct Ref {
+    int patch = -1, tri = -1;
+  };
+
+  /// Takes the patches' subtrees (those with triangles) and builds the top tree.
+  void assemble(std::vector<PatchTree>&& parts) {
+    top_.clear();
+    parts_.clear();
+    size_ = 0;
+    for (PatchTree& p : parts)
+      if (!p.nodes.empty()) {
+        size_ += static_cast<long>(p.tris.size());
+        parts_.push_back(std::move(p));
+      }
+    parts.clear();
+    if (parts_.empty()) return;
+    std::vector<int> ids(parts_.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<int>(k);
+    top_.reserve(2 * ids.size());
+    top(ids, 0, static_cast<int>(ids.size()));
+  }
+
+  long size() const { return size_; }
+  const Triangle3& at(Ref r) const {
+    return parts_[static_cast<std::size_t>(r.patch)].tris[static_cast<std::size_t>(r.tri)];
+  }
+  /// Is r a triangle of this mesh?
+  bool valid(Ref r) const {
+    return r.patch >= 0 && r.patch < static_cast<int>(parts_.size()) && r.tri >= 0 &&
+           r.tri < static_cast<int>(parts_[static_cast<std::size_t>(r.patch)].tris.size());
+  }
+
+  /// A triangle that meets the solid (the first found); patch -1 when none does.
+  Ref any(const ToolSolid& s) const {
+    if (top_.empty()) return {};
+    // Depth <= log2(patches) + 1 here, <= log2(nu) + log2(nv) + 2 <= 26 in a patch.
+    int stack[64];
+    int top = 0, i = 0;
+    for (;;) {
+      const BvhNode& n = top_[static_cast<std::size_t>(i)];
+      if (n.count < 0) {
+        // A patch: its own tree (its root is this node's box).
+        const int t = any(parts_[static_cast<std::size_t>(n.right_or_first)], s);
+        if (t >= 0) return {n.right_or_first, t};
+      } else if (s.may_meet(n)) {
+        stack[top++] = n.right_or_first;
+        ++i;
+        continue;
+      }
+      if (top == 0) return {};
+      i = stack[--top];
+    }
+  }
+
+  /// Does some triangle meet the solid? Every triangle tested, no pruning.
+  bool any_exhaustive(const ToolSolid& s) const {
+    for (const PatchTree& p : parts_)
+      for (const Triangle3& t : p.tris)
+        if (s.hits(t)) return true;
+    return false;
+  }
+
+  static void finish(BvhNode& b) {
+    const double dx = b.hi[0] - b.lo[0], dy = b.hi[1] - b.lo[1], dz = b.hi[2] - b.lo[2];
+    // Rounding of the square root: never below the true half diagonal.
+    b.half = 0.5 * std::sqrt(dx * dx + dy * dy + dz * dz) * (1 + 1e-15);
+  }
+  static BvhNode join(const BvhNode& x, const BvhNode& y) {
+    BvhNode b;
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(x.lo[k], y.lo[k]);
+      b.hi[k] = std::max(x.hi[k], y.hi[k]);
+    }
+    b.count = 0;
+    finish(b);
+    return b;
+  }
+
+ private:
+  std::vector<BvhNode> top_;  ///< leaves: count -1, right_or_first the patch
+  std::vector<PatchTree> parts_;
+  long size_ = 0;
+
+  /// One patch's tree: the index of a triangle that meets the solid, or -1.
+  static int any(const PatchTree& p, const ToolSolid& s) {
+    int stack[64];
+    int top = 0, i = 0;
+    for (;;) {
+      const BvhNode& n = p.nodes[static_cast<std::size_t>(i)];
+      if (s.may_meet(n)) {
+        if (n.count == 0) {
+          stack[top++] = n.right_or_first;
+          ++i;
+          continue;
+        }
+        for (int k = n.right_or_first; k < n.right_or_first + n.count; ++k)
+          if (s.hits(p.tris[static_cast<std::size_t>(k)])) return k;
+      }
+      if (top == 0) return -1;
+      i = stack[--top];
+    }
+  }
+
+  /// The top tree over parts_[ids[begin, end)]: median splits on the longest axis of the
+  /// patch roots' box centres, depth first into top_.
+  int top(std::vector<int>& ids, int begin, int end) {
+    const int at = static_cast<int>(top_.size());
+    if (end - begin == 1) {
+      const int k = ids[static_cast<std::size_t>(begin)];
+      BvhNode b = parts_[static_cast<std::size_t>(k)].nodes[0];
+      b.right_or_first = k;
+      b.count = -1;
+      top_.push_back(b);
+      return at;
+    }
+    auto centre = [&](int k, int axis) {
+      const BvhNode& r = parts_[static_cast<std::size_t>(k)].nodes[0];
+      return r.lo[axis] + r.hi[axis];
+    };
+    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
+    for (int i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) {
+        clo[k] = std::min(clo[k], centre(ids[static_cast<std::size_t>(i)], k));
+        chi[k] = std::max(chi[k], centre(ids[static_cast<std::size_t>(i)], k));
+      }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                     [&](int x, int y) { return centre(x, axis) < centre(y, axis); });
+    top_.emplace_back();
+    top(ids, begin, mid);
+    const int right = top(ids, mid, end);
+    BvhNode b = join(top_[static_cast<std::size_t>(at + 1)], top_[static_cast<std::size_t>(right)]);
+    b.right_or_first = right;
+    top_[static_cast<std::size_t>(at)] = b;
+    return at;
+  }
+};
+
+/// A patch grid's subtree (into a PatchTree): the cell rectangle halved recursively
+/// across its longer side in 3-D (measured on the grid points), down to leaves of at
+/// most two cells, <= Bvh::kLeaf triangles (one cell a leaf where clipping to the trims
+/// makes more). `cell(i, j, out)` appends cell (i, j)'s triangles: they are made in leaf
+/// order, so none is moved afterwards, and empty rectangles (trimmed away) get no node.
+template <class Cell>
+class GridTree {
+ public:
+  GridTree(const std::vector<Vec3>& pts, int nu, int nv, Cell& cell, PatchTree& out)
+      : pts_(pts), nv_(nv), cell_(cell), out_(out) {
+    if (nu > 0 && nv > 0) build(0, nu, 0, nv);
+  }
+
+ private:
+  const std::vector<Vec3>& pts_;
+  int nv_;
+  Cell& cell_;
+  PatchTree& out_;
+
+  const Vec3& at(int i, int j) const { return pts_[static_cast<std::size_t>(i * (nv_ + 1) + j)]; }
+
+  int leaf(std::size_t first, std::size_t end) {
+    BvhNode b;
+    for (int k = 0; k < 3; ++k) b.lo[k] = kInf, b.hi[k] = -kInf;
+    for (std::size_t t = first; t < end; ++t)
+      for (int v = 0; v < 3; ++v) {
+        const Point3& p = out_.tris[t].vertex(v);
+        for (int k = 0; k < 3; ++k) {
+          b.lo[k] = std::min(b.lo[k], p[k]);
+          b.hi[k] = std::max(b.hi[k], p[k]);
+        }
+      }
+    b.right_or_first = static_cast<int>(first);
+    b.count = static_cast<int>(end - first);
+    Bvh::finish(b);
+    out_.nodes.push_back(b);
+    return static_cast<int>(out_.nodes.size()) - 1;
+  }
+
+  /// An inner node at `at` over its children (the left one at at + 1).
+  void inner(int at, int right) {
+    BvhNode b = Bvh::join(out_.nodes[static_cast<std::size_t>(at + 1)],
+                          out_.nodes[static_cast<std::size_t>(right)]);
+    b.right_or_first = right;
+    out_.nodes[static_cast<std::size_t>(at)] = b;
+  }
+
+  /// The subtree over cells [i0, i1) x [j0, j1); its root's index, -1 when it has no
+  /// triangle.
+  int build(int i0, int i1, int j0, int j1) {
+    std::vector<Triangle3>& tris = out_.tris;
+    if ((i1 - i0) * (j1 - j0) <= 2) {
+      const std::size_t first = tris.size();
+      std::size_t mid = first;
+      for (int i = i0; i < i1; ++i)
+        for (int j = j0; j < j1; ++j) {
+          cell_(i, j, tris);
+          if (i == i0 && j == j0) mid = tris.size();
+        }
+      const std::size_t end = tris.size();
+      if (end == first) return -1;
+      if (end - first <= static_cast<std::size_t>(Bvh::kLeaf) || mid == first || mid == end)
+        return leaf(first, end);
+      const int at = static_cast<int>(out_.nodes.size());
+      out_.nodes.emplace_back();
+      leaf(first, mid);
+      inner(at, leaf(mid, end));
+      return at;
+    }
+    bool across_i;
+    if (i1 - i0 == 1) {
+      across_i = false;
+    } else if (j1 - j0 == 1) {
+      across_i = true;
+    } else {
+      // The rectangle's extent along i and along j: chords at its sides and middle.
+      const int im = (i0 + i1) / 2, jm = (j0 + j1) / 2;
+      double ei = 0, ej = 0;
+      for (int j : {j0, jm, j1}) ei = std::max(ei, (at(i1, j) - at(i0, j)).squaredNorm());
+      for (int i : {i0, im, i1}) ej = std::max(ej, (at(i, j1) - at(i, j0)).squaredNorm());
+      across_i = ei >= ej;
+    }
+    const int at = static_cast<int>(out_.nodes.size());
+    out_.nodes.emplace_back();
+    int left, right;
+    if (across_i) {
+      const int m = (i0 + i1) / 2;
+      left = build(i0, m, j0, j1);
+      right = build(m, i1, j0, j1);
+    } else {
+      const int m = (j0 + j1) / 2;
+      left = build(i0, i1, j0, m);
+      right = build(i0, i1, m, j1);
+    }
+    if (left < 0 && right < 0) {
+      out_.nodes.pop_back();
+      return -1;
+    }
+    if (left < 0 || right < 0) {
+      // One half trimmed away: the other takes this node's place.
+      out_.nodes.erase(out_.nodes.begin() + at);
+      for (std::size_t k = static_cast<std::size_t>(at); k < out_.nodes.size(); ++k)
+        if (out_.nodes[k].count == 0) --out_.nodes[k].right_or_first;
+      return at;
+    }
+    inner(at, right);
+    return at;
+  }
+};
+
+}  // namespace
+
+struct InterferenceChecker::Impl {
+  InterferenceOptions o;
+  double chordal = 0;
+  std::map<int, std::unique_ptr<TrimClipper>> clippers;  ///< per trimmed surface, while meshing
+  Bvh tree;
+  Vec3 lo, hi;
+
+  /// Mesh sizes per knot-span patch from sampled second derivatives: the chord error
+  /// of a grid cell is about (du^2 |S_uu| + 2 du dv |S_uv| + dv^2 |S_vv|) / 8.
+  static std::vector<PatchGrid> grids(const Model& m, double c) {
+    std::vector<PatchGrid> g;
+    for (std::size_t si = 0; si < m.surfaces.size(); ++si) {
+      const NurbsSurface& s = m.surfaces[si].surface;
+      const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
+      for (std::size_t a = 0; a + 1 < bu.size(); ++a)
+        for (std::size_t b = 0; b + 1 < bv.size(); ++b) {
+          double muu = 0, muv = 0, mvv = 0;
+          constexpr int kS = 5;
+          for (int i = 0; i <= kS; ++i)
+            for (int j = 0; j <= kS; ++j) {
+              const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / kS, bu[a + 1]);
+              const double v = std::min(bv[b] + (bv[b + 1] - bv[b]) * j / kS, bv[b + 1]);
+              const SurfaceDerivatives d = s.derivatives(u, v);
+              muu = std::max(muu, d.suu.norm());
+              muv = std::max(muv, d.suv.norm());
+              mvv = std::max(mvv, d.svv.norm());
+            }
+          // Sampled maxima can miss the peak: a factor 1.5 of margin.
+          const double du = bu[a + 1] - bu[a], dv = bv[b + 1] - bv[b];
+          const double eu = 1.5 * muu * du * du / 8, ev = 1.5 * mvv * dv * dv / 8,
+                       ex = 1.5 * muv * du * dv / 4;
+          // n_u, n_v with eu / nu^2 + ex / (nu nv) + ev / nv^2 <= c, split evenly.
+          int nu = std::max(1, static_cast<int>(std::ceil(std::sqrt((eu + ex / 2) * 2 / c))));
+          int nv = std::max(1, static_cast<int>(std::ceil(std::sqrt((ev + ex / 2) * 2 / c))));
+          nu = std::min(nu, 4096);
+          nv = std::min(nv, 4096);
+          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], nu, nv});
+        }
+    }
+    return g;
+  }
+
+  Impl(const Model& m, const InterferenceOptions& opt) : o(opt) {
+    chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 2;
+    std::vector<PatchGrid> g = grids(m, chordal);
+    auto count = [](const std::vector<PatchGrid>& gs) {
+      double n = 0;
+      for (const PatchGrid& x : gs) n += 2.0 * x.nu * x.nv;
+      return n;
+    };
+    while (count(g) > static_cast<double>(o.max_triangles)) {
+      chordal *= 1.25;
+      g = grids(m, chordal);
+    }
+    // Trim clippers first (read only afterwards), then the patches on all cores, each
+    // meshed straight into its subtree of the hierarchy (GridTree).
+    for (const PatchGrid& x : g) {
+      const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
+      if (!ms.trims.empty() && !clippers.count(x.surface))
+        clippers.emplace(x.surface, std::make_unique<TrimClipper>(ms));
+    }
+    std::vector<PatchTree> parts(g.size());
+    std::vector<Vec3> part_lo(g.size(), Vec3::Constant(kInf)),
+        part_hi(g.size(), Vec3::Constant(-kInf));
+    parallel_for(g.size(), 0, [&](unsigned, std::size_t gi) {
+      const PatchGrid& x = g[gi];
+      Vec3& lo = part_lo[gi];
+      Vec3& hi = part_hi[gi];
+      const ModelSurface& ms = m.surfaces[static_cast<std::size_t>(x.surface)];
+      std::vector<Vec3> pts(static_cast<std::size_t>((x.nu + 1) * (x.nv + 1)));
+      auto param = [](double a, double b, int i, int n) {
+        return i == n ? b : a + (b - a) * static_cast<double>(i) / static_cast<double>(n);
+      };
+      for (int i = 0; i <= x.nu; ++i)
+        for (int j = 0; j <= x.nv; ++j) {
+          const Vec3 p =
+              ms.surface.evaluate(param(x.u0, x.u1, i, x.nu), param(x.v0, x.v1, j, x.nv));
+          pts[static_cast<std::size_t>(i * (x.nv + 1) + j)] = p;
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      auto at = [&](int i, int j) {
+        return cgal(pts[static_cast<std::size_t>(i * (x.nv + 1) + j)]);
+      };
+      // Trimmed faces: the cells' triangles clipped to the trims in (u, v), so that the
+      // mesh is the trimmed face and no phantom material beyond it (a blade root's cells
+      // would otherwise reach into the neighbouring faces' tool space).
+      const TrimClipper* clip = ms.trims.empty() ? nullptr : clippers.find(x.surface)->second.get();
+      // The triangles of cell (i, j).
+      auto cell = [&](int i, int j, std::vector<Triangle3>& triangles) {
+        auto push = [&](const Point3& a, const Point3& b, const Point3& c) {
+          const Triangle3 t(a, b, c);
+          if (!t.is_degenerate()) triangles.push_back(t);
+        };
+        const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+        for (const auto& tri : corner) {
+          if (clip) {
+            UVTriangle uv;
+            for (int k = 0; k < 3; ++k)
+              uv[static_cast<std::size_t>(k)] = Vec2(param(x.u0, x.u1, i + tri[k][0], x.nu),
+                                                     param(x.v0, x.v1, j + tri[k][1], x.nv));
+            const TrimClipper::Side side = clip->side(uv);
+            if (side == TrimClipper::Side::outside) continue;
+            if (side == TrimClipper::Side::crossed) {
+              for (const UVTriangle& q : clip->clip(uv)) {
+                std::array<Point3, 3> p;
+                for (int k = 0; k < 3; ++k) {
+                  const Vec3 e = ms.surface.evaluate(q[static_cast<std::size_t>(k)].x(),
+                                                     q[static_cast<std::size_t>(k)].y());
+                  p[static_cast<std::size_t>(k)] = cgal(e);
+                }
+                push(p[0], p[1], p[2]);
+              }
+              continue;
+            }
+          }
+          push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
+               at(i + tri[2][0], j + tri[2][1]));
+        }
+      };
+      parts[gi].tris.reserve(static_cast<std::size_t>(2 * x.nu * x.nv));
+      parts[gi].nodes.reserve(static_cast<std::size_t>(x.nu * x.nv));
+      GridTree<decltype(cell)>(pts, x.nu, x.nv, cell, parts[gi]);
+    });
+    lo = Vec3::Constant(kInf);
+    hi = Vec3::Constant(-kInf);
+    for (std::size_t gi = 0; gi < g.size(); ++gi) {
+      lo = lo.cwiseMin(part_lo[gi]);
+      hi = hi.cwiseMax(part_hi[gi]);
+    }
+    clippers.clear();
+    tree.assemble(std::move(parts));
+  }
+
+  /// The top of the holder axis starting at p along a.
+  double reach(const Vec3& p, const Vec3& a, double below) const {
+    double r = exit_distance(p, a, lo.array() - 1.0, hi.array() + 1.0);
+    if (o.tool_length > 0) r = std::min(r, std::max(0.0, o.tool_length - below));
+    return r;
+  }
+
+  /// Does some triangle meet the solid? The hierarchy, or (exhaustive) every triangle.
+  bool any(const ToolSolid& h) const {
+    if (o.exhaustive) return tree.any_exhaustive(h);
+    // The triangles that made this thread's last colliding queries collide, first: the
+    // cone search's neighbouring axes and a pass's next positions are mostly blocked by
+    // the same ones, and a triangle that meets the solid answers without a traversal.
+    // Any triangle of this mesh that meets it decides the same answer (the hierarchy
+    // only prunes), so entries left by another checker are harmless, only range checked.
+    thread_local std::array<Bvh::Ref, 4> recent;
+    for (std::size_t k = 0; k < recent.size(); ++k)
+      if (tree.valid(recent[k]) && h.hits(tree.at(recent[k]))) {
+        std::rotate(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(k),
+                    recent.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        return true;
+      }
+    const Bvh::Ref hit = tree.any(h);
+    if (hit.patch < 0) return false;
+    std::rotate(recent.begin(), recent.end() - 1, recent.end());
+    recent[0] = hit;
+    return true;
+  }
+
+  bool capsule(const Vec3& p, const Vec3& q, double rad, bool above_p = false) const {
+    if (tree.size() == 0 || !(rad > 0)) return false;
+    ToolSolid h;
+    h.p = p, h.q = q, h.rad = rad;
+    h.above_p = above_p;
+    h.prepare();
+    return any(h);
+  }
+};
+
+InterferenceChecker::InterferenceChecker(const Model& model, const InterferenceOptions& options) {
+  if (model.surfaces.empty()) throw std::invalid_argument("interference check: empty model");
+  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
+    throw std::invalid_argument("interference check: tolerance must be > 0");
+  if (options.mesh_chordal < 0 || options.tool_length < 0 || !(options.max_tilt >= 0) ||
+      options.max_tilt > 1.5707963267948966 || options.tilt_steps < 1 || options.azimuths < 1 ||
+      options.max_triangles < 2)
+    throw std::invalid_argument("interference check: option out of range");
+  impl_ = std::make_unique<Impl>(model, options);
+}
+
+InterferenceChecker::~InterferenceChecker() = default;
+InterferenceChecker::InterferenceChecker(InterferenceChecker&&) noexcept = default;
+InterferenceChecker& InterferenceChecker::operator=(InterferenceChecker&&) noexcept = default;
+
+double InterferenceChecker::tolerance() const {
+  return impl_->o.tolerance;
+}
+double InterferenceChecker::mesh_chordal() const {
+  return impl_->chordal;
+}
+long InterferenceChecker::triangles() const {
+  return impl_->tree.size();
+}
+
+bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, double radius) const {
+  const Impl& m = *impl_;
+  const double t = m.o.tolerance;
+  if (m.tree.size() == 0 || !(radius > t)) return false;
+  ToolSolid h;
+  h.flat = true;
+  h.tip = tip, h.a = axis;
+  h.e1 = axis.unitOrthogonal();
+  h.e2 = axis.cross(h.e1);
+  h.s0 = t;
+  h.s1 = m.reach(tip, axis, 0);
+  if (!(h.s1 > h.s0)) return false;
+  h.rad = radius - t;
+  h.p = tip + t * axis, h.q = tip + h.s1 * axis;
+  h.prepare();
+  return m.any(h);
+}
+
+bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, double radius) const {
+  const Impl& m = *impl_;
+  const double top = m.reach(centre, axis, 2 * radius);
+  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance);
+}
+
+bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis,
+                                          double radius) const {
+  const Impl& m = *impl_;
+  const double top = m.reach(centre, axis, 2 * radius);
+  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true);
+}
+
+bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) const {
+  return impl_->capsule(centre, centre, radius - impl_->o.tolerance);
+}
+
+namespace {
+
+/// clear_ball_axis() over tests with the checker's answers (`ball(c, a)`: ball and
+/// holder along a collide; `sphere(c)`: the ball alone does; `holder(c, a)`: ball(c, a)
+/// where sphere(c) is false), so that the resolver can answer repeated positions from
+/// its memo.
+template <class Ball, class Sphere, class Holder>
+std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre, const Vec3& normal,
+                               const Vec3& hint, Ball&& ball, Sphere&& sphere, Holder&& holder) {
+  // The capsule along the normal first: clear (the common case), it answers alone; the
+  // ball alone is tested only when it is not (the capsule contains the ball).
+  if (!ball(centre, normal)) return normal;
+  if (sphere(centre)) return std::nullopt;
+  const double cos_max = std::cos(o.max_tilt) - 1e-12;
+  // From here on the ball alone is clear: the holder tests skip the ball's half below.
+  if (hint.dot(normal) >= cos_max && !holder(centre, hint)) return hint;
+  // The cone, least tilt first.
+  // The grid of the cone is fixed (azimuth 0 towards +z, else any fixed direction off
+  // the normal): `verify` tests the same tool-axis model. Least tilt first; within a
+  // tilt, the azimuths nearest the hint's first (a smooth axis).
+  Vec3 e1 = Vec3::UnitZ() - Vec3::UnitZ().dot(normal) * normal;
+  if (e1.norm() < 1e-6) e1 = normal.unitOrthogonal();
+  e1.normalize();
+  const Vec3 e2 = normal.cross(e1);
+  const Vec3 hp = hint - hint.dot(normal) * normal;
+  const double pi = 3.14159265358979323846;
+  const double hint_phase = hp.norm() > 1e-9 ? std::atan2(hp.dot(e2), hp.dot(e1)) : 0.0;
+  const int start = static_cast<int>(std::lround(hint_phase / (2 * pi) * o.azimuths));
+  for (int k = 1; k <= o.tilt_steps; ++k) {
+    const double th = o.max_tilt * k / o.tilt_steps;
+    for (int j = 0; j < o.azimuths; ++j) {
+      // start, start + 1, start - 1, start + 2, ...
+      const int s = start + (j + 1) / 2 * (j % 2 == 1 ? 1 : -1);
+      const double ph = 2 * pi * s / o.azimuths;
+      const Vec3 a = std::cos(th) * normal + std::sin(th) * (std::cos(ph) * e1 + std::sin(ph) * e2);
+      if (!holder(centre, a)) return a;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, double radius,
+                                                         const Vec3& normal,
+                                                         const Vec3& hint) const {
+  return clear_axis(
+      impl_->o, centre, normal, hint,
+      [&](const Vec3& c, const Vec3& a) { return ball_collides(c, a, radius); },
+      [&](const Vec3& c) { return sphere_collides(c, radius); },
+      [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, radius); });
+}
+
+const InterferenceOptions& InterferenceChecker::options() const {
+  return impl_->o;
+}
+
+namespace {
+
+/// A tool position along a pass: interpolated linearly between CL points.
+struct Sample {
+  Vec2 uv;
+  Vec3 cc;
+  ClPoint cl;
+};
+
+Sample lerp(const Pass& p, std::size_t k, double f) {
+  if (f <= 0) return {p.uv[k], p.cc[k], p.cl[k]};
+  const std::size_t m = k + 1;
+  Sample s;
+  s.uv = (1 - f) * p.uv[k] + f * p.uv[m];
+  s.cc = (1 - f) * p.cc[k] + f * p.cc[m];
+  s.cl.tip = (1 - f) * p.cl[k].tip + f * p.cl[m].tip;
+  Vec3 a = (1 - f) * p.cl[k].axis + f * p.cl[m].axis;
+  s.cl.axis = a.norm() > 1e-12 ? Vec3(a.normalized()) : p.cl[k].axis;
+  return s;
+}
+
+/// State of a position: flat clear, ball (normal axis clear / tilted), or inaccessible.
+enum class State { FlatClear, Ball, Inaccessible };
+
+struct Resolver {
+  const Tool& flat;
+  const Tool& ball;
+  const InterferenceChecker& ck;
+  const SurfacePointFn* evaluate = nullptr;
+  const std::vector<double>* isos = nullptr;  ///< sorted iso values of this pass's family
+  double stepover_ball = 0;                   ///< the ball end's step-over for strips handed to it
+  double spacing_flat = 0, spacing_ball = 0;
+  InterferenceReport rep;
+  std::vector<Pass> out, inaccessible;
+
+  /// The checker's answers at positions already asked about (the same ball centre and
+  /// axis, bit for bit): a ball pass that meets the model is asked along the planned axis
+  /// by the first scan, then per sample again when it is resolved, and the ball alone
+  /// at the same centres by the accessibility refinement and by clear_axis(). A memo
+  /// returns the same answers without the queries.
+  struct Key {
+    std::array<double, 6> x;
+    bool operator==(const Key& o) const { return x == o.x; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::size_t h = 1469598103934665603ull;
+      for (double v : k.x) {
+        std::uint64_t b;
+        std::memcpy(&b, &v, sizeof b);
+        h = (h ^ b) * 1099511628211ull;
+        h ^= h >> 29;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<Key, bool, KeyHash> holder_memo, sphere_memo;
+
+  /// ck.ball_collides(centre, axis, ball.radius), memoised; `ball_clear`: the ball
+  /// alone is known clear there (ck.holder_collides(), the same answer).
+  bool holder_collides(const Vec3& centre, const Vec3& axis, bool ball_clear = false) {
+    const Key k{{centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z()}};
+    const auto it = holder_memo.find(k);
+    if (it != holder_memo.end()) return it->second;
+    const bool r = ball_clear ? ck.holder_collides(centre, axis, ball.radius)
+                              : ck.ball_collides(centre, axis, ball.radius);
+    holder_memo.emplace(k, r);
+    return r;
+  }
+  /// ck.sphere_collides(centre, ball.radius), memoised.
+  bool ball_alone_collides(const Vec3& centre) {
+    const Key k{{centre.x(), centre.y(), centre.z(), 0, 0, 0}};
+    const auto it = sphere_memo.find(k);
+    if (it != sphere_memo.end()) return it->second;
+    const bool r = ck.sphere_collides(centre, ball.radius);
+    sphere_memo.emplace(k, r);
+    return r;
+  }
+  std::optional<Vec3> clear_ball_axis(const Vec3& centre, const Vec3& normal, const Vec3& hint) {
+    return clear_axis(
+        ck.options(), centre, normal, hint,
+        [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a); },
+        [&](const Vec3& c) { return ball_alone_collides(c); },
+        [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, true); });
+  }
+
+  /// The ball-end position at a sample of a pass (ball CL from the planner, or a flat
+  /// CL handed over: tip at the CC point, axis the normal).
+  struct BallPose {
+    bool ok = false;
+    bool tilted = false;
+    ClPoint cl;
+  };
+
+  BallPose ball_pose(const Sample& s, bool from_flat, const Vec3& hint) {
+    ++rep.positions_checked;
+    const Vec3 axis = s.cl.axis;
+    const Vec3 centre =
+        from_flat ? Vec3(s.cc + ball.radius * axis) : Vec3(s.cl.tip + ball.radius * axis);
+    const std::optional<Vec3> a = clear_ball_axis(centre, axis, hint);
+    BallPose p;
+    if (!a) return p;
+    p.ok = true;
+    p.tilted = (*a - axis).norm() > 1e-12;
+    p.cl.axis = *a;
+    p.cl.tip = centre - ball.radius * *a;
+    return p;
+  }
+
+  /// Are the positions between two ball-end poses (tip and axis interpolated, as the
+  /// machine moves) clear? Checked every 0.05 rad of axis turn.
+  bool turn_is_clear(const ClPoint& a, const ClPoint& b) {
+    const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
+    const int m = static_cast<int>(std::ceil(angle / 0.05));
+    for (int j = 1; j < m; ++j) {
+      const double f = static_cast<double>(j) / m;
+      const Vec3 tip = (1 - f) * a.tip + f * b.tip;
+      Vec3 axis = (1 - f) * a.axis + f * b.axis;
+      if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
+      axis.normalize();
+      ++rep.positions_checked;
+      if (holder_collides(tip + ball.radius * axis, axis)) return false;
+    }
+    return true;
+  }
+
+  /// Moves an inaccessible position across its iso curve towards the neighbours.
+  void shift(const Pass& p, Sample& s, BallPose& pose, const Vec3& hint) {
+    if (!evaluate || !*evaluate || !isos || isos->size() < 2) return;
+    const std::vector<double>& w = *isos;
+    const auto it = std::lower_bound(w.begin(), w.end(), p.iso);
+    // The neighbouring iso values below and above: a planned pass's, or, for a pass the
+    // check added inside a strip (densify_strips), the strip's two curves.
+    const bool planned = it != w.end() && *it == p.iso;
+    if (!planned && (it == w.begin() || it == w.end())) return;
+    const std::size_t k = static_cast<std::size_t>(it - w.begin());
+    const std::optional<double> below =
+        planned ? (k > 0 ? std::optional<double>(w[k - 1]) : std::nullopt) : w[k - 1];
+    const std::optional<double> above =
+        planned ? (k + 1 < w.size() ? std::optional<double>(w[k + 1]) : std::nullopt) : w[k];
+    const double t = p.direction == 'u' ? s.uv.x() : s.uv.y();
+    for (double f : {1.0 / 3, 2.0 / 3})
+      for (int side : {-1, 1}) {
+        const std::optional<double>& to = side < 0 ? below : above;
+        if (!to) continue;
+        const double iso = p.iso + f * (*to - p.iso);
+        const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+        const auto sn = (*evaluate)(p.surface, uv);
+        if (!sn) continue;
+        const Vec3 centre = sn->first + ball.radius * sn->second;
+        ++rep.positions_checked;
+        const std::optional<Vec3> a = clear_ball_axis(centre, sn->second, hint);
+        if (!a) continue;
+        ++rep.shifted;
+        s.uv = uv;
+        s.cc = sn->first;
+        pose.ok = true;
+        pose.tilted = (*a - sn->second).norm() > 1e-12;
+        pose.cl.axis = *a;
+        pose.cl.tip = centre - ball.radius * *a;
+        // Report the tilt against this position's own normal.
+        s.cl.axis = sn->second;
+        return;
+      }
+  }
+
+  State flat_state(const Sample& s) {
+    ++rep.positions_checked;
+    return ck.flat_collides(s.cl.tip, s.cl.axis, flat.radius) ? State::Ball : State::FlatClear;
+  }
+
+  /// Dense samples of a pass: the CL points and sub-positions spaced <= `spacing`.
+  struct Dense {
+    std::vector<Sample> s;
+    std::vector<bool> original;
+    std::vector<std::pair<std::size_t, double>> where;  ///< (move, fraction)
+  };
+  static Dense densify(const Pass& p, double spacing) {
+    Dense d;
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      d.s.push_back(lerp(p, k, 0));
+      d.original.push_back(true);
+      d.where.push_back({k, 0.0});
+      if (k + 1 == p.cl.size()) break;
+      const double len =
+          std::max((p.cl[k + 1].tip - p.cl[k].tip).norm(), (p.cc[k + 1] - p.cc[k]).norm());
+      const int m = static_cast<int>(std::ceil(len / spacing));
+      for (int j = 1; j < m; ++j) {
+        const double f = static_cast<double>(j) / m;
+        d.s.push_back(lerp(p, k, f));
+        d.original.push_back(false);
+        d.where.push_back({k, f});
+      }
+    }
+    return d;
+  }
+
+  /// Bisects the change of `state` between two dense samples; returns the sample on
+  /// the `a` side nearest the change and the one on the `b` side.
+  template <class F>
+  std::pair<Sample, Sample> bisect(const Pass& p, std::pair<std::size_t, double> a,
+                                   std::pair<std::size_t, double> b, double resolution,
+                                   F&& same_as_a) {
+    // Both on one move, or b at the next CL point (fraction 1 of a's move).
+    const std::size_t k = a.first;
+    double fa = a.second, fb = b.first == k ? b.second : 1.0;
+    const double len = (k + 1 < p.cl.size()) ? (p.cc[k + 1] - p.cc[k]).norm() : 0.0;
+    while ((fb - fa) * len > resolution) {
+      const double f = 0.5 * (fa + fb);
+      if (same_as_a(lerp(p, k, f)))
+        fa = f;
+      else
+        fb = f;
+    }
+    return {lerp(p, k, fa), fb >= 1.0 ? lerp(p, k + 1, 0) : lerp(p, k, fb)};
+  }
+
+  static Pass piece_of(const Pass& p) {
+    Pass q = p;
+    q.uv.clear(), q.cc.clear(), q.cl.clear();
+    return q;
+  }
+  static void push(Pass& q, const Sample& s) {
+    if (!q.cl.empty() && (q.cl.back().tip - s.cl.tip).norm() == 0 &&
+        (q.cl.back().axis - s.cl.axis).norm() == 0)
+      return;  // a repeated boundary sample
+    q.uv.push_back(s.uv);
+    q.cc.push_back(s.cc);
+    q.cl.push_back(s.cl);
+  }
+  static double running(const Pass& q, const Vec2& uv) {
+    return q.direction == 'u' ? uv.x() : uv.y();
+  }
+  void emit(Pass q, std::vector<Pass>& to) {
+    if (q.cc.empty()) return;
+    if (q.reason == PassReason::Inaccessible) q.cl.clear();  // reported, not cut
+    q.t0 = running(q, q.uv.front());
+    q.t1 = running(q, q.uv.back());
+    to.push_back(std::move(q));
+  }
+
+  /// A ball piece (planner's ball pass, or flat samples handed over): tilt or cut out.
+  void resolve_ball(const Pass& p, const std::vector<Sample>& s, bool from_flat,
+                    bool intermediate = false) {
+    // Poses of every sample; bisection at changes of accessibility.
+    std::vector<BallPose> pose(s.size());
+    Vec3 hint = s.empty() ? Vec3::UnitZ() : s.front().cl.axis;
+    std::vector<Sample> moved = s;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      pose[i] = ball_pose(s[i], from_flat, hint);
+      if (!pose[i].ok) shift(p, moved[i], pose[i], hint);
+      if (pose[i].ok) hint = pose[i].cl.axis;
+    }
+    Pass cur = piece_of(p), gap = piece_of(p);
+    cur.tool = ToolKind::Ball;
+    if (from_flat) cur.reason = PassReason::Interference;
+    gap.tool = ToolKind::Ball;
+    gap.reason = PassReason::Inaccessible;
+    bool any_tilt = false;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (pose[i].ok && !cur.cl.empty() && !turn_is_clear(cur.cl.back(), pose[i].cl)) {
+        // The axis turns between the two and the positions in between meet the model:
+        // end the pass here; the linking retracts along the axis and plunges again.
+        emit(std::move(cur), out);
+        cur = piece_of(p);
+        cur.tool = ToolKind::Ball;
+        if (from_flat) cur.reason = PassReason::Interference;
+      }
+      if (pose[i].ok) {
+        if (!gap.cc.empty()) {
+          emit(std::move(gap), inaccessible);
+          gap = piece_of(p);
+          gap.tool = ToolKind::Ball;
+          gap.reason = PassReason::Inaccessible;
+        }
+        Sample q = moved[i];
+        q.cl = pose[i].cl;
+        push(cur, q);
+        rep.tilted += pose[i].tilted;
+        if (pose[i].tilted) {
+          any_tilt = true;
+          rep.max_tilt_used =
+              std::max(rep.max_tilt_used,
+                       std::acos(std::clamp(pose[i].cl.axis.dot(moved[i].cl.axis), -1.0, 1.0)));
+        }
+      } else {
+        ++rep.inaccessible;
+        if (cur.cc.size() >= 1) {
+          // A single accessible point between gaps still cuts (a plunge and retract).
+          emit(std::move(cur), out);
+          cur = piece_of(p);
+          cur.tool = ToolKind::Ball;
+          if (from_flat) cur.reason = PassReason::Interference;
+        }
+        push(gap, s[i]);
+      }
+    }
+    (void)any_tilt;
+    emit(std::move(cur), out);
+    emit(std::move(gap), inaccessible);
+    if (from_flat && !intermediate) densify_strips(p, s);
+  }
+
+  /// Flat positions handed to the ball end keep the flat end's wide step-over: add ball
+  /// passes across each neighbouring strip over the same running-parameter range, at
+  /// fractions k / (n + 1) of the way to the neighbour, n + 1 = ceil(D / s_ball) with D the
+  /// strip's largest 3-D width there; this pass takes k = 1 .. ceil((n + 1) / 2), the
+  /// neighbour's half is cut by the neighbour (flat: within its own planned step-over;
+  /// handed on as well: by its own intermediate passes).
+  void densify_strips(const Pass& p, const std::vector<Sample>& s) {
+    if (!evaluate || !*evaluate || !isos || !(stepover_ball > 0) || s.empty()) return;
+    const std::vector<double>& w = *isos;
+    const auto it = std::lower_bound(w.begin(), w.end(), p.iso);
+    if (it == w.end() || *it != p.iso) return;
+    const std::size_t k0 = static_cast<std::size_t>(it - w.begin());
+    auto at = [&](const Sample& x, double iso) {
+      const double t = p.direction == 'u' ? x.uv.x() : x.uv.y();
+      const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+      return std::make_pair(uv, (*evaluate)(p.surface, uv));
+    };
+    for (int side : {-1, 1}) {
+      if ((side < 0 && k0 == 0) || (side > 0 && k0 + 1 == w.size())) continue;
+      const double other = w[side < 0 ? k0 - 1 : k0 + 1];
+      double width = 0;
+      for (const Sample& x : s)
+        if (const auto q = at(x, other).second) width = std::max(width, (q->first - x.cc).norm());
+      const int parts = static_cast<int>(std::ceil(width / stepover_ball));
+      if (parts < 2) continue;
+      for (int k = 1; k <= (parts + 1) / 2 && k < parts; ++k) {
+        const double iso = p.iso + (other - p.iso) * k / parts;
+        Pass q = piece_of(p);
+        q.iso = iso;
+        std::vector<Sample> run;
+        for (const Sample& x : s) {
+          const auto [uv, sn] = at(x, iso);
+          if (!sn) continue;
+          run.push_back({uv, sn->first, {sn->first, sn->second}});
+        }
+        ++rep.intermediate_passes;
+        resolve_ball(q, run, true, true);
+      }
+    }
+  }
+
+  void resolve(const Pass& p) {
+    resolve_pass(p);
+    // Nothing repeats across passes: free the memo (every pass has its resolver).
+    holder_memo = {};
+    sphere_memo = {};
+  }
+
+  void resolve_pass(const Pass& p) {
+    if (p.cl.empty()) return;
+    const bool is_flat = p.tool == ToolKind::Flat;
+    const double spacing = is_flat ? spacing_flat : spacing_ball;
+    Dense d = densify(p, spacing);
+    const double res = spacing / 100;
+    if (!is_flat) {
+      // The common case first: ball and holder along the planned axis clear everywhere
+      // (one query per position; the capsule contains the ball).
+      bool holder = false;
+      for (std::size_t i = 0; i < d.s.size() && !holder; ++i) {
+        const Sample& x = d.s[i];
+        ++rep.positions_checked;
+        holder = holder_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis);
+      }
+      if (!holder) {
+        out.push_back(p);
+        return;
+      }
+      // Refine the changes of the ball's own accessibility: insert the bisected samples.
+      std::vector<Sample> s;
+      std::vector<bool> ok(d.s.size());
+      for (std::size_t i = 0; i < d.s.size(); ++i)
+        ok[i] = !ball_alone_collides(d.s[i].cl.tip + ball.radius * d.s[i].cl.axis);
+      for (std::size_t i = 0; i < d.s.size(); ++i) {
+        s.push_back(d.s[i]);
+        if (i + 1 < d.s.size() && ok[i] != ok[i + 1]) {
+          const bool want = ok[i];
+          auto [a, b] = bisect(p, d.where[i], d.where[i + 1], res, [&](const Sample& x) {
+            return !ball_alone_collides(x.cl.tip + ball.radius * x.cl.axis) == want;
+          });
+          s.push_back(a);
+          s.push_back(b);
+        }
+      }
+      // Keep only the original CL points and the refined boundaries where nothing
+      // changes; all dense samples where the axis is tilted (the tilt varies).
+      resolve_ball(p, s, false);
+      return;
+    }
+    std::vector<State> st(d.s.size());
+    for (std::size_t i = 0; i < d.s.size(); ++i) st[i] = flat_state(d.s[i]);
+    bool all_clear =
+        std::all_of(st.begin(), st.end(), [](State x) { return x == State::FlatClear; });
+    if (all_clear) {
+      out.push_back(p);
+      return;
+    }
+    // Runs of one state; boundaries bisected; flat runs keep only the original points
+    // and the boundaries, ball runs go to resolve_ball with their dense samples.
+    std::size_t i = 0;
+    Sample carry;
+    bool has_carry = false;
+    while (i < d.s.size()) {
+      const State state = st[i];
+      std::vector<Sample> run;
+      if (has_carry) run.push_back(carry);
+      has_carry = false;
+      std::size_t j = i;
+      for (; j < d.s.size() && st[j] == state; ++j)
+        if (state != State::FlatClear || d.original[j] || j == i) run.push_back(d.s[j]);
+      if (j < d.s.size()) {
+        auto [a, b] = bisect(p, d.where[j - 1], d.where[j], res,
+                             [&](const Sample& x) { return flat_state(x) == state; });
+        run.push_back(a);
+        carry = b;
+        has_carry = true;
+      }
+      if (state == State::FlatClear) {
+        Pass q = piece_of(p);
+        for (const Sample& x : run) push(q, x);
+        emit(std::move(q), out);
+      } else {
+        rep.flat_to_ball += static_cast<long>(run.size());
+        resolve_ball(p, run, true);
+      }
+      i = j;
+    }
+  }
+};
+
+}  // namespace
+
+InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
+                                        const Tool& ball, const InterferenceChecker& checker,
+                                        const SurfacePointFn& evaluate, double ball_stepover) {
+  const auto start = std::chrono::steady_clock::now();
+  const double t = checker.tolerance();
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<Resolver> per_pass;
+  per_pass.reserve(passes.size());
+  // The iso values of every (surface, direction) family, for shifted positions.
+  std::map<std::pair<int, char>, std::vector<double>> isos;
+  for (const Pass& p : passes) isos[{p.surface, p.direction}].push_back(p.iso);
+  for (auto& [key, w] : isos) {
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+  }
+  for (std::size_t k = 0; k < passes.size(); ++k) {
+    per_pass.push_back(Resolver{flat,
+                                ball,
+                                checker,
+                                &evaluate,
+                                &isos[{passes[k].surface, passes[k].direction}],
+                                0,
+                                0,
+                                0,
+                                {},
+                                {},
+                                {},
+                                {},
+                                {}});
+    per_pass.back().spacing_flat = std::sqrt(8 * t * flat.radius);
+    per_pass.back().spacing_ball = std::sqrt(8 * t * ball.radius);
+    per_pass.back().stepover_ball = ball_stepover;
+  }
+  parallel_for(passes.size(), threads,
+               [&](unsigned, std::size_t k) { per_pass[k].resolve(passes[k]); });
+  InterferenceResult r;
+  InterferenceReport& rep = r.report;
+  rep.enabled = true;
+  rep.tolerance = t;
+  rep.mesh_chordal = checker.mesh_chordal();
+  rep.mesh_triangles = checker.triangles();
+  for (Resolver& x : per_pass) {
+    for (Pass& p : x.out) r.passes.push_back(std::move(p));
+    for (Pass& p : x.inaccessible) r.inaccessible.push_back(std::move(p));
+    rep.positions_checked += x.rep.positions_checked;
+    rep.flat_to_ball += x.rep.flat_to_ball;
+    rep.tilted += x.rep.tilted;
+    rep.inaccessible += x.rep.inaccessible;
+    rep.shifted += x.rep.shifted;
+    rep.intermediate_passes += x.rep.intermediate_passes;
+    rep.max_tilt_used = std::max(rep.max_tilt_used, x.rep.max_tilt_used);
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace regionmill

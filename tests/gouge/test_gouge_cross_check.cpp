@@ -1,0 +1,73 @@
+// Issue 4 (c): the mesh path's gouge answer (AABB on mesh polylines) against the symbolic
+// one (Bernstein subdivision over the region map's curves) on torus and teapot points.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <regionmill/gouge/gouge_cross_check.h>
+#include <regionmill/io/surface_reader.h>
+#include <regionmill/kernel/analytic_surfaces.h>
+
+using namespace regionmill;
+
+namespace {
+
+std::vector<Vec3> probes(const Model& m, int per_surface, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> t(0, 1);
+  std::vector<Vec3> out;
+  for (const ModelSurface& s : m.surfaces) {
+    const KnotVector &ku = s.surface.knots_u(), &kv = s.surface.knots_v();
+    for (int i = 0; i < per_surface; ++i)
+      out.push_back(s.surface.evaluate(ku.front() + t(rng) * (ku.back() - ku.front()),
+                                       kv.front() + t(rng) * (kv.back() - kv.front())));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Gouge cross-check: torus, disagreements only inside the Hausdorff band",
+          "[mesh][gouge]") {
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  TessellationOptions to;
+  to.chordal_relative = 1e-3;
+  const TaggedMesh tm = tessellate(m, to);
+  const RegionMap map = compute_region_map(m);
+  const std::vector<Vec3> pts = probes(m, 3000, 11);
+  const GougeCrossCheck c = cross_check_gouge(tm, map, pts, 0.4);
+  CHECK(c.points == 3000);
+  CHECK(c.outside_band == 0);
+  CHECK(c.agree + c.disagree + c.symbolic_undecided == c.points);
+  CHECK(c.agree >= 0.98 * c.points);
+  // Both curve sets are within the chordal tolerance of the analytic circles.
+  CHECK(c.band <= 2 * tm.chordal);
+  CHECK(c.band > 0);
+  // Points placed at distance 0.4 +- 2 band from the analytic circle z = 1, radius 2,
+  // on the outer side: far from the boundary both say the same.
+  for (double d : {0.2, 0.6}) {
+    const std::vector<Vec3> q{Vec3(2 + d, 0, 1), Vec3(0, -(2 + d), 1)};
+    const GougeCrossCheck e = cross_check_gouge(tm, map, q, 0.4);
+    CHECK(e.disagree == 0);
+  }
+}
+
+TEST_CASE("Gouge cross-check: teapot, disagreements only inside the Hausdorff band",
+          "[mesh][gouge]") {
+  Model m = read_model(std::string(REGIONMILL_SOURCE_DIR) + "/data/teapot.bpt");
+  for (ModelSurface& s : m.surfaces) s.flip_normal = true;
+  const TaggedMesh tm = tessellate(m);
+  const RegionMap map = compute_region_map(m);
+  const GougeCrossCheck c = cross_check_gouge(tm, map, probes(m, 60, 5), 0.16);
+  CHECK(c.outside_band == 0);
+  CHECK(c.agree >= 0.9 * c.points);
+  // Every mesh polyline lies near a symbolic curve and conversely, within the chordal
+  // tolerance: the K = 0 curves along surface boundaries (the handle's end loop) and the
+  // sign jumps across the seams of separate surfaces (body/bottom) have mesh polylines
+  // too ("boundary" and "discontinuity"), so the band is narrow.
+  CHECK(c.mesh_to_symbolic <= tm.chordal);
+  CHECK(c.symbolic_to_mesh <= tm.chordal);
+  CHECK(c.band >= c.mesh_to_symbolic);
+}

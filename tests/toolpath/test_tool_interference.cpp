@@ -1,0 +1,435 @@
+// Global interference (issue 5, tool_interference.h) on planes whose answers are known:
+// a floor z = 0 and a square plate above it, facing down.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <regionmill/toolpath/tool_interference.h>
+#include <regionmill/kernel/analytic_surfaces.h>
+
+using namespace regionmill;
+
+namespace {
+
+/// Bilinear plane patch with corners (x0, y0) .. (x1, y1) at height z; the normal of
+/// S_u x S_v is +z (flip reverses it).
+ModelSurface square(double x0, double y0, double x1, double y1, double z, bool flip,
+                    const char* name) {
+  NurbsSurface s(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1},
+                 {Vec3(x0, y0, z), Vec3(x0, y1, z), Vec3(x1, y0, z), Vec3(x1, y1, z)});
+  return ModelSurface{name, std::move(s), flip, {}, ""};
+}
+
+/// Floor [-2, 2]^2 at z = 0, plate [-a, a]^2 at z = H.
+Model slot(double a, double H) {
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  m.surfaces.push_back(square(-a, -a, a, a, H, true, "plate"));
+  return m;
+}
+
+/// Distance from the line c + s axis (s >= 0) to the plate's square [-a, a]^2 at z = H,
+/// sampled finely (the plate is where the holder may pass close).
+double holder_to_plate(const Vec3& c, const Vec3& axis, double a, double H) {
+  double best = 1e300;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) {
+      const Vec3 p(-a + 2 * a * i / 400.0, -a + 2 * a * j / 400.0, H);
+      const double s = std::max(0.0, (p - c).dot(axis));
+      best = std::min(best, (p - (c + s * axis)).norm());
+    }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("Interference: a flat end under a plate, with and without a tool length",
+          "[toolpath][interference]") {
+  const double H = 0.5, r = 0.2, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker unbounded(slot(1, H), o);
+  const Vec3 up = Vec3::UnitZ();
+  // On the floor: the holder rises into the plate.
+  CHECK(unbounded.flat_collides(Vec3(0, 0, 0), up, r));
+  // Beside the plate by more than r: clear; by less than r - t: the side meets the edge.
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1 + r + 0.01, 0, 0), up, r));
+  CHECK(unbounded.flat_collides(Vec3(1 + r - 0.01, 0, 0), up, r));
+  // The floor itself under the tip is not a collision (depth 0 <= t).
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1.5, 1.5, 0), up, r));
+  // A tool shorter than the gap fits under the plate; one longer does not.
+  o.tool_length = H - 0.05;
+  CHECK_FALSE(InterferenceChecker(slot(1, H), o).flat_collides(Vec3(0, 0, 0), up, r));
+  o.tool_length = H + 0.05;
+  CHECK(InterferenceChecker(slot(1, H), o).flat_collides(Vec3(0, 0, 0), up, r));
+  // A flat end sunk deeper than t into the floor collides with the floor.
+  CHECK(unbounded.flat_collides(Vec3(1.5, 1.5, -2 * t), up, r));
+  CHECK_FALSE(unbounded.flat_collides(Vec3(1.5, 1.5, -0.5 * t), up, r));
+}
+
+TEST_CASE("Interference: a ball end under a plate tilts its axis past the plate's edge",
+          "[toolpath][interference]") {
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const Vec3 up = Vec3::UnitZ();
+  const Vec3 c(0, 0, rho);  // ball touching the floor at the origin
+  {
+    // A small plate: the least tilt that clears it is about atan((a + rho) / (H - rho)).
+    const double a = 0.2;
+    const InterferenceChecker ck(slot(a, H), o);
+    CHECK_FALSE(ck.sphere_collides(c, rho));
+    CHECK(ck.ball_collides(c, up, rho));
+    const std::optional<Vec3> axis = ck.clear_ball_axis(c, rho, up, up);
+    REQUIRE(axis.has_value());
+    CHECK(std::abs(axis->norm() - 1) < 1e-12);
+    const double tilt = std::acos(axis->dot(up));
+    CHECK(tilt <= o.max_tilt + 1e-12);
+    // Cleared: the holder keeps rho - t from the plate (fine sampling of the plate).
+    CHECK(holder_to_plate(c, *axis, a, H) >= rho - t - 1e-3);
+    // The least tilt of the grid: the one a step smaller does not clear.
+    const double need = std::atan((a + rho - t) / (H - rho));
+    CHECK(tilt >= need - 1e-9);
+    CHECK(tilt <= need + o.max_tilt / o.tilt_steps + 1e-9);
+  }
+  {
+    // A plate too wide for 60 degrees: no axis; the ball alone is still clear.
+    const InterferenceChecker ck(slot(1.5, H), o);
+    CHECK_FALSE(ck.sphere_collides(c, rho));
+    CHECK_FALSE(ck.clear_ball_axis(c, rho, up, up).has_value());
+  }
+  {
+    // A gap narrower than the ball: the sphere itself collides.
+    const InterferenceChecker ck(slot(1, 1.5 * rho), o);
+    CHECK(ck.sphere_collides(c, rho));
+    CHECK_FALSE(ck.clear_ball_axis(c, rho, up, up).has_value());
+  }
+}
+
+TEST_CASE("Interference: passes under a plate split, tilt and report what they cannot reach",
+          "[toolpath][interference]") {
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(1.5, H), o);
+  // One flat and one ball pass along x on the floor at y = 0, from x = -1.9 to 1.9.
+  Pass flat, ball;
+  for (Pass* p : {&flat, &ball}) {
+    p->surface = 0;
+    p->direction = 'u';
+    p->iso = 0.5;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p->uv.push_back(Vec2((x + 2) / 4, 0.5));
+      p->cc.push_back(Vec3(x, 0, 0));
+      p->cl.push_back({Vec3(x, 0, 0), Vec3::UnitZ()});
+    }
+    p->t0 = p->uv.front().x(), p->t1 = p->uv.back().x();
+  }
+  flat.tool = ToolKind::Flat;
+  flat.reason = PassReason::Convex;
+  ball.tool = ToolKind::Ball;
+  ball.reason = PassReason::Saddle;
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference({flat, ball}, ft, bt, ck);
+  CHECK(r.report.flat_to_ball > 0);
+  CHECK(r.report.inaccessible > 0);
+  CHECK(r.report.tilted > 0);
+  // Nothing emitted collides, and the flat end stays where its holder clears the plate.
+  long flat_points = 0;
+  for (const Pass& p : r.passes) {
+    REQUIRE(p.cc.size() == p.cl.size());
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      const ClPoint& q = p.cl[k];
+      if (p.tool == ToolKind::Flat) {
+        ++flat_points;
+        CHECK(std::abs(q.tip.x()) >= 1.5 + 0.2 - t - 1e-6);
+        CHECK_FALSE(ck.flat_collides(q.tip, q.axis, 0.2));
+      } else {
+        CHECK_FALSE(ck.ball_collides(q.tip + rho * q.axis, q.axis, rho));
+        // The ball still touches the floor at its CC point.
+        CHECK((q.tip + rho * q.axis - (p.cc[k] + rho * Vec3::UnitZ())).norm() < 1e-9);
+      }
+    }
+  }
+  CHECK(flat_points > 0);
+  // The cut-out pieces lie under the plate, where no 60-degree axis gets past its edge.
+  for (const Pass& p : r.inaccessible) {
+    CHECK(p.reason == PassReason::Inaccessible);
+    CHECK(p.cl.empty());
+    for (const Vec3& s : p.cc) CHECK(std::abs(s.x()) < 1.5);
+  }
+}
+
+TEST_CASE("Interference: the mesh of a trimmed face is the face, not its cells", "[interference]") {
+  // Floor [-2, 2]^2 with a round hole of radius 0.8 at the origin (u, v centre (0.5, 0.5),
+  // radius 0.2): the bilinear floor's grid has a few large cells, which the hole crosses.
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  TrimLoop outer, hole;
+  outer.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+  hole.outer = false;
+  for (int k = 0; k < 96; ++k) {
+    const double t = -2 * 3.14159265358979323846 * k / 96;
+    hole.uv.push_back(Vec2(0.5, 0.5) + 0.2 * Vec2(std::cos(t), std::sin(t)));
+  }
+  m.surfaces[0].trims = {outer, hole};
+  InterferenceOptions o;
+  o.tolerance = 0.01;
+  const InterferenceChecker c(m, o);
+  // The 96-gon's inradius is 0.8 cos(pi / 96) = 0.79957.
+  CHECK_FALSE(c.sphere_collides(Vec3(0, 0, 0), 0.75));
+  CHECK_FALSE(c.sphere_collides(Vec3(0.3, -0.2, 0.1), 0.4));
+  CHECK(c.sphere_collides(Vec3(0, 0, 0), 0.83));
+  CHECK(c.sphere_collides(Vec3(0.9, 0, 0), 0.2));
+  // A flat end standing in the hole, its face below the floor: clear; moved under the
+  // floor's material: it collides.
+  CHECK_FALSE(c.flat_collides(Vec3(0, 0, -0.5), Vec3::UnitZ(), 0.7));
+  CHECK(c.flat_collides(Vec3(0.5, 0, -0.5), Vec3::UnitZ(), 0.7));
+  // No triangle of the mesh lies in the hole: a ball through the middle passes.
+  CHECK_FALSE(c.ball_collides(Vec3(0, 0, -1), Vec3::UnitZ(), 0.7));
+}
+
+TEST_CASE("Interference: the hierarchy answers as testing every triangle",
+          "[toolpath][interference]") {
+  // The hierarchy only prunes; its answers must be those of the exact test applied to
+  // every triangle, for tool solids of every kind near a curved mesh (a torus: convex
+  // outside, saddle-shaped inside, and a far side for a holder to reach).
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  InterferenceOptions o;
+  o.tolerance = 2e-3;
+  const InterferenceChecker tree(m, o);
+  o.exhaustive = true;
+  const InterferenceChecker all(m, o);
+  REQUIRE(tree.triangles() == all.triangles());
+  const NurbsSurface& s = m.surfaces[0].surface;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  long collide[3] = {0, 0, 0}, clear[3] = {0, 0, 0};
+  long holders_colliding = 0, holders_clear = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double u = s.knots_u().front() + unit(rng) * (s.knots_u().back() - s.knots_u().front());
+    const double v = s.knots_v().front() + unit(rng) * (s.knots_v().back() - s.knots_v().front());
+    const SurfaceDerivatives d = s.derivatives(u, v);
+    Vec3 n = d.normal().normalized();
+    if (k % 2) n = -n;  // inside the tube too
+    const double rho = 0.05 + 0.3 * unit(rng);
+    // Depths around the tolerance: the chordal error and t decide here, not the tree.
+    const double depth = o.tolerance * 3 * sym(rng);
+    const Vec3 centre = d.s + (rho - depth) * n;
+    Vec3 axis = (n + 0.6 * Vec3(sym(rng), sym(rng), sym(rng))).normalized();
+    const bool sphere = tree.sphere_collides(centre, rho);
+    CHECK(sphere == all.sphere_collides(centre, rho));
+    const bool ball = tree.ball_collides(centre, axis, rho);
+    CHECK(ball == all.ball_collides(centre, axis, rho));
+    // Where the ball alone is clear, the holder test that skips the ball's lower half
+    // answers the same, with the hierarchy or without.
+    if (!sphere) {
+      CHECK(tree.holder_collides(centre, axis, rho) == ball);
+      CHECK(all.holder_collides(centre, axis, rho) == ball);
+      ++(ball ? holders_colliding : holders_clear);
+    }
+    // A flat face tilted off the normal digs its rim in: mostly along the normal.
+    const Vec3 tip = d.s + depth * n;
+    const Vec3 flat_axis = k % 4 < 3 ? n : axis;
+    const bool flat = tree.flat_collides(tip, flat_axis, rho);
+    CHECK(flat == all.flat_collides(tip, flat_axis, rho));
+    const bool got[3] = {sphere, ball, flat};
+    for (int i = 0; i < 3; ++i) ++(got[i] ? collide : clear)[i];
+  }
+  // Both answers occur for every kind of solid (else the comparison proves little).
+  for (int i = 0; i < 3; ++i) {
+    INFO("solid " << i << ": " << collide[i] << " collide, " << clear[i] << " clear");
+    CHECK(collide[i] > 20);
+    CHECK(clear[i] > 20);
+  }
+  CHECK(holders_colliding > 20);
+  CHECK(holders_clear > 20);
+}
+
+TEST_CASE("Interference: the grid hierarchy over patches and trimmed faces answers exhaustively",
+          "[toolpath][interference]") {
+  // The hierarchy is built from the patch grids (a subtree per knot span, empty
+  // rectangles of trimmed faces dropped, cells clipped to trims as single leaves): its
+  // answers must be those of testing every triangle. A trimmed torus (a slanted outer
+  // loop and a hole: crossed cells and whole halves trimmed away), a sphere octant (its
+  // pole's degenerate triangles), and a one-cell floor with a hole (one cell, many
+  // triangles).
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  {
+    const NurbsSurface& s = m.surfaces[0].surface;
+    const double u0 = s.knots_u().front(), du = s.knots_u().back() - u0;
+    const double v0 = s.knots_v().front(), dv = s.knots_v().back() - v0;
+    auto uv = [&](double a, double b) { return Vec2(u0 + a * du, v0 + b * dv); };
+    TrimLoop outer, hole;
+    outer.uv = {uv(0, 0), uv(0.8, 0), uv(0.3, 1), uv(0, 1)};
+    hole.outer = false;
+    for (int k = 0; k < 40; ++k) {
+      const double t = -2 * 3.14159265358979323846 * k / 40;
+      hole.uv.push_back(uv(0.25 + 0.1 * std::cos(t), 0.5 + 0.2 * std::sin(t)));
+    }
+    m.surfaces[0].trims = {outer, hole};
+  }
+  m.surfaces.push_back(ModelSurface{"octant", analytic::sphere_octant(1), false, {}, ""});
+  m.surfaces.push_back(square(-3.5, -3.5, 3.5, 3.5, -1.05, false, "floor"));
+  {
+    TrimLoop outer, hole;
+    outer.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+    hole.outer = false;
+    for (int k = 0; k < 64; ++k) {
+      const double t = -2 * 3.14159265358979323846 * k / 64;
+      hole.uv.push_back(Vec2(0.6, 0.4) + 0.25 * Vec2(std::cos(t), std::sin(t)));
+    }
+    m.surfaces[2].trims = {outer, hole};
+  }
+  InterferenceOptions o;
+  o.tolerance = 4e-3;
+  const InterferenceChecker tree(m, o);
+  o.exhaustive = true;
+  const InterferenceChecker all(m, o);
+  REQUIRE(tree.triangles() == all.triangles());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  long collide[4] = {0, 0, 0, 0}, clear[4] = {0, 0, 0, 0};
+  long axes_found = 0, axes_none = 0;
+  for (int k = 0; k < 600; ++k) {
+    const NurbsSurface& s = m.surfaces[static_cast<std::size_t>(k % 3)].surface;
+    const double u = s.knots_u().front() + unit(rng) * (s.knots_u().back() - s.knots_u().front());
+    const double v = s.knots_v().front() + unit(rng) * (s.knots_v().back() - s.knots_v().front());
+    const SurfaceDerivatives d = s.derivatives(u, v);
+    if (!(d.normal().norm() > 1e-9)) continue;
+    Vec3 n = d.normal().normalized();
+    if (k % 2) n = -n;
+    const double rho = 0.05 + 0.4 * unit(rng);
+    const double depth = o.tolerance * 3 * sym(rng);
+    const Vec3 centre = d.s + (rho - depth) * n;
+    const Vec3 axis = (n + 0.8 * Vec3(sym(rng), sym(rng), sym(rng))).normalized();
+    const bool sphere = tree.sphere_collides(centre, rho);
+    CHECK(sphere == all.sphere_collides(centre, rho));
+    const bool ball = tree.ball_collides(centre, axis, rho);
+    CHECK(ball == all.ball_collides(centre, axis, rho));
+    bool holder = ball;
+    if (!sphere) {
+      holder = tree.holder_collides(centre, axis, rho);
+      CHECK(holder == all.holder_collides(centre, axis, rho));
+      CHECK(holder == ball);
+    }
+    const Vec3 tip = d.s + depth * n;
+    const Vec3 flat_axis = k % 4 < 2 ? n : axis;
+    const bool flat = tree.flat_collides(tip, flat_axis, rho);
+    CHECK(flat == all.flat_collides(tip, flat_axis, rho));
+    if (k % 5 == 0) {
+      // The cone search: the same axis, bit for bit, or none from both.
+      const std::optional<Vec3> a = tree.clear_ball_axis(centre, rho, n, axis);
+      const std::optional<Vec3> b = all.clear_ball_axis(centre, rho, n, axis);
+      REQUIRE(a.has_value() == b.has_value());
+      if (a) CHECK(*a == *b);
+      ++(a ? axes_found : axes_none);
+    }
+    const bool got[4] = {sphere, ball, holder && !sphere, flat};
+    for (int i = 0; i < 4; ++i) ++(got[i] ? collide : clear)[i];
+  }
+  for (int i = 0; i < 4; ++i) {
+    INFO("solid " << i << ": " << collide[i] << " collide, " << clear[i] << " clear");
+    CHECK(collide[i] > 20);
+    CHECK(clear[i] > 20);
+  }
+  CHECK(axes_found > 5);
+  CHECK(axes_none > 0);
+}
+
+TEST_CASE("Interference: a tool exactly t deep is clear, a hair deeper collides, tree or not",
+          "[toolpath][interference]") {
+  // The floor z = 0 has exact vertices: a ball centre at rho - t and a flat face at -t
+  // touch the shrunk solid's boundary exactly, where the box pruning's rounding margins
+  // must not cut off the triangle the exact test decides on.
+  const double H = 0.5, rho = 0.125, t = 1.0 / 512;  // binary fractions: exact sums
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker tree(slot(0.25, H), o);
+  o.exhaustive = true;
+  const InterferenceChecker all(slot(0.25, H), o);
+  const Vec3 up = Vec3::UnitZ();
+  for (const double x : {1.0, 1.37, -1.6}) {
+    const Vec3 touch(x, 0.3, rho - t), deeper(x, 0.3, std::nextafter(rho - t, 0.0));
+    CHECK_FALSE(tree.sphere_collides(touch, rho));
+    CHECK_FALSE(all.sphere_collides(touch, rho));
+    CHECK(tree.sphere_collides(deeper, rho));
+    CHECK(all.sphere_collides(deeper, rho));
+    CHECK_FALSE(tree.ball_collides(touch, up, rho));
+    CHECK_FALSE(all.ball_collides(touch, up, rho));
+    CHECK(tree.ball_collides(deeper, up, rho));
+    CHECK(all.ball_collides(deeper, up, rho));
+    const Vec3 face(x, 0.3, -t), sunk(x, 0.3, std::nextafter(-t, -1.0));
+    CHECK_FALSE(tree.flat_collides(face, up, rho));
+    CHECK_FALSE(all.flat_collides(face, up, rho));
+    CHECK(tree.flat_collides(sunk, up, rho));
+    CHECK(all.flat_collides(sunk, up, rho));
+  }
+  // Beside the plate's edge at exactly rho - t from it (the holder's side): clear.
+  const Vec3 beside(0.25 + rho - t, 0, rho);
+  CHECK_FALSE(tree.ball_collides(beside, up, rho));
+  CHECK_FALSE(all.ball_collides(beside, up, rho));
+  const Vec3 closer(std::nextafter(0.25 + rho - t, 0.0), 0, rho);
+  CHECK(tree.ball_collides(closer, up, rho));
+  CHECK(all.ball_collides(closer, up, rho));
+  // The ball alone is clear there: the holder test answers the same.
+  REQUIRE_FALSE(tree.sphere_collides(closer, rho));
+  CHECK_FALSE(tree.holder_collides(beside, up, rho));
+  CHECK(tree.holder_collides(closer, up, rho));
+  // Resting exactly t deep on the floor the ball is clear, and so is its holder.
+  CHECK_FALSE(tree.holder_collides(Vec3(1, 0.3, rho - t), up, rho));
+}
+
+TEST_CASE("Interference: resolved passes are the same with the hierarchy and without",
+          "[toolpath][interference]") {
+  // resolve_interference() asks repeated positions once (its memo): the passes and
+  // counters must equal those of a checker that tests every triangle every time.
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker tree(slot(0.7, H), o);
+  o.exhaustive = true;
+  const InterferenceChecker all(slot(0.7, H), o);
+  Pass flat, ball;
+  for (Pass* p : {&flat, &ball}) {
+    p->surface = 0;
+    p->direction = 'u';
+    p->iso = 0.5;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p->uv.push_back(Vec2((x + 2) / 4, 0.5));
+      p->cc.push_back(Vec3(x, 0.05, 0));
+      p->cl.push_back({Vec3(x, 0.05, 0), Vec3::UnitZ()});
+    }
+    p->t0 = p->uv.front().x(), p->t1 = p->uv.back().x();
+  }
+  flat.tool = ToolKind::Flat;
+  flat.reason = PassReason::Convex;
+  ball.tool = ToolKind::Ball;
+  ball.reason = PassReason::Saddle;
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult a = resolve_interference({flat, ball}, ft, bt, tree);
+  const InterferenceResult b = resolve_interference({flat, ball}, ft, bt, all);
+  CHECK(a.report.tilted > 0);
+  CHECK(a.report.flat_to_ball > 0);
+  CHECK(a.report.positions_checked == b.report.positions_checked);
+  CHECK(a.report.flat_to_ball == b.report.flat_to_ball);
+  CHECK(a.report.tilted == b.report.tilted);
+  CHECK(a.report.inaccessible == b.report.inaccessible);
+  CHECK(a.report.max_tilt_used == b.report.max_tilt_used);
+  REQUIRE(a.passes.size() == b.passes.size());
+  for (std::size_t i = 0; i < a.passes.size(); ++i) {
+    const Pass &p = a.passes[i], &q = b.passes[i];
+    CHECK(p.tool == q.tool);
+    REQUIRE(p.cl.size() == q.cl.size());
+    for (std::size_t k = 0; k < p.cl.size(); ++k) {
+      CHECK(p.cl[k].tip == q.cl[k].tip);
+      CHECK(p.cl[k].axis == q.cl[k].axis);
+    }
+  }
+  CHECK(a.inaccessible.size() == b.inaccessible.size());
+}
