@@ -1,6 +1,6 @@
 #pragma once
 // `regionmill mesh SURFACE [--chordal T] [--format F] [--faces LIST] [--out DIR]`: the tagged
-// mesh (issue 4; trimmed faces by constrained Delaunay, issue 6).
+// mesh (trimmed faces by constrained Delaunay).
 // Registered in the command table by commands.cpp (owned elsewhere); this header only
 // declares the runner, with the signature every command has.
 #include <iosfwd>

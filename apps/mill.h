@@ -1,5 +1,5 @@
 #pragma once
-// `regionmill mill SURFACE --tool-radius R --scallop H ...`: the toolpath (issue 5).
+// `regionmill mill SURFACE --tool-radius R --scallop H ...`: the toolpath.
 #include <iosfwd>
 
 #include "cli_args.h"

@@ -1,6 +1,6 @@
 #pragma once
 // `regionmill report SURFACE [--tool-radius R --scallop H] --out DIR`: the certified
-// classification report (issue 7, docs/report.md), and the pieces `classify --report`
+// classification report (docs/report.md), and the pieces `classify --report`
 // and `mill --report` share with it: the region-map outputs numbered by file index and
 // report.html made from documents a command has already generated.
 #include <iosfwd>

@@ -1,6 +1,6 @@
 #pragma once
 // `regionmill verify SURFACE --toolpath DIR/report.json`: the independent scallop and
-// gouge check of a toolpath (issue 5). Registered in the command table by commands.cpp;
+// gouge check of a toolpath. Registered in the command table by commands.cpp;
 // this header only declares the runner, with the signature every command has.
 #include <iosfwd>
 

@@ -1,4 +1,4 @@
-// Teapot toolpath (issue 5): plan_toolpath at r = rho = 2 % of the teapot's size and
+// Teapot toolpath: plan_toolpath at r = rho = 2 % of the teapot's size and
 // scallop h = 1e-3 and 1e-4 of it, per strategy; counters give the lengths and the
 // ratio to the ball-only toolpath of the same h.
 //

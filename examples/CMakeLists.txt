@@ -1,4 +1,4 @@
-# Library examples (issue 4): programs that use regionmill as an outside CAM pipeline
+# Library examples: programs that use regionmill as an outside CAM pipeline
 # would, through the public headers and regionmill::regionmill only. tests/examples
 # runs them and checks what they print.
 foreach(example mesh_from_nurbs gouge_points)

@@ -1,4 +1,4 @@
-// Library example (issue 4, part 2): a CAM pipeline has its own cutter-contact points and
+// Library example: a CAM pipeline has its own cutter-contact points and
 // a flat-end radius r and asks, per point, whether the cutter would come closer than r to
 // the parabolic curves of the surface (where a flat end held along the normal starts to
 // gouge). Built once per model, queried in batches; uses only the installed headers.

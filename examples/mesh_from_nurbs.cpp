@@ -1,4 +1,4 @@
-// Library example (issue 4, part 1): give a NURBS model, get the tagged CGAL mesh and the
+// Library example: give a NURBS model, get the tagged CGAL mesh and the
 // parabolic polylines back, with no CLI involved. Uses only the installed headers.
 //
 //   mesh_from_nurbs [SURFACE_FILE] [--flip-normals] [--chordal REL]

@@ -1,5 +1,5 @@
 #pragma once
-// toolpath.apt: the linked moves as ISO 4343 CLDATA in APT source form (DESIGN 4.3),
+// toolpath.apt: the linked moves as ISO 4343 CLDATA in APT source form,
 // for any post-processor: PARTNO, UNITS, MULTAX/ON, per tool group CUTTER/ and
 // LOADTL/, GOTO/x,y,z,i,j,k (tool tip and unit tool axis, part coordinates) per
 // move, RAPID before every rapid or retract, FEDRAT/ when the feed changes, END, FINI.

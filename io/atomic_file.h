@@ -1,5 +1,5 @@
 #pragma once
-// Writing output files so that nothing is ever left half-written (DESIGN 4.2):
+// Writing output files so that nothing is ever left half-written:
 // readers see either the old file or the complete new one, and an interrupted run
 // (SIGINT, SIGTERM, SIGHUP) leaves no temporary file behind.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// classification.json (DESIGN 4.3): region areas and fractions, parabolic curves,
+// classification.json: region areas and fractions, parabolic curves,
 // singular points, certificate counts, per-surface breakdown and timing.
 #include <cstddef>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // toolpath.ngc: the linked moves as ISO 6983 G-code in the LinuxCNC (rs274ngc) dialect
-// (DESIGN 4.3: it must run through LinuxCNC's `rs274` interpreter without error).
+// (it must run through LinuxCNC's `rs274` interpreter without error).
 //
 // Two machines:
 //  * "xyz": a 3-axis mill, spindle along +z; every tool axis must be +z.

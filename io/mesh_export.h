@@ -1,5 +1,5 @@
 #pragma once
-// The tagged mesh in the formats `regionmill mesh --format` offers (issue 4):
+// The tagged mesh in the formats `regionmill mesh --format` offers:
 //   ply         ASCII PLY, per-vertex K and normal, per-face region colour and index
 //               (io/mesh_ply.h); the default, since every viewer reads it
 //   ply-binary  the same elements and properties, binary_little_endian (smaller, faster)

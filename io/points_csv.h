@@ -1,6 +1,6 @@
 #pragma once
 // CSV files of parameter points (the input of `classify --points`) and of
-// classified points (its output), DESIGN 4.2.
+// classified points (its output).
 #include <string>
 #include <string_view>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// report.html of `regionmill report` (issue 7, docs/report.md): one self-contained HTML
+// report.html of `regionmill report` (docs/report.md): one self-contained HTML
 // file (inline CSS, inline SVG, no scripts, nothing fetched from the network) that shows
 // the certified classification of a model and, when milled, its toolpath. Every number
 // in it is read back out of the JSON documents it is made from (classification.json,

@@ -1,5 +1,5 @@
 #pragma once
-// The project's surface file format (DESIGN 4.1): JSON with format
+// The project's surface file format: JSON with format
 // "regionmill-surfaces", version 1, units, and the surfaces in file order.
 #include <string>
 #include <string_view>

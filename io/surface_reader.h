@@ -10,7 +10,7 @@ namespace regionmill {
 const char* supported_surface_extensions();
 
 /// Reads the model in `path`, choosing the reader by the extension (case-insensitive):
-/// .json (surface JSON, DESIGN 4.1), .bpt (Bezier patches), or .step/.stp, .iges/.igs and
+/// .json (surface JSON, docs/cli.md), .bpt (Bezier patches), or .step/.stp, .iges/.igs and
 /// .brep (through OpenCASCADE: io/cad_reader.h; surface k is face k).
 /// @throws InputError with an empty place for an unsupported extension (the detail
 ///         lists the supported ones) or a file that cannot be read; otherwise as the

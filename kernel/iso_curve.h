@@ -1,5 +1,5 @@
 #pragma once
-// Iso curves of a NURBS surface as rigorous Bernstein pieces (issue 5): per Bezier span
+// Iso curves of a NURBS surface as rigorous Bernstein pieces: per Bezier span
 // of the running parameter, the homogeneous components (w x, w y, w z, w) of the curve
 // as Bernstein<Interval> polynomials in the span's local parameter, each coefficient
 // enclosing the exact one. Also rigorous enclosures of position and curvature over a

@@ -1,5 +1,5 @@
 #pragma once
-// Clipping (u, v) triangles to a face's trimmed domain (issue 6): the meshes that stand
+// Clipping (u, v) triangles to a face's trimmed domain: the meshes that stand
 // for material (the planner's interference mesh, verify's gouge mesh) must cover the
 // trimmed face and nothing beyond it. Keeping whole grid cells on the trim edge adds
 // phantom material up to a cell wide; dropping them removes real material.

@@ -5,8 +5,8 @@
 // Polynomial patch S: n = S_s x S_t, L = <S_ss, n>, M = <S_st, n>, N = <S_tt, n>.
 // Rational patch with homogeneous H = w (S, 1): C = the 4-vector with
 // det(H, H_s, H_t, X) = -<C, X>; then C = w^3 (n, *), and
-// L = <C, H_ss> = w^4 L', M = <C, H_st> = w^4 M', N = <C, H_tt> = w^4 N'
-// (DESIGN section 2), so the signs are those of L', M', N' because w > 0.
+// L = <C, H_ss> = w^4 L', M = <C, H_st> = w^4 M', N = <C, H_tt> = w^4 N',
+// so the signs are those of L', M', N' because w > 0.
 // kappa = L N - M^2 has the sign of the Gaussian curvature K; for a bicubic
 // polynomial patch its degree is (14, 14), for a rational one (8p-4, 8q-4).
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// The certified trichotomy of a model (paper section 2, DESIGN section 2): every
+// The certified trichotomy of a model (paper section 2): every
 // Bezier patch of every surface is split by the sign of K into convex, concave
 // and saddle pieces (plus developable / flat patches, and an undecided remainder
 // whose area shrinks linearly with the tolerance), and the parabolic curves

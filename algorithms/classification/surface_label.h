@@ -1,5 +1,5 @@
 #pragma once
-// The curvature class of a surface point (DESIGN section 2).
+// The curvature class of a surface point.
 namespace regionmill {
 
 enum class SurfaceLabel {

@@ -1,5 +1,5 @@
 #pragma once
-// Gouge queries against the parabolic set (issue 4): is a cutter-contact point P within
+// Gouge queries against the parabolic set: is a cutter-contact point P within
 // distance r of a primitive? Built once over segment primitives (the mesh's parabolic
 // polylines) and, in strict mode, triangles (the concave and saddle faces); queried
 // many times. An AABB tree gathers candidates (the primitives meeting the box P +- r,

@@ -1,5 +1,5 @@
 #pragma once
-// The symbolic side of local-gouge trimming (paper eq. 6, DESIGN section 2): for a curve
+// The symbolic side of local-gouge trimming (paper eq. 6): for a curve
 // piece C(u) and the parabolic polylines R (segments R(w) = A + w (B - A)), the
 // u-intervals where min_w Q(u, w) < 0 with Q = ||C(u) - R(w)||^2 - r^2, found by
 // Bernstein subdivision of Q (homogeneous for rational C: Q w_c^2 keeps the sign) in

@@ -1,10 +1,10 @@
 #pragma once
-// Tagged triangle mesh of a model (issue 4): a CGAL::Surface_mesh over Epick points,
+// Tagged triangle mesh of a model: a CGAL::Surface_mesh over Epick points,
 // adaptive to a chordal tolerance, conforming along the Bezier seams of each surface,
 // with certified per-vertex labels, and split along the parabolic set K = 0 so that
 // every face carries one region. The parabolic polylines are chains of mesh edges.
 //
-// A surface without trims is meshed from its (u, v) grid. A trimmed surface (issue 6)
+// A surface without trims is meshed from its (u, v) grid. A trimmed surface
 // is meshed by a constrained Delaunay triangulation of its trimmed (u, v) domain: the
 // trim loops, resampled to the grid's spacing, are the constraints, the grid points
 // inside the loops (away from them) are the other vertices, and only the triangles in

@@ -1,5 +1,5 @@
 #pragma once
-// Global interference of the tool with the whole model (issue 5): the paper's local-gouge
+// Global interference of the tool with the whole model: the paper's local-gouge
 // test only keeps the flat end away from parabolic curves of the surface it mills; a
 // real tool also meets *other* surfaces (a spout entering a body, a lid sitting in a
 // rim) and far parts of its own surface (a ball in a concave neck narrower than itself).

@@ -1,5 +1,5 @@
 #pragma once
-// The toolpath value types (issue 5): tools, passes with their cutter-contact (CC) and
+// The toolpath value types: tools, passes with their cutter-contact (CC) and
 // cutter-location (CL) points, in cutting order. The planner (toolpath_planner.h)
 // produces them; linking (toolpath_linking.h) turns them into moves; io/ writes APT,
 // G-code, report.json and toolpath.svg from them. No CGAL, no OCCT here.

@@ -1,5 +1,5 @@
 #pragma once
-// Linking (issue 5): turns the planner's ordered passes into one machine-independent
+// Linking: turns the planner's ordered passes into one machine-independent
 // sequence of moves: tool changes, rapids on a safety sphere, feed plunges along the
 // tool axis, cuts, retracts along the tool axis. The writers (io/apt_writer.h,
 // io/gcode_writer.h) translate the moves one for one.

@@ -1,5 +1,5 @@
 #pragma once
-// Algorithm 1 of the paper (issue 5): adaptive iso-parametric toolpaths (Elber-Cohen),
+// Algorithm 1 of the paper: adaptive iso-parametric toolpaths (Elber-Cohen),
 // split at the exact roots of kappa along every iso curve, flat end on the convex
 // regions, ball end on the rest, and local-gouge trimming against the parabolic
 // curves, decided symbolically (Bernstein subdivision of Q(u, w)) and by the AABB tree

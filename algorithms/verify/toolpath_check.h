@@ -1,5 +1,5 @@
 #pragma once
-// The independent check of a milling toolpath (issue 5, `regionmill verify`): it shares
+// The independent check of a milling toolpath (`regionmill verify`): it shares
 // no code with the planner beyond surface evaluation. It samples the surfaces densely,
 // measures the scallop left at every sample against the swept tool solids, and the
 // gouge of every tool position against a triangle mesh of the surfaces.

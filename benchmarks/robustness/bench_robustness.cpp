@@ -1,4 +1,4 @@
-// Robustness benchmark suite (issue 7): per surface family, the wrong-label rate
+// Robustness benchmark suite: per surface family, the wrong-label rate
 // of naive double, interval-only and certified point labels against exact
 // rational truth, their undecided rates and time per label, and the agreement of
 // the mesh path with the symbolic region map. Writes CSV and a Markdown table.
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     } else if (a == "--no-mesh") {
       o.mesh = false;
     } else if (a == "--help" || a == "-h") {
-      usage("robustness benchmark suite (issue 7)");
+      usage("robustness benchmark suite");
       return 0;
     } else {
       return usage(("unknown option " + a).c_str());

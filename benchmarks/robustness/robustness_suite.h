@@ -1,5 +1,5 @@
 #pragma once
-// Robustness benchmark suite (issue 7): surface families that are hard for
+// Robustness benchmark suite: surface families that are hard for
 // floating-point curvature signs, three ways of computing the label of a point
 // side by side, each compared with exact rational truth.
 //
@@ -433,7 +433,7 @@ inline std::pair<std::vector<double>, std::vector<Vec3>> jointed_profile(int con
 
 }  // namespace detail
 
-/// The families of issue 7; `points` samples per case.
+/// The families; `points` samples per case.
 inline std::vector<Case> build_cases(const SuiteOptions& o) {
   using namespace detail;
   // Geometry and sample points draw from separate streams, the points' one reseeded

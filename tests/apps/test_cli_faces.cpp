@@ -1,5 +1,5 @@
 // `classify FILE --faces LIST --out DIR`: the region map of the selected faces only,
-// every surface index written being the face's index in the file (issue 6).
+// every surface index written being the face's index in the file.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The robustness suite of issue 7 (benchmarks/robustness), reduced to a few dozen
+// The robustness suite (benchmarks/robustness), reduced to a few dozen
 // points per family: the certified labels are never wrong against exact rational
 // truth and never undecided, while naive double fails where it is expected to and
 // interval arithmetic alone leaves points undecided.

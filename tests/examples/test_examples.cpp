@@ -1,4 +1,4 @@
-// The programs of examples/ (issue 4, library API), run as a user would run them, with
+// The programs of examples/ (library API), run as a user would run them, with
 // what they print checked against the analytic torus R = 2, r = 1: K = cos a / (r (R + r cos a))
 // in [-1, 1/3]; parabolic circles z = +-1 of radius 2, length 4 pi; convex area
 // 2 pi r (pi R + 2 r) = 4 pi^2 + 4 pi, saddle area 4 pi^2 - 4 pi.

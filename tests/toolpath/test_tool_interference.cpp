@@ -1,4 +1,4 @@
-// Global interference (issue 5, tool_interference.h) on planes whose answers are known:
+// Global interference (tool_interference.h) on planes whose answers are known:
 // a floor z = 0 and a square plate above it, facing down.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// The planner (issue 5) on analytic surfaces: tool assignment against the analytic
+// The planner on analytic surfaces: tool assignment against the analytic
 // curvature, the flat end's distance to the analytic parabolic circles, CL geometry,
 // strategies' lengths, symbolic vs AABB trimming, and the step-over formulas.
 #include <catch2/catch.hpp>
