@@ -26,23 +26,39 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 
 # OpenCASCADE reads STEP, IGES and BREP; only io/occt/cad_reader_occt.cpp includes it,
-# and only the CAD module regionmill_cad (below) links it. DataExchange's targets refer to Visualization
-# and ApplicationFramework ones, so those components must be found too. OCCT's
-# config appends its own build's compile definitions to the calling directory;
+# and only the CAD module regionmill_cad (below) links it, so the libraries build without
+# it: REGIONMILL_WITH_OCCT=OFF (the default where OCCT is not found) leaves the module out,
+# and reading a CAD file is then an input error that says so. DataExchange's targets refer
+# to Visualization and ApplicationFramework ones, so those components must be found too.
+# OCCT's config appends its own build's compile definitions to the calling directory;
 # they are not ours, so the directory's definitions are put back afterwards.
 # (Its version file only accepts an exact version, hence the check by hand.)
 set(REGIONMILL_OCCT_COMPONENTS FoundationClasses ModelingData ModelingAlgorithms
   Visualization ApplicationFramework DataExchange)
 get_directory_property(_regionmill_defs COMPILE_DEFINITIONS)
-find_package(OpenCASCADE REQUIRED COMPONENTS ${REGIONMILL_OCCT_COMPONENTS})
-set_directory_properties(PROPERTIES COMPILE_DEFINITIONS "${_regionmill_defs}")
-if(OpenCASCADE_VERSION VERSION_LESS 7.6)
-  message(FATAL_ERROR "regionmill needs OpenCASCADE 7.6 or later (found ${OpenCASCADE_VERSION})")
+if(NOT DEFINED REGIONMILL_WITH_OCCT OR REGIONMILL_WITH_OCCT)
+  find_package(OpenCASCADE QUIET COMPONENTS ${REGIONMILL_OCCT_COMPONENTS})
 endif()
-# The sample parts of Debian's occt-misc, beside OCCT's resources (tests, benchmarks).
-get_filename_component(REGIONMILL_OCCT_DATA "${OpenCASCADE_RESOURCE_DIR}/../data" ABSOLUTE)
-set(REGIONMILL_OCCT_LIBRARIES TKSTEP TKIGES TKXSBase TKShHealing TKTopAlgo TKGeomAlgo TKBRep
-  TKGeomBase TKG3d TKG2d TKMath TKernel)
+set_directory_properties(PROPERTIES COMPILE_DEFINITIONS "${_regionmill_defs}")
+option(REGIONMILL_WITH_OCCT "Build the CAD module (STEP/IGES/BREP through OpenCASCADE)"
+  ${OpenCASCADE_FOUND})
+if(REGIONMILL_WITH_OCCT)
+  if(NOT OpenCASCADE_FOUND)
+    message(FATAL_ERROR "REGIONMILL_WITH_OCCT is ON but OpenCASCADE (components "
+      "${REGIONMILL_OCCT_COMPONENTS}) was not found: install it (scripts/install-deps) or "
+      "configure with -DREGIONMILL_WITH_OCCT=OFF")
+  endif()
+  if(OpenCASCADE_VERSION VERSION_LESS 7.6)
+    message(FATAL_ERROR "regionmill needs OpenCASCADE 7.6 or later (found ${OpenCASCADE_VERSION})")
+  endif()
+  # The sample parts of Debian's occt-misc, beside OCCT's resources (tests, benchmarks).
+  get_filename_component(REGIONMILL_OCCT_DATA "${OpenCASCADE_RESOURCE_DIR}/../data" ABSOLUTE)
+  set(REGIONMILL_OCCT_LIBRARIES TKSTEP TKIGES TKXSBase TKShHealing TKTopAlgo TKGeomAlgo TKBRep
+    TKGeomBase TKG3d TKG2d TKMath TKernel)
+else()
+  message(STATUS "regionmill: built without OpenCASCADE: STEP/IGES/BREP input is refused")
+  set(REGIONMILL_OCCT_DATA "")
+endif()
 
 if(REGIONMILL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -133,25 +149,29 @@ set(REGIONMILL_LIBRARIES regionmill_kernel regionmill_classification regionmill_
   regionmill_gouge regionmill_toolpath_types regionmill_toolpath regionmill_verify
   regionmill_io)
 
-# The CAD module: the STEP/IGES/BREP reader and OpenCASCADE, loaded by read_cad_model()
-# (io/cad_reader.cpp) when a CAD file is read. Loading and binding OCCT's 18 shared
-# libraries cost every command about 50 ms of start-up before. The module carries its
-# own copy of the regionmill code it uses (static, position-independent), hidden.
-add_library(regionmill_cad MODULE ${CMAKE_CURRENT_SOURCE_DIR}/io/occt/cad_reader_occt.cpp)
-target_link_libraries(regionmill_cad PRIVATE regionmill_io regionmill_kernel
-  ${REGIONMILL_OCCT_LIBRARIES})
-# OCCT's imported targets carry no include directory; SYSTEM keeps its headers'
-# warnings out of ours.
-target_include_directories(regionmill_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_compile_options(regionmill_cad PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})
-set_target_properties(regionmill_cad PROPERTIES CXX_VISIBILITY_PRESET hidden
-  VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(regionmill_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
-# Where read_cad_model() looks for it (after $REGIONMILL_CAD_MODULE): this build tree,
-# then the install prefix.
-target_compile_definitions(regionmill_io PRIVATE
-  REGIONMILL_CAD_MODULE_BUILD_PATH="$<TARGET_FILE:regionmill_cad>"
-  REGIONMILL_CAD_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/regionmill/$<TARGET_FILE_NAME:regionmill_cad>")
+if(REGIONMILL_WITH_OCCT)
+  # The CAD module: the STEP/IGES/BREP reader and OpenCASCADE, loaded by read_cad_model()
+  # (io/cad_reader.cpp) when a CAD file is read. Loading and binding OCCT's 18 shared
+  # libraries cost every command about 50 ms of start-up before. The module carries its
+  # own copy of the regionmill code it uses (static, position-independent), hidden.
+  add_library(regionmill_cad MODULE ${CMAKE_CURRENT_SOURCE_DIR}/io/occt/cad_reader_occt.cpp)
+  target_link_libraries(regionmill_cad PRIVATE regionmill_io regionmill_kernel
+    ${REGIONMILL_OCCT_LIBRARIES})
+  # OCCT's imported targets carry no include directory; SYSTEM keeps its headers'
+  # warnings out of ours.
+  target_include_directories(regionmill_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_compile_options(regionmill_cad PRIVATE -Wall -Wextra ${REGIONMILL_FP_FLAGS})
+  set_target_properties(regionmill_cad PROPERTIES CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(regionmill_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  # Where read_cad_model() looks for it (after $REGIONMILL_CAD_MODULE): this build tree,
+  # then the install prefix.
+  target_compile_definitions(regionmill_io PRIVATE
+    REGIONMILL_CAD_MODULE_BUILD_PATH="$<TARGET_FILE:regionmill_cad>"
+    REGIONMILL_CAD_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/regionmill/$<TARGET_FILE_NAME:regionmill_cad>")
+else()
+  target_compile_definitions(regionmill_io PRIVATE REGIONMILL_WITHOUT_OCCT)
+endif()
 
 add_library(regionmill INTERFACE)
 add_library(regionmill::regionmill ALIAS regionmill)
@@ -164,7 +184,9 @@ set_target_properties(regionmill_cli PROPERTIES OUTPUT_NAME regionmill)
 target_compile_options(regionmill_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(regionmill_cli PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(regionmill_cli PRIVATE regionmill nlohmann_json::nlohmann_json)
-add_dependencies(regionmill_cli regionmill_cad)
+if(TARGET regionmill_cad)
+  add_dependencies(regionmill_cli regionmill_cad)
+endif()
 # The program allocates and frees millions of small blocks (Bernstein polynomials, passes,
 # memo entries) on both cores: tcmalloc's per-thread caches take about 7 % off the teapot
 # `mill` (interleaved runs: 0.97 against 1.045 s). glibc's malloc where it is missing, and
@@ -186,7 +208,9 @@ install(TARGETS ${REGIONMILL_LIBRARIES} regionmill
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS regionmill_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS regionmill_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/regionmill)
+if(TARGET regionmill_cad)
+  install(TARGETS regionmill_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/regionmill)
+endif()
 install(EXPORT regionmillTargets NAMESPACE regionmill::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/regionmill)
 include(CMakePackageConfigHelpers)

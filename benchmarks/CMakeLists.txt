@@ -1,13 +1,18 @@
 find_package(benchmark REQUIRED)
 # benchmarks/*.cpp -> one Google Benchmark program each (built, not run by the tests).
 file(GLOB _b CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT REGIONMILL_WITH_OCCT)  # the side-by-side with OCCT needs OCCT
+  list(FILTER _b EXCLUDE REGEX "/bench_occt_[^/]*\\.cpp$")
+endif()
 foreach(src ${_b})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE regionmill benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
   target_compile_definitions(${name} PRIVATE REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
+  if(TARGET regionmill_cad)
+    add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
+  endif()
 endforeach()
 # The side-by-side with OCCT's own curvature evaluates OCCT directly.
 if(TARGET bench_occt_curvature)
@@ -16,7 +21,7 @@ if(TARGET bench_occt_curvature)
   target_compile_definitions(bench_occt_curvature PRIVATE
     REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}")
 endif()
-# The robustness suite (issue 7): a plain program writing CSV and Markdown, not a
+# The robustness suite: a plain program writing CSV and Markdown, not a
 # Google Benchmark one; its code is header-only so that tests/classification shares it.
 add_executable(bench_robustness ${CMAKE_CURRENT_SOURCE_DIR}/robustness/bench_robustness.cpp)
 target_link_libraries(bench_robustness PRIVATE regionmill)

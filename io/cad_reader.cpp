@@ -75,7 +75,13 @@ Loaded load_module() {
     out.error.clear();
     return out;
   }
+#ifdef REGIONMILL_WITHOUT_OCCT
+  if (candidates.empty())
+    out.error = "this regionmill was built without OpenCASCADE (REGIONMILL_WITH_OCCT=OFF); "
+                "set REGIONMILL_CAD_MODULE to a libregionmill_cad.so built with it";
+#else
   if (candidates.empty()) out.error = "no module path configured (set REGIONMILL_CAD_MODULE)";
+#endif
   return out;
 }
 

@@ -13,18 +13,25 @@ function(regionmill_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/benchmarks)
   target_compile_options(${name} PRIVATE ${REGIONMILL_FP_FLAGS})
-  add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
+  if(TARGET regionmill_cad)
+    add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
+  endif()
   target_compile_definitions(${name} PRIVATE
     REGIONMILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REGIONMILL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}"
     REGIONMILL_CLI="$<TARGET_FILE:regionmill_cli>")
+  # Without OpenCASCADE, the test cases that read CAD files (tagged [cad]) are not run.
+  set(spec "")
+  if(NOT REGIONMILL_WITH_OCCT)
+    set(spec TEST_SPEC "~[cad]")
+  endif()
   if(REGIONMILL_SANITIZE)
     # The tests read STEP/IGES in-process and through the CLI, which inherits this.
-    catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    catch_discover_tests(${name} ${spec} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_occt.supp:print_suppressions=0")
   else()
-    catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    catch_discover_tests(${name} ${spec} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
 endfunction()
 
@@ -41,7 +48,7 @@ foreach(folder kernel classification mesh gouge toolpath verify io apps)
 endforeach()
 
 file(GLOB _cad_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/test_cad_*.cpp)
-if(_cad_tests)
+if(_cad_tests AND REGIONMILL_WITH_OCCT)
   regionmill_test(test_cad ${_cad_tests})
   # TKPrim: the tests build solids from OCCT's primitives.
   target_link_libraries(test_cad PRIVATE ${REGIONMILL_OCCT_LIBRARIES} TKPrim)
@@ -70,3 +77,11 @@ add_test(NAME package.find_package_consumer
     -DCONFIG=$<CONFIG>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 300)
+
+# The libraries, CLI and tests configure without OpenCASCADE.
+add_test(NAME package.configure_without_occt
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/without_occt_work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_without_occt.cmake)
+set_tests_properties(package.configure_without_occt PROPERTIES TIMEOUT 120)
