@@ -11,8 +11,6 @@
 
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/region_map.h>
-#include "commands.h"
-#include "report.h"
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
 #include <regionmill/io/input_error.h>
@@ -22,6 +20,8 @@
 #include <regionmill/io/regions_svg.h>
 #include <regionmill/io/report_html.h>
 #include <regionmill/io/surface_reader.h>
+#include "commands.h"
+#include "report.h"
 
 namespace regionmill::cli {
 
@@ -76,8 +76,10 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   if (const std::string* t = args.value("--tolerance")) {
     const ParsedDouble d = parse_double(*t);
     if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
-      throw UsageError("--tolerance must be a number in [1e-9, 0.1] (relative to each Bezier patch), not '" + *t + "'",
-                       "classify");
+      throw UsageError(
+          "--tolerance must be a number in [1e-9, 0.1] (relative to each Bezier patch), not '" +
+              *t + "'",
+          "classify");
     o.tolerance = d.value;
   }
   o.flip_normals = args.has("--flip-normals");
@@ -118,8 +120,8 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   const RegionTotals& t = map.totals;
   const double total = t.total();
   auto line = [&](const char* name, double a) {
-    out << "  " << name << std::string(12 - std::string(name).size(), ' ') << fixed(a, 6) << "  (" << fixed(100 * a / total, 3)
-        << " %)\n";
+    out << "  " << name << std::string(12 - std::string(name).size(), ' ') << fixed(a, 6) << "  ("
+        << fixed(100 * a / total, 3) << " %)\n";
   };
   out << surface_path << ": " << model.surfaces.size() << " surfaces";
   if (m.selection) out << " (faces " << *m.selection << " of " << m.file_count << ")";
@@ -133,10 +135,11 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   line("undecided", t.undecided);
   long closed = 0;
   for (const ParabolicCurve& c : map.curves) closed += c.closed;
-  out << "  parabolic curves: " << map.curves.size() << " (" << closed << " closed); singular points: "
-      << map.singular_points.size() << "\n";
-  out << "  cells: " << map.stats.cells << " (" << map.stats.interval << " interval, " << map.stats.exact << " exact, "
-      << map.stats.undecided << " undecided), curve strips: " << map.stats.strips << ", " << fixed(map.stats.seconds, 3)
+  out << "  parabolic curves: " << map.curves.size() << " (" << closed
+      << " closed); singular points: " << map.singular_points.size() << "\n";
+  out << "  cells: " << map.stats.cells << " (" << map.stats.interval << " interval, "
+      << map.stats.exact << " exact, " << map.stats.undecided
+      << " undecided), curve strips: " << map.stats.strips << ", " << fixed(map.stats.seconds, 3)
       << " s\n";
   return 0;
 }

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "cli_args.h"
 #include <regionmill/io/cad_reader.h>
 #include <regionmill/kernel/model.h>
+#include "cli_args.h"
 
 namespace regionmill::cli {
 

@@ -3,9 +3,9 @@
 #include <ostream>
 #include <utility>
 
-#include "commands.h"
 #include <regionmill/io/surface_json.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include "commands.h"
 
 namespace regionmill::cli {
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "commands.h"
 #include <regionmill/kernel/trim_loops.h>
+#include "commands.h"
 
 namespace regionmill::cli {
 

@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
-#include "cli_args.h"
-#include "commands.h"
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
+#include "cli_args.h"
+#include "commands.h"
 
 #ifndef REGIONMILL_VERSION
 #error "REGIONMILL_VERSION must be defined by the build"
@@ -81,9 +81,9 @@ std::vector<CommandSpec> specs() {
   return s;
 }
 
-/// REGIONMILL_MAX_OUTPUT_MB: the largest output file, in MiB (README, "Bad input, limits and fuzzing").
-/// An environment variable rather than an option, so that every command and every
-/// script calling them honours it without each command knowing about it.
+/// REGIONMILL_MAX_OUTPUT_MB: the largest output file, in MiB (README, "Bad input, limits and
+/// fuzzing"). An environment variable rather than an option, so that every command and every script
+/// calling them honours it without each command knowing about it.
 void apply_output_limit() {
   const char* env = std::getenv("REGIONMILL_MAX_OUTPUT_MB");
   if (env == nullptr || *env == '\0') return;

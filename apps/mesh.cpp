@@ -14,15 +14,15 @@
 #include <utility>
 #include <vector>
 
-#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/classification/region_map.h>
-#include <regionmill/mesh/tessellation.h>
-#include "commands.h"
+#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/mesh_export.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/polyline_obj.h>
+#include <regionmill/mesh/tessellation.h>
+#include "commands.h"
 
 namespace regionmill::cli {
 namespace {

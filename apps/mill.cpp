@@ -11,10 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include <regionmill/toolpath/toolpath_linking.h>
-#include <regionmill/toolpath/toolpath_planner.h>
-#include "commands.h"
-#include "report.h"
 #include <regionmill/io/apt_writer.h>
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
@@ -25,6 +21,10 @@
 #include <regionmill/io/report_html.h>
 #include <regionmill/io/toolpath_json.h>
 #include <regionmill/io/toolpath_svg.h>
+#include <regionmill/toolpath/toolpath_linking.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "commands.h"
+#include "report.h"
 
 namespace regionmill::cli {
 namespace {

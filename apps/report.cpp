@@ -8,11 +8,8 @@
 #include <filesystem>
 #include <ostream>
 
-#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/classification/region_map.h>
-#include <regionmill/mesh/tessellation.h>
-#include <regionmill/toolpath/toolpath_planner.h>
-#include "commands.h"
+#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
 #include <regionmill/io/input_error.h>
@@ -21,6 +18,9 @@
 #include <regionmill/io/report_html.h>
 #include <regionmill/io/toolpath_json.h>
 #include <regionmill/io/toolpath_svg.h>
+#include <regionmill/mesh/tessellation.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "commands.h"
 
 #ifndef REGIONMILL_VERSION
 #define REGIONMILL_VERSION "unknown"

@@ -7,12 +7,12 @@
 #include <string>
 
 #include <regionmill/classification/region_map.h>
-#include <regionmill/toolpath/toolpath_planner.h>
-#include "cli_args.h"
-#include "commands.h"
 #include <regionmill/io/classification_json.h>
 #include <regionmill/io/regions_svg.h>
 #include <regionmill/io/report_html.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include "cli_args.h"
+#include "commands.h"
 
 namespace regionmill::cli {
 

@@ -7,11 +7,11 @@
 #include <ostream>
 #include <sstream>
 
-#include <regionmill/verify/toolpath_check.h>
-#include "commands.h"
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/toolpath_report_reader.h>
+#include <regionmill/verify/toolpath_check.h>
+#include "commands.h"
 
 namespace regionmill::cli {
 
@@ -33,16 +33,17 @@ nlohmann::json failures(const ToolpathCheckResult& r) {
 nlohmann::json gouging_passes(const ToolpathCheckResult& r) {
   nlohmann::json a = nlohmann::json::array();
   for (const PassGouge& g : r.gouging_passes)
-    a.push_back({{"pass", g.pass},
-                 {"surface", g.surface},
-                 {"tool", g.tool == ToolKind::Flat ? "flat" : "ball"},
-                 {"positions", g.positions},
-                 {"max_depth", g.max_depth},
-                 {"max_at", {{"point", g.max_at.point},
-                             {"fraction", g.max_at.fraction},
-                             {"surface", g.max_at.surface},
-                             {"xyz", {g.max_at.point_xyz.x(), g.max_at.point_xyz.y(),
-                                      g.max_at.point_xyz.z()}}}}});
+    a.push_back(
+        {{"pass", g.pass},
+         {"surface", g.surface},
+         {"tool", g.tool == ToolKind::Flat ? "flat" : "ball"},
+         {"positions", g.positions},
+         {"max_depth", g.max_depth},
+         {"max_at",
+          {{"point", g.max_at.point},
+           {"fraction", g.max_at.fraction},
+           {"surface", g.max_at.surface},
+           {"xyz", {g.max_at.point_xyz.x(), g.max_at.point_xyz.y(), g.max_at.point_xyz.z()}}}}});
   return a;
 }
 

@@ -10,8 +10,8 @@
 #include <random>
 
 #include <regionmill/gouge/gouge_classifier.h>
-#include <regionmill/mesh/tessellation.h>
 #include <regionmill/io/surface_reader.h>
+#include <regionmill/mesh/tessellation.h>
 
 using namespace regionmill;
 

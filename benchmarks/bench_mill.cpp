@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <string>
 
-#include <regionmill/toolpath/toolpath_planner.h>
 #include <regionmill/io/surface_reader.h>
+#include <regionmill/toolpath/toolpath_planner.h>
 
 using namespace regionmill;
 

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include <regionmill/gouge/gouge_classifier.h>
-#include <regionmill/mesh/tessellation.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/mesh/tessellation.h>
 
 namespace rm = regionmill;
 

@@ -17,10 +17,10 @@
 #include <map>
 #include <string>
 
-#include <regionmill/classification/region_map.h>    // RegionLabel, RegionTotals
-#include <regionmill/mesh/tessellation.h>  // tessellate, TaggedMesh, Mesh
-#include <regionmill/io/surface_reader.h>        // read_model (.json, .bpt, .step, ...)
+#include <regionmill/classification/region_map.h>  // RegionLabel, RegionTotals
+#include <regionmill/io/surface_reader.h>          // read_model (.json, .bpt, .step, ...)
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/mesh/tessellation.h>  // tessellate, TaggedMesh, Mesh
 
 namespace rm = regionmill;
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "fuzz_support.h"
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/points_csv.h>
+#include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace regionmill;

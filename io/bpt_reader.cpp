@@ -125,7 +125,10 @@ class BptParser {
     };
     // Values were all checked above; the kernel cannot object.
     return ModelSurface{"patch " + std::to_string(k),
-                        NurbsSurface(p, q, bezier(p), bezier(q), std::move(pts)), false, {}, {}};
+                        NurbsSurface(p, q, bezier(p), bezier(q), std::move(pts)),
+                        false,
+                        {},
+                        {}};
   }
 
   Tokenizer tokens_;

@@ -77,8 +77,9 @@ Loaded load_module() {
   }
 #ifdef REGIONMILL_WITHOUT_OCCT
   if (candidates.empty())
-    out.error = "this regionmill was built without OpenCASCADE (REGIONMILL_WITH_OCCT=OFF); "
-                "set REGIONMILL_CAD_MODULE to a libregionmill_cad.so built with it";
+    out.error =
+        "this regionmill was built without OpenCASCADE (REGIONMILL_WITH_OCCT=OFF); "
+        "set REGIONMILL_CAD_MODULE to a libregionmill_cad.so built with it";
 #else
   if (candidates.empty()) out.error = "no module path configured (set REGIONMILL_CAD_MODULE)";
 #endif
@@ -90,9 +91,9 @@ const CadModuleApi& cad_module(const std::string& path) {
   static Loaded loaded;
   std::call_once(once, [] { loaded = load_module(); });
   if (!loaded.api)
-    throw InputError(path, "",
-                     "cannot read CAD files: the CAD module (OpenCASCADE) is not available: " +
-                         loaded.error);
+    throw InputError(
+        path, "",
+        "cannot read CAD files: the CAD module (OpenCASCADE) is not available: " + loaded.error);
   return *loaded.api;
 }
 

@@ -11,7 +11,9 @@ namespace {
 using nlohmann::json;
 using ordered = nlohmann::ordered_json;
 
-ordered area_entry(double a, double total) { return ordered{{"area", a}, {"fraction", total > 0 ? a / total : 0.0}}; }
+ordered area_entry(double a, double total) {
+  return ordered{{"area", a}, {"fraction", total > 0 ? a / total : 0.0}};
+}
 
 ordered regions(const RegionTotals& t) {
   const double total = t.total();
@@ -27,12 +29,17 @@ ordered regions(const RegionTotals& t) {
   return r;
 }
 
-ordered vec(const Vec2& v) { return ordered::array({v.x(), v.y()}); }
-ordered vec(const Vec3& v) { return ordered::array({v.x(), v.y(), v.z()}); }
+ordered vec(const Vec2& v) {
+  return ordered::array({v.x(), v.y()});
+}
+ordered vec(const Vec3& v) {
+  return ordered::array({v.x(), v.y(), v.z()});
+}
 
 }  // namespace
 
-std::string write_classification_json(const Model& model, const RegionMap& map, const ClassificationInfo& info) {
+std::string write_classification_json(const Model& model, const RegionMap& map,
+                                      const ClassificationInfo& info) {
   if (!info.file_index.empty() && info.file_index.size() != model.surfaces.size())
     throw std::invalid_argument(
         "classification.json: file_index needs one entry per model surface");

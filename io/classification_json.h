@@ -24,6 +24,7 @@ struct ClassificationInfo {
 /// The region map as classification.json text (format "regionmill-classification", version 1).
 /// @throws std::invalid_argument when info.file_index is given but does not have one entry
 ///         per model surface
-std::string write_classification_json(const Model& model, const RegionMap& map, const ClassificationInfo& info);
+std::string write_classification_json(const Model& model, const RegionMap& map,
+                                      const ClassificationInfo& info);
 
 }  // namespace regionmill

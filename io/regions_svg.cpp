@@ -1,22 +1,28 @@
 #include <regionmill/io/regions_svg.h>
 
-#include <cmath>
-#include <cstdio>
 #include <algorithm>
 #include <array>
-#include <vector>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <vector>
 
 namespace regionmill {
 
 const char* region_colour(RegionLabel l, bool bends_away) {
   switch (l) {
-    case RegionLabel::Convex: return "#4caf50";
-    case RegionLabel::Concave: return "#2196f3";
-    case RegionLabel::Saddle: return "#ff9800";
-    case RegionLabel::Developable: return bends_away ? "#ba68c8" : "#7b1fa2";
-    case RegionLabel::Flat: return "#bdbdbd";
-    case RegionLabel::Undecided: return "#e53935";
+    case RegionLabel::Convex:
+      return "#4caf50";
+    case RegionLabel::Concave:
+      return "#2196f3";
+    case RegionLabel::Saddle:
+      return "#ff9800";
+    case RegionLabel::Developable:
+      return bends_away ? "#ba68c8" : "#7b1fa2";
+    case RegionLabel::Flat:
+      return "#bdbdbd";
+    case RegionLabel::Undecided:
+      return "#e53935";
   }
   return "#e53935";
 }
@@ -26,11 +32,16 @@ namespace {
 std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '&')
+      o += "&amp;";
+    else if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -43,7 +54,8 @@ std::string num(double x) {
 
 }  // namespace
 
-std::string write_regions_svg(const Model& model, const RegionMap& map, const RegionsSvgOptions& o) {
+std::string write_regions_svg(const Model& model, const RegionMap& map,
+                              const RegionsSvgOptions& o) {
   const int n = static_cast<int>(model.surfaces.size());
   const int cols = std::max(1, std::min(o.columns, n)), rows = (n + cols - 1) / cols;
   const int pad = 24, head = o.title.empty() ? 0 : 28, legend = 26;
@@ -51,17 +63,22 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   const int width = cols * cell + pad, height = head + rows * cell + pad + legend;
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
-    << width << " " << height << "\" font-family=\"sans-serif\">\n"
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+    << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  if (!o.title.empty()) s << "<text x=\"" << pad << "\" y=\"20\" font-size=\"16\">" << esc(o.title) << "</text>\n";
+  if (!o.title.empty())
+    s << "<text x=\"" << pad << "\" y=\"20\" font-size=\"16\">" << esc(o.title) << "</text>\n";
   // Panel transform: u to the right, v up, the whole (u, v) domain in the panel.
-  auto origin = [&](int i) { return std::make_pair(pad + (i % cols) * cell, head + pad + (i / cols) * cell); };
+  auto origin = [&](int i) {
+    return std::make_pair(pad + (i % cols) * cell, head + pad + (i / cols) * cell);
+  };
   auto map_pt = [&](int i, const Vec2& p) {
     const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(i)].surface;
-    const double u0 = sf.knots_u().front(), u1 = sf.knots_u().back(), v0 = sf.knots_v().front(), v1 = sf.knots_v().back();
+    const double u0 = sf.knots_u().front(), u1 = sf.knots_u().back(), v0 = sf.knots_v().front(),
+                 v1 = sf.knots_v().back();
     const auto [x0, y0] = origin(i);
-    return std::make_pair(x0 + (p.x() - u0) / (u1 - u0) * o.panel, y0 + o.panel - (p.y() - v0) / (v1 - v0) * o.panel);
+    return std::make_pair(x0 + (p.x() - u0) / (u1 - u0) * o.panel,
+                          y0 + o.panel - (p.y() - v0) / (v1 - v0) * o.panel);
   };
   for (int i = 0; i < n; ++i) {
     const auto [x0, y0] = origin(i);
@@ -77,7 +94,8 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   // rectangles: the file stays viewable and is exact to the pixel.
   std::vector<std::vector<const RegionPiece*>> by_surface(static_cast<std::size_t>(n));
   for (const RegionPiece& p : map.pieces)
-    if (p.surface >= 0 && p.surface < n) by_surface[static_cast<std::size_t>(p.surface)].push_back(&p);
+    if (p.surface >= 0 && p.surface < n)
+      by_surface[static_cast<std::size_t>(p.surface)].push_back(&p);
   const int px = std::max(1, o.panel);
   for (int i = 0; i < n; ++i) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(i)];
@@ -95,10 +113,11 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
       loops += "Z ";
     }
     if (!loops.empty())
-      s << "<clipPath id=\"trim" << i << "\"><path clip-rule=\"nonzero\" d=\"" << loops << "\"/></clipPath>\n";
+      s << "<clipPath id=\"trim" << i << "\"><path clip-rule=\"nonzero\" d=\"" << loops
+        << "\"/></clipPath>\n";
     // A hairline stroke in the fill colour hides anti-aliasing seams between pieces.
-    s << "<g stroke-width=\"0.4\"" << (loops.empty() ? "" : " clip-path=\"url(#trim" + std::to_string(i) + ")\"")
-      << ">\n";
+    s << "<g stroke-width=\"0.4\""
+      << (loops.empty() ? "" : " clip-path=\"url(#trim" + std::to_string(i) + ")\"") << ">\n";
     std::vector<std::array<double, 6>> grid;  // per pixel: area per label
     for (const RegionPiece* p : by_surface[static_cast<std::size_t>(i)]) {
       double lx = 1e300, ly = 1e300, hx = -1e300, hy = -1e300;
@@ -138,7 +157,8 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
             const auto& a = grid[static_cast<std::size_t>(gy * px + gx)];
             double best = 0;
             for (int k = 0; k < 6; ++k)
-              if (a[static_cast<std::size_t>(k)] > best) best = a[static_cast<std::size_t>(k)], label = k;
+              if (a[static_cast<std::size_t>(k)] > best)
+                best = a[static_cast<std::size_t>(k)], label = k;
           }
           if (label != run) {
             flush(gx);
@@ -154,8 +174,8 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   }
   for (int i = 0; i < n; ++i) {
     const auto [x0, y0] = origin(i);
-    s << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << o.panel << "\" height=\"" << o.panel
-      << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"0.5\"/>\n";
+    s << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << o.panel << "\" height=\""
+      << o.panel << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"0.5\"/>\n";
   }
   // Parabolic curves, thick, per surface run.
   s << "<g fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-linejoin=\"round\">\n";
@@ -186,19 +206,22 @@ std::string write_regions_svg(const Model& model, const RegionMap& map, const Re
   }
   // Legend.
   const char* names[] = {"convex", "concave", "saddle", "developable", "flat", "undecided"};
-  const RegionLabel labels[] = {RegionLabel::Convex, RegionLabel::Concave, RegionLabel::Saddle,
-                                RegionLabel::Developable, RegionLabel::Flat, RegionLabel::Undecided};
+  const RegionLabel labels[] = {RegionLabel::Convex, RegionLabel::Concave,
+                                RegionLabel::Saddle, RegionLabel::Developable,
+                                RegionLabel::Flat,   RegionLabel::Undecided};
   const int ly = height - legend + 4;
   for (int k = 0; k < 6; ++k) {
     const int lx = pad + k * 110;
-    s << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"14\" height=\"14\" fill=\"" << region_colour(labels[k], true)
-      << "\"/><text x=\"" << lx + 18 << "\" y=\"" << ly + 12 << "\" font-size=\"12\">" << names[k] << "</text>\n";
+    s << "<rect x=\"" << lx << "\" y=\"" << ly << "\" width=\"14\" height=\"14\" fill=\""
+      << region_colour(labels[k], true) << "\"/><text x=\"" << lx + 18 << "\" y=\"" << ly + 12
+      << "\" font-size=\"12\">" << names[k] << "</text>\n";
   }
-  s << "<line x1=\"" << pad + 660 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 690 << "\" y2=\"" << ly + 7
-    << "\" stroke=\"black\" stroke-width=\"2.5\"/><text x=\"" << pad + 696 << "\" y=\"" << ly + 12
-    << "\" font-size=\"12\">parabolic (K = 0)</text>\n";
-  s << "<line x1=\"" << pad + 820 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 850 << "\" y2=\"" << ly + 7
-    << "\" stroke=\"#8b0000\" stroke-width=\"2.5\" stroke-dasharray=\"5,3\"/><text x=\"" << pad + 856 << "\" y=\"" << ly + 12
+  s << "<line x1=\"" << pad + 660 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 690 << "\" y2=\""
+    << ly + 7 << "\" stroke=\"black\" stroke-width=\"2.5\"/><text x=\"" << pad + 696 << "\" y=\""
+    << ly + 12 << "\" font-size=\"12\">parabolic (K = 0)</text>\n";
+  s << "<line x1=\"" << pad + 820 << "\" y1=\"" << ly + 7 << "\" x2=\"" << pad + 850 << "\" y2=\""
+    << ly + 7 << "\" stroke=\"#8b0000\" stroke-width=\"2.5\" stroke-dasharray=\"5,3\"/><text x=\""
+    << pad + 856 << "\" y=\"" << ly + 12
     << "\" font-size=\"12\">K changes sign across a seam</text>\n";
   s << "</svg>\n";
   return s.str();

@@ -12,15 +12,16 @@
 namespace regionmill {
 
 struct RegionsSvgOptions {
-  int panel = 180;      ///< panel size in px
-  int columns = 8;      ///< panels per row
-  std::string title;    ///< printed above the panels
+  int panel = 180;    ///< panel size in px
+  int columns = 8;    ///< panels per row
+  std::string title;  ///< printed above the panels
   /// Per model surface its index in the file (`--faces`), shown in the panel labels
   /// "INDEX: name"; empty (or not one entry per surface): 0, 1, 2, ...
   std::vector<std::size_t> file_index;
 };
 
-std::string write_regions_svg(const Model& model, const RegionMap& map, const RegionsSvgOptions& options = {});
+std::string write_regions_svg(const Model& model, const RegionMap& map,
+                              const RegionsSvgOptions& options = {});
 
 /// Fill colour of a label ("#rrggbb"), shared by the SVG and the later mesh/PLY colours.
 const char* region_colour(RegionLabel l, bool bends_away = false);

@@ -284,7 +284,8 @@ class SchemaReader {
       flip = boolean(*f, key_path(path, "flip_normal"));
 
     try {
-      return ModelSurface{name, NurbsSurface(ku, kv, std::move(points), std::move(weights)), flip, {}, {}};
+      return ModelSurface{
+          name, NurbsSurface(ku, kv, std::move(points), std::move(weights)), flip, {}, {}};
     } catch (const NurbsError& e) {
       fail(path + " (" + dump(name) + ")", e.what());
     }

@@ -255,19 +255,20 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"symbolic", intervals(g.symbolic)},      {"aabb", intervals(g.aabb)},
       {"strict", intervals(g.strict)}};
   const InterferenceReport& x = r.interference;
-  j["interference"] = ordered{{"enabled", x.enabled},
-                              {"tolerance", x.tolerance},
-                              {"mesh_chordal", x.mesh_chordal},
-                              {"mesh_triangles", x.mesh_triangles},
-                              {"tool_length", x.tool_length},
-                              {"positions_checked", x.positions_checked},
-                              {"flat_to_ball", x.flat_to_ball},
-                              {"tilted", x.tilted},
-                              {"max_tilt_used_degrees", x.max_tilt_used * 180 / 3.14159265358979323846},
-                              {"shifted", x.shifted},
-                              {"intermediate_passes", x.intermediate_passes},
-                              {"inaccessible", x.inaccessible},
-                              {"seconds", x.seconds}};
+  j["interference"] =
+      ordered{{"enabled", x.enabled},
+              {"tolerance", x.tolerance},
+              {"mesh_chordal", x.mesh_chordal},
+              {"mesh_triangles", x.mesh_triangles},
+              {"tool_length", x.tool_length},
+              {"positions_checked", x.positions_checked},
+              {"flat_to_ball", x.flat_to_ball},
+              {"tilted", x.tilted},
+              {"max_tilt_used_degrees", x.max_tilt_used * 180 / 3.14159265358979323846},
+              {"shifted", x.shifted},
+              {"intermediate_passes", x.intermediate_passes},
+              {"inaccessible", x.inaccessible},
+              {"seconds", x.seconds}};
   const CrossCheck& c = r.cross_check;
   j["cross_check"] =
       ordered{{"matched", c.matched},     {"symbolic_only", c.symbolic_only},

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include <regionmill/classification/region_map.h>
-#include <regionmill/toolpath/toolpath.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
 

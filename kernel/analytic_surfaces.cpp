@@ -13,7 +13,9 @@ struct Arc {
 };
 
 // Quarter arc from (1,0) to (0,1): control (1,0),(1,1),(0,1), weights 1,1,2.
-Arc quarter() { return {{0, 0, 0, 1, 1, 1}, {{1, 0}, {1, 1}, {0, 1}}, {1, 1, 2}}; }
+Arc quarter() {
+  return {{0, 0, 0, 1, 1, 1}, {{1, 0}, {1, 1}, {0, 1}}, {1, 1, 2}};
+}
 
 // Full unit circle from (1,0), counter-clockwise: four arcs with weights
 // (1,1,2), (2,1,1), (1,1,2), (2,1,1) so that the joint weights match.
@@ -38,7 +40,8 @@ NurbsSurface sphere_octant(double r) {
   std::vector<double> w;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      pts.emplace_back(r * m.pts[j].x() * c.pts[i].x(), r * m.pts[j].x() * c.pts[i].y(), r * m.pts[j].y());
+      pts.emplace_back(r * m.pts[j].x() * c.pts[i].x(), r * m.pts[j].x() * c.pts[i].y(),
+                       r * m.pts[j].y());
       w.push_back(c.w[i] * m.w[j]);
     }
   return NurbsSurface(2, 2, c.knots, m.knots, std::move(pts), std::move(w));
@@ -90,7 +93,8 @@ NurbsSurface monkey_saddle() {
   return NurbsSurface(3, 3, bezier_knots(3, 0, 1), bezier_knots(3, 0, 1), std::move(pts));
 }
 
-NurbsSurface extrusion(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+NurbsSurface extrusion(const std::vector<double>& a, const std::vector<double>& b,
+                       const std::vector<double>& c) {
   if (a.size() != c.size()) throw NurbsError(NurbsRule::Count, "extrusion: a and c differ in size");
   const int p = static_cast<int>(a.size()) - 1, q = static_cast<int>(b.size()) - 1;
   std::vector<Vec3> pts;

@@ -32,7 +32,8 @@ NurbsSurface monkey_saddle();
 
 /// Extrusion P_ij = (a_i, b_j, c_i): a generalised cylinder, K == 0 exactly.
 /// @throws NurbsError when a and c differ in size or the degrees do not fit the counts
-NurbsSurface extrusion(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c);
+NurbsSurface extrusion(const std::vector<double>& a, const std::vector<double>& b,
+                       const std::vector<double>& c);
 
 /// Plane patch z = 0 on [0, 3]^2 as a bicubic Bezier patch.
 NurbsSurface plane();

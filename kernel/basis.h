@@ -3,8 +3,8 @@
 // generic in the number type (double, Bounded, Interval, Exact).
 //
 // Cox-de Boor in the form whose every term is non-negative on the span:
-//   N_{i,r} = (u - t_i)/(t_{i+r} - t_i) N_{i,r-1} + (t_{i+r+1} - u)/(t_{i+r+1} - t_{i+1}) N_{i+1,r-1}
-//   N'_{i,r} = r [ N_{i,r-1}/(t_{i+r} - t_i) - N_{i+1,r-1}/(t_{i+r+1} - t_{i+1}) ]
+//   N_{i,r} = (u - t_i)/(t_{i+r} - t_i) N_{i,r-1} + (t_{i+r+1} - u)/(t_{i+r+1} - t_{i+1})
+//   N_{i+1,r-1} N'_{i,r} = r [ N_{i,r-1}/(t_{i+r} - t_i) - N_{i+1,r-1}/(t_{i+r+1} - t_{i+1}) ]
 // Only the r+1 functions that are non-zero on the span are formed, and then no
 // denominator vanishes, so no 0/0 convention is needed.
 #include <array>
@@ -29,10 +29,16 @@ class Buffer {
   T& operator[](std::size_t i) { return data()[i]; }
   const T& operator[](std::size_t i) const { return data()[i]; }
   T* data() {
-    if constexpr (kStack) return a_.data(); else return v_.data();
+    if constexpr (kStack)
+      return a_.data();
+    else
+      return v_.data();
   }
   const T* data() const {
-    if constexpr (kStack) return a_.data(); else return v_.data();
+    if constexpr (kStack)
+      return a_.data();
+    else
+      return v_.data();
   }
 
  private:
@@ -60,7 +66,9 @@ class SpanInverses {
  public:
   explicit SpanInverses(int p) : p_(p), inv_(static_cast<std::size_t>(p * (p + 1) / 2)) {}
   /// Entry for level r (1..p) and local index li (p-r+1..p), stored triangularly.
-  T& operator()(int r, int li) { return inv_[static_cast<std::size_t>(r * (r - 1) / 2 + li - (p_ - r + 1))]; }
+  T& operator()(int r, int li) {
+    return inv_[static_cast<std::size_t>(r * (r - 1) / 2 + li - (p_ - r + 1))];
+  }
   const T& operator()(int r, int li) const {
     return inv_[static_cast<std::size_t>(r * (r - 1) / 2 + li - (p_ - r + 1))];
   }
@@ -104,7 +112,8 @@ BasisValues<T> basis_derivatives(const KnotVector& kv, int span, double u, int o
   detail::SpanInverses<T> iv(p);
   const T one = num<T>(1.0);
   for (int r = 1; r <= p; ++r)
-    for (int i = span - r + 1; i <= span; ++i) iv(r, i - (span - p)) = one / diff<T>(kv[i + r], kv[i]);
+    for (int i = span - r + 1; i <= span; ++i)
+      iv(r, i - (span - p)) = one / diff<T>(kv[i + r], kv[i]);
   // Levels of the triangle: keep degree p-1 and p-2 for the derivatives.
   const std::size_t n1 = static_cast<std::size_t>(p + 1);
   Buffer<T, kMaxDegree + 1> cur(n1), prev(n1), lvl1(n1), lvl2(n1);
@@ -116,7 +125,8 @@ BasisValues<T> basis_derivatives(const KnotVector& kv, int span, double u, int o
     for (int j = 0; j <= r; ++j) {
       const int i = span - r + j;
       const int li = i - (span - p);
-      // N_{i,r} = (u - t_i)/(t_{i+r} - t_i) N_{i,r-1} + (t_{i+r+1} - u)/(t_{i+r+1} - t_{i+1}) N_{i+1,r-1}
+      // N_{i,r} = (u - t_i)/(t_{i+r} - t_i) N_{i,r-1} + (t_{i+r+1} - u)/(t_{i+r+1} - t_{i+1})
+      // N_{i+1,r-1}
       if (j >= 1 && j <= r - 1) {
         cur[j] = diff<T>(u, kv[i]) * iv(r, li) * prev[j - 1] +
                  diff<T>(kv[i + r + 1], u) * iv(r, li + 1) * prev[j];

@@ -8,10 +8,14 @@ namespace regionmill {
 
 const char* to_string(CoefficientSign s) {
   switch (s) {
-    case CoefficientSign::Positive: return "positive";
-    case CoefficientSign::Negative: return "negative";
-    case CoefficientSign::Zero: return "zero";
-    case CoefficientSign::Mixed: return "mixed";
+    case CoefficientSign::Positive:
+      return "positive";
+    case CoefficientSign::Negative:
+      return "negative";
+    case CoefficientSign::Zero:
+      return "zero";
+    case CoefficientSign::Mixed:
+      return "mixed";
   }
   return "mixed";
 }
@@ -99,9 +103,12 @@ template std::pair<Exact, Exact> coefficient_range_of(const std::vector<Exact>&)
 template std::vector<double> binomial_row<double>(int);
 template std::vector<Interval> binomial_row<Interval>(int);
 template std::vector<Exact> binomial_row<Exact>(int);
-template std::pair<std::vector<double>, std::vector<double>> casteljau_split(std::vector<double>, const double&);
-template std::pair<std::vector<Interval>, std::vector<Interval>> casteljau_split(std::vector<Interval>, const Interval&);
-template std::pair<std::vector<Exact>, std::vector<Exact>> casteljau_split(std::vector<Exact>, const Exact&);
+template std::pair<std::vector<double>, std::vector<double>> casteljau_split(std::vector<double>,
+                                                                             const double&);
+template std::pair<std::vector<Interval>, std::vector<Interval>> casteljau_split(
+    std::vector<Interval>, const Interval&);
+template std::pair<std::vector<Exact>, std::vector<Exact>> casteljau_split(std::vector<Exact>,
+                                                                           const Exact&);
 template double casteljau_value(std::vector<double>, const double&);
 template Interval casteljau_value(std::vector<Interval>, const Interval&);
 template Exact casteljau_value(std::vector<Exact>, const Exact&);
@@ -144,7 +151,8 @@ Bernstein<T> Bernstein<T>::elevate(int m) const {
   if (m < degree()) throw std::invalid_argument("Bernstein::elevate: target degree below degree");
   if (m == degree()) return *this;
   // Elevation is the product with the constant 1 written in degree m - n.
-  return multiply(*this, Bernstein(std::vector<T>(static_cast<std::size_t>(m - degree() + 1), num<T>(1.0))));
+  return multiply(
+      *this, Bernstein(std::vector<T>(static_cast<std::size_t>(m - degree() + 1), num<T>(1.0))));
 }
 
 template <class T>

@@ -70,10 +70,13 @@ Bernstein2<T> Bernstein2<T>::derivative_v() const {
 
 template <class T>
 Bernstein2<T> Bernstein2<T>::elevate(int m, int n) const {
-  if (m < m_ || n < n_) throw std::invalid_argument("Bernstein2::elevate: target degree below degree");
+  if (m < m_ || n < n_)
+    throw std::invalid_argument("Bernstein2::elevate: target degree below degree");
   if (m == m_ && n == n_) return *this;
   const int r = m - m_, s = n - n_;
-  return multiply(*this, Bernstein2(r, s, std::vector<T>(static_cast<std::size_t>((r + 1) * (s + 1)), num<T>(1.0))));
+  return multiply(
+      *this,
+      Bernstein2(r, s, std::vector<T>(static_cast<std::size_t>((r + 1) * (s + 1)), num<T>(1.0))));
 }
 
 template <class T>
@@ -168,7 +171,8 @@ Bernstein2<T> Bernstein2<T>::add(const Bernstein2& a, const Bernstein2& b, bool 
   const int m = std::max(a.m_, b.m_), n = std::max(a.n_, b.n_);
   const Bernstein2 ea = a.elevate(m, n), eb = b.elevate(m, n);
   std::vector<T> c(ea.c_.size());
-  for (std::size_t k = 0; k < c.size(); ++k) c[k] = subtract ? ea.c_[k] - eb.c_[k] : ea.c_[k] + eb.c_[k];
+  for (std::size_t k = 0; k < c.size(); ++k)
+    c[k] = subtract ? ea.c_[k] - eb.c_[k] : ea.c_[k] + eb.c_[k];
   return Bernstein2(m, n, std::move(c));
 }
 

@@ -8,10 +8,14 @@ int sign_variations(const std::vector<Interval>& c) {
   int v = 0, last = 0;
   for (const Interval& x : c) {
     int s = 0;
-    if (x.inf() > 0) s = 1;
-    else if (x.sup() < 0) s = -1;
-    else if (x.inf() == 0 && x.sup() == 0) s = 0;
-    else return -1;
+    if (x.inf() > 0)
+      s = 1;
+    else if (x.sup() < 0)
+      s = -1;
+    else if (x.inf() == 0 && x.sup() == 0)
+      s = 0;
+    else
+      return -1;
     if (s == 0) continue;
     if (last != 0 && s != last) ++v;
     last = s;
@@ -28,7 +32,8 @@ int certain_sign(const Interval& x) {
 }
 
 // f on [a, b] of the original domain is `g` reparametrised to [0, 1].
-void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o, RootIsolation& out, int& budget) {
+void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o,
+             RootIsolation& out, int& budget) {
   const int v = sign_variations(g.coefficients());
   if (v == 0) return;
   // Straddling coefficients rarely get decided by subdividing a small piece further
@@ -81,8 +86,10 @@ RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double widt
       if (m <= b.lo || m >= b.hi) continue;
       const int sm = certain_sign(f.evaluate(Interval(m)));
       if (sm == 0) continue;
-      if (sm == b.sign_lo) b.lo = m;
-      else b.hi = m;
+      if (sm == b.sign_lo)
+        b.lo = m;
+      else
+        b.hi = m;
       moved = true;
       break;
     }
@@ -129,7 +136,8 @@ RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& opt
   // Exact zeros at the ends are roots too; straddling ends cannot be decided.
   const Interval f0 = f[0], f1 = f[n];
   const bool z0 = f0.inf() == 0 && f0.sup() == 0, z1 = f1.inf() == 0 && f1.sup() == 0;
-  if ((!z0 && f0.inf() <= 0 && f0.sup() >= 0) || (!z1 && f1.inf() <= 0 && f1.sup() >= 0)) out.complete = false;
+  if ((!z0 && f0.inf() <= 0 && f0.sup() >= 0) || (!z1 && f1.inf() <= 0 && f1.sup() >= 0))
+    out.complete = false;
   if (z0) out.roots.push_back({0.0, 0.0, 0});
   int budget = 4096;
   isolate(f, 0.0, 1.0, options, out, budget);

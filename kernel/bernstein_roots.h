@@ -26,8 +26,8 @@ struct RootIsolation {
 };
 
 struct RootOptions {
-  double width = 1e-13;       ///< brackets are narrowed to this width (in [0,1] units)
-  double min_piece = 1e-10;   ///< isolation gives up on pieces narrower than this
+  double width = 1e-13;      ///< brackets are narrowed to this width (in [0,1] units)
+  double min_piece = 1e-10;  ///< isolation gives up on pieces narrower than this
 };
 
 /// Roots of f in [0, 1].

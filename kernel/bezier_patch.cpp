@@ -11,8 +11,8 @@ int nonempty_span(const KnotVector& kv, int a) {
     if (k == a) return s;
     ++k;
   }
-  throw NurbsError(NurbsRule::Parameter, "Bezier span index " + std::to_string(a) + " out of range (" +
-                                             std::to_string(k) + " spans)");
+  throw NurbsError(NurbsRule::Parameter, "Bezier span index " + std::to_string(a) +
+                                             " out of range (" + std::to_string(k) + " spans)");
 }
 
 }  // namespace regionmill

@@ -13,11 +13,13 @@ template <class T>
 struct BezierPatch {
   int degree_u = 0, degree_v = 0;
   double u0 = 0, u1 = 1, v0 = 0, v1 = 1;  ///< the patch's box in the surface's (u, v)
-  int index_u = 0, index_v = 0;          ///< which non-empty span in u and in v
+  int index_u = 0, index_v = 0;           ///< which non-empty span in u and in v
   bool rational = false;
   /// Homogeneous control points (w x, w y, w z, w), row-major: hw[i * (degree_v + 1) + j].
   std::vector<Arr4<T>> hw;
-  const Arr4<T>& at(int i, int j) const { return hw[static_cast<std::size_t>(i * (degree_v + 1) + j)]; }
+  const Arr4<T>& at(int i, int j) const {
+    return hw[static_cast<std::size_t>(i * (degree_v + 1) + j)];
+  }
 };
 
 /// Knot index s of the a-th non-empty span (t_s < t_{s+1}).

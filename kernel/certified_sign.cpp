@@ -4,20 +4,31 @@ namespace regionmill {
 
 const char* to_string(Certificate c) {
   switch (c) {
-    case Certificate::StaticFilter: return "static";
-    case Certificate::Interval: return "interval";
-    case Certificate::Exact: return "exact";
+    case Certificate::StaticFilter:
+      return "static";
+    case Certificate::Interval:
+      return "interval";
+    case Certificate::Exact:
+      return "exact";
   }
   return "exact";
 }
 
-const char* contract_name(Certificate c) { return c == Certificate::Exact ? "exact" : "interval"; }
+const char* contract_name(Certificate c) {
+  return c == Certificate::Exact ? "exact" : "interval";
+}
 
 void SignStats::count(Certificate c) {
   switch (c) {
-    case Certificate::StaticFilter: ++static_filter; break;
-    case Certificate::Interval: ++interval; break;
-    case Certificate::Exact: ++exact; break;
+    case Certificate::StaticFilter:
+      ++static_filter;
+      break;
+    case Certificate::Interval:
+      ++interval;
+      break;
+    case Certificate::Exact:
+      ++exact;
+      break;
   }
 }
 
@@ -30,15 +41,18 @@ SignStats& SignStats::operator+=(const SignStats& o) {
 
 namespace {
 
-std::vector<Exact> to_exact(const std::vector<double>& c) { return std::vector<Exact>(c.begin(), c.end()); }
+std::vector<Exact> to_exact(const std::vector<double>& c) {
+  return std::vector<Exact>(c.begin(), c.end());
+}
 
 }  // namespace
 
 CertifiedSign certified_sign(const Bernstein<double>& f, double t) {
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
-    const Interval x = Bernstein<Interval>(std::vector<Interval>(f.coefficients().begin(), f.coefficients().end()))
-                           .evaluate(Interval(t));
+    const Interval x =
+        Bernstein<Interval>(std::vector<Interval>(f.coefficients().begin(), f.coefficients().end()))
+            .evaluate(Interval(t));
     if (decided(x)) return {sign_of(x), Certificate::Interval};
   }
   const Exact x = Bernstein<Exact>(to_exact(f.coefficients())).evaluate(Exact(t));
@@ -48,8 +62,9 @@ CertifiedSign certified_sign(const Bernstein<double>& f, double t) {
 CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t) {
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
-    const Bernstein2<Interval> fi(f.degree_u(), f.degree_v(),
-                                  std::vector<Interval>(f.coefficients().begin(), f.coefficients().end()));
+    const Bernstein2<Interval> fi(
+        f.degree_u(), f.degree_v(),
+        std::vector<Interval>(f.coefficients().begin(), f.coefficients().end()));
     const Interval x = fi.evaluate(Interval(s), Interval(t));
     if (decided(x)) return {sign_of(x), Certificate::Interval};
   }
@@ -69,8 +84,8 @@ CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, Si
   return r;
 }
 
-CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact, double s,
-                             double t) {
+CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact,
+                             double s, double t) {
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const Interval x = enclosure.evaluate(Interval(s), Interval(t));

@@ -46,7 +46,7 @@ CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, Si
 /// Sign of f(s, t) for a polynomial known by an interval enclosure of its
 /// coefficients and (only if that does not decide) its exact coefficients.
 /// @pre every exact coefficient lies in the matching interval
-CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact, double s,
-                             double t);
+CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact,
+                             double s, double t);
 
 }  // namespace regionmill

@@ -137,10 +137,9 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   // unnormalised n); along t symmetrically with w = G S_s - F S_t. Bend-away is -II / I.
   const Interval across_s = -(L * F * F - Interval(2) * M * F * E + N * E * E) / (nn * E * n2);
   const Interval across_t = -(L * G * G - Interval(2) * M * F * G + N * F * F) / (nn * G * n2);
-  out.bend_away_across = {E.inf() > 0 ? std::min(across_s.sup(), out.bend_away_max)
-                                      : out.bend_away_max,
-                          G.inf() > 0 ? std::min(across_t.sup(), out.bend_away_max)
-                                      : out.bend_away_max};
+  out.bend_away_across = {
+      E.inf() > 0 ? std::min(across_s.sup(), out.bend_away_max) : out.bend_away_max,
+      G.inf() > 0 ? std::min(across_t.sup(), out.bend_away_max) : out.bend_away_max};
   out.certainly_convex = K.inf() > 0 && L.sup() < 0;
   out.possibly_convex = K.sup() > 0 && L.inf() < 0;
   return out;

@@ -22,7 +22,8 @@ Arr4<T> lerp(const Arr4<T>& a, const Arr4<T>& b, const T& alpha) {
 /// @param pts the p+1 homogeneous control points d_{s-p} .. d_s
 /// @pre t_s < t_{s+1}
 template <class T>
-std::vector<Arr4<T>> bezier_span_points(const KnotVector& kv, int s, const std::vector<Arr4<T>>& pts) {
+std::vector<Arr4<T>> bezier_span_points(const KnotVector& kv, int s,
+                                        const std::vector<Arr4<T>>& pts) {
   const int p = kv.degree();
   const double a = kv[s], b = kv[s + 1];
   std::vector<Arr4<T>> out(static_cast<std::size_t>(p + 1));
@@ -46,7 +47,8 @@ std::vector<Arr4<T>> bezier_span_points(const KnotVector& kv, int s, const std::
 /// Returns the new control points; the new knot vector is kv with t added.
 /// @pre kv.front() < t < kv.back(), multiplicity(t) < degree
 template <class T>
-std::vector<Arr4<T>> insert_knot_once(const KnotVector& kv, const std::vector<Arr4<T>>& pts, double t) {
+std::vector<Arr4<T>> insert_knot_once(const KnotVector& kv, const std::vector<Arr4<T>>& pts,
+                                      double t) {
   const int p = kv.degree();
   const int s = kv.find_span(t);
   const int n = static_cast<int>(pts.size());

@@ -23,11 +23,10 @@ KnotVector::KnotVector(int degree, std::vector<double> knots) : p_(degree), t_(s
                                             std::to_string(kMaxDegree) + ")");
   // Checked before anything is indexed with an int: a longer vector is no model.
   if (static_cast<long long>(t_.size()) - p_ - 1 > kMaxControlPoints)
-    throw NurbsError(NurbsRule::Size, std::to_string(t_.size()) + " knots for degree " +
-                                          std::to_string(p_) + " give " +
-                                          std::to_string(t_.size() - p_ - 1) +
-                                          " control points (at most " +
-                                          std::to_string(kMaxControlPoints) + ")");
+    throw NurbsError(NurbsRule::Size,
+                     std::to_string(t_.size()) + " knots for degree " + std::to_string(p_) +
+                         " give " + std::to_string(t_.size() - p_ - 1) +
+                         " control points (at most " + std::to_string(kMaxControlPoints) + ")");
   const int m = static_cast<int>(t_.size());
   if (m < 2 * (p_ + 1))
     throw NurbsError(NurbsRule::Count, std::to_string(m) + " knots for degree " +

@@ -24,9 +24,15 @@ using Exact = CGAL::Gmpq;
 /// Sign of a number: -1, 0, +1.
 enum class Sign : int { Negative = -1, Zero = 0, Positive = 1 };
 
-inline Sign sign_of(int s) { return s < 0 ? Sign::Negative : (s > 0 ? Sign::Positive : Sign::Zero); }
-inline Sign operator-(Sign s) { return static_cast<Sign>(-static_cast<int>(s)); }
-inline Sign operator*(Sign a, Sign b) { return static_cast<Sign>(static_cast<int>(a) * static_cast<int>(b)); }
+inline Sign sign_of(int s) {
+  return s < 0 ? Sign::Negative : (s > 0 ? Sign::Positive : Sign::Zero);
+}
+inline Sign operator-(Sign s) {
+  return static_cast<Sign>(-static_cast<int>(s));
+}
+inline Sign operator*(Sign a, Sign b) {
+  return static_cast<Sign>(static_cast<int>(a) * static_cast<int>(b));
+}
 
 /// Number-type traits used by the generic code.
 template <class T>
@@ -98,25 +104,57 @@ struct RoundingGuard<Interval> {
 };
 
 /// Predicates that hold only when certain (an interval must not straddle).
-inline bool certainly_positive(double x) { return x > 0; }
-inline bool certainly_negative(double x) { return x < 0; }
-inline bool exactly_zero(double x) { return x == 0; }
-inline bool certainly_positive(const Bounded& x) { return x.value() > 0 && x.sign_certain(); }
-inline bool certainly_negative(const Bounded& x) { return x.value() < 0 && x.sign_certain(); }
-inline bool exactly_zero(const Bounded& x) { return x.magnitude() == 0; }
-inline bool certainly_positive(const Interval& x) { return x.inf() > 0; }
-inline bool certainly_negative(const Interval& x) { return x.sup() < 0; }
-inline bool exactly_zero(const Interval& x) { return x.inf() == 0 && x.sup() == 0; }
-inline bool certainly_positive(const Exact& x) { return CGAL::sign(x) > 0; }
-inline bool certainly_negative(const Exact& x) { return CGAL::sign(x) < 0; }
-inline bool exactly_zero(const Exact& x) { return CGAL::sign(x) == 0; }
+inline bool certainly_positive(double x) {
+  return x > 0;
+}
+inline bool certainly_negative(double x) {
+  return x < 0;
+}
+inline bool exactly_zero(double x) {
+  return x == 0;
+}
+inline bool certainly_positive(const Bounded& x) {
+  return x.value() > 0 && x.sign_certain();
+}
+inline bool certainly_negative(const Bounded& x) {
+  return x.value() < 0 && x.sign_certain();
+}
+inline bool exactly_zero(const Bounded& x) {
+  return x.magnitude() == 0;
+}
+inline bool certainly_positive(const Interval& x) {
+  return x.inf() > 0;
+}
+inline bool certainly_negative(const Interval& x) {
+  return x.sup() < 0;
+}
+inline bool exactly_zero(const Interval& x) {
+  return x.inf() == 0 && x.sup() == 0;
+}
+inline bool certainly_positive(const Exact& x) {
+  return CGAL::sign(x) > 0;
+}
+inline bool certainly_negative(const Exact& x) {
+  return CGAL::sign(x) < 0;
+}
+inline bool exactly_zero(const Exact& x) {
+  return CGAL::sign(x) == 0;
+}
 
 /// Lattice min/max: the result bounds both arguments (for Interval, elementwise
 /// on the endpoints).
-inline double lattice_min(double a, double b) { return a < b ? a : b; }
-inline double lattice_max(double a, double b) { return a < b ? b : a; }
-inline Exact lattice_min(const Exact& a, const Exact& b) { return a < b ? a : b; }
-inline Exact lattice_max(const Exact& a, const Exact& b) { return a < b ? b : a; }
+inline double lattice_min(double a, double b) {
+  return a < b ? a : b;
+}
+inline double lattice_max(double a, double b) {
+  return a < b ? b : a;
+}
+inline Exact lattice_min(const Exact& a, const Exact& b) {
+  return a < b ? a : b;
+}
+inline Exact lattice_max(const Exact& a, const Exact& b) {
+  return a < b ? b : a;
+}
 inline Interval lattice_min(const Interval& a, const Interval& b) {
   return Interval(std::min(a.inf(), b.inf()), std::min(a.sup(), b.sup()));
 }
@@ -126,11 +164,17 @@ inline Interval lattice_max(const Interval& a, const Interval& b) {
 
 /// Certified sign of an interval or exact number; Zero is also returned for an
 /// interval containing 0 — use `decided()` first.
-inline bool decided(const Interval& x) { return x.inf() > 0 || x.sup() < 0 || (x.inf() == 0 && x.sup() == 0); }
+inline bool decided(const Interval& x) {
+  return x.inf() > 0 || x.sup() < 0 || (x.inf() == 0 && x.sup() == 0);
+}
 inline Sign sign_of(const Interval& x) {
   return x.inf() > 0 ? Sign::Positive : (x.sup() < 0 ? Sign::Negative : Sign::Zero);
 }
-inline Sign sign_of(const Exact& x) { return sign_of(CGAL::sign(x)); }
-inline Sign sign_of_double(double x) { return x > 0 ? Sign::Positive : (x < 0 ? Sign::Negative : Sign::Zero); }
+inline Sign sign_of(const Exact& x) {
+  return sign_of(CGAL::sign(x));
+}
+inline Sign sign_of_double(double x) {
+  return x > 0 ? Sign::Positive : (x < 0 ? Sign::Negative : Sign::Zero);
+}
 
 }  // namespace regionmill

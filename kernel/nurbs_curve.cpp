@@ -13,7 +13,8 @@ namespace {
 
 std::vector<Arr4<double>> homogeneous(const std::vector<Vec3>& p, const std::vector<double>& w) {
   std::vector<Arr4<double>> h(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) h[i] = {w[i] * p[i].x(), w[i] * p[i].y(), w[i] * p[i].z(), w[i]};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    h[i] = {w[i] * p[i].x(), w[i] * p[i].y(), w[i] * p[i].z(), w[i]};
   return h;
 }
 
@@ -41,8 +42,8 @@ NurbsCurve::NurbsCurve(KnotVector knots, std::vector<Vec3> points, std::vector<d
     : knots_(std::move(knots)), points_(std::move(points)), weights_(std::move(weights)) {
   const int n = knots_.count();
   if (static_cast<int>(points_.size()) != n)
-    throw NurbsError(NurbsRule::Count, std::to_string(points_.size()) + " control points, knots need " +
-                                           std::to_string(n));
+    throw NurbsError(NurbsRule::Count, std::to_string(points_.size()) +
+                                           " control points, knots need " + std::to_string(n));
   if (weights_.empty()) weights_.assign(points_.size(), 1.0);
   if (weights_.size() != points_.size())
     throw NurbsError(NurbsRule::Count, std::to_string(weights_.size()) + " weights for " +
@@ -54,7 +55,8 @@ NurbsCurve::NurbsCurve(KnotVector knots, std::vector<Vec3> points, std::vector<d
     if (!std::isfinite(weights_[i]))
       throw NurbsError(NurbsRule::NonFinite, "weight " + std::to_string(i));
     if (!(weights_[i] > 0))
-      throw NurbsError(NurbsRule::Weight, "weight " + std::to_string(i) + " = " + std::to_string(weights_[i]));
+      throw NurbsError(NurbsRule::Weight,
+                       "weight " + std::to_string(i) + " = " + std::to_string(weights_[i]));
     if (weights_[i] != 1.0) rational_ = true;
   }
 }
@@ -84,7 +86,9 @@ CurveDerivatives NurbsCurve::derivatives(double t) const {
   return d;
 }
 
-Vec3 NurbsCurve::evaluate(double t) const { return derivatives(t).c; }
+Vec3 NurbsCurve::evaluate(double t) const {
+  return derivatives(t).c;
+}
 
 NurbsCurve NurbsCurve::insert_knot(double t, int times) const {
   if (!(t > front() && t < back())) {
@@ -121,7 +125,8 @@ std::vector<NurbsCurve> NurbsCurve::bezier_segments() const {
     split(bezier_span_points(knots_, s, local), pts, w);
     std::vector<double> k(static_cast<std::size_t>(p + 1), knots_[s]);
     k.insert(k.end(), static_cast<std::size_t>(p + 1), knots_[s + 1]);
-    out.emplace_back(p, std::move(k), std::move(pts), rational_ ? std::move(w) : std::vector<double>{});
+    out.emplace_back(p, std::move(k), std::move(pts),
+                     rational_ ? std::move(w) : std::vector<double>{});
   }
   return out;
 }

@@ -13,15 +13,15 @@ constexpr long long kMaxControlPoints = 10'000'000;
 
 /// What rule a NURBS definition broke.
 enum class NurbsRule {
-  Degree,          ///< degree < 1 or above kMaxDegree
-  Count,           ///< control point / weight / knot counts do not match
-  KnotOrder,       ///< knots decrease
-  KnotMultiplicity,///< a knot repeats more than degree+1 times
-  KnotClamping,    ///< end knots are not repeated degree+1 times
-  NonFinite,       ///< NaN or infinity in knots, points or weights
-  Weight,          ///< a weight is <= 0
-  Parameter,       ///< a parameter lies outside the domain
-  Size,            ///< more than kMaxControlPoints control points
+  Degree,            ///< degree < 1 or above kMaxDegree
+  Count,             ///< control point / weight / knot counts do not match
+  KnotOrder,         ///< knots decrease
+  KnotMultiplicity,  ///< a knot repeats more than degree+1 times
+  KnotClamping,      ///< end knots are not repeated degree+1 times
+  NonFinite,         ///< NaN or infinity in knots, points or weights
+  Weight,            ///< a weight is <= 0
+  Parameter,         ///< a parameter lies outside the domain
+  Size,              ///< more than kMaxControlPoints control points
 };
 
 const char* to_string(NurbsRule rule);

@@ -12,7 +12,9 @@ namespace regionmill {
 
 namespace {
 
-std::string where(int i, int j) { return "(" + std::to_string(i) + ", " + std::to_string(j) + ")"; }
+std::string where(int i, int j) {
+  return "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
+}
 
 void check_parameter(const NurbsSurface& s, double u, double v) {
   if (std::isfinite(u) && std::isfinite(v) && s.contains(u, v)) return;
@@ -27,11 +29,13 @@ void check_insertion(const KnotVector& k, double t, int times, const char* dir) 
   std::ostringstream m;
   m.precision(17);
   if (!(t > k.front() && t < k.back())) {
-    m << "insert_knot_" << dir << ": " << t << " not inside (" << k.front() << ", " << k.back() << ")";
+    m << "insert_knot_" << dir << ": " << t << " not inside (" << k.front() << ", " << k.back()
+      << ")";
     throw NurbsError(NurbsRule::Parameter, m.str());
   }
   if (times < 0 || k.multiplicity(t) + times > k.degree()) {
-    m << "insert_knot_" << dir << ": multiplicity of " << t << " would exceed degree " << k.degree();
+    m << "insert_knot_" << dir << ": multiplicity of " << t << " would exceed degree "
+      << k.degree();
     throw NurbsError(NurbsRule::KnotMultiplicity, m.str());
   }
 }
@@ -46,9 +50,12 @@ KnotVector with_knot(const KnotVector& k, double t, int times) {
 
 NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<Vec3> points,
                            std::vector<double> weights)
-    : ku_(std::move(knots_u)), kv_(std::move(knots_v)), points_(std::move(points)),
+    : ku_(std::move(knots_u)),
+      kv_(std::move(knots_v)),
+      points_(std::move(points)),
       weights_(std::move(weights)) {
-  const std::size_t n = static_cast<std::size_t>(ku_.count()) * static_cast<std::size_t>(kv_.count());
+  const std::size_t n =
+      static_cast<std::size_t>(ku_.count()) * static_cast<std::size_t>(kv_.count());
   // Before the counts: a reader that trusts the knots would allocate n points.
   if (n > static_cast<std::size_t>(kMaxControlPoints))
     throw NurbsError(NurbsRule::Size, std::to_string(ku_.count()) + " x " +
@@ -56,19 +63,22 @@ NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<V
                                           " control points (at most " +
                                           std::to_string(kMaxControlPoints) + ")");
   if (points_.size() != n)
-    throw NurbsError(NurbsRule::Count, std::to_string(points_.size()) + " control points, knots need " +
+    throw NurbsError(NurbsRule::Count, std::to_string(points_.size()) +
+                                           " control points, knots need " +
                                            std::to_string(ku_.count()) + " x " +
                                            std::to_string(kv_.count()) + " = " + std::to_string(n));
   if (weights_.empty()) weights_.assign(n, 1.0);
   if (weights_.size() != n)
-    throw NurbsError(NurbsRule::Count,
-                     std::to_string(weights_.size()) + " weights for " + std::to_string(n) + " control points");
+    throw NurbsError(NurbsRule::Count, std::to_string(weights_.size()) + " weights for " +
+                                           std::to_string(n) + " control points");
   rational_ = false;
   const int nv = kv_.count();
   for (std::size_t k = 0; k < n; ++k) {
     const int i = static_cast<int>(k) / nv, j = static_cast<int>(k) % nv;
-    if (!points_[k].allFinite()) throw NurbsError(NurbsRule::NonFinite, "control point " + where(i, j));
-    if (!std::isfinite(weights_[k])) throw NurbsError(NurbsRule::NonFinite, "weight " + where(i, j));
+    if (!points_[k].allFinite())
+      throw NurbsError(NurbsRule::NonFinite, "control point " + where(i, j));
+    if (!std::isfinite(weights_[k]))
+      throw NurbsError(NurbsRule::NonFinite, "weight " + where(i, j));
     if (!(weights_[k] > 0)) {
       std::ostringstream m;
       m << "weight " << where(i, j) << " = " << weights_[k];
@@ -81,8 +91,9 @@ NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<V
 NurbsSurface::NurbsSurface(int degree_u, int degree_v, std::vector<double> knots_u,
                            std::vector<double> knots_v, std::vector<Vec3> points,
                            std::vector<double> weights)
-    : NurbsSurface(KnotVector(degree_u, std::move(knots_u)), KnotVector(degree_v, std::move(knots_v)),
-                   std::move(points), std::move(weights)) {}
+    : NurbsSurface(KnotVector(degree_u, std::move(knots_u)),
+                   KnotVector(degree_v, std::move(knots_v)), std::move(points),
+                   std::move(weights)) {}
 
 SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
   check_parameter(*this, u, v);
@@ -100,7 +111,9 @@ SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
   return d;
 }
 
-Vec3 NurbsSurface::evaluate(double u, double v) const { return derivatives(u, v).s; }
+Vec3 NurbsSurface::evaluate(double u, double v) const {
+  return derivatives(u, v).s;
+}
 
 Box3 NurbsSurface::control_box() const {
   Box3 b;
@@ -175,7 +188,8 @@ NurbsSurface NurbsSurface::bezier_patch(int a, int b) const {
     wts[k] = bp.hw[k][3];
     pts[k] = Vec3(bp.hw[k][0], bp.hw[k][1], bp.hw[k][2]) / bp.hw[k][3];
   }
-  std::vector<double> knu(static_cast<std::size_t>(p + 1), bp.u0), knv(static_cast<std::size_t>(q + 1), bp.v0);
+  std::vector<double> knu(static_cast<std::size_t>(p + 1), bp.u0),
+      knv(static_cast<std::size_t>(q + 1), bp.v0);
   knu.insert(knu.end(), static_cast<std::size_t>(p + 1), bp.u1);
   knv.insert(knv.end(), static_cast<std::size_t>(q + 1), bp.v1);
   return NurbsSurface(p, q, std::move(knu), std::move(knv), std::move(pts),

@@ -40,8 +40,12 @@ class NurbsSurface {
   const KnotVector& knots_v() const { return kv_; }
   int count_u() const { return ku_.count(); }
   int count_v() const { return kv_.count(); }
-  const Vec3& point(int i, int j) const { return points_[static_cast<std::size_t>(i * count_v() + j)]; }
-  double weight(int i, int j) const { return weights_[static_cast<std::size_t>(i * count_v() + j)]; }
+  const Vec3& point(int i, int j) const {
+    return points_[static_cast<std::size_t>(i * count_v() + j)];
+  }
+  double weight(int i, int j) const {
+    return weights_[static_cast<std::size_t>(i * count_v() + j)];
+  }
   const std::vector<Vec3>& points() const { return points_; }
   const std::vector<double>& weights() const { return weights_; }
   /// True when some weight differs from 1.
@@ -60,7 +64,8 @@ class NurbsSurface {
   int patch_count() const { return ku_.span_count() * kv_.span_count(); }
 
   /// Same surface with u (resp. v) inserted `times` more times.
-  /// @throws NurbsError when the knot is outside the open domain or the multiplicity would exceed the degree.
+  /// @throws NurbsError when the knot is outside the open domain or the multiplicity would exceed
+  /// the degree.
   NurbsSurface insert_knot_u(double u, int times = 1) const;
   NurbsSurface insert_knot_v(double v, int times = 1) const;
   /// Bezier patch (a, b): a-th non-empty u span, b-th non-empty v span, on its own parameter box.

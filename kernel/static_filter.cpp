@@ -18,7 +18,9 @@ FpFlagGuard::~FpFlagGuard() {
   std::feclearexcept(kWatched);
   std::feraiseexcept(static_cast<int>(saved_));
 }
-bool FpFlagGuard::tripped() const { return std::fetestexcept(kWatched) != 0; }
+bool FpFlagGuard::tripped() const {
+  return std::fetestexcept(kWatched) != 0;
+}
 
 }  // namespace regionmill
 #endif

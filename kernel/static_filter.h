@@ -157,7 +157,9 @@ inline FpFlagGuard::~FpFlagGuard() {
   const unsigned cur = __builtin_ia32_stmxcsr();
   if ((cur & 0x1Du) != (saved_ & 0x1Du)) __builtin_ia32_ldmxcsr((cur & ~0x1Du) | (saved_ & 0x1Du));
 }
-inline bool FpFlagGuard::tripped() const { return (__builtin_ia32_stmxcsr() & 0x1Du) != 0; }
+inline bool FpFlagGuard::tripped() const {
+  return (__builtin_ia32_stmxcsr() & 0x1Du) != 0;
+}
 #endif
 
 }  // namespace regionmill

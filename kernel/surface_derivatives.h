@@ -21,7 +21,8 @@ struct HomogeneousDerivatives {
 namespace detail {
 /// P, Q >= 0: degrees fixed at compile time (see basis_derivatives).
 template <class T, int P, int Q>
-HomogeneousDerivatives<T> homogeneous_derivatives_impl(const NurbsSurface& surface, double u, double v) {
+HomogeneousDerivatives<T> homogeneous_derivatives_impl(const NurbsSurface& surface, double u,
+                                                       double v) {
   const int p = P >= 0 ? P : surface.degree_u(), q = Q >= 0 ? Q : surface.degree_v();
   const int su = surface.knots_u().find_span(u);
   const int sv = surface.knots_v().find_span(v);
@@ -70,7 +71,8 @@ namespace detail {
 ///
 /// With T = double the same loops give the fast plain evaluation (no bounds).
 template <class T, int P, int Q, bool Rational>
-HomogeneousDerivatives<T> homogeneous_derivatives_fast(const NurbsSurface& surface, double u, double v) {
+HomogeneousDerivatives<T> homogeneous_derivatives_fast(const NurbsSurface& surface, double u,
+                                                       double v) {
   static_assert(std::is_same_v<T, double> || std::is_same_v<T, Bounded>);
   constexpr int NC = Rational ? 4 : 3;  // components summed
   const int p = P >= 0 ? P : surface.degree_u(), q = Q >= 0 ? Q : surface.degree_v();
@@ -161,13 +163,13 @@ HomogeneousDerivatives<T> dispatch_fast(const NurbsSurface& surface, double u, d
 
 /// The static filter's version and the plain double version share the fast loops.
 template <>
-inline HomogeneousDerivatives<Bounded> homogeneous_derivatives<Bounded>(const NurbsSurface& surface, double u,
-                                                                        double v) {
+inline HomogeneousDerivatives<Bounded> homogeneous_derivatives<Bounded>(const NurbsSurface& surface,
+                                                                        double u, double v) {
   return detail::dispatch_fast<Bounded>(surface, u, v);
 }
 template <>
-inline HomogeneousDerivatives<double> homogeneous_derivatives<double>(const NurbsSurface& surface, double u,
-                                                                      double v) {
+inline HomogeneousDerivatives<double> homogeneous_derivatives<double>(const NurbsSurface& surface,
+                                                                      double u, double v) {
   return detail::dispatch_fast<double>(surface, u, v);
 }
 

@@ -21,7 +21,8 @@ inline double dyadic(std::mt19937_64& rng, double lo, double hi, int bits = 10) 
 inline std::vector<double> random_knots(std::mt19937_64& rng, int p, int spans, int max_mult = 1) {
   std::vector<double> k(static_cast<std::size_t>(p + 1), 0.0);
   std::vector<double> inner;
-  for (int i = 1; i < spans; ++i) inner.push_back(static_cast<double>(i) / spans + dyadic(rng, -0.25, 0.25, 8) / spans);
+  for (int i = 1; i < spans; ++i)
+    inner.push_back(static_cast<double>(i) / spans + dyadic(rng, -0.25, 0.25, 8) / spans);
   std::sort(inner.begin(), inner.end());
   inner.erase(std::unique(inner.begin(), inner.end()), inner.end());
   std::uniform_int_distribution<int> m(1, std::max(1, std::min(max_mult, p)));
@@ -32,9 +33,10 @@ inline std::vector<double> random_knots(std::mt19937_64& rng, int p, int spans, 
 
 /// Random surface of degrees (p, q) over a grid-like control net with dyadic
 /// perturbations (so it is not self-folding), optionally rational.
-inline NurbsSurface random_surface(std::mt19937_64& rng, int p, int q, int spans_u, int spans_v, bool rational,
-                                   int max_mult = 1, double bumpiness = 1.0) {
-  std::vector<double> ku = random_knots(rng, p, spans_u, max_mult), kv = random_knots(rng, q, spans_v, max_mult);
+inline NurbsSurface random_surface(std::mt19937_64& rng, int p, int q, int spans_u, int spans_v,
+                                   bool rational, int max_mult = 1, double bumpiness = 1.0) {
+  std::vector<double> ku = random_knots(rng, p, spans_u, max_mult),
+                      kv = random_knots(rng, q, spans_v, max_mult);
   const int nu = static_cast<int>(ku.size()) - p - 1, nv = static_cast<int>(kv.size()) - q - 1;
   std::vector<Vec3> pts;
   std::vector<double> w;

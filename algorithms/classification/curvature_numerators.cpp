@@ -4,9 +4,12 @@ namespace regionmill {
 
 const char* to_string(PatchShape s) {
   switch (s) {
-    case PatchShape::Generic: return "generic";
-    case PatchShape::Developable: return "developable";
-    case PatchShape::Flat: return "flat";
+    case PatchShape::Generic:
+      return "generic";
+    case PatchShape::Developable:
+      return "developable";
+    case PatchShape::Flat:
+      return "flat";
   }
   return "generic";
 }
@@ -21,7 +24,8 @@ Bernstein2<T> component(const BezierPatch<T>& patch, int c) {
 }
 
 template <class T>
-Bernstein2<T> det3(const Arr3<Bernstein2<T>>& a, const Arr3<Bernstein2<T>>& b, const Arr3<Bernstein2<T>>& c) {
+Bernstein2<T> det3(const Arr3<Bernstein2<T>>& a, const Arr3<Bernstein2<T>>& b,
+                   const Arr3<Bernstein2<T>>& c) {
   return dot(a, cross(b, c));
 }
 
@@ -46,7 +50,8 @@ CurvatureNumerators<T> curvature_numerators(const BezierPatch<T>& patch) {
     out.M = dot(suv, out.n);
     out.N = dot(svv, out.n);
   } else {
-    Arr4<Bernstein2<T>> h{component(patch, 0), component(patch, 1), component(patch, 2), component(patch, 3)};
+    Arr4<Bernstein2<T>> h{component(patch, 0), component(patch, 1), component(patch, 2),
+                          component(patch, 3)};
     Arr4<Bernstein2<T>> hu, hv, huu, huv, hvv;
     for (int c = 0; c < 4; ++c) {
       hu[c] = h[c].derivative_u();
@@ -56,7 +61,9 @@ CurvatureNumerators<T> curvature_numerators(const BezierPatch<T>& patch) {
       hvv[c] = hv[c].derivative_v();
     }
     // C = -(cofactors of the row X in det(H, H_u, H_v, X)), by 3x3 minors.
-    auto cols = [](const Arr4<Bernstein2<T>>& r, int i, int j, int k) { return Arr3<Bernstein2<T>>{r[i], r[j], r[k]}; };
+    auto cols = [](const Arr4<Bernstein2<T>>& r, int i, int j, int k) {
+      return Arr3<Bernstein2<T>>{r[i], r[j], r[k]};
+    };
     const Bernstein2<T> zero(0, 0);
     Arr4<Bernstein2<T>> cvec{det3(cols(h, 1, 2, 3), cols(hu, 1, 2, 3), cols(hv, 1, 2, 3)),
                              zero - det3(cols(h, 0, 2, 3), cols(hu, 0, 2, 3), cols(hv, 0, 2, 3)),

@@ -10,10 +10,10 @@ namespace regionmill {
 
 template <class T>
 struct PointNumerators {
-  Arr3<T> n;       ///< w^3 (S_u x S_v); w = 1 for polynomial surfaces
-  T L, M, N;       ///< w^4 (L', M', N')
-  T kappa;         ///< L N - M^2 = w^8 (L'N' - M'^2): the sign of K
-  T w;             ///< the weight function at the point
+  Arr3<T> n;  ///< w^3 (S_u x S_v); w = 1 for polynomial surfaces
+  T L, M, N;  ///< w^4 (L', M', N')
+  T kappa;    ///< L N - M^2 = w^8 (L'N' - M'^2): the sign of K
+  T w;        ///< the weight function at the point
 };
 
 /// @pre surface.contains(u, v)
@@ -35,12 +35,13 @@ PointNumerators<T> point_numerators(const NurbsSurface& surface, double u, doubl
     const Arr4<T>& c = h[kD01];
     // 2x2 minors of rows (b, c), then the 3x3 minors of (a, b, c) by expansion along a.
     auto m2 = [&](int i, int j) { return b[i] * c[j] - b[j] * c[i]; };
-    const T m01 = m2(0, 1), m02 = m2(0, 2), m03 = m2(0, 3), m12 = m2(1, 2), m13 = m2(1, 3), m23 = m2(2, 3);
+    const T m01 = m2(0, 1), m02 = m2(0, 2), m03 = m2(0, 3), m12 = m2(1, 2), m13 = m2(1, 3),
+            m23 = m2(2, 3);
     auto det3 = [&](int i, int j, int k, const T& mjk, const T& mik, const T& mij) {
       return a[i] * mjk - a[j] * mik + a[k] * mij;
     };
-    Arr4<T> cv{det3(1, 2, 3, m23, m13, m12), -det3(0, 2, 3, m23, m03, m02), det3(0, 1, 3, m13, m03, m01),
-               -det3(0, 1, 2, m12, m02, m01)};
+    Arr4<T> cv{det3(1, 2, 3, m23, m13, m12), -det3(0, 2, 3, m23, m03, m02),
+               det3(0, 1, 3, m13, m03, m01), -det3(0, 1, 2, m12, m02, m01)};
     out.n = {cv[0], cv[1], cv[2]};
     out.L = dot(cv, h[kD20]);
     out.M = dot(cv, h[kD11]);

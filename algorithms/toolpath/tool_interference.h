@@ -29,8 +29,8 @@
 #include <optional>
 #include <vector>
 
-#include <regionmill/toolpath/toolpath.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
 

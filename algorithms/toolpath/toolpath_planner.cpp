@@ -13,13 +13,13 @@
 #include <tuple>
 
 #include <regionmill/classification/curvature_numerators.h>
-#include <regionmill/gouge/gouge_classifier.h>
-#include <regionmill/kernel/iso_curve.h>
 #include <regionmill/classification/point_classifier.h>
-#include <regionmill/mesh/tessellation.h>
+#include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/iso_curve.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
 
@@ -213,9 +213,7 @@ struct StripPolynomials {
 
   StripPolynomials() = default;
   StripPolynomials(const HomogeneousCurve& ca, const HomogeneousCurve& cb, double lo, double hi)
-      : full_{&ca, &cb},
-        lo_(lo),
-        hi_(hi) {
+      : full_{&ca, &cb}, lo_(lo), hi_(hi) {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const Interval l(std::max(0.0, lo - 1e-15)), h(std::min(1.0, hi + 1e-15));
     auto unit = [](const Bernstein<Interval>& w) {
@@ -1012,8 +1010,7 @@ MillResult Planner::run() {
       sp.ball_only_curves = iso_curves(c, o_.direction == 'a' ? 'u' : sp.d, false, ignored);
       sp.ball_only_d = o_.direction == 'a' ? 'u' : sp.d;
       if (o_.direction == 'a') {
-        std::vector<IsoPiece> bv =
-            iso_curves(c, 'v', false, ignored, sp.ball_only_curves.size());
+        std::vector<IsoPiece> bv = iso_curves(c, 'v', false, ignored, sp.ball_only_curves.size());
         if (!bv.empty() && shorter_v(sp.ball_only_curves, bv))
           sp.ball_only_curves = std::move(bv), sp.ball_only_d = 'v';
       }

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include <regionmill/gouge/parabolic_proximity.h>
 #include <regionmill/classification/region_map.h>
+#include <regionmill/gouge/parabolic_proximity.h>
+#include <regionmill/kernel/model.h>
 #include <regionmill/toolpath/tool_interference.h>
 #include <regionmill/toolpath/toolpath.h>
-#include <regionmill/kernel/model.h>
 
 namespace regionmill {
 

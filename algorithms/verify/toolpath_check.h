@@ -45,8 +45,8 @@
 #include <string>
 #include <vector>
 
-#include <regionmill/toolpath/toolpath.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
 

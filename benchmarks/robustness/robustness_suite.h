@@ -42,10 +42,10 @@
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/point_curvature.h>
 #include <regionmill/classification/region_map.h>
-#include <regionmill/mesh/tessellation.h>
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/kernel/model.h>
 #include <regionmill/kernel/number_types.h>
+#include <regionmill/mesh/tessellation.h>
 
 namespace regionmill::robustness {
 

@@ -89,8 +89,8 @@
 #include <utility>
 
 #include <regionmill/io/input_error.h>
-#include <regionmill/kernel/trim_loops.h>
 #include <regionmill/kernel/nurbs_error.h>
+#include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
 

@@ -1,10 +1,10 @@
 // Command-line contract: --version, --help, usage errors and exit codes.
 #include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 
@@ -74,27 +74,37 @@ TEST_CASE("cli: usage errors exit 2 and say what is wrong", "[apps]") {
 }
 
 TEST_CASE("cli: classify without --points computes the region map", "[apps][regions]") {
-  const CliResult r = run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/sphere_octant.json", "--quiet"});
+  const CliResult r =
+      run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/sphere_octant.json", "--quiet"});
   CHECK(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("convex      1.570796  (100.000 %)"));
   CHECK_THAT(r.out, Catch::Contains("parabolic curves: 0"));
   // --out writes the three files; the JSON carries the areas.
-  const std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/regionmill_cli_regions";
+  const std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
+                          "/regionmill_cli_regions";
   std::filesystem::remove_all(dir);
-  const CliResult w = run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--out", dir, "--tolerance", "1e-3"});
+  const CliResult w = run_cli(
+      {"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--out", dir, "--tolerance", "1e-3"});
   CHECK(w.status == 0);
-  for (const char* f : {"classification.json", "regions.svg", "parabolic.obj"}) CHECK(std::filesystem::exists(dir + "/" + f));
+  for (const char* f : {"classification.json", "regions.svg", "parabolic.obj"})
+    CHECK(std::filesystem::exists(dir + "/" + f));
   std::ifstream in(dir + "/classification.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  CHECK(j["regions"]["convex"]["fraction"].get<double>() == Approx(0.5 + 1 / (2 * M_PI)).margin(1e-3));
+  CHECK(j["regions"]["convex"]["fraction"].get<double>() ==
+        Approx(0.5 + 1 / (2 * M_PI)).margin(1e-3));
   CHECK(j["parabolic_curves"].size() == 2);
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);  // nothing half-written left
+    CHECK(entry.path().filename().string().find(".tmp") ==
+          std::string::npos);  // nothing half-written left
   std::filesystem::remove_all(dir);
   // Bad tolerances and mixing the two modes are usage errors.
-  CHECK(run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--tolerance", "0"}).status == 2);
-  CHECK(run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--tolerance", "abc"}).status == 2);
-  const CliResult mix = run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--points", "p.csv", "--out", dir});
+  CHECK(
+      run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--tolerance", "0"}).status ==
+      2);
+  CHECK(run_cli({"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--tolerance", "abc"})
+            .status == 2);
+  const CliResult mix = run_cli(
+      {"classify", REGIONMILL_SOURCE_DIR "/data/torus.json", "--points", "p.csv", "--out", dir});
   CHECK(mix.status == 2);
   CHECK(!std::filesystem::exists(dir));
 }

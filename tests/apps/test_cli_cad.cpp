@@ -4,9 +4,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli_runner.h"
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/trim_loops.h>
+#include "cli_runner.h"
 
 using namespace regionmill;
 using namespace regionmill::test;

@@ -1,14 +1,14 @@
 // The commands, run as a user would: info, classify, example, and the malformed corpus.
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "../io/malformed_corpus.h"
-#include "cli_runner.h"
 #include <regionmill/io/surface_json.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include "../io/malformed_corpus.h"
+#include "cli_runner.h"
 
 using namespace regionmill;
 using namespace regionmill::test;

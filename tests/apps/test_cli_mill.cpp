@@ -152,7 +152,8 @@ TEST_CASE("cli: teapot mill + verify pass for paper and adaptive (global interfe
   CHECK(planned[1] < planned[0]);  // adaptive < paper, as planned (like for like)
 }
 
-TEST_CASE("cli: teapot mill + verify pass with the passes along u and along v", "[apps][mill][teapot]") {
+TEST_CASE("cli: teapot mill + verify pass with the passes along u and along v",
+          "[apps][mill][teapot]") {
   // Either fixed direction: inaccessible positions of the ball passes the check adds
   // inside strips handed to the ball end are moved across their iso curve too (towards
   // the strip's curves); before, --direction v left scallops of 0.0085 > h next to the
@@ -160,9 +161,8 @@ TEST_CASE("cli: teapot mill + verify pass with the passes along u and along v", 
   const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
   for (const char* d : {"u", "v"}) {
     const std::string dir = scratch().file(std::string("teapot-dir-") + d);
-    const CliResult r =
-        run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
-                 "--direction", d, "--out", dir, "--quiet"});
+    const CliResult r = run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16",
+                                 "--scallop", "0.008", "--direction", d, "--out", dir, "--quiet"});
     INFO(d << ": " << r.err);
     REQUIRE(r.status == 0);
     const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));

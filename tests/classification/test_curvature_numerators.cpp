@@ -12,8 +12,9 @@ using namespace regionmill;
 namespace {
 
 std::vector<NurbsSurface> all_surfaces(std::mt19937_64& rng) {
-  std::vector<NurbsSurface> s = {analytic::sphere_octant(2.0), analytic::torus(2.0, 1.0), analytic::cylinder(),
-                                 analytic::saddle(), analytic::monkey_saddle(), analytic::plane()};
+  std::vector<NurbsSurface> s = {analytic::sphere_octant(2.0), analytic::torus(2.0, 1.0),
+                                 analytic::cylinder(),         analytic::saddle(),
+                                 analytic::monkey_saddle(),    analytic::plane()};
   s.push_back(test::random_surface(rng, 3, 3, 2, 2, false));
   s.push_back(test::random_surface(rng, 3, 2, 2, 1, true));
   s.push_back(test::random_surface(rng, 2, 4, 1, 2, false, 2));
@@ -21,7 +22,9 @@ std::vector<NurbsSurface> all_surfaces(std::mt19937_64& rng) {
   return s;
 }
 
-Exact pow4(const Exact& x) { return (x * x) * (x * x); }
+Exact pow4(const Exact& x) {
+  return (x * x) * (x * x);
+}
 
 }  // namespace
 
@@ -35,7 +38,8 @@ TEST_CASE("Symbolic patch numerators equal the pointwise ones exactly (scaled to
         const PatchCurvature pc(s, a, b);
         const CurvatureNumerators<Exact>& e = pc.exact();
         if (s.degree_u() < 2 || s.degree_v() < 2) {
-          // A zero second derivative keeps degree 0 instead of -1: degrees are only upper bounds here.
+          // A zero second derivative keeps degree 0 instead of -1: degrees are only upper bounds
+          // here.
         } else if (!s.rational()) {
           CHECK(e.kappa.degree_u() == 6 * s.degree_u() - 4);
           CHECK(e.kappa.degree_v() == 6 * s.degree_v() - 4);
@@ -45,7 +49,8 @@ TEST_CASE("Symbolic patch numerators equal the pointwise ones exactly (scaled to
         }
         const Exact du = Exact(pc.u1()) - Exact(pc.u0()), dv = Exact(pc.v1()) - Exact(pc.v0());
         for (int k = 0; k < 3; ++k) {
-          const double u = test::uniform(rng, pc.u0(), pc.u1()), v = test::uniform(rng, pc.v0(), pc.v1());
+          const double u = test::uniform(rng, pc.u0(), pc.u1()),
+                       v = test::uniform(rng, pc.v0(), pc.v1());
           const Exact ls = (Exact(u) - Exact(pc.u0())) / du, lt = (Exact(v) - Exact(pc.v0())) / dv;
           const PointNumerators<Exact> pn = point_numerators<Exact>(s, u, v);
           // Chain rule: d/ds = du d/du, so n scales by du dv, L by du^3 dv, M by du^2 dv^2,
@@ -57,7 +62,8 @@ TEST_CASE("Symbolic patch numerators equal the pointwise ones exactly (scaled to
           CHECK(e.kappa.evaluate(ls, lt) == pow4(du * dv) * pn.kappa);
           // The interval enclosure contains the exact value.
           [[maybe_unused]] RoundingGuard<Interval> guard;
-          const Interval ki = pc.enclosure().kappa.evaluate(Interval(CGAL::to_interval(ls)), Interval(CGAL::to_interval(lt)));
+          const Interval ki = pc.enclosure().kappa.evaluate(Interval(CGAL::to_interval(ls)),
+                                                            Interval(CGAL::to_interval(lt)));
           CHECK(Exact(ki.inf()) <= e.kappa.evaluate(ls, lt));
           CHECK(e.kappa.evaluate(ls, lt) <= Exact(ki.sup()));
         }
@@ -86,20 +92,24 @@ TEST_CASE("Homogeneous numerators are w^4 times the Cartesian second fundamental
   }
 }
 
-TEST_CASE("Gaussian curvature of sphere, cylinder and torus matches the analytic values", "[algorithms][numerators]") {
+TEST_CASE("Gaussian curvature of sphere, cylinder and torus matches the analytic values",
+          "[algorithms][numerators]") {
   std::mt19937_64 rng(33);
   const double R = 2.0, r = 1.0;
-  const NurbsSurface sphere = analytic::sphere_octant(3.0), torus = analytic::torus(R, r), cyl = analytic::cylinder(1.5, 1);
+  const NurbsSurface sphere = analytic::sphere_octant(3.0), torus = analytic::torus(R, r),
+                     cyl = analytic::cylinder(1.5, 1);
   for (int k = 0; k < 2000; ++k) {
     const double a = test::uniform(rng, 0, 0.98), b = test::uniform(rng, 0, 1);
-    CHECK(gaussian_curvature(point_numerators<double>(sphere, b, a)) == Approx(1.0 / 9.0).epsilon(1e-12));
+    CHECK(gaussian_curvature(point_numerators<double>(sphere, b, a)) ==
+          Approx(1.0 / 9.0).epsilon(1e-12));
     CHECK(std::fabs(gaussian_curvature(point_numerators<double>(cyl, 4 * a, b))) < 1e-14);
     const double u = 4 * test::uniform(rng, 0, 1), v = 4 * test::uniform(rng, 0, 1);
     const Vec3 p = torus.evaluate(u, v);
     const double cos_t = (std::hypot(p.x(), p.y()) - R) / r;
     CHECK(gaussian_curvature(point_numerators<double>(torus, u, v)) ==
           Approx(cos_t / (r * (R + r * cos_t))).margin(1e-12));
-    // The same K from the symbolic patch polynomials (double evaluation of the enclosure midpoints).
+    // The same K from the symbolic patch polynomials (double evaluation of the enclosure
+    // midpoints).
   }
   // Symbolic K on a torus patch: kappa w^4 / |n|^4 with local (s, t).
   const PatchCurvature pc(torus, 1, 2);
@@ -112,13 +122,15 @@ TEST_CASE("Gaussian curvature of sphere, cylinder and torus matches the analytic
     const auto& e = pc.enclosure();
     const double kap = CGAL::to_double(e.kappa.evaluate(Interval(s), Interval(t)));
     double nn = 0;
-    for (int c = 0; c < 3; ++c) nn += std::pow(CGAL::to_double(e.n[c].evaluate(Interval(s), Interval(t))), 2);
+    for (int c = 0; c < 3; ++c)
+      nn += std::pow(CGAL::to_double(e.n[c].evaluate(Interval(s), Interval(t))), 2);
     const double K = kap * std::pow(pn.w, 4) / (nn * nn);
     CHECK(K == Approx(cos_t / (r * (R + r * cos_t))).margin(1e-10));
   }
 }
 
-TEST_CASE("Exactly developable and flat patches are recognised exactly", "[algorithms][numerators][exact]") {
+TEST_CASE("Exactly developable and flat patches are recognised exactly",
+          "[algorithms][numerators][exact]") {
   std::mt19937_64 rng(34);
   for (int t = 0; t < 10; ++t) {
     std::vector<double> a, b, c;

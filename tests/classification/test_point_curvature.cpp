@@ -17,11 +17,14 @@ void check_bound(const Bounded& b, const Exact& e, int& checked) {
 
 }  // namespace
 
-TEST_CASE("Static filter numerators: every error bound holds against exact arithmetic", "[algorithms][filter][exact]") {
+TEST_CASE("Static filter numerators: every error bound holds against exact arithmetic",
+          "[algorithms][filter][exact]") {
   std::mt19937_64 rng(51);
-  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant(3.0), analytic::monkey_saddle()};
+  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant(3.0),
+                                        analytic::monkey_saddle()};
   for (int t = 0; t < 16; ++t)
-    surfaces.push_back(test::random_surface(rng, 1 + t % 4, 1 + (t / 4) % 4, 1 + t % 3, 1 + t % 2, t % 2 == 0, 2));
+    surfaces.push_back(
+        test::random_surface(rng, 1 + t % 4, 1 + (t / 4) % 4, 1 + t % 3, 1 + t % 2, t % 2 == 0, 2));
   // Large translations make the magnitudes (and the bounds) large relative to the values.
   surfaces.push_back(surfaces.back().transformed(Mat3::Identity(), Vec3(1024, -2048, 4096)));
   int checked = 0;
@@ -32,7 +35,8 @@ TEST_CASE("Static filter numerators: every error bound holds against exact arith
       FpFlagGuard guard;
       const PointNumerators<Bounded> fast = point_numerators<Bounded>(s, u, v);
       // The generic Bounded code (per-operation tracking) must hold too.
-      const HomogeneousDerivatives<Bounded> gen = detail::homogeneous_derivatives_impl<Bounded, -1, -1>(s, u, v);
+      const HomogeneousDerivatives<Bounded> gen =
+          detail::homogeneous_derivatives_impl<Bounded, -1, -1>(s, u, v);
       double kv = fast.kappa.value(), km = fast.kappa.magnitude();
       FpFlagGuard::touch(kv, km);
       REQUIRE(!guard.tripped());
@@ -47,7 +51,8 @@ TEST_CASE("Static filter numerators: every error bound holds against exact arith
         for (int c = 0; c < 4; ++c) check_bound(gen.h[d][c], he.h[d][c], checked);
       // The fast double path agrees with the generic double code.
       const HomogeneousDerivatives<double> hd = homogeneous_derivatives<double>(s, u, v);
-      const HomogeneousDerivatives<double> hg = detail::homogeneous_derivatives_impl<double, -1, -1>(s, u, v);
+      const HomogeneousDerivatives<double> hg =
+          detail::homogeneous_derivatives_impl<double, -1, -1>(s, u, v);
       for (int d = 0; d < 6; ++d)
         for (int c = 0; c < 4; ++c)
           CHECK(std::fabs(hd.h[d][c] - hg.h[d][c]) <= 1e-12 * (1 + std::fabs(hg.h[d][c])) * 1e3);

@@ -22,19 +22,20 @@ Model model_of(const NurbsSurface& s, bool flip = false) {
 
 double fraction(const RegionMap& r, RegionLabel l) {
   const RegionTotals& t = r.totals;
-  const double a = l == RegionLabel::Convex ? t.convex
-                   : l == RegionLabel::Concave ? t.concave
-                   : l == RegionLabel::Saddle ? t.saddle
+  const double a = l == RegionLabel::Convex        ? t.convex
+                   : l == RegionLabel::Concave     ? t.concave
+                   : l == RegionLabel::Saddle      ? t.saddle
                    : l == RegionLabel::Developable ? t.developable
-                   : l == RegionLabel::Flat ? t.flat
-                                              : t.undecided;
+                   : l == RegionLabel::Flat        ? t.flat
+                                                   : t.undecided;
   return a / t.total();
 }
 
 /// Torus with the tube circle's start rotated by atan2(4, 3): the parabolic circles
 /// (tube angle +-90 deg) then lie inside v spans, not on knot lines.
 NurbsSurface rotated_torus(double R, double r) {
-  const std::vector<Vec2> c = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
+  const std::vector<Vec2> c = {{1, 0},   {1, 1},  {0, 1},  {-1, 1}, {-1, 0},
+                               {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
   const std::vector<double> w = {1, 1, 2, 1, 1, 1, 2, 1, 1};
   const std::vector<double> k = {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4};
   std::vector<Vec3> pts;
@@ -74,7 +75,8 @@ void check_torus_circles(const RegionMap& map, double R, double r, double tol) {
 
 TEST_CASE("Torus: two parabolic circles, convex and saddle fractions", "[algorithms][regions]") {
   const double R = 2, r = 1;
-  const double convex = (M_PI * R + 2 * r) / (2 * M_PI * R), saddle = (M_PI * R - 2 * r) / (2 * M_PI * R);
+  const double convex = (M_PI * R + 2 * r) / (2 * M_PI * R),
+               saddle = (M_PI * R - 2 * r) / (2 * M_PI * R);
   // Parabolic circles on the v knot lines: proved exactly, reported as boundary curves.
   const RegionMap on_knots = compute_region_map(model_of(analytic::torus(R, r)), {1e-4});
   check_torus_circles(on_knots, R, r, 1e-12);
@@ -96,7 +98,8 @@ TEST_CASE("Torus: two parabolic circles, convex and saddle fractions", "[algorit
   CHECK(fine.totals.undecided * 5 <= coarse.totals.undecided);
 }
 
-TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles", "[algorithms][regions]") {
+TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles",
+          "[algorithms][regions]") {
   const RegionMap sphere = compute_region_map(model_of(analytic::sphere_octant(2)), {1e-4});
   CHECK(fraction(sphere, RegionLabel::Convex) == Approx(1.0));
   CHECK(sphere.totals.total() == Approx(M_PI * 4 / 2).epsilon(1e-9));
@@ -108,19 +111,22 @@ TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles", "[al
   CHECK(fraction(inner, RegionLabel::Concave) == Approx(1.0));
   RegionMapOptions flip_all;
   flip_all.flip_normals = true;
-  CHECK(fraction(compute_region_map(model_of(analytic::sphere_octant(2), true), flip_all), RegionLabel::Convex) ==
-        Approx(1.0));
+  CHECK(fraction(compute_region_map(model_of(analytic::sphere_octant(2), true), flip_all),
+                 RegionLabel::Convex) == Approx(1.0));
 
   const RegionMap cyl = compute_region_map(model_of(analytic::cylinder(1, 2)), {1e-4});
   CHECK(fraction(cyl, RegionLabel::Developable) == Approx(1.0));
-  CHECK(cyl.totals.developable_bends_away == Approx(cyl.totals.developable));  // outward normal: bends away
+  CHECK(cyl.totals.developable_bends_away ==
+        Approx(cyl.totals.developable));  // outward normal: bends away
   CHECK(cyl.curves.empty());
-  const RegionMap ext = compute_region_map(model_of(analytic::extrusion({0, 1, 2, 3}, {0, 2}, {0, 1, -1, 0})), {1e-4});
+  const RegionMap ext = compute_region_map(
+      model_of(analytic::extrusion({0, 1, 2, 3}, {0, 2}, {0, 1, -1, 0})), {1e-4});
   CHECK(fraction(ext, RegionLabel::Developable) == Approx(1.0));
   // The extrusion's profile has an inflection: it bends away on one part only.
   CHECK(ext.totals.developable_bends_away > 0.1 * ext.totals.developable);
   CHECK(ext.totals.developable_bends_away < 0.9 * ext.totals.developable);
-  CHECK(fraction(compute_region_map(model_of(analytic::plane()), {1e-4}), RegionLabel::Flat) == Approx(1.0));
+  CHECK(fraction(compute_region_map(model_of(analytic::plane()), {1e-4}), RegionLabel::Flat) ==
+        Approx(1.0));
   const RegionMap saddle = compute_region_map(model_of(analytic::saddle()), {1e-4});
   CHECK(fraction(saddle, RegionLabel::Saddle) == Approx(1.0));
   CHECK(saddle.curves.empty());
@@ -205,9 +211,12 @@ TEST_CASE("Monge patch z = x^3 + y^2: one parabolic line x = 0", "[algorithms][r
   REQUIRE(map.curves.size() == 1);
   CHECK(!map.curves[0].closed);
   for (const Vec3& p : map.curves[0].xyz) CHECK(std::fabs(p.x()) < 1e-9);
-  // The image is the parabola z = y^2, y in [-3, 3]: length 2 (a/2 sqrt(1 + 4a^2) + asinh(2a)/4), a = 3.
-  CHECK(map.curves[0].length == Approx(2 * (1.5 * std::sqrt(37.0) + std::asinh(6.0) / 4)).epsilon(1e-4));
-  CHECK(fraction(map, RegionLabel::Saddle) + fraction(map, RegionLabel::Convex) + fraction(map, RegionLabel::Concave) >
+  // The image is the parabola z = y^2, y in [-3, 3]: length 2 (a/2 sqrt(1 + 4a^2) + asinh(2a)/4), a
+  // = 3.
+  CHECK(map.curves[0].length ==
+        Approx(2 * (1.5 * std::sqrt(37.0) + std::asinh(6.0) / 4)).epsilon(1e-4));
+  CHECK(fraction(map, RegionLabel::Saddle) + fraction(map, RegionLabel::Convex) +
+            fraction(map, RegionLabel::Concave) >
         1 - 1e-6);
 }
 
@@ -230,10 +239,17 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
     const int k = CGAL::sign(e.kappa), l = CGAL::sign(e.L);
     ++checked;
     switch (p.label) {
-      case RegionLabel::Convex: CHECK((k > 0 && l > 0)); break;  // flipped normals: L' > 0 bends away from -n
-      case RegionLabel::Concave: CHECK((k > 0 && l < 0)); break;
-      case RegionLabel::Saddle: CHECK(k < 0); break;
-      default: CHECK(false);
+      case RegionLabel::Convex:
+        CHECK((k > 0 && l > 0));
+        break;  // flipped normals: L' > 0 bends away from -n
+      case RegionLabel::Concave:
+        CHECK((k > 0 && l < 0));
+        break;
+      case RegionLabel::Saddle:
+        CHECK(k < 0);
+        break;
+      default:
+        CHECK(false);
     }
   }
   CHECK(checked > 1000);
@@ -249,7 +265,8 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
       const NurbsSurface& s = teapot.surfaces[static_cast<std::size_t>(c.surface[i])].surface;
       double scale = 0;
       for (int a = 0; a <= 8; ++a)
-        for (int b = 0; b <= 8; ++b) scale = std::max(scale, std::fabs(point_numerators<double>(s, a / 8.0, b / 8.0).kappa));
+        for (int b = 0; b <= 8; ++b)
+          scale = std::max(scale, std::fabs(point_numerators<double>(s, a / 8.0, b / 8.0).kappa));
       CHECK(std::fabs(point_numerators<double>(s, c.uv[i].x(), c.uv[i].y()).kappa) <= 1e-4 * scale);
       ++vertices;
     }
@@ -360,7 +377,8 @@ double polygon_integral(F&& f, double r, int n) {
 
 }  // namespace
 
-TEST_CASE("Trimmed faces: areas count only the trimmed domain, holes subtract", "[regions][trims]") {
+TEST_CASE("Trimmed faces: areas count only the trimmed domain, holes subtract",
+          "[regions][trims]") {
   // The plane z = 0 on [0, 3]^2: 3-D area = 9 x the (u, v) area of the face.
   Model m = model_of(analytic::plane());
   const double full = compute_region_map(m).totals.flat;

@@ -11,9 +11,15 @@ namespace {
 
 using E2 = Bernstein2<Exact>;
 
-E2 S() { return E2(1, 0, {Exact(0), Exact(1)}); }
-E2 T() { return E2(0, 1, {Exact(0), Exact(1)}); }
-E2 K(const Exact& c) { return E2(0, 0, {c}); }
+E2 S() {
+  return E2(1, 0, {Exact(0), Exact(1)});
+}
+E2 T() {
+  return E2(0, 1, {Exact(0), Exact(1)});
+}
+E2 K(const Exact& c) {
+  return E2(0, 0, {c});
+}
 
 Bernstein2<Interval> enclose(const E2& e) {
   std::vector<Interval> c;
@@ -22,10 +28,13 @@ Bernstein2<Interval> enclose(const E2& e) {
 }
 
 SignMap map_of(const E2& e, double tol) {
-  return sign_map(enclose(e), [&e]() -> const E2& { return e; }, SignMapOptions{tol});
+  return sign_map(
+      enclose(e), [&e]() -> const E2& { return e; }, SignMapOptions{tol});
 }
 
-int exact_sign(const E2& e, double s, double t) { return CGAL::sign(e.evaluate(Exact(s), Exact(t))); }
+int exact_sign(const E2& e, double s, double t) {
+  return CGAL::sign(e.evaluate(Exact(s), Exact(t)));
+}
 
 /// Every certified cell and strip side agrees with exact evaluation at random points;
 /// returns the number of points checked.
@@ -34,7 +43,8 @@ int check_against_exact(const SignMap& m, const E2& e, std::mt19937_64& rng) {
   for (const SignCell& c : m.cells) {
     if (c.sign == SignClass::Undecided) continue;
     for (int k = 0; k < 3; ++k) {
-      const double s = test::uniform(rng, c.box.s0, c.box.s1), t = test::uniform(rng, c.box.t0, c.box.t1);
+      const double s = test::uniform(rng, c.box.s0, c.box.s1),
+                   t = test::uniform(rng, c.box.t0, c.box.t1);
       const int x = exact_sign(e, s, t);
       ++n;
       if (c.sign == SignClass::Positive) CHECK(x > 0);
@@ -48,7 +58,9 @@ int check_against_exact(const SignMap& m, const E2& e, std::mt19937_64& rng) {
       const double chord = st.g0 + (st.g1 - st.g0) * (a - st.a0) / (st.a1 - st.a0);
       const double lo = test::uniform(rng, st.lo, std::max(st.lo, chord - st.delta));
       const double hi = test::uniform(rng, std::min(st.hi, chord + st.delta), st.hi);
-      auto at = [&](double dep) { return st.transposed ? exact_sign(e, dep, a) : exact_sign(e, a, dep); };
+      auto at = [&](double dep) {
+        return st.transposed ? exact_sign(e, dep, a) : exact_sign(e, a, dep);
+      };
       if (lo < chord - st.delta) CHECK(at(lo) == static_cast<int>(st.below));
       if (hi > chord + st.delta) CHECK(at(hi) == static_cast<int>(st.above));
       // The band contains a sign change: the signs at its two edges differ (or vanish).
@@ -73,7 +85,8 @@ TEST_CASE("Sign map of t - s^2: one monotone graph, certified band", "[algorithm
     const double und = m.area(SignClass::Undecided);
     CHECK(std::fabs(m.area(SignClass::Positive) - 2.0 / 3.0) <= und + 1e-12);
     CHECK(std::fabs(m.area(SignClass::Negative) - 1.0 / 3.0) <= und + 1e-12);
-    CHECK(m.area(SignClass::Positive) + m.area(SignClass::Negative) + und == Approx(1.0).epsilon(1e-12));
+    CHECK(m.area(SignClass::Positive) + m.area(SignClass::Negative) + und ==
+          Approx(1.0).epsilon(1e-12));
     CHECK(und < 3 * tol);
     // The true curve lies in the bands.
     for (const CurveStrip& st : m.strips)
@@ -86,8 +99,8 @@ TEST_CASE("Sign map of t - s^2: one monotone graph, certified band", "[algorithm
 }
 
 TEST_CASE("Sign map of a circle: closed curve, areas converge linearly", "[algorithms][signmap]") {
-  const E2 f = (S() - K(Exact(1, 2))) * (S() - K(Exact(1, 2))) + (T() - K(Exact(1, 2))) * (T() - K(Exact(1, 2))) -
-               K(Exact(1, 10));
+  const E2 f = (S() - K(Exact(1, 2))) * (S() - K(Exact(1, 2))) +
+               (T() - K(Exact(1, 2))) * (T() - K(Exact(1, 2))) - K(Exact(1, 10));
   std::mt19937_64 rng(62);
   double prev = 0;
   for (double tol : {1e-3, 1e-4, 1e-5}) {
@@ -101,7 +114,8 @@ TEST_CASE("Sign map of a circle: closed curve, areas converge linearly", "[algor
   }
 }
 
-TEST_CASE("Sign map: zero edges are proved exactly and factored out", "[algorithms][signmap][exact]") {
+TEST_CASE("Sign map: zero edges are proved exactly and factored out",
+          "[algorithms][signmap][exact]") {
   std::mt19937_64 rng(63);
   // s (t - 3/10): vanishes on the patch edge s = 0 and along t = 0.3.
   const E2 f = S() * (T() - K(Exact(3, 10)));
@@ -132,21 +146,25 @@ TEST_CASE("Sign map: zero edges are proved exactly and factored out", "[algorith
   CHECK(mz.area(SignClass::Zero) == Approx(1.0));
 }
 
-TEST_CASE("Sign map: cells the intervals cannot decide are decided exactly", "[algorithms][signmap][exact]") {
+TEST_CASE("Sign map: cells the intervals cannot decide are decided exactly",
+          "[algorithms][signmap][exact]") {
   // One coefficient is 10^-400: positive, but its double enclosure is [0, 2^-1074].
   Exact tiny(1);
   for (int k = 0; k < 400; ++k) tiny /= Exact(10);
-  const E2 f(2, 2, {Exact(1), Exact(2), Exact(1), Exact(3), tiny, Exact(1), Exact(1), Exact(2), Exact(5)});
+  const E2 f(
+      2, 2, {Exact(1), Exact(2), Exact(1), Exact(3), tiny, Exact(1), Exact(1), Exact(2), Exact(5)});
   const Bernstein2<Interval> fi = enclose(f);
   CHECK(fi.coefficient_sign() == CoefficientSign::Mixed);
-  const SignMap m = sign_map(fi, [&f]() -> const E2& { return f; }, SignMapOptions{1e-3});
+  const SignMap m = sign_map(
+      fi, [&f]() -> const E2& { return f; }, SignMapOptions{1e-3});
   CHECK(m.stats.cells_exact >= 1);
   CHECK(m.area(SignClass::Positive) == Approx(1.0));
   REQUIRE(!m.cells.empty());
   CHECK(m.cells.front().certificate == Certificate::Exact);
 }
 
-TEST_CASE("Sign map: random polynomials never contradict exact evaluation", "[algorithms][signmap][exact]") {
+TEST_CASE("Sign map: random polynomials never contradict exact evaluation",
+          "[algorithms][signmap][exact]") {
   std::mt19937_64 rng(64);
   for (int trial = 0; trial < 12; ++trial) {
     const int m = 1 + trial % 4, n = 1 + (trial / 4) % 3;

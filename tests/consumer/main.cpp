@@ -18,7 +18,8 @@ int main() {
     }
   const NurbsSurface s(2, 2, {0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, pts, w);
   const PointLabel l = classify_point(s, 0.25, 0.5);
-  const bool ok = (l.label == SurfaceLabel::Convex || l.label == SurfaceLabel::Concave) && std::fabs(l.K - 1.0) < 1e-9;
+  const bool ok = (l.label == SurfaceLabel::Convex || l.label == SurfaceLabel::Concave) &&
+                  std::fabs(l.K - 1.0) < 1e-9;
   std::printf("label %s K %.17g\n", to_string(l.label), l.K);
   return ok ? 0 : 1;
 }

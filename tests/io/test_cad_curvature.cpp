@@ -23,10 +23,10 @@
 
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/point_curvature.h>
-#include "cad_oracle.h"
 #include <regionmill/io/cad_reader.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/trim_loops.h>
+#include "cad_oracle.h"
 
 using namespace regionmill;
 using namespace regionmill::test;
@@ -308,7 +308,8 @@ TEST_CASE("cad: teapot_occt_export.stp gives the teapot's labels at the same (u,
   CHECK(counts["degenerate"] > 0);
 }
 
-TEST_CASE("cad: sign trees decide nearly flat faces by exact coefficients (hammer.iges)", "[cad][classify]") {
+TEST_CASE("cad: sign trees decide nearly flat faces by exact coefficients (hammer.iges)",
+          "[cad][classify]") {
   // The hammer's small rational faces whose K is ~1e-37 relative: interval numerators cannot
   // decide their signs anywhere, so every tree answer there rests on the patch's exact
   // coefficients (one sign on the patch, or subdivided in intervals: a tight tree).
@@ -334,7 +335,8 @@ TEST_CASE("cad: sign trees decide nearly flat faces by exact coefficients (hamme
         }
       }
     exact_proofs += static_cast<long>(tree.cache_stats().patch_exact_proofs);
-    tree_answers += static_cast<long>(tree.cache_stats().tree_cells + tree.cache_stats().zero_patches);
+    tree_answers +=
+        static_cast<long>(tree.cache_stats().tree_cells + tree.cache_stats().zero_patches);
   }
   INFO("points " << points << " tree answers " << tree_answers << " exact proofs " << exact_proofs);
   CHECK(mismatches == 0);

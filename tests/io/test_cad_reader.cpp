@@ -48,11 +48,11 @@
 #include <set>
 
 #include <regionmill/classification/point_classifier.h>
-#include "cad_oracle.h"
 #include <regionmill/io/cad_reader.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/trim_loops.h>
+#include "cad_oracle.h"
 #include "test_support.h"
 
 using namespace regionmill;

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include <regionmill/classification/region_map.h>
-#include "cad_oracle.h"
 #include <regionmill/io/surface_reader.h>
+#include "cad_oracle.h"
 
 using namespace regionmill;
 using namespace regionmill::test;

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include <regionmill/toolpath/toolpath_linking.h>
 #include <regionmill/io/gcode_writer.h>
 #include <regionmill/io/number_text.h>
+#include <regionmill/toolpath/toolpath_linking.h>
 #include "toolpath_fixtures.h"
 
 using namespace regionmill;

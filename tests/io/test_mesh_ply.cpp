@@ -4,10 +4,10 @@
 
 #include <sstream>
 
-#include <regionmill/mesh/tessellation.h>
 #include <regionmill/io/mesh_ply.h>
 #include <regionmill/io/regions_svg.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/mesh/tessellation.h>
 
 using namespace regionmill;
 

@@ -102,9 +102,7 @@ TEST_CASE("classified CSV: header, shortest round-trip numbers, nan", "[io][csv]
   REQUIRE(lines.size() == 3);
   CHECK(lines[0] == "surface,u,v,x,y,z,K,label,certificate");
   CHECK(lines[0] == kClassifiedCsvHeader);
-  CHECK(
-      lines[1] ==
-      "0,0.1,0.5,0.3333333333333333,-0,2.5e-08,1,convex,interval");
+  CHECK(lines[1] == "0,0.1,0.5,0.3333333333333333,-0,2.5e-08,1,convex,interval");
   CHECK(lines[2] == "3,0,1,0,0,1,nan,degenerate,exact");
   CHECK(csv.back() == '\n');
   // Every double reads back exactly.

@@ -29,7 +29,8 @@ std::size_t count(const std::string& s, const std::string& what) {
 TEST_CASE("classification.json carries the region map", "[io][regions]") {
   const Model m = torus_model();
   const RegionMap map = compute_region_map(m, {1e-3});
-  const nlohmann::json j = nlohmann::json::parse(write_classification_json(m, map, {"torus.json", {1e-3}}));
+  const nlohmann::json j =
+      nlohmann::json::parse(write_classification_json(m, map, {"torus.json", {1e-3}}));
   CHECK(j["format"] == "regionmill-classification");
   CHECK(j["tolerance"].get<double>() == 1e-3);
   double sum = 0;
@@ -49,7 +50,8 @@ TEST_CASE("classification.json carries the region map", "[io][regions]") {
     CHECK(c["xyz"][0][2].get<double>() == map.curves[i].xyz[0].z());
     CHECK(c["topology_certified"].get<bool>());
   }
-  for (const char* k : {"cells", "interval", "exact", "undecided"}) CHECK(j["certificates"].contains(k));
+  for (const char* k : {"cells", "interval", "exact", "undecided"})
+    CHECK(j["certificates"].contains(k));
   CHECK(j["certificates"]["cells"].get<long>() == map.stats.cells);
   CHECK(j["surfaces"].size() == 1);
   CHECK(j["timing"]["seconds"].get<double>() >= 0);
@@ -113,7 +115,8 @@ TEST_CASE("parabolic.obj: one polyline per curve, valid indices", "[io][regions]
   }
   CHECK(lines == static_cast<long>(map.curves.size()));
   long expected = 0;
-  for (const ParabolicCurve& c : map.curves) expected += static_cast<long>(c.xyz.size()) - (c.closed ? 1 : 0);
+  for (const ParabolicCurve& c : map.curves)
+    expected += static_cast<long>(c.xyz.size()) - (c.closed ? 1 : 0);
   CHECK(vertices == expected);
 }
 

@@ -6,7 +6,8 @@
 
 using namespace regionmill;
 
-TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite differences", "[kernel][basis]") {
+TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite differences",
+          "[kernel][basis]") {
   std::mt19937_64 rng(1);
   for (int p = 1; p <= 9; ++p) {
     for (int trial = 0; trial < 20; ++trial) {
@@ -45,7 +46,8 @@ TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite d
   }
 }
 
-TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0; intervals enclose", "[kernel][basis][exact]") {
+TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0; intervals enclose",
+          "[kernel][basis][exact]") {
   std::mt19937_64 rng(2);
   for (int p = 1; p <= 6; ++p) {
     const KnotVector kv(p, test::random_knots(rng, p, 4, p));

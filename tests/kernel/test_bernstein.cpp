@@ -15,7 +15,9 @@ Bernstein2<T> random_poly(std::mt19937_64& rng, int m, int n) {
   return Bernstein2<T>(m, n, std::move(c));
 }
 
-Exact ex(double x) { return Exact(x); }
+Exact ex(double x) {
+  return Exact(x);
+}
 
 }  // namespace
 
@@ -23,7 +25,8 @@ TEST_CASE("Bernstein2 algebra is exact in rational arithmetic", "[kernel][bernst
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 30; ++trial) {
     const int m1 = trial % 4, n1 = (trial / 4) % 3, m2 = 1 + trial % 3, n2 = trial % 5;
-    const Bernstein2<Exact> f = random_poly<Exact>(rng, m1, n1), g = random_poly<Exact>(rng, m2, n2);
+    const Bernstein2<Exact> f = random_poly<Exact>(rng, m1, n1),
+                            g = random_poly<Exact>(rng, m2, n2);
     const Bernstein2<Exact> prod = f * g, sum = f + g, dif = f - g;
     CHECK(prod.degree_u() == m1 + m2);
     CHECK(prod.degree_v() == n1 + n2);
@@ -38,8 +41,10 @@ TEST_CASE("Bernstein2 algebra is exact in rational arithmetic", "[kernel][bernst
       CHECK(fe.evaluate(s, t) == fs);
       // Derivative vs exact difference quotient of a polynomial: the symmetric quotient
       // has error h^2 f'''/6, so compare through the product rule instead: (f g)_u = f_u g + f g_u.
-      CHECK((f * g).derivative_u().evaluate(s, t) == fu.evaluate(s, t) * gs + fs * g.derivative_u().evaluate(s, t));
-      CHECK((f * g).derivative_v().evaluate(s, t) == fv.evaluate(s, t) * gs + fs * g.derivative_v().evaluate(s, t));
+      CHECK((f * g).derivative_u().evaluate(s, t) ==
+            fu.evaluate(s, t) * gs + fs * g.derivative_u().evaluate(s, t));
+      CHECK((f * g).derivative_v().evaluate(s, t) ==
+            fv.evaluate(s, t) * gs + fs * g.derivative_v().evaluate(s, t));
       // Split and restriction reparametrise exactly.
       const Exact a = ex(test::dyadic(rng, 0, 0.5)), b = ex(test::dyadic(rng, 0.5, 1));
       const auto su = f.split_u(a);
@@ -59,8 +64,10 @@ TEST_CASE("Bernstein derivative vs finite differences in double", "[kernel][bern
   const Bernstein2<double> fu = f.derivative_u(), fv = f.derivative_v();
   for (int k = 0; k < 100; ++k) {
     const double s = test::uniform(rng, 0.01, 0.99), t = test::uniform(rng, 0.01, 0.99), h = 1e-6;
-    CHECK((f.evaluate(s + h, t) - f.evaluate(s - h, t)) / (2 * h) == Approx(fu.evaluate(s, t)).margin(1e-7));
-    CHECK((f.evaluate(s, t + h) - f.evaluate(s, t - h)) / (2 * h) == Approx(fv.evaluate(s, t)).margin(1e-7));
+    CHECK((f.evaluate(s + h, t) - f.evaluate(s - h, t)) / (2 * h) ==
+          Approx(fu.evaluate(s, t)).margin(1e-7));
+    CHECK((f.evaluate(s, t + h) - f.evaluate(s, t - h)) / (2 * h) ==
+          Approx(fv.evaluate(s, t)).margin(1e-7));
   }
 }
 
@@ -106,13 +113,15 @@ TEST_CASE("Coefficient ranges bound the polynomial (convex hull property)", "[ke
     CHECK(l2 >= lo);
     CHECK(h2 <= hi);
   }
-  const Bernstein<Interval> iv(std::vector<Interval>{Interval(1, 2), Interval(-3, 0.5), Interval(4, 5)});
+  const Bernstein<Interval> iv(
+      std::vector<Interval>{Interval(1, 2), Interval(-3, 0.5), Interval(4, 5)});
   const auto r = iv.coefficient_range();
   CHECK(r.first.inf() == -3);
   CHECK(r.second.sup() == 5);
 }
 
-TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)", "[kernel][bernstein]") {
+TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)",
+          "[kernel][bernstein]") {
   const Bernstein2<Exact> pos(1, 1, {Exact(1), Exact(2), Exact(3), Exact(1, 1000)});
   const Bernstein2<Exact> mixed(1, 1, {Exact(1), Exact(-2), Exact(3), Exact(1)});
   CHECK(pos.coefficient_sign() == CoefficientSign::Positive);

@@ -12,7 +12,8 @@ using namespace regionmill;
 
 namespace {
 
-double max_deviation(const NurbsSurface& a, const NurbsSurface& b, std::mt19937_64& rng, int n = 400) {
+double max_deviation(const NurbsSurface& a, const NurbsSurface& b, std::mt19937_64& rng,
+                     int n = 400) {
   double dev = 0;
   for (int k = 0; k < n; ++k) {
     const double u = test::uniform(rng, a.knots_u().front(), a.knots_u().back());
@@ -39,10 +40,13 @@ TEST_CASE("NurbsSurface validates counts, finiteness and weights", "[kernel][sur
   const std::vector<Vec3> pts = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 1}};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK_NOTHROW(NurbsSurface(1, 1, k, k, pts));
-  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}); }) == NurbsRule::Count);
+  CHECK(rule_of([&] {
+          NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}});
+        }) == NurbsRule::Count);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 1}); }) == NurbsRule::Count);
-  CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, nan, 0}, {1, 0, 0}, {1, 1, 1}}); }) ==
-        NurbsRule::NonFinite);
+  CHECK(rule_of([&] {
+          NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, nan, 0}, {1, 0, 0}, {1, 1, 1}});
+        }) == NurbsRule::NonFinite);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 0, 1}); }) == NurbsRule::Weight);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, -2, 1, 1}); }) == NurbsRule::Weight);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, nan, 1, 1}); }) == NurbsRule::NonFinite);
@@ -57,7 +61,8 @@ TEST_CASE("NurbsSurface validates counts, finiteness and weights", "[kernel][sur
   CHECK(NurbsSurface(1, 1, k, k, pts, {1, 2, 1, 1}).rational());
 }
 
-TEST_CASE("Rational sphere, torus and cylinder lie on the analytic shapes", "[kernel][surface][analytic]") {
+TEST_CASE("Rational sphere, torus and cylinder lie on the analytic shapes",
+          "[kernel][surface][analytic]") {
   std::mt19937_64 rng(3);
   const NurbsSurface sphere = analytic::sphere_octant(2.0);
   const NurbsSurface torus = analytic::torus(2.0, 1.0);
@@ -81,22 +86,27 @@ TEST_CASE("Rational sphere, torus and cylinder lie on the analytic shapes", "[ke
   }
 }
 
-TEST_CASE("Surface derivatives match finite differences (rational quotient rule)", "[kernel][surface]") {
+TEST_CASE("Surface derivatives match finite differences (rational quotient rule)",
+          "[kernel][surface]") {
   std::mt19937_64 rng(4);
-  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant(), analytic::cylinder()};
-  for (int t = 0; t < 6; ++t) surfaces.push_back(test::random_surface(rng, 1 + t % 4, 2 + t % 3, 3, 2, t % 2 == 1));
+  std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant(),
+                                        analytic::cylinder()};
+  for (int t = 0; t < 6; ++t)
+    surfaces.push_back(test::random_surface(rng, 1 + t % 4, 2 + t % 3, 3, 2, t % 2 == 1));
   for (const NurbsSurface& s : surfaces) {
     const KnotVector& ku = s.knots_u();
     const KnotVector& kv = s.knots_v();
     for (int k = 0; k < 100; ++k) {
-      const double u = test::uniform(rng, ku.front(), ku.back()), v = test::uniform(rng, kv.front(), kv.back());
+      const double u = test::uniform(rng, ku.front(), ku.back()),
+                   v = test::uniform(rng, kv.front(), kv.back());
       const int su = ku.find_span(u), sv = kv.find_span(v);
       const double h = 1e-5 * std::min(ku[su + 1] - ku[su], kv[sv + 1] - kv[sv]);
       if (!(u - h > ku[su] && u + h < ku[su + 1] && v - h > kv[sv] && v + h < kv[sv + 1])) continue;
       const SurfaceDerivatives d = s.derivatives(u, v);
       const SurfaceDerivatives du_p = s.derivatives(u + h, v), du_m = s.derivatives(u - h, v);
       const SurfaceDerivatives dv_p = s.derivatives(u, v + h), dv_m = s.derivatives(u, v - h);
-      const double scale = 1 + d.su.norm() + d.sv.norm() + d.suu.norm() + d.svv.norm() + d.suv.norm();
+      const double scale =
+          1 + d.su.norm() + d.sv.norm() + d.suu.norm() + d.svv.norm() + d.suv.norm();
       CHECK(((du_p.s - du_m.s) / (2 * h) - d.su).norm() < 1e-6 * scale);
       CHECK(((dv_p.s - dv_m.s) / (2 * h) - d.sv).norm() < 1e-6 * scale);
       CHECK(((du_p.su - du_m.su) / (2 * h) - d.suu).norm() < 1e-5 * scale);
@@ -110,11 +120,14 @@ TEST_CASE("Surface derivatives match finite differences (rational quotient rule)
 TEST_CASE("Knot insertion and Bezier extraction leave the surface unchanged", "[kernel][surface]") {
   std::mt19937_64 rng(5);
   std::vector<NurbsSurface> surfaces = {analytic::torus(), analytic::sphere_octant()};
-  for (int t = 0; t < 6; ++t) surfaces.push_back(test::random_surface(rng, 2 + t % 3, 1 + t % 4, 3, 3, t % 2 == 0, 2));
+  for (int t = 0; t < 6; ++t)
+    surfaces.push_back(test::random_surface(rng, 2 + t % 3, 1 + t % 4, 3, 3, t % 2 == 0, 2));
   for (const NurbsSurface& s : surfaces) {
     const double size = s.control_box().diagonal();
-    const double u = test::uniform(rng, 0.05, 0.95) * (s.knots_u().back() - s.knots_u().front()) + s.knots_u().front();
-    const double v = test::uniform(rng, 0.05, 0.95) * (s.knots_v().back() - s.knots_v().front()) + s.knots_v().front();
+    const double u = test::uniform(rng, 0.05, 0.95) * (s.knots_u().back() - s.knots_u().front()) +
+                     s.knots_u().front();
+    const double v = test::uniform(rng, 0.05, 0.95) * (s.knots_v().back() - s.knots_v().front()) +
+                     s.knots_v().front();
     const NurbsSurface su = s.insert_knot_u(u, 1);
     CHECK(su.count_u() == s.count_u() + 1);
     CHECK(max_deviation(s, su, rng) < 1e-12 * size);
@@ -155,7 +168,8 @@ TEST_CASE("Iso curves are exact curves of the surface", "[kernel][surface][curve
       for (int j = 0; j < 20; ++j) {
         const double t = test::uniform(rng, s.knots_v().front(), s.knots_v().back());
         CHECK((cu.evaluate(t) - s.evaluate(u, t)).norm() < 1e-13 * size);
-        CHECK((cu.derivatives(t).ct - s.derivatives(u, t).sv).norm() < 1e-10 * (1 + s.derivatives(u, t).sv.norm()));
+        CHECK((cu.derivatives(t).ct - s.derivatives(u, t).sv).norm() <
+              1e-10 * (1 + s.derivatives(u, t).sv.norm()));
         const double r = test::uniform(rng, s.knots_u().front(), s.knots_u().back());
         CHECK((cv.evaluate(r) - s.evaluate(r, v)).norm() < 1e-13 * size);
       }
@@ -180,7 +194,7 @@ TEST_CASE("Transforms and reversal", "[kernel][surface]") {
 }
 
 TEST_CASE("NurbsCurve: circle, validation, insertion, Bezier segments", "[kernel][curve]") {
-  const std::vector<Vec3> pts = {{1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 1, 0}, {-1, 0, 0},
+  const std::vector<Vec3> pts = {{1, 0, 0},   {1, 1, 0},  {0, 1, 0},  {-1, 1, 0}, {-1, 0, 0},
                                  {-1, -1, 0}, {0, -1, 0}, {1, -1, 0}, {1, 0, 0}};
   const std::vector<double> w = {1, 1, 2, 1, 1, 1, 2, 1, 1};
   const NurbsCurve c(2, {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4}, pts, w);
@@ -190,7 +204,7 @@ TEST_CASE("NurbsCurve: circle, validation, insertion, Bezier segments", "[kernel
     const CurveDerivatives d = c.derivatives(t);
     CHECK(d.c.norm() == Approx(1.0).epsilon(1e-15));
     CHECK(std::fabs(d.c.dot(d.ct)) < 1e-13 * d.ct.norm());  // tangent orthogonal to radius
-    CHECK(d.ct.x() * d.c.y() - d.ct.y() * d.c.x() < 0);      // counter-clockwise
+    CHECK(d.ct.x() * d.c.y() - d.ct.y() * d.c.x() < 0);     // counter-clockwise
   }
   const NurbsCurve ci = c.insert_knot(1.5, 2);
   for (const NurbsCurve& seg : ci.bezier_segments())
@@ -200,7 +214,8 @@ TEST_CASE("NurbsCurve: circle, validation, insertion, Bezier segments", "[kernel
     }
   CHECK(ci.bezier_segments().size() == 5);
   CHECK_THROWS_AS(NurbsCurve(2, {0, 0, 0, 1, 1, 1}, {{0, 0, 0}, {1, 0, 0}}), NurbsError);
-  CHECK_THROWS_AS(NurbsCurve(2, {0, 0, 0, 1, 1, 1}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {1, 0, 1}), NurbsError);
+  CHECK_THROWS_AS(NurbsCurve(2, {0, 0, 0, 1, 1, 1}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {1, 0, 1}),
+                  NurbsError);
   CHECK_THROWS_AS(c.evaluate(4.5), NurbsError);
   CHECK_THROWS_AS(c.insert_knot(1.0, 1), NurbsError);  // multiplicity 2 + 1 > degree 2
 }

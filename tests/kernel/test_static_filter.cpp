@@ -21,7 +21,8 @@ T expr(const double* x) {
 
 }  // namespace
 
-TEST_CASE("Bounded: the forward error bound holds and certified signs are right", "[kernel][filter]") {
+TEST_CASE("Bounded: the forward error bound holds and certified signs are right",
+          "[kernel][filter]") {
   std::mt19937_64 rng(21);
   int certified = 0, uncertain = 0;
   for (int trial = 0; trial < 20000; ++trial) {
@@ -29,7 +30,8 @@ TEST_CASE("Bounded: the forward error bound holds and certified signs are right"
     for (double& v : x) v = test::uniform(rng, -1, 1);
     if (trial % 2 == 0) {
       // Make the determinant nearly singular: row 2 ~ row 0 + row 1.
-      for (int c = 0; c < 3; ++c) x[6 + c] = x[c] + x[3 + c] + std::ldexp(test::uniform(rng, -1, 1), -(trial % 60));
+      for (int c = 0; c < 3; ++c)
+        x[6 + c] = x[c] + x[3 + c] + std::ldexp(test::uniform(rng, -1, 1), -(trial % 60));
       x[13] = x[14] * (1 + std::ldexp(1.0, -(trial % 53)));
     }
     if (x[15] == x[16]) continue;
@@ -53,7 +55,8 @@ TEST_CASE("Bounded: the forward error bound holds and certified signs are right"
   CHECK(uncertain > 100);
 }
 
-TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags exactly", "[kernel][filter]") {
+TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags exactly",
+          "[kernel][filter]") {
   volatile double tiny = 1e-300;
   std::feclearexcept(FE_ALL_EXCEPT);
   {
@@ -85,7 +88,8 @@ TEST_CASE("FpFlagGuard sees underflow and restores the caller's flags exactly", 
   std::feclearexcept(FE_ALL_EXCEPT);
 }
 
-TEST_CASE("Bounded division requires an input or a single-rounding denominator", "[kernel][filter]") {
+TEST_CASE("Bounded division requires an input or a single-rounding denominator",
+          "[kernel][filter]") {
   const Bounded a(1.0), b(3.0);
   CHECK_NOTHROW(a / b);
   CHECK_NOTHROW(a / Bounded::difference(3.0, 1.0));
@@ -96,7 +100,8 @@ TEST_CASE("Bounded division requires an input or a single-rounding denominator",
 
 TEST_CASE("certified_sign of Bernstein polynomials at points", "[kernel][certified]") {
   // (s - 1/3)^2 style: f = (1 - 3s)^2 has a double root at s = 1/3, never exactly a double.
-  const Bernstein<double> f(std::vector<double>{1, -2, 4});  // 1 - 6s + 9s^2 = (1-3s)^2 in Bernstein form
+  const Bernstein<double> f(
+      std::vector<double>{1, -2, 4});  // 1 - 6s + 9s^2 = (1-3s)^2 in Bernstein form
   const CertifiedSign far = certified_sign(f, 0.9);
   CHECK(far.sign == Sign::Positive);
   CHECK(far.certificate == Certificate::Interval);

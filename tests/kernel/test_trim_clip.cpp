@@ -203,8 +203,8 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
   TrimLoop tri;
   tri.uv = {Vec2(0.1, 0.15), Vec2(0.9, 0.3), Vec2(0.35, 0.92)};
   f.trims = {tri};
-  for (const auto& [w0, w1] : {std::pair<double, double>{0.0, 0.2}, {0.2, 0.25}, {0.5, 0.5},
-                               {0.9, 1.0}, {0.0, 1.0}}) {
+  for (const auto& [w0, w1] :
+       {std::pair<double, double>{0.0, 0.2}, {0.2, 0.25}, {0.5, 0.5}, {0.9, 1.0}, {0.0, 1.0}}) {
     CAPTURE(w0, w1);
     for (const char d : {'u', 'v'}) {
       const Poly band = d == 'u' ? Poly{Vec2(0, w0), Vec2(1, w0), Vec2(1, w1), Vec2(0, w1)}

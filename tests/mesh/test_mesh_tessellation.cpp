@@ -11,12 +11,12 @@
 #include <cmath>
 #include <limits>
 
-#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/classification/point_curvature.h>
 #include <regionmill/classification/region_map.h>
-#include <regionmill/mesh/tessellation.h>
+#include <regionmill/gouge/gouge_cross_check.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/mesh/tessellation.h>
 
 using namespace regionmill;
 namespace PMP = CGAL::Polygon_mesh_processing;

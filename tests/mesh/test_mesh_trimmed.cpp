@@ -17,10 +17,10 @@
 #include <set>
 
 #include <regionmill/classification/region_map.h>
-#include <regionmill/mesh/tessellation.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/mesh/tessellation.h>
 
 using namespace regionmill;
 namespace PMP = CGAL::Polygon_mesh_processing;

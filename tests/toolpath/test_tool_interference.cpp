@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include <regionmill/toolpath/tool_interference.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/toolpath/tool_interference.h>
 
 using namespace regionmill;
 

@@ -8,12 +8,12 @@
 #include <random>
 
 #include <regionmill/gouge/gouge_classifier.h>
-#include <regionmill/kernel/iso_curve.h>
 #include <regionmill/gouge/parabolic_proximity.h>
-#include <regionmill/verify/toolpath_check.h>
-#include <regionmill/toolpath/toolpath_planner.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/iso_curve.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/toolpath/toolpath_planner.h>
+#include <regionmill/verify/toolpath_check.h>
 
 using namespace regionmill;
 
@@ -456,8 +456,9 @@ TEST_CASE("Torus, adaptive: the flat step-over next to the parabolic circles hol
   CHECK(v.max_gouge <= v.gouge_tolerance);
 }
 
-TEST_CASE("Curvature across the passes: bounds the normal section's curvature, tight on small boxes",
-          "[toolpath]") {
+TEST_CASE(
+    "Curvature across the passes: bounds the normal section's curvature, tight on small boxes",
+    "[toolpath]") {
   // box_bounds().bend_away_across[0] bounds the bend-away normal curvature in the tangent
   // direction perpendicular to S_u (passes running along u), [1] perpendicular to S_v.
   // Checked against the curvature of those normal sections sampled in double on random
@@ -510,7 +511,7 @@ TEST_CASE("Curvature across the passes: bounds the normal section's curvature, t
   const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(cyl));
   // u around the circle, v along the rulings; the normal points outward (bends away).
   const BoxBounds bb = sb.box_bounds(0, 0, 0.25, 0.26, 0.5, 0.51, false);
-  CHECK(std::fabs(bb.bend_away_across[0]) < 1e-3);          // passes along the circles
+  CHECK(std::fabs(bb.bend_away_across[0]) < 1e-3);           // passes along the circles
   CHECK(bb.bend_away_across[1] == Approx(1).epsilon(0.15));  // passes along the rulings
   CHECK(bb.bend_away_across[1] >= 1);
 }

@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include <regionmill/verify/toolpath_check.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/verify/toolpath_check.h>
 
 using namespace regionmill;
 
