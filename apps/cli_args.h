@@ -11,15 +11,17 @@
 #include <string_view>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill::cli {
 
 /// Wrong use of the command line (unknown option or command, missing value,
 /// wrong number of arguments). The CLI exits with status 2.
-class UsageError : public std::runtime_error {
+class UsageError : public Error {
  public:
   /// @param command the command whose usage was wrong, empty if none was recognised
   UsageError(const std::string& message, std::string command)
-      : std::runtime_error(message), command_(std::move(command)) {}
+      : Error(message), command_(std::move(command)) {}
   const std::string& command() const noexcept { return command_; }
 
  private:

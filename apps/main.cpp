@@ -25,6 +25,8 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+// 3 is verify's "the check failed" (verify.h).
+constexpr int kExitEnvironment = 4;
 
 void print_options(std::ostream& o, const std::vector<OptionSpec>& options) {
   for (const OptionSpec& opt : options) {
@@ -124,6 +126,16 @@ int run(int argc, const char* const* argv) {
     std::cerr << "regionmill: " << e.what() << " (coarsen the settings, or set "
               << "REGIONMILL_MAX_OUTPUT_MB, now " << (e.limit() >> 20) << ")\n";
     return kExitBadInput;
+  } catch (const LimitError& e) {
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const ArgumentError& e) {
+    // The library's own validation of values that came from the command line or the file.
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const EnvironmentError& e) {
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitEnvironment;
   }
 }
 

@@ -26,6 +26,8 @@
 #include "commands.h"
 #include "report.h"
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill::cli {
 namespace {
 
@@ -190,7 +192,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     std::string ngc_error;
     try {
       ngc = write_gcode(r.toolpath, moves, g);
-    } catch (const std::invalid_argument& e) {
+    } catch (const ArgumentError& e) {
       ngc_error = e.what();
     }
     const std::string apt = apt_job.get();

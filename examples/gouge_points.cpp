@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
       std::printf("%zu,%.17g,%.17g,%.17g,%d,%.10g\n", i, points[i].x(), points[i].y(),
                   points[i].z(), results[i].closer ? 1 : 0, results[i].clearance);
     return 0;
-  } catch (const std::exception& e) {  // InputError, std::invalid_argument (r, points)
+  } catch (const std::exception& e) {  // regionmill::Error: InputError, ArgumentError (r, points)
     std::fprintf(stderr, "gouge_points: %s\n", e.what());
     return 2;
   }

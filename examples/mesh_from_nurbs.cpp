@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
           hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
     }
     return 0;
-  } catch (const std::exception& e) {  // InputError, NurbsError, std::invalid_argument
+  } catch (const std::exception& e) {  // regionmill::Error: InputError, NurbsError, ArgumentError
     std::fprintf(stderr, "mesh_from_nurbs: %s\n", e.what());
     return 2;
   }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include <regionmill/io/number_text.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -11,7 +12,7 @@ namespace {
 std::string apt_units(const std::string& u) {
   if (u == "mm") return "MM";
   if (u == "inch" || u == "in") return "INCHES";
-  throw std::invalid_argument("write_apt: units must be mm or inch, not '" + u + "'");
+  throw ArgumentError("write_apt: units must be mm or inch, not '" + u + "'");
 }
 
 std::string upper(std::string s) {
@@ -24,8 +25,7 @@ std::string upper(std::string s) {
 
 std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const AptOptions& o) {
   for (char c : o.partno)
-    if (c < 0x20 || c > 0x7e)
-      throw std::invalid_argument("write_apt: partno must be printable ASCII");
+    if (c < 0x20 || c > 0x7e) throw ArgumentError("write_apt: partno must be printable ASCII");
   // One string, appended to (an ostringstream's per-insertion overhead was most of
   // the time for a few megabytes of GOTO lines).
   std::string s;
@@ -59,12 +59,11 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
       feed = -1;  // a new tool starts without a feed
       continue;
     }
-    if (!loaded)
-      throw std::invalid_argument("write_apt: a move comes before the first tool change");
+    if (!loaded) throw ArgumentError("write_apt: a move comes before the first tool change");
     if (m.pass >= 0 && m.pass != pass) {
       if (static_cast<std::size_t>(m.pass) >= tp.passes.size())
-        throw std::invalid_argument("write_apt: move refers to pass " + std::to_string(m.pass) +
-                                    " of " + std::to_string(tp.passes.size()));
+        throw ArgumentError("write_apt: move refers to pass " + std::to_string(m.pass) + " of " +
+                            std::to_string(tp.passes.size()));
       pass = m.pass;
       const Pass& p = tp.passes[static_cast<std::size_t>(pass)];
       if (o.comments) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/toolpath/toolpath.h>
 #include <regionmill/toolpath/toolpath_linking.h>
 
@@ -21,7 +22,7 @@ struct AptOptions {
 /// no `$` continuation is used). CUTTER/d,r: diameter and corner radius (0 for the flat
 /// end, the radius for the ball end). Units: "mm" -> UNITS/MM, "inch" or "in" -> UNITS/INCHES.
 /// @pre `moves` come from link_toolpath(toolpath, ...).
-/// @throws std::invalid_argument for other units, a move whose pass index is out of
+/// @throws ArgumentError for other units, a move whose pass index is out of
 ///         range, a partno with non-printable characters, or a move before the first
 ///         tool change.
 std::string write_apt(const Toolpath& toolpath, const std::vector<Move>& moves,

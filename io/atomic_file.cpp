@@ -70,15 +70,14 @@ extern "C" void remove_temporaries_and_reraise(int sig) {
 
 [[noreturn]] void fail(const std::string& path, const char* step, int err, const std::string& tmp) {
   if (!tmp.empty()) ::unlink(tmp.c_str());
-  throw std::runtime_error("cannot write " + path + ": " + step + ": " + std::strerror(err));
+  throw EnvironmentError("cannot write " + path + ": " + step + ": " + std::strerror(err));
 }
 
 }  // namespace
 
 OutputLimitError::OutputLimitError(const std::string& path, std::uint64_t size, std::uint64_t limit)
-    : std::runtime_error("cannot write " + path + ": " + std::to_string(size) +
-                         " bytes is more than the output limit of " + std::to_string(limit) +
-                         " bytes"),
+    : LimitError("cannot write " + path + ": " + std::to_string(size) +
+                 " bytes is more than the output limit of " + std::to_string(limit) + " bytes"),
       path_(path),
       size_(size),
       limit_(limit) {}

@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 /// The default largest file write_file_atomically writes: 1 GiB. Larger output
@@ -16,7 +18,7 @@ inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{1} << 30;
 
 /// Thrown by write_file_atomically, before anything is created, for content larger
 /// than max_output_bytes(). `what()` names the path, the size and the limit.
-class OutputLimitError : public std::runtime_error {
+class OutputLimitError : public LimitError {
  public:
   OutputLimitError(const std::string& path, std::uint64_t size, std::uint64_t limit);
   const std::string& path() const noexcept { return path_; }
@@ -38,7 +40,7 @@ void set_max_output_bytes(std::uint64_t bytes) noexcept;
 /// While it exists, the temporary is registered for install_interrupt_cleanup().
 /// @throws OutputLimitError when content.size() > max_output_bytes(); nothing is
 ///         created and `path` is untouched.
-/// @throws std::runtime_error naming `path` and the system's reason when any step
+/// @throws EnvironmentError naming `path` and the system's reason when any step
 ///         fails; the temporary file is removed first and `path` is untouched.
 void write_file_atomically(const std::string& path, std::string_view content);
 

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 namespace {
@@ -41,8 +43,7 @@ ordered vec(const Vec3& v) {
 std::string write_classification_json(const Model& model, const RegionMap& map,
                                       const ClassificationInfo& info) {
   if (!info.file_index.empty() && info.file_index.size() != model.surfaces.size())
-    throw std::invalid_argument(
-        "classification.json: file_index needs one entry per model surface");
+    throw ArgumentError("classification.json: file_index needs one entry per model surface");
   // A model surface's index in the file (the region map numbers the model's surfaces).
   auto file_index = [&](long i) -> long {
     if (info.file_index.empty() || i < 0 || static_cast<std::size_t>(i) >= info.file_index.size())

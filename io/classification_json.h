@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <regionmill/classification/region_map.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 
 namespace regionmill {
@@ -22,7 +23,7 @@ struct ClassificationInfo {
 };
 
 /// The region map as classification.json text (format "regionmill-classification", version 1).
-/// @throws std::invalid_argument when info.file_index is given but does not have one entry
+/// @throws ArgumentError when info.file_index is given but does not have one entry
 ///         per model surface
 std::string write_classification_json(const Model& model, const RegionMap& map,
                                       const ClassificationInfo& info);

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 namespace {
@@ -48,19 +50,17 @@ std::string fixed(double x, int decimals) {
 
 void check_options(const GcodeOptions& o) {
   if (o.kinematics != "xyz" && o.kinematics != "ac-table")
-    throw std::invalid_argument("gcode: kinematics must be xyz or ac-table, not '" + o.kinematics +
-                                "'");
-  if (o.decimals < 1 || o.decimals > 15)
-    throw std::invalid_argument("gcode: decimals must lie in 1..15");
+    throw ArgumentError("gcode: kinematics must be xyz or ac-table, not '" + o.kinematics + "'");
+  if (o.decimals < 1 || o.decimals > 15) throw ArgumentError("gcode: decimals must lie in 1..15");
   if (!std::isfinite(o.spindle_rpm) || o.spindle_rpm < 0)
-    throw std::invalid_argument("gcode: spindle_rpm must be finite and >= 0");
+    throw ArgumentError("gcode: spindle_rpm must be finite and >= 0");
   const AcTableKinematics& k = o.ac;
   if (!k.c_axis.allFinite() || !k.a_axis.allFinite())
-    throw std::invalid_argument("gcode: the A and C axis positions must be finite");
+    throw ArgumentError("gcode: the A and C axis positions must be finite");
   if (!(k.a_min < k.a_max) || k.a_min < -360 || k.a_max > 360)
-    throw std::invalid_argument("gcode: A travel needs -360 <= a_min < a_max <= 360");
+    throw ArgumentError("gcode: A travel needs -360 <= a_min < a_max <= 360");
   if (!(k.singular_angle >= 0 && k.singular_angle < 0.1))
-    throw std::invalid_argument("gcode: singular_angle must lie in [0, 0.1) radians");
+    throw ArgumentError("gcode: singular_angle must lie in [0, 0.1) radians");
 }
 
 Vec3 slerp(const Vec3& u, const Vec3& w, double t) {
@@ -124,9 +124,9 @@ MachinePose ac_table_pose(const AcTableKinematics& k, const ClPoint& cl,
     }
   }
   if (!(best_cost < std::numeric_limits<double>::infinity()))
-    throw std::domain_error("ac-table: tool axis tilted " + std::to_string(tilt * kDeg) +
-                            " deg from +z is outside the A travel [" + std::to_string(k.a_min) +
-                            ", " + std::to_string(k.a_max) + "]");
+    throw ArgumentError("ac-table: tool axis tilted " + std::to_string(tilt * kDeg) +
+                        " deg from +z is outside the A travel [" + std::to_string(k.a_min) + ", " +
+                        std::to_string(k.a_max) + "]");
   const Vec3 cp = c_point(k), ap = a_point(k);
   const Vec3 p = rot_x(m.a) * (rot_z(m.c) * (cl.tip - cp) + cp - ap) + ap;
   m.x = p.x();
@@ -154,13 +154,12 @@ GcodeProgram generate_gcode(const Toolpath& tp, const std::vector<Move>& moves,
   else if (tp.units == "inch" || tp.units == "in")
     units = "G20";
   else
-    throw std::invalid_argument("gcode: units must be mm or inch, not '" + tp.units + "'");
+    throw ArgumentError("gcode: units must be mm or inch, not '" + tp.units + "'");
   if (!five)
     for (std::size_t i = 0; i < moves.size(); ++i)
       if ((moves[i].axis - Vec3::UnitZ()).norm() > 1e-9)
-        throw std::invalid_argument("gcode: kinematics xyz needs every tool axis along +z; move " +
-                                    std::to_string(i) + " (" + to_string(moves[i].kind) +
-                                    ") is tilted");
+        throw ArgumentError("gcode: kinematics xyz needs every tool axis along +z; move " +
+                            std::to_string(i) + " (" + to_string(moves[i].kind) + ") is tilted");
 
   GcodeProgram out;
   std::ostringstream s;

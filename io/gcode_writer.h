@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/toolpath/toolpath.h>
 #include <regionmill/toolpath/toolpath_linking.h>
 
@@ -47,7 +48,7 @@ struct MachinePose {
 /// `previous` (|dA| + |dC|, C unwrapped to the nearest turn of previous.c) is taken, so
 /// that C runs continuously and passing near A = 0 changes the sign of A instead of
 /// turning C half a turn.
-/// @throws std::domain_error when the axis needs a tilt outside [a_min, a_max].
+/// @throws ArgumentError when the axis needs a tilt outside [a_min, a_max].
 MachinePose ac_table_pose(const AcTableKinematics& k, const ClPoint& cl,
                           const MachinePose& previous);
 /// The inverse: tool tip and axis in the part frame of machine pose `m`.
@@ -92,8 +93,8 @@ struct GcodeProgram {
 /// that path (sampled) would come inside Toolpath's safety sphere, rapid points are
 /// inserted around the sphere's centre (radius, direction and axis interpolated) until
 /// it does not, up to 64 pieces per rapid.
-/// @throws std::invalid_argument for bad options, other units, or "xyz" with a tool axis
-///         that is not +z (within 1e-9); std::domain_error as ac_table_pose.
+/// @throws ArgumentError for bad options, other units, or "xyz" with a tool axis
+///         that is not +z (within 1e-9); ArgumentError as ac_table_pose.
 GcodeProgram generate_gcode(const Toolpath& toolpath, const std::vector<Move>& moves,
                             const GcodeOptions& options = {});
 /// generate_gcode(...).text

@@ -13,7 +13,7 @@ std::string compose(const std::string& file, const std::string& place, const std
 }  // namespace
 
 InputError::InputError(std::string file, std::string place, std::string detail)
-    : std::runtime_error(compose(file, place, detail)),
+    : Error(compose(file, place, detail)),
       file_(std::move(file)),
       place_(std::move(place)),
       detail_(std::move(detail)) {}

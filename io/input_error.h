@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 /// Thrown by every reader for every bad-input condition (syntax, types, counts,
@@ -11,7 +13,7 @@ namespace regionmill {
 ///
 /// `what()` is "FILE: PLACE: DETAIL", or "FILE: DETAIL" when the problem concerns
 /// the whole file (not found, unsupported extension) and PLACE is empty.
-class InputError : public std::runtime_error {
+class InputError : public Error {
  public:
   /// @param file  the file name as the user gave it
   /// @param place where in the file: "line 12", "line 3, column 7",

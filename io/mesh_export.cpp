@@ -13,6 +13,7 @@
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/mesh_ply.h>
 #include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 namespace {
@@ -30,8 +31,7 @@ constexpr int kPrecision = 17;
 std::string off(const TaggedMesh& tm) {
   const Mesh& m = tm.mesh;
   const auto [region, ok] = m.property_map<Mesh::Face_index, RegionLabel>("f:region");
-  if (!ok)
-    throw std::invalid_argument("mesh OFF: the mesh lacks f:region (not made by tessellate())");
+  if (!ok) throw ArgumentError("mesh OFF: the mesh lacks f:region (not made by tessellate())");
   // A computed (read-only) map: the mesh stays const and gets no "f:color" property.
   const auto face_colour = boost::make_function_property_map<Mesh::Face_index>(
       [region = region](Mesh::Face_index f) { return colour(region[f]); });
@@ -107,7 +107,7 @@ std::string write_mesh(const TaggedMesh& mesh, MeshFormat f) {
     case MeshFormat::Obj:
       return obj(mesh);
   }
-  throw std::invalid_argument("write_mesh: unknown format");
+  throw ArgumentError("write_mesh: unknown format");
 }
 
 void write_mesh_file(const std::string& path, const TaggedMesh& mesh, MeshFormat f) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
@@ -21,9 +22,9 @@ namespace regionmill {
 enum class MeshFormat { Ply, PlyBinary, Off, Obj };
 
 /// A CGAL writer reported failure (it does so only when its stream fails).
-class MeshExportError : public std::runtime_error {
+class MeshExportError : public EnvironmentError {
  public:
-  using std::runtime_error::runtime_error;
+  using EnvironmentError::EnvironmentError;
 };
 
 /// "ply", "ply-binary", "off", "obj" -> the format; nullopt for any other text.
@@ -37,7 +38,7 @@ const char* mesh_format_names();
 
 /// The file's content in format `f` (binary bytes for ply-binary).
 /// @pre the mesh carries the property maps tessellate() creates
-/// @throws std::invalid_argument when they are missing; MeshExportError when CGAL's writer fails
+/// @throws ArgumentError when they are missing; MeshExportError when CGAL's writer fails
 std::string write_mesh(const TaggedMesh& mesh, MeshFormat f);
 
 /// write_mesh, then write_file_atomically(path, ...): a reader never sees half a file.

@@ -9,6 +9,7 @@
 
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 namespace {
@@ -38,7 +39,7 @@ PlyMaps maps(const Mesh& m) {
   std::tie(p.K, k) = m.property_map<Mesh::Vertex_index, double>("v:K");
   std::tie(p.region, r) = m.property_map<Mesh::Face_index, RegionLabel>("f:region");
   if (!n || !k || !r)
-    throw std::invalid_argument(
+    throw ArgumentError(
         "mesh PLY: the mesh lacks v:normal, v:K or f:region (not made by tessellate())");
   return p;
 }
@@ -68,7 +69,7 @@ std::vector<std::int32_t> dense_index(const Mesh& m) {
 // The PLY list count is a uchar. tessellate() makes triangles only; this guards other meshes.
 std::size_t checked_degree(const Mesh& m, Mesh::Face_index f) {
   const std::size_t degree = m.degree(f);
-  if (degree > 255) throw std::invalid_argument("mesh PLY: a face with more than 255 vertices");
+  if (degree > 255) throw ArgumentError("mesh PLY: a face with more than 255 vertices");
   return degree;
 }
 

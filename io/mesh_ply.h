@@ -9,6 +9,7 @@
 // after removals). K is NaN where n = 0; PLY readers disagree on NaN, so 0 is written there.
 #include <string>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
@@ -16,7 +17,7 @@ namespace regionmill {
 /// The ASCII PLY text (write it with write_file_atomically). Numbers are written as the
 /// shortest decimal text that reads back to the same double.
 /// @pre the mesh carries the property maps tessellate() creates ("v:normal", "v:K",
-///      "f:region"); @throws std::invalid_argument otherwise
+///      "f:region"); @throws ArgumentError otherwise
 std::string write_mesh_ply(const TaggedMesh& mesh);
 
 /// The same file as binary_little_endian 1.0 (bytes in a string; little-endian on any host).

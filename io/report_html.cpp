@@ -12,6 +12,7 @@
 
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 namespace {
@@ -134,8 +135,7 @@ std::string inline_svg(std::string svg) {
     for (std::size_t p; (p = svg.find(n)) != std::string::npos;) svg.erase(p, n.size());
   }
   const std::size_t start = svg.find("<svg");
-  if (start == std::string::npos)
-    throw std::invalid_argument("report: an embedded picture is not SVG");
+  if (start == std::string::npos) throw ArgumentError("report: an embedded picture is not SVG");
   return svg.substr(start);
 }
 
@@ -706,10 +706,10 @@ std::array<int, 3> parse_colour(const std::string& c) {
     if (x >= '0' && x <= '9') return x - '0';
     if (x >= 'a' && x <= 'f') return x - 'a' + 10;
     if (x >= 'A' && x <= 'F') return x - 'A' + 10;
-    throw std::invalid_argument("mesh view: colour '" + c + "' is not #rrggbb");
+    throw ArgumentError("mesh view: colour '" + c + "' is not #rrggbb");
   };
   if (c.size() != 7 || c[0] != '#')
-    throw std::invalid_argument("mesh view: colour '" + c + "' is not #rrggbb");
+    throw ArgumentError("mesh view: colour '" + c + "' is not #rrggbb");
   return {hex(c[1]) * 16 + hex(c[2]), hex(c[3]) * 16 + hex(c[4]), hex(c[5]) * 16 + hex(c[6])};
 }
 
@@ -726,7 +726,7 @@ std::string write_mesh_view_svg(const std::vector<MeshViewTriangle>& triangles,
                                 const std::vector<std::vector<Vec3>>& polylines,
                                 const MeshViewOptions& o) {
   if (o.view_size <= 0 || o.views.empty())
-    throw std::invalid_argument("mesh view: no views or view_size <= 0");
+    throw ArgumentError("mesh view: no views or view_size <= 0");
   const std::array<int, 3> curve = parse_colour(o.curve_colour);
   std::vector<std::array<int, 3>> fills(triangles.size());
   for (std::size_t i = 0; i < triangles.size(); ++i) fills[i] = parse_colour(triangles[i].colour);

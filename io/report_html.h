@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 
 namespace regionmill {
@@ -73,7 +74,7 @@ struct MeshViewOptions {
 /// front by the depth of their centroid), flat shading by |n . light|, with the polylines
 /// (the parabolic curves) drawn as dark segments sorted among the faces, nudged towards
 /// the eye so that the visible ones lie on top of the faces they run on.
-/// @throws std::invalid_argument for view_size <= 0, no views, or a colour that is not
+/// @throws ArgumentError for view_size <= 0, no views, or a colour that is not
 ///         "#rrggbb"
 std::string write_mesh_view_svg(const std::vector<MeshViewTriangle>& triangles,
                                 const std::vector<std::vector<Vec3>>& polylines,

@@ -11,6 +11,7 @@
 
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/regions_svg.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -94,7 +95,7 @@ void append_point(SvgText& o, double x, double y) {
 
 void check_colour(const std::string& c) {
   if (c.empty() || c.find_first_of("\"'<>&") != std::string::npos)
-    throw std::invalid_argument("toolpath svg: colour '" + c + "' is not plain SVG colour text");
+    throw ArgumentError("toolpath svg: colour '" + c + "' is not plain SVG colour text");
 }
 
 /// The box of the (u, v) of a surface's passes, grown a little so that passes on the
@@ -140,9 +141,9 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
                                const std::vector<ToolpathSvgRegion>& background,
                                const ToolpathSvgOptions& o) {
   if (o.panel <= 0 || o.columns <= 0)
-    throw std::invalid_argument("toolpath svg: panel and columns must be > 0");
+    throw ArgumentError("toolpath svg: panel and columns must be > 0");
   if (!(o.background_opacity >= 0 && o.background_opacity <= 1))
-    throw std::invalid_argument("toolpath svg: background_opacity must lie in [0, 1]");
+    throw ArgumentError("toolpath svg: background_opacity must lie in [0, 1]");
   check_colour(o.flat_colour);
   check_colour(o.ball_colour);
   for (const ToolpathSvgRegion& r : background) check_colour(r.colour);
@@ -157,8 +158,8 @@ std::string write_toolpath_svg(const Toolpath& tp, const std::vector<ToolpathSvg
   for (const ToolpathSvgPanel& p : panels)
     if (!(p.u1 > p.u0) || !(p.v1 > p.v0) || !std::isfinite(p.u1 - p.u0) ||
         !std::isfinite(p.v1 - p.v0))
-      throw std::invalid_argument("toolpath svg: panel of surface " + std::to_string(p.surface) +
-                                  " has an empty parameter rectangle");
+      throw ArgumentError("toolpath svg: panel of surface " + std::to_string(p.surface) +
+                          " has an empty parameter rectangle");
   std::map<int, std::size_t> panel_of;  // surface -> panel index (the first one)
   for (std::size_t i = 0; i < panels.size(); ++i) panel_of.emplace(panels[i].surface, i);
 

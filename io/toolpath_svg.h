@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <regionmill/classification/region_map.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 #include <regionmill/toolpath/toolpath.h>
 
@@ -42,7 +43,7 @@ std::vector<ToolpathSvgRegion> toolpath_svg_background(const RegionMap& map);
 
 /// The SVG text. `panels` empty: one panel per surface that has passes, over the box of
 /// its passes' (u, v). Passes and regions of surfaces without a panel are not drawn.
-/// @throws std::invalid_argument for panel <= 0, columns <= 0, an empty parameter
+/// @throws ArgumentError for panel <= 0, columns <= 0, an empty parameter
 ///         rectangle, or a colour that is not plain text (quotes, angle brackets).
 std::string write_toolpath_svg(const Toolpath& toolpath,
                                const std::vector<ToolpathSvgPanel>& panels = {},

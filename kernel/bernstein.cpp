@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include <regionmill/kernel/detail/bernstein_ops.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -120,13 +121,13 @@ template CoefficientSign coefficient_sign_of(const std::vector<Exact>&);
 
 template <class T>
 Bernstein<T>::Bernstein(int n) {
-  if (n < 0) throw std::invalid_argument("Bernstein: negative degree");
+  if (n < 0) throw ArgumentError("Bernstein: negative degree");
   c_.assign(static_cast<std::size_t>(n + 1), num<T>(0.0));
 }
 
 template <class T>
 Bernstein<T>::Bernstein(std::vector<T> c) : c_(std::move(c)) {
-  if (c_.empty()) throw std::invalid_argument("Bernstein: no coefficients");
+  if (c_.empty()) throw ArgumentError("Bernstein: no coefficients");
 }
 
 template <class T>
@@ -148,7 +149,7 @@ Bernstein<T> Bernstein<T>::derivative() const {
 
 template <class T>
 Bernstein<T> Bernstein<T>::elevate(int m) const {
-  if (m < degree()) throw std::invalid_argument("Bernstein::elevate: target degree below degree");
+  if (m < degree()) throw ArgumentError("Bernstein::elevate: target degree below degree");
   if (m == degree()) return *this;
   // Elevation is the product with the constant 1 written in degree m - n.
   return multiply(

@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/number_types.h>
 
 namespace regionmill {
@@ -23,9 +24,9 @@ template <class T>
 class Bernstein {
  public:
   /// The zero polynomial of degree n.
-  /// @throws std::invalid_argument when n < 0
+  /// @throws ArgumentError when n < 0
   explicit Bernstein(int n = 0);
-  /// @throws std::invalid_argument when `c` is empty
+  /// @throws ArgumentError when `c` is empty
   explicit Bernstein(std::vector<T> c);
 
   int degree() const { return static_cast<int>(c_.size()) - 1; }
@@ -38,7 +39,7 @@ class Bernstein {
   /// f' (degree n-1; the zero polynomial of degree 0 when n = 0).
   Bernstein derivative() const;
   /// The same polynomial written with degree m >= degree().
-  /// @throws std::invalid_argument when m < degree()
+  /// @throws ArgumentError when m < degree()
   Bernstein elevate(int m) const;
   /// Pieces on [0, t] and [t, 1], each reparametrised to [0, 1].
   std::pair<Bernstein, Bernstein> split(const T& t) const;

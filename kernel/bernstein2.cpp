@@ -3,20 +3,21 @@
 #include <stdexcept>
 
 #include <regionmill/kernel/detail/bernstein_ops.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
 template <class T>
 Bernstein2<T>::Bernstein2(int m, int n) : m_(m), n_(n) {
-  if (m < 0 || n < 0) throw std::invalid_argument("Bernstein2: negative degree");
+  if (m < 0 || n < 0) throw ArgumentError("Bernstein2: negative degree");
   c_.assign(static_cast<std::size_t>((m + 1) * (n + 1)), num<T>(0.0));
 }
 
 template <class T>
 Bernstein2<T>::Bernstein2(int m, int n, std::vector<T> c) : m_(m), n_(n), c_(std::move(c)) {
-  if (m < 0 || n < 0) throw std::invalid_argument("Bernstein2: negative degree");
+  if (m < 0 || n < 0) throw ArgumentError("Bernstein2: negative degree");
   if (c_.size() != static_cast<std::size_t>((m + 1) * (n + 1)))
-    throw std::invalid_argument("Bernstein2: coefficient count does not match the degrees");
+    throw ArgumentError("Bernstein2: coefficient count does not match the degrees");
 }
 
 template <class T>
@@ -70,8 +71,7 @@ Bernstein2<T> Bernstein2<T>::derivative_v() const {
 
 template <class T>
 Bernstein2<T> Bernstein2<T>::elevate(int m, int n) const {
-  if (m < m_ || n < n_)
-    throw std::invalid_argument("Bernstein2::elevate: target degree below degree");
+  if (m < m_ || n < n_) throw ArgumentError("Bernstein2::elevate: target degree below degree");
   if (m == m_ && n == n_) return *this;
   const int r = m - m_, s = n - n_;
   return multiply(

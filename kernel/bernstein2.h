@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <regionmill/kernel/bernstein.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -14,9 +15,9 @@ namespace regionmill {
 template <class T>
 class Bernstein2 {
  public:
-  /// The zero polynomial of degree (m, n). @throws std::invalid_argument when m or n < 0
+  /// The zero polynomial of degree (m, n). @throws ArgumentError when m or n < 0
   Bernstein2(int m = 0, int n = 0);
-  /// @throws std::invalid_argument when c.size() != (m+1)(n+1)
+  /// @throws ArgumentError when c.size() != (m+1)(n+1)
   Bernstein2(int m, int n, std::vector<T> c);
 
   int degree_u() const { return m_; }
@@ -28,7 +29,7 @@ class Bernstein2 {
   T evaluate(const T& s, const T& t) const;
   Bernstein2 derivative_u() const;
   Bernstein2 derivative_v() const;
-  /// @throws std::invalid_argument when m < degree_u() or n < degree_v()
+  /// @throws ArgumentError when m < degree_u() or n < degree_v()
   Bernstein2 elevate(int m, int n) const;
   std::pair<Bernstein2, Bernstein2> split_u(const T& s) const;
   std::pair<Bernstein2, Bernstein2> split_v(const T& t) const;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 /// Most control points one curve or surface may have. A larger net is a corrupt or
@@ -28,10 +30,10 @@ const char* to_string(NurbsRule rule);
 
 /// Thrown when a NURBS object would be invalid. `what()` names the rule, the
 /// index and the offending value.
-class NurbsError : public std::invalid_argument {
+class NurbsError : public ArgumentError {
  public:
   NurbsError(NurbsRule rule, const std::string& message)
-      : std::invalid_argument(std::string(to_string(rule)) + ": " + message), rule_(rule) {}
+      : ArgumentError(std::string(to_string(rule)) + ": " + message), rule_(rule) {}
   NurbsRule rule() const noexcept { return rule_; }
 
  private:

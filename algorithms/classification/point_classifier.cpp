@@ -113,7 +113,7 @@ PointClassifier::PointClassifier(std::shared_ptr<const NurbsSurface> surface, bo
       exact_seen_(static_cast<std::size_t>(surface_->patch_count()), false),
       spans_v_(surface_->knots_v().span_count()) {
   if (options_.tree_depth < 0 || options_.tree_depth > 30)
-    throw std::invalid_argument("PointClassifierOptions::tree_depth must be in [0, 30]");
+    throw ArgumentError("PointClassifierOptions::tree_depth must be in [0, 30]");
 }
 
 PointClassifier::~PointClassifier() = default;

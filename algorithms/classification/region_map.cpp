@@ -12,6 +12,7 @@
 #include <regionmill/classification/curvature_numerators.h>
 #include <regionmill/classification/surface_area.h>
 #include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/trim_loops.h>
 
@@ -822,12 +823,12 @@ void chain(const Model& model, std::vector<Segment> segs, double eps, double cho
 
 RegionMap compute_region_map(const Model& model, const RegionMapOptions& options) {
   if (!(options.tolerance >= 1e-9 && options.tolerance <= 0.1))
-    throw std::invalid_argument("region map: tolerance must be in [1e-9, 0.1]");
+    throw ArgumentError("region map: tolerance must be in [1e-9, 0.1]");
   if (!(options.chord_tolerance > 0 && options.chord_tolerance < 1))
-    throw std::invalid_argument("region map: chord tolerance must be in (0, 1)");
+    throw ArgumentError("region map: chord tolerance must be in (0, 1)");
   if (std::isnan(options.exact_budget))
-    throw std::invalid_argument("region map: exact budget must be a number");
-  if (options.max_nodes < 0) throw std::invalid_argument("region map: max_nodes must be >= 0");
+    throw ArgumentError("region map: exact budget must be a number");
+  if (options.max_nodes < 0) throw ArgumentError("region map: max_nodes must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   RegionMap out;
   out.per_surface.resize(model.surfaces.size());

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <regionmill/classification/sign_map.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 
 namespace regionmill {
@@ -109,7 +110,7 @@ struct RegionMap {
   RegionStats stats;
 };
 
-/// @throws std::invalid_argument for options out of range
+/// @throws ArgumentError for options out of range
 RegionMap compute_region_map(const Model& model, const RegionMapOptions& options = {});
 
 }  // namespace regionmill

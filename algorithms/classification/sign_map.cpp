@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -464,7 +465,7 @@ class Builder {
 SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact,
                  const SignMapOptions& options) {
   if (!(options.tolerance >= 1e-12 && options.tolerance <= 0.5))
-    throw std::invalid_argument("sign_map: tolerance must be in [1e-12, 0.5]");
+    throw ArgumentError("sign_map: tolerance must be in [1e-12, 0.5]");
   return Builder(exact, options).run(f);
 }
 

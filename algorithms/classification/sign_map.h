@@ -22,6 +22,7 @@
 
 #include <regionmill/kernel/bernstein2.h>
 #include <regionmill/kernel/certified_sign.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 
@@ -107,7 +108,7 @@ struct SignMap {
 using ExactPolynomial = std::function<const Bernstein2<Exact>&()>;
 
 /// @pre every exact coefficient lies in the matching interval of `f`
-/// @throws std::invalid_argument when options.tolerance is outside [1e-12, 0.5]
+/// @throws ArgumentError when options.tolerance is outside [1e-12, 0.5]
 SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact,
                  const SignMapOptions& options = {});
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 namespace {
@@ -39,7 +41,7 @@ Rule gauss(int n) {
        0.3818300505051189, 0.2797053914892766, 0.1294849661688697},
       {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
        0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763}};
-  if (n < 1 || n > 8) throw std::invalid_argument("gauss: n must be 1..8");
+  if (n < 1 || n > 8) throw ArgumentError("gauss: n must be 1..8");
   Rule r{};
   for (int i = 0; i < n; ++i) {
     r.x[i] = 0.5 * (nodes[n - 1][i] + 1.0);

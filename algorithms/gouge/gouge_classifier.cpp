@@ -21,6 +21,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 namespace {
 
@@ -36,7 +38,7 @@ using TriTree = CGAL::AABB_tree<CGAL::AABB_traits<K, TriPrim>>;
 
 Point point(const Vec3& v) {
   if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z())) {
-    throw std::invalid_argument("GougeClassifier: coordinate is not finite");
+    throw ArgumentError("GougeClassifier: coordinate is not finite");
   }
   return Point(v.x(), v.y(), v.z());
 }
@@ -46,7 +48,7 @@ struct SquaredRadius {
   double lo, hi, r;
   explicit SquaredRadius(double rr) : r(rr) {
     if (!(rr >= 0) || !std::isfinite(rr))
-      throw std::invalid_argument("GougeClassifier: r must be finite and >= 0");
+      throw ArgumentError("GougeClassifier: r must be finite and >= 0");
     const double r2 = rr * rr;
     const double e = std::fma(rr, rr, -r2);
     lo = hi = r2;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/vec.h>
 
 namespace regionmill {
@@ -38,7 +39,7 @@ class GougeClassifier {
  public:
   /// @param segments primitives; degenerate segments (a == b) are points and are kept.
   /// @param triangles strict-mode primitives (may be empty).
-  /// @throws std::invalid_argument when a coordinate is not finite
+  /// @throws ArgumentError when a coordinate is not finite
   explicit GougeClassifier(std::vector<std::array<Vec3, 2>> segments,
                            std::vector<std::array<Vec3, 3>> triangles = {});
   ~GougeClassifier();
@@ -46,7 +47,7 @@ class GougeClassifier {
   GougeClassifier& operator=(GougeClassifier&&) noexcept;
 
   /// Exact: is some primitive at squared distance < r^2 (r^2 taken exactly, not rounded)?
-  /// @throws std::invalid_argument when r < 0 or P or r is not finite
+  /// @throws ArgumentError when r < 0 or P or r is not finite
   bool closer_than(const Vec3& p, double r) const;
   GougeQueryResult query(const Vec3& p, double r, bool clearance = false) const;
   /// One result per point; thread-parallel (the tree is read-only after construction).

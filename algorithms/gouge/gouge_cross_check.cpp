@@ -7,6 +7,7 @@
 
 #include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/gouge/parabolic_proximity.h>
+#include <regionmill/kernel/error.h>
 
 namespace regionmill {
 namespace {
@@ -68,7 +69,7 @@ void append_curve(Segments& out, const std::vector<Vec3>& x, bool closed) {
 }  // namespace
 
 ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map, int samples) {
-  if (samples < 1) throw std::invalid_argument("parabolic_hausdorff: samples must be >= 1");
+  if (samples < 1) throw ArgumentError("parabolic_hausdorff: samples must be >= 1");
   ParabolicHausdorff out;
   const Segments ms = parabolic_segments(mesh), all = symbolic_segments(map);
   Segments zero, jumps;
@@ -89,8 +90,7 @@ ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& 
 
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r) {
-  if (!(r > 0) || !std::isfinite(r))
-    throw std::invalid_argument("cross_check_gouge: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r)) throw ArgumentError("cross_check_gouge: r must be > 0");
   GougeCrossCheck out;
   out.radius = r;
   const Segments ms = parabolic_segments(mesh), ss = symbolic_segments(map);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <regionmill/classification/region_map.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
@@ -41,7 +42,7 @@ struct ParabolicHausdorff {
   double discontinuity_length = 0;
 };
 
-/// @throws std::invalid_argument when samples < 1
+/// @throws ArgumentError when samples < 1
 ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map,
                                        int samples = 4);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 namespace {
 
@@ -137,9 +139,9 @@ struct Solver {
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
                                double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
                                const ProximityOptions& options) {
-  if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("near_intervals: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r)) throw ArgumentError("near_intervals: r must be > 0");
   if (!(t_lo <= a && a < b && b <= t_hi))
-    throw std::invalid_argument("near_intervals: [a, b] must lie in [t_lo, t_hi]");
+    throw ArgumentError("near_intervals: [a, b] must lie in [t_lo, t_hi]");
   Solver s{t_lo, t_hi, r, &segments, options, {}};
   HomogeneousCurve piece;
   {

@@ -23,6 +23,7 @@
 
 #include <regionmill/classification/curvature_numerators.h>
 #include <regionmill/classification/point_classifier.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
@@ -274,7 +275,7 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
     c.outer = l.outer;
     for (const Vec2& p : l.uv) {
       if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
-        throw std::invalid_argument("tessellate: trim loop point is not finite");
+        throw ArgumentError("tessellate: trim loop point is not finite");
       const Vec2 q(snap(p.x(), u0, u1, eu), snap(p.y(), v0, v1, ev));
       if (!c.uv.empty() && c.uv.back() == q) continue;
       c.uv.push_back(q);
@@ -447,11 +448,11 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
 }  // namespace
 
 TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
-  if (model.surfaces.empty()) throw std::invalid_argument("tessellate: empty model");
+  if (model.surfaces.empty()) throw ArgumentError("tessellate: empty model");
   if (!(o.chordal >= 0) || !(o.chordal_relative > 0) || o.min_segments_per_span < 1 ||
       o.max_segments_per_span < o.min_segments_per_span || o.crossing_steps < 1 ||
       o.crossing_steps > 60) {
-    throw std::invalid_argument("tessellate: option out of range");
+    throw ArgumentError("tessellate: option out of range");
   }
   const auto t0 = std::chrono::steady_clock::now();
   TaggedMesh out;

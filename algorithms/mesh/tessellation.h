@@ -23,6 +23,7 @@
 
 #include <regionmill/classification/region_map.h>
 #include <regionmill/classification/surface_label.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 
 namespace regionmill {
@@ -110,7 +111,7 @@ struct TaggedMesh {
   TessellationStats stats;
 };
 
-/// @throws std::invalid_argument for options out of range or an empty model
+/// @throws ArgumentError for options out of range or an empty model
 TaggedMesh tessellate(const Model& model, const TessellationOptions& options = {});
 
 /// The parabolic polylines as segments, all kinds (for GougeClassifier: the borders of the

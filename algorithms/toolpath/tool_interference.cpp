@@ -21,6 +21,8 @@
 #include <thread>
 #include <unordered_map>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 namespace {
@@ -688,13 +690,13 @@ struct InterferenceChecker::Impl {
 };
 
 InterferenceChecker::InterferenceChecker(const Model& model, const InterferenceOptions& options) {
-  if (model.surfaces.empty()) throw std::invalid_argument("interference check: empty model");
+  if (model.surfaces.empty()) throw ArgumentError("interference check: empty model");
   if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
-    throw std::invalid_argument("interference check: tolerance must be > 0");
+    throw ArgumentError("interference check: tolerance must be > 0");
   if (options.mesh_chordal < 0 || options.tool_length < 0 || !(options.max_tilt >= 0) ||
       options.max_tilt > 1.5707963267948966 || options.tilt_steps < 1 || options.azimuths < 1 ||
       options.max_triangles < 2)
-    throw std::invalid_argument("interference check: option out of range");
+    throw ArgumentError("interference check: option out of range");
   impl_ = std::make_unique<Impl>(model, options);
 }
 

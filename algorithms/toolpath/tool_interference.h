@@ -29,6 +29,7 @@
 #include <optional>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 #include <regionmill/toolpath/toolpath.h>
 
@@ -62,7 +63,7 @@ struct InterferenceOptions {
 /// answers are those of testing every triangle (InterferenceOptions::exhaustive).
 class InterferenceChecker {
  public:
-  /// @throws std::invalid_argument when the model is empty or an option is out of range.
+  /// @throws ArgumentError when the model is empty or an option is out of range.
   InterferenceChecker(const Model& model, const InterferenceOptions& options);
   ~InterferenceChecker();
   InterferenceChecker(InterferenceChecker&&) noexcept;

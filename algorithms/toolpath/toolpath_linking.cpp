@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 const char* to_string(MoveKind k) {
@@ -177,30 +179,28 @@ class Linker {
 void check_options(const Toolpath& tp, const LinkOptions& o) {
   auto positive = [](double x) { return std::isfinite(x) && x > 0; };
   if (!positive(o.feed_flat) || !positive(o.feed_ball))
-    throw std::invalid_argument("link_toolpath: feeds must be positive and finite");
+    throw ArgumentError("link_toolpath: feeds must be positive and finite");
   if (!(o.plunge_ratio > 0 && o.plunge_ratio <= 1))
-    throw std::invalid_argument("link_toolpath: plunge_ratio must lie in (0, 1]");
+    throw ArgumentError("link_toolpath: plunge_ratio must lie in (0, 1]");
   if (!(o.rapid_step > 0 && o.rapid_step <= kPi / 2))
-    throw std::invalid_argument("link_toolpath: rapid_step must lie in (0, pi/2]");
+    throw ArgumentError("link_toolpath: rapid_step must lie in (0, pi/2]");
   if (!positive(tp.safe_radius) || !finite(tp.safe_centre))
-    throw std::invalid_argument(
-        "link_toolpath: the safety sphere needs a finite centre and a radius > 0");
+    throw ArgumentError("link_toolpath: the safety sphere needs a finite centre and a radius > 0");
   bool flat = false, ball = false;
   for (std::size_t i = 0; i < tp.passes.size(); ++i) {
     const Pass& p = tp.passes[i];
     (p.tool == ToolKind::Flat ? flat : ball) = true;
     if (p.cl.empty())
-      throw std::invalid_argument("link_toolpath: pass " + std::to_string(i) + " has no CL points");
+      throw ArgumentError("link_toolpath: pass " + std::to_string(i) + " has no CL points");
     for (std::size_t k = 0; k < p.cl.size(); ++k)
       if (!finite(p.cl[k].tip) || !finite(p.cl[k].axis) || std::abs(p.cl[k].axis.norm() - 1) > 1e-9)
-        throw std::invalid_argument("link_toolpath: pass " + std::to_string(i) + ", CL point " +
-                                    std::to_string(k) +
-                                    ": tip and axis must be finite and the axis a unit vector");
+        throw ArgumentError("link_toolpath: pass " + std::to_string(i) + ", CL point " +
+                            std::to_string(k) +
+                            ": tip and axis must be finite and the axis a unit vector");
   }
   if (flat && ball && tp.flat.number == tp.ball.number)
-    throw std::invalid_argument(
-        "link_toolpath: the flat and the ball end have the same tool number " +
-        std::to_string(tp.flat.number));
+    throw ArgumentError("link_toolpath: the flat and the ball end have the same tool number " +
+                        std::to_string(tp.flat.number));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 // tool moves only along its own axis (plunge, retract) or along a pass (cut).
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
@@ -60,7 +61,7 @@ struct LinkOptions {
 /// outside the sphere. With park_on_top, rapids also lead from and back to the top.
 /// Every CL point of every pass is the target of exactly one Plunge or Cut, in order.
 /// @pre every pass has at least one CL point, every axis is a unit vector, all finite.
-/// @throws std::invalid_argument for bad options, safe_radius <= 0, a pass without CL
+/// @throws ArgumentError for bad options, safe_radius <= 0, a pass without CL
 ///         points, a non-unit or non-finite CL point, or flat and ball with one number.
 std::vector<Move> link_toolpath(const Toolpath& toolpath, const LinkOptions& options = {});
 

@@ -16,6 +16,7 @@
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/iso_curve.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/trim_loops.h>
@@ -871,30 +872,28 @@ double Planner::path_length(SurfaceContext& c, char d, const std::vector<IsoPiec
 
 MillResult Planner::run() {
   const auto start = std::chrono::steady_clock::now();
-  if (model_.surfaces.empty()) throw std::invalid_argument("plan_toolpath: empty model");
+  if (model_.surfaces.empty()) throw ArgumentError("plan_toolpath: empty model");
   if (!(o_.tool_radius > 0) || !std::isfinite(o_.tool_radius))
-    throw std::invalid_argument("plan_toolpath: tool radius must be > 0");
+    throw ArgumentError("plan_toolpath: tool radius must be > 0");
   rho_ = o_.ball_radius > 0 ? o_.ball_radius : o_.tool_radius;
-  if (!std::isfinite(rho_))
-    throw std::invalid_argument("plan_toolpath: ball radius must be finite");
+  if (!std::isfinite(rho_)) throw ArgumentError("plan_toolpath: ball radius must be finite");
   if (!(o_.scallop > 0) || !(o_.scallop < rho_))
-    throw std::invalid_argument("plan_toolpath: scallop height must be > 0 and < the ball radius");
+    throw ArgumentError("plan_toolpath: scallop height must be > 0 and < the ball radius");
   if (o_.direction != 'u' && o_.direction != 'v' && o_.direction != 'a')
-    throw std::invalid_argument("plan_toolpath: direction must be u, v or auto");
+    throw ArgumentError("plan_toolpath: direction must be u, v or auto");
   if (!(o_.flat_stepover_cap > 0 && o_.flat_stepover_cap <= 1))
-    throw std::invalid_argument("plan_toolpath: flat_stepover_cap must be in (0, 1]");
+    throw ArgumentError("plan_toolpath: flat_stepover_cap must be in (0, 1]");
   if (!(o_.min_iso_gap > 0 && o_.min_iso_gap < 0.5) ||
       !(o_.min_subrange > 0 && o_.min_subrange < 1))
-    throw std::invalid_argument("plan_toolpath: min_iso_gap / min_subrange out of range");
+    throw ArgumentError("plan_toolpath: min_iso_gap / min_subrange out of range");
   if (!(o_.feed_flat > 0) || !(o_.feed_ball > 0))
-    throw std::invalid_argument("plan_toolpath: feeds must be > 0");
+    throw ArgumentError("plan_toolpath: feeds must be > 0");
   if (o_.max_check_positions < 0)
-    throw std::invalid_argument("plan_toolpath: max_check_positions must be >= 0");
+    throw ArgumentError("plan_toolpath: max_check_positions must be >= 0");
   if (!index_.empty() && index_.size() != model_.surfaces.size())
-    throw std::invalid_argument("plan_toolpath: one file index per surface");
+    throw ArgumentError("plan_toolpath: one file index per surface");
   chordal_ = o_.chordal > 0 ? o_.chordal : 0.1 * o_.scallop;
-  if (!(chordal_ < o_.scallop))
-    throw std::invalid_argument("plan_toolpath: chordal must be < scallop");
+  if (!(chordal_ < o_.scallop)) throw ArgumentError("plan_toolpath: chordal must be < scallop");
   // The chord error along a pass lifts the tool off the surface by up to `chordal`
   // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
   h_cusp_ = o_.scallop - chordal_;

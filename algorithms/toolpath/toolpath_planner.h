@@ -10,6 +10,7 @@
 
 #include <regionmill/classification/region_map.h>
 #include <regionmill/gouge/parabolic_proximity.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 #include <regionmill/toolpath/tool_interference.h>
 #include <regionmill/toolpath/toolpath.h>
@@ -91,9 +92,9 @@ struct MillOptions {
 
 /// The planned toolpath is larger than a MillOptions bound allows; the message says how
 /// large, the bound, and what makes it smaller.
-class ToolpathLimitError : public std::length_error {
+class ToolpathLimitError : public LimitError {
  public:
-  using std::length_error::length_error;
+  using LimitError::LimitError;
 };
 
 /// One u-interval (running parameter) of a flat piece that moves to the ball end.
@@ -163,7 +164,7 @@ struct MillResult {
 ///        empty means 0, 1, 2, ...
 /// @param obstacles the whole part, which the interference check keeps the tool clear of
 ///        when only some of its faces are milled (nullptr: the milled model itself)
-/// @throws std::invalid_argument for options out of range or an empty model
+/// @throws ArgumentError for options out of range or an empty model
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
                          const std::vector<std::size_t>& file_index = {},
                          const Model* obstacles = nullptr);

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_clip.h>
 
 namespace regionmill {
@@ -680,38 +681,35 @@ struct ScallopAccumulator {
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& tp,
                                    const ToolpathCheckOptions& o) {
   const auto started = std::chrono::steady_clock::now();
-  if (model.surfaces.empty())
-    throw std::invalid_argument("check_toolpath: the model has no surfaces");
+  if (model.surfaces.empty()) throw ArgumentError("check_toolpath: the model has no surfaces");
   const double h = o.scallop > 0 ? o.scallop : tp.scallop;
   if (!(h > 0) || !std::isfinite(h))
-    throw std::invalid_argument("check_toolpath: the scallop height must be > 0");
+    throw ArgumentError("check_toolpath: the scallop height must be > 0");
   if (!(o.samples_per_stepover > 0) || o.max_samples < 1 || o.target_samples < 0 ||
       !(o.subsample_error > 0) || !(o.gouge_relative > 0) || o.gouge_tolerance < 0 ||
       o.search_radius < 0 || o.tool_length < 0 || o.mesh_chordal < 0 || o.max_mesh_triangles < 2 ||
       o.max_uncovered_fraction < 0)
-    throw std::invalid_argument("check_toolpath: an option is out of range");
+    throw ArgumentError("check_toolpath: an option is out of range");
   const int nsurf = static_cast<int>(model.surfaces.size());
   if (tp.has_flat && !(tp.flat.radius > 0))
-    throw std::invalid_argument("check_toolpath: flat radius must be > 0");
+    throw ArgumentError("check_toolpath: flat radius must be > 0");
   if (tp.has_ball && !(tp.ball.radius > 0))
-    throw std::invalid_argument("check_toolpath: ball radius must be > 0");
+    throw ArgumentError("check_toolpath: ball radius must be > 0");
   for (std::size_t i = 0; i < tp.passes.size(); ++i) {
     const CheckPass& p = tp.passes[i];
     if (p.surface < 0 || p.surface >= nsurf)
-      throw std::invalid_argument("check_toolpath: pass " + std::to_string(i) + " names surface " +
-                                  std::to_string(p.surface) + ", the model has " +
-                                  std::to_string(nsurf));
+      throw ArgumentError("check_toolpath: pass " + std::to_string(i) + " names surface " +
+                          std::to_string(p.surface) + ", the model has " + std::to_string(nsurf));
     if ((p.tool == ToolKind::Flat && !tp.has_flat) || (p.tool == ToolKind::Ball && !tp.has_ball))
-      throw std::invalid_argument("check_toolpath: pass " + std::to_string(i) +
-                                  " uses a tool the toolpath lacks");
+      throw ArgumentError("check_toolpath: pass " + std::to_string(i) +
+                          " uses a tool the toolpath lacks");
   }
   std::vector<int> faces = tp.faces;
   if (faces.empty())
     for (int k = 0; k < nsurf; ++k) faces.push_back(k);
   for (int f : faces)
     if (f < 0 || f >= nsurf)
-      throw std::invalid_argument("check_toolpath: face " + std::to_string(f) +
-                                  " is not in the model");
+      throw ArgumentError("check_toolpath: face " + std::to_string(f) + " is not in the model");
 
   ToolpathCheckResult res;
   res.scallop_limit = h;

@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
 #include <regionmill/toolpath/toolpath.h>
 
@@ -209,7 +210,7 @@ struct ToolpathCheckResult {
 
 /// Checks `toolpath` against `model`.
 /// @pre pass surfaces and faces index model.surfaces; CL axes have unit length.
-/// @throws std::invalid_argument when the model is empty, h is not > 0, a pass or face
+/// @throws ArgumentError when the model is empty, h is not > 0, a pass or face
 ///         names a surface the model does not have, a pass uses a tool the description
 ///         lacks, a tool radius is not > 0, or an option is out of range.
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& toolpath,

@@ -989,7 +989,7 @@ CadModel occt_read_cad_model(const std::string& path, CadFormat format,
                              const CadReadOptions& options) {
   check_readable(path);
   if (!(options.trim_tolerance > 0) || !std::isfinite(options.trim_tolerance))
-    throw std::invalid_argument("read_cad_model: trim_tolerance must be positive and finite");
+    throw ArgumentError("read_cad_model: trim_tolerance must be positive and finite");
   const std::lock_guard<std::mutex> lock(cad_mutex());
   const OcctSession session;
   std::string place;

@@ -195,7 +195,7 @@ TEST_CASE("Region map budgets: the cells a budget leaves open are undecided and 
   RegionMapOptions bad;
   bad.max_nodes = -1;
   CHECK_THROWS_AS(compute_region_map(model_of(analytic::sphere_octant(2)), bad),
-                  std::invalid_argument);
+                  regionmill::ArgumentError);
 }
 
 TEST_CASE("Monge patch z = x^3 + y^2: one parabolic line x = 0", "[algorithms][regions]") {

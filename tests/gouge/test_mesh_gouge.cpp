@@ -55,8 +55,8 @@ TEST_CASE("Gouge: a point at distance exactly r is not closer; one ulp nearer is
   CHECK_FALSE(g.closer_than(Vec3(0.5, 0.1, 0), 0.1));
   CHECK_FALSE(g.brute_force_closer_than(Vec3(0.5, 0.1, 0), 0.1));
   CHECK(g.query(Vec3(0.5, 0.25, 0), 1.0, true).clearance == Approx(0.25));
-  CHECK_THROWS_AS(g.closer_than(Vec3(0, 0, 0), -1.0), std::invalid_argument);
-  CHECK_THROWS_AS(g.closer_than(Vec3(NAN, 0, 0), 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(g.closer_than(Vec3(0, 0, 0), -1.0), regionmill::ArgumentError);
+  CHECK_THROWS_AS(g.closer_than(Vec3(NAN, 0, 0), 1.0), regionmill::ArgumentError);
 }
 
 TEST_CASE("Gouge: AABB exact queries agree with a brute-force exact scan on 1e5 points",

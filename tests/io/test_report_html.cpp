@@ -191,7 +191,7 @@ TEST_CASE("mesh view: painter's order, shading, colours checked", "[io][report]"
   CHECK(c.find("<polygon", c.find("<polygon") + 1) > line);
   CHECK(count(c, "<svg") == 1);
   CHECK(count(c, "</svg>") == 1);
-  CHECK_THROWS_AS(write_mesh_view_svg({{far.p, "red"}}, {}, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_mesh_view_svg({{far.p, "red"}}, {}, o), regionmill::ArgumentError);
   o.views.clear();
-  CHECK_THROWS_AS(write_mesh_view_svg({far}, {}, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_mesh_view_svg({far}, {}, o), regionmill::ArgumentError);
 }

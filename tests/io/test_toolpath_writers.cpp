@@ -167,12 +167,12 @@ TEST_CASE("APT: options and refusals", "[apt]") {
   CHECK(starts_with(apt, "PARTNO/TEST PART 7\nUNITS/INCHES\nMULTAX/ON\n"));
   CHECK(count(apt, "PPRINT") == 0);
   tp.units = "furlong";
-  CHECK_THROWS_AS(write_apt(tp, moves), std::invalid_argument);
+  CHECK_THROWS_AS(write_apt(tp, moves), regionmill::ArgumentError);
   tp.units = "mm";
   o.partno = "bad\npartno";
-  CHECK_THROWS_AS(write_apt(tp, moves, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_apt(tp, moves, o), regionmill::ArgumentError);
   std::vector<Move> headless(moves.begin() + 1, moves.end());
-  CHECK_THROWS_AS(write_apt(tp, headless), std::invalid_argument);
+  CHECK_THROWS_AS(write_apt(tp, headless), regionmill::ArgumentError);
 }
 
 TEST_CASE("ac-table kinematics: both directions, continuity, travel", "[gcode]") {
@@ -204,7 +204,7 @@ TEST_CASE("ac-table kinematics: both directions, continuity, travel", "[gcode]")
   k.a_min = -30;
   k.a_max = 30;
   CHECK_THROWS_AS(ac_table_pose(k, {Vec3::Zero(), Vec3(1, 0, 0.5).normalized()}, zero),
-                  std::domain_error);
+                  regionmill::ArgumentError);
 }
 
 TEST_CASE("G-code ac-table: parse back, inverse kinematics reproduces every CL point", "[gcode]") {
@@ -316,20 +316,20 @@ TEST_CASE("G-code xyz: G0/G1 X Y Z only, units, refusals", "[gcode]") {
   tp.units = "inch";
   CHECK(starts_with(lines_of(write_gcode(tp, moves)).at(2), "G20 "));
   tp.units = "parsec";
-  CHECK_THROWS_AS(write_gcode(tp, moves), std::invalid_argument);
+  CHECK_THROWS_AS(write_gcode(tp, moves), regionmill::ArgumentError);
   tp.units = "mm";
   const Toolpath tilted = test::sphere_toolpath(true);
-  CHECK_THROWS_AS(write_gcode(tilted, link_toolpath(tilted)), std::invalid_argument);
+  CHECK_THROWS_AS(write_gcode(tilted, link_toolpath(tilted)), regionmill::ArgumentError);
   GcodeOptions o;
   o.kinematics = "xyzbc";
-  CHECK_THROWS_AS(write_gcode(tp, moves, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_gcode(tp, moves, o), regionmill::ArgumentError);
   o = {};
   o.decimals = 0;
-  CHECK_THROWS_AS(write_gcode(tp, moves, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_gcode(tp, moves, o), regionmill::ArgumentError);
   o = {};
   o.ac.a_min = 10;
   o.ac.a_max = -10;
-  CHECK_THROWS_AS(write_gcode(tp, moves, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_gcode(tp, moves, o), regionmill::ArgumentError);
 }
 
 TEST_CASE("toolpath.svg: points have the digits of to_chars(fixed, 2), ties included", "[svg]") {
@@ -393,9 +393,9 @@ TEST_CASE("toolpath.svg: well-formed, flat solid, ball dashed, background, legen
   CHECK(well_formed(plain, why));
   CHECK(count(plain, "<clipPath") == 1);
   o.columns = 0;
-  CHECK_THROWS_AS(write_toolpath_svg(tp, panels, bg, o), std::invalid_argument);
+  CHECK_THROWS_AS(write_toolpath_svg(tp, panels, bg, o), regionmill::ArgumentError);
   bg[0].colour = "red\" onload=\"x";
-  CHECK_THROWS_AS(write_toolpath_svg(tp, panels, bg), std::invalid_argument);
+  CHECK_THROWS_AS(write_toolpath_svg(tp, panels, bg), regionmill::ArgumentError);
   panels[0].u1 = 0;
-  CHECK_THROWS_AS(write_toolpath_svg(tp, panels), std::invalid_argument);
+  CHECK_THROWS_AS(write_toolpath_svg(tp, panels), regionmill::ArgumentError);
 }

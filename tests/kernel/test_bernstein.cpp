@@ -136,6 +136,6 @@ TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)",
   CHECK(sq.evaluate(Exact(1, 2)) == Exact(0));
   const Bernstein<Interval> iv(std::vector<Interval>{Interval(-1e-300, 1e-300)});
   CHECK(iv.coefficient_sign() == CoefficientSign::Mixed);
-  CHECK_THROWS_AS(Bernstein2<double>(2, 2, std::vector<double>(8, 1.0)), std::invalid_argument);
-  CHECK_THROWS_AS(sq.elevate(1), std::invalid_argument);
+  CHECK_THROWS_AS(Bernstein2<double>(2, 2, std::vector<double>(8, 1.0)), regionmill::ArgumentError);
+  CHECK_THROWS_AS(sq.elevate(1), regionmill::ArgumentError);
 }

@@ -201,13 +201,13 @@ TEST_CASE("Sphere: all flat; saddle z = x^2 - y^2: all ball", "[toolpath]") {
 
 TEST_CASE("Planner options are validated", "[toolpath]") {
   const Model m = model_of(analytic::plane(), "plane");
-  CHECK_THROWS_AS(plan_toolpath(m, options(0, 0.01)), std::invalid_argument);
-  CHECK_THROWS_AS(plan_toolpath(m, options(1, 0)), std::invalid_argument);
-  CHECK_THROWS_AS(plan_toolpath(m, options(1, 2)), std::invalid_argument);  // h >= rho
-  CHECK_THROWS_AS(plan_toolpath(Model{}, options(1, 0.01)), std::invalid_argument);
+  CHECK_THROWS_AS(plan_toolpath(m, options(0, 0.01)), regionmill::ArgumentError);
+  CHECK_THROWS_AS(plan_toolpath(m, options(1, 0)), regionmill::ArgumentError);
+  CHECK_THROWS_AS(plan_toolpath(m, options(1, 2)), regionmill::ArgumentError);  // h >= rho
+  CHECK_THROWS_AS(plan_toolpath(Model{}, options(1, 0.01)), regionmill::ArgumentError);
   MillOptions bad = options(1, 0.01);
   bad.max_check_positions = -1;
-  CHECK_THROWS_AS(plan_toolpath(m, bad), std::invalid_argument);
+  CHECK_THROWS_AS(plan_toolpath(m, bad), regionmill::ArgumentError);
 }
 
 TEST_CASE("A bound on the interference check's work: refused before it starts", "[toolpath]") {

@@ -218,16 +218,16 @@ TEST_CASE("verify: reversed normals cast the rays away from the tools", "[verify
 TEST_CASE("verify: bad arguments are rejected", "[verify]") {
   const Model m = one_surface(analytic::plane());
   ToolpathDescription tp = plane_ball_passes(0.5, 0.2, 0.012);
-  CHECK_THROWS_AS(check_toolpath(Model{}, tp, {}), std::invalid_argument);
+  CHECK_THROWS_AS(check_toolpath(Model{}, tp, {}), regionmill::ArgumentError);
   ToolpathDescription bad = tp;
   bad.passes[0].surface = 1;
-  CHECK_THROWS_AS(check_toolpath(m, bad, {}), std::invalid_argument);
+  CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
   bad = tp;
   bad.scallop = 0;
-  CHECK_THROWS_AS(check_toolpath(m, bad, {}), std::invalid_argument);
+  CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
   bad = tp;
   bad.passes[0].tool = ToolKind::Flat;
-  CHECK_THROWS_AS(check_toolpath(m, bad, {}), std::invalid_argument);
+  CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
 }
 
 TEST_CASE("verify: the holder gouges a face above the part unless the tool ends below it",

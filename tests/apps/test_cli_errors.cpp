@@ -1,0 +1,57 @@
+// Exit codes by the kind of the library's exception (kernel/error.h): the library's own
+// validation of user values is exit 2 with its message, a failed write exit 4 naming the
+// file, never "internal error".
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "cli_runner.h"
+
+using namespace regionmill::test;
+
+namespace {
+
+// One bilinear patch whose control points all coincide: valid NURBS data, but a model
+// of size 0, which the mesh's gouge cross-check refuses (its radius is a fraction of it).
+std::string point_patch_json() {
+  return R"({"format": "regionmill-surfaces", "version": 1, "units": "mm", "surfaces": [
+    {"name": "point", "degree": [1, 1], "knots_u": [0, 0, 1, 1], "knots_v": [0, 0, 1, 1],
+     "control_points": [[[0, 0, 0], [0, 0, 0]], [[0, 0, 0], [0, 0, 0]]]}]})";
+}
+
+}  // namespace
+
+TEST_CASE("cli: the library's validation of the input is exit 2, not an internal error",
+          "[apps][errors]") {
+  const std::string f = scratch().write("point_patch.json", point_patch_json());
+  const CliResult r = run_cli({"mesh", f, "--out", scratch().file("point-mesh"), "--quiet"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, !Catch::Contains("internal error"));
+  CHECK_THAT(r.err, Catch::StartsWith("regionmill: "));
+  CHECK_FALSE(std::filesystem::exists(scratch().file("point-mesh") + "/mesh.ply"));
+}
+
+TEST_CASE("cli: a G-code machine whose A travel cannot follow the toolpath is exit 2",
+          "[apps][errors][mill]") {
+  const std::string f = scratch().write("monge_errors.json", monge_json());
+  const std::string dir = scratch().file("a-limits");
+  // The flat end's axis follows the normal, up to ~70 degrees from +z here: an A travel
+  // of one degree cannot reach it.
+  const CliResult r = run_cli({"mill", f, "--tool-radius", "0.1", "--scallop", "0.01", "--a-limits",
+                               "-1,1", "--out", dir, "--quiet"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("cannot follow the toolpath"));
+  CHECK_THAT(r.err, Catch::Contains("outside the A travel"));
+  CHECK_THAT(r.err, !Catch::Contains("internal error"));
+  for (const char* doc : {"toolpath.apt", "toolpath.ngc", "report.json", "toolpath.svg"})
+    CHECK_FALSE(std::filesystem::exists(dir + "/" + doc));
+}
+
+TEST_CASE("cli: an output that cannot be written is exit 4 naming the file", "[apps][errors]") {
+  // /proc/self exists as a folder, but no file can be created in it, not even by root.
+  REQUIRE(std::filesystem::is_directory("/proc/self"));
+  const std::string f = scratch().write("monge_env.json", monge_json());
+  const CliResult r = run_cli({"classify", f, "--out", "/proc/self", "--quiet"});
+  CHECK(r.status == 4);
+  CHECK_THAT(r.err, Catch::Contains("cannot write /proc/self/"));
+  CHECK_THAT(r.err, !Catch::Contains("internal error"));
+}
