@@ -114,7 +114,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                          {{"paper", GougeCheck::Paper}, {"strict", GougeCheck::Strict}});
   o.ball_axis = choice(args, "--ball-axis", BallAxis::Normal,
                        {{"normal", BallAxis::Normal}, {"z", BallAxis::Z}});
-  o.direction = choice(args, "--direction", 'a', {{"auto", 'a'}, {"u", 'u'}, {"v", 'v'}});
+  o.direction = choice(
+      args, "--direction", DirectionChoice::Auto,
+      {{"auto", DirectionChoice::Auto}, {"u", DirectionChoice::U}, {"v", DirectionChoice::V}});
   o.feed_flat = positive(args, "--feed-flat", o.feed_flat, false);
   o.feed_ball = positive(args, "--feed-ball", o.feed_ball, false);
   o.chordal = positive(args, "--chordal", 0.1 * o.scallop, false);

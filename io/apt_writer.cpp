@@ -69,7 +69,7 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
       if (o.comments) {
         s += "PPRINT/PASS " + std::to_string(pass) + " SURFACE " + std::to_string(p.surface) + " " +
              upper(to_string(p.tool)) + " " + upper(to_string(p.reason)) + " ALONG " +
-             (p.direction == 'u' ? "U AT V=" : "V AT U=");
+             (p.direction == Direction::U ? "U AT V=" : "V AT U=");
         put(p.iso);
         s += '\n';
       }

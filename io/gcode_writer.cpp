@@ -265,8 +265,8 @@ GcodeProgram generate_gcode(const Toolpath& tp, const std::vector<Move>& moves,
       if (o.comments && static_cast<std::size_t>(pass) < tp.passes.size()) {
         const Pass& p = tp.passes[static_cast<std::size_t>(pass)];
         s << "(pass " << pass << ": surface " << p.surface << ", " << to_string(p.tool) << ", "
-          << to_string(p.reason) << ", along " << p.direction << " at "
-          << (p.direction == 'u' ? 'v' : 'u') << " = " << num(p.iso) << ")\n";
+          << to_string(p.reason) << ", along " << to_char(p.direction) << " at "
+          << to_char(opposite(p.direction)) << " = " << num(p.iso) << ")\n";
       }
     }
     const ClPoint target{m.tip, m.axis};

@@ -97,7 +97,8 @@ void append_pass(std::string& out, const Pass& p, bool with_cl) {
   out += ",\n   \"reason\": ";
   append_string(out, to_string(p.reason));
   out += ",\n   \"direction\": ";
-  append_string(out, std::string_view(&p.direction, 1));
+  const char direction = to_char(p.direction);
+  append_string(out, std::string_view(&direction, 1));
   {
     char b[256];
     char* q = put(b, ",\n   \"iso\": ");
@@ -167,7 +168,7 @@ ordered intervals(const std::vector<TrimInterval>& v) {
   ordered a = ordered::array();
   for (const TrimInterval& t : v)
     a.push_back(ordered{{"surface", t.surface},
-                        {"direction", std::string(1, t.direction)},
+                        {"direction", std::string(1, to_char(t.direction))},
                         {"iso", t.iso},
                         {"range", ordered::array({t.lo, t.hi})}});
   return a;
@@ -191,13 +192,13 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
       {"ball",
        {{"type", "ball"}, {"radius", r.toolpath.ball.radius}, {"number", r.toolpath.ball.number}}}};
   ordered dirs = ordered::array();
-  for (char d : r.directions) dirs.push_back(std::string(1, d));
+  for (Direction d : r.directions) dirs.push_back(std::string(1, to_char(d)));
   j["parameters"] =
       ordered{{"scallop", o.scallop},
               {"strategy", to_string(o.strategy)},
               {"gouge_check", to_string(o.gouge_check)},
               {"ball_axis", to_string(o.ball_axis)},
-              {"direction", o.direction == 'a' ? "auto" : std::string(1, o.direction)},
+              {"direction", to_string(o.direction)},
               {"directions", std::move(dirs)},
               {"chordal", r.chordal},
               {"region_tolerance", o.region_tolerance},

@@ -38,7 +38,7 @@ SurfaceBernstein::SurfaceBernstein(std::shared_ptr<const NurbsSurface> surface)
     : surface_(std::move(surface)),
       bu_(surface_->knots_u().breakpoints()),
       bv_(surface_->knots_v().breakpoints()) {
-  const int nu = spans('u'), nv = spans('v');
+  const int nu = spans(Direction::U), nv = spans(Direction::V);
   const int p = surface_->degree_u(), q = surface_->degree_v();
   patches_.reserve(static_cast<std::size_t>(nu * nv));
   for (int a = 0; a < nu; ++a)
@@ -54,7 +54,7 @@ SurfaceBernstein::SurfaceBernstein(std::shared_ptr<const NurbsSurface> surface)
     }
 }
 
-int SurfaceBernstein::span_of(char direction, double x) const {
+int SurfaceBernstein::span_of(Direction direction, double x) const {
   const std::vector<double>& b = breaks(direction);
   const auto it = std::upper_bound(b.begin(), b.end(), x);
   const int k = static_cast<int>(it - b.begin()) - 1;
@@ -62,19 +62,19 @@ int SurfaceBernstein::span_of(char direction, double x) const {
 }
 
 const std::array<Bernstein2<Interval>, 4>& SurfaceBernstein::patch(int a, int b) const {
-  return patches_[static_cast<std::size_t>(a * spans('v') + b)];
+  return patches_[static_cast<std::size_t>(a * spans(Direction::V) + b)];
 }
 
-HomogeneousCurve SurfaceBernstein::iso_span(char direction, double iso, int span) const {
-  const char other = direction == 'u' ? 'v' : 'u';
+HomogeneousCurve SurfaceBernstein::iso_span(Direction direction, double iso, int span) const {
+  const Direction other = opposite(direction);
   const int k = span_of(other, iso);
   const std::vector<double>& b = breaks(other);
   const Interval t =
       local_parameter(iso, b[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k + 1)]);
-  const auto& comps = direction == 'u' ? patch(span, k) : patch(k, span);
+  const auto& comps = direction == Direction::U ? patch(span, k) : patch(k, span);
   HomogeneousCurve out;
   for (std::size_t c = 0; c < 4; ++c)
-    out[c] = direction == 'u' ? comps[c].at_v(t) : comps[c].at_u(t);
+    out[c] = direction == Direction::U ? comps[c].at_v(t) : comps[c].at_u(t);
   return out;
 }
 

@@ -10,6 +10,7 @@
 
 #include <regionmill/kernel/bernstein.h>
 #include <regionmill/kernel/bernstein2.h>
+#include <regionmill/kernel/direction.h>
 #include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill {
@@ -42,17 +43,19 @@ class SurfaceBernstein {
 
   const NurbsSurface& surface() const { return *surface_; }
   /// Span breakpoints of u and v (increasing, distinct).
-  const std::vector<double>& breaks(char direction) const { return direction == 'u' ? bu_ : bv_; }
-  int spans(char direction) const { return static_cast<int>(breaks(direction).size()) - 1; }
+  const std::vector<double>& breaks(Direction direction) const {
+    return direction == Direction::U ? bu_ : bv_;
+  }
+  int spans(Direction direction) const { return static_cast<int>(breaks(direction).size()) - 1; }
   /// Span index of a parameter (the greater one on a breakpoint, the last at the end).
-  int span_of(char direction, double x) const;
+  int span_of(Direction direction, double x) const;
   /// The 4 homogeneous components of patch (a, b) in local (s, t) in [0,1]^2.
   const std::array<Bernstein2<Interval>, 4>& patch(int a, int b) const;
 
-  /// The iso curve that runs along `direction` ('u': along u at v = iso; 'v': along v at
+  /// The iso curve that runs along `direction` (U: along u at v = iso; V: along v at
   /// u = iso) on span `span` of the running parameter, in that span's local parameter.
   /// @pre iso lies in the surface's domain of the other parameter
-  HomogeneousCurve iso_span(char direction, double iso, int span) const;
+  HomogeneousCurve iso_span(Direction direction, double iso, int span) const;
 
   /// Bounds over the box [s0,s1] x [t0,t1] (local) of patch (a, b).
   BoxBounds box_bounds(int a, int b, double s0, double s1, double t0, double t1,

@@ -57,10 +57,11 @@ bool inside_trims(const ModelSurface& surface, const Vec2& uv) {
 
 namespace regionmill {
 
-std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface, char direction,
-                                                     double iso, double lo, double hi) {
+std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface,
+                                                     Direction direction, double iso, double lo,
+                                                     double hi) {
   if (surface.trims.empty() || !(lo < hi)) return {{lo, hi}};
-  const int run = direction == 'u' ? 0 : 1, fixed = 1 - run;
+  const int run = direction == Direction::U ? 0 : 1, fixed = 1 - run;
   std::vector<double> cuts{lo, hi};
   for (const TrimLoop& loop : surface.trims) {
     const std::size_t n = loop.uv.size();
@@ -91,7 +92,7 @@ std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface
   return out;
 }
 
-std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, char direction,
+std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, Direction direction,
                                                    double w0, double w1, double lo, double hi) {
   if (surface.trims.empty() || !(lo < hi)) return {{lo, hi}};
   // A point (t, w) of the face in the band: the segment from it to the band's edge at
@@ -100,7 +101,7 @@ std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, 
   std::vector<std::pair<double, double>> parts = clip_iso_line(surface, direction, w0, lo, hi);
   if (w1 > w0)
     for (const auto& p : clip_iso_line(surface, direction, w1, lo, hi)) parts.push_back(p);
-  const int run = direction == 'u' ? 0 : 1, fixed = 1 - run;
+  const int run = direction == Direction::U ? 0 : 1, fixed = 1 - run;
   for (const TrimLoop& loop : surface.trims) {
     const std::size_t n = loop.uv.size();
     for (std::size_t i = 0; i < n; ++i) {

@@ -21,7 +21,7 @@ inline Pass sphere_pass(ToolKind tool, double iso, double t0, double t1, int cou
   Pass p;
   p.tool = tool;
   p.reason = tool == ToolKind::Flat ? PassReason::Convex : PassReason::Saddle;
-  p.direction = 'u';
+  p.direction = Direction::U;
   p.iso = iso;
   p.t0 = t0;
   p.t1 = t1;
@@ -49,7 +49,7 @@ inline Pass pole_pass(ToolKind tool, double offset, int count) {
   Pass p;
   p.tool = tool;
   p.reason = PassReason::Convex;
-  p.direction = 'v';
+  p.direction = Direction::V;
   for (int i = 0; i < count; ++i) {
     const double x = -5 + 10.0 * i / (count - 1);
     const Vec3 s(x, offset, std::sqrt(100 - x * x - offset * offset));

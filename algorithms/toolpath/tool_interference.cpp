@@ -946,13 +946,13 @@ struct Resolver {
         planned ? (k > 0 ? std::optional<double>(w[k - 1]) : std::nullopt) : w[k - 1];
     const std::optional<double> above =
         planned ? (k + 1 < w.size() ? std::optional<double>(w[k + 1]) : std::nullopt) : w[k];
-    const double t = p.direction == 'u' ? s.uv.x() : s.uv.y();
+    const double t = p.direction == Direction::U ? s.uv.x() : s.uv.y();
     for (double f : {1.0 / 3, 2.0 / 3})
       for (int side : {-1, 1}) {
         const std::optional<double>& to = side < 0 ? below : above;
         if (!to) continue;
         const double iso = p.iso + f * (*to - p.iso);
-        const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+        const Vec2 uv = p.direction == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
         const auto sn = (*evaluate)(p.surface, uv);
         if (!sn) continue;
         const Vec3 centre = sn->first + ball.radius * sn->second;
@@ -1037,7 +1037,7 @@ struct Resolver {
     q.cl.push_back(s.cl);
   }
   static double running(const Pass& q, const Vec2& uv) {
-    return q.direction == 'u' ? uv.x() : uv.y();
+    return q.direction == Direction::U ? uv.x() : uv.y();
   }
   void emit(Pass q, std::vector<Pass>& to) {
     if (q.cc.empty()) return;
@@ -1122,8 +1122,8 @@ struct Resolver {
     if (it == w.end() || *it != p.iso) return;
     const std::size_t k0 = static_cast<std::size_t>(it - w.begin());
     auto at = [&](const Sample& x, double iso) {
-      const double t = p.direction == 'u' ? x.uv.x() : x.uv.y();
-      const Vec2 uv = p.direction == 'u' ? Vec2(t, iso) : Vec2(iso, t);
+      const double t = p.direction == Direction::U ? x.uv.x() : x.uv.y();
+      const Vec2 uv = p.direction == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
       return std::make_pair(uv, (*evaluate)(p.surface, uv));
     };
     for (int side : {-1, 1}) {
@@ -1249,7 +1249,7 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
   std::vector<Resolver> per_pass;
   per_pass.reserve(passes.size());
   // The iso values of every (surface, direction) family, for shifted positions.
-  std::map<std::pair<int, char>, std::vector<double>> isos;
+  std::map<std::pair<int, Direction>, std::vector<double>> isos;
   for (const Pass& p : passes) isos[{p.surface, p.direction}].push_back(p.iso);
   for (auto& [key, w] : isos) {
     std::sort(w.begin(), w.end());

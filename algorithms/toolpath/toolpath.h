@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <regionmill/kernel/direction.h>
 #include <regionmill/kernel/vec.h>
 
 namespace regionmill {
@@ -53,8 +54,8 @@ struct Pass {
   int surface = 0;  ///< index of the surface in the model (file index)
   ToolKind tool = ToolKind::Ball;
   PassReason reason = PassReason::Convex;
-  /// 'u': the pass runs along u on the iso curve v = iso; 'v': along v at u = iso.
-  char direction = 'u';
+  /// U: the pass runs along u on the iso curve v = iso; V: along v at u = iso.
+  Direction direction = Direction::U;
   double iso = 0;
   /// Parameter range of the running parameter, in cutting order (t0 > t1 when the
   /// pass runs backwards, zig-zag).

@@ -36,6 +36,10 @@ const char* to_string(BallAxis a) {
   return a == BallAxis::Normal ? "normal" : "z";
 }
 
+const char* to_string(DirectionChoice d) {
+  return d == DirectionChoice::Auto ? "auto" : d == DirectionChoice::U ? "u" : "v";
+}
+
 double ball_stepover(double rho, double h, double kappa) {
   const double k =
       std::isnan(kappa) ? std::numeric_limits<double>::infinity() : std::max(0.0, kappa);
@@ -114,7 +118,7 @@ struct IsoPiece {
 /// The extension beyond the trims stays within one strip; the interference check keeps
 /// it off the neighbouring faces. [i0, i1]: the iso parameter's range; a closed surface
 /// (its last boundary curve dropped as the first one again) wraps around.
-std::vector<Intervals> cut_ranges(const ModelSurface& ms, char d,
+std::vector<Intervals> cut_ranges(const ModelSurface& ms, Direction d,
                                   const std::vector<IsoPiece>& curves, double i0, double i1) {
   std::vector<Intervals> out(curves.size());
   if (ms.trims.empty()) {
@@ -180,19 +184,19 @@ struct SurfaceContext {
         flip(m.flip_normal != flip_all),
         sb(surface),
         classifier(surface, flip) {
-    const std::size_t n = static_cast<std::size_t>(sb.spans('u') * sb.spans('v'));
+    const std::size_t n = static_cast<std::size_t>(sb.spans(Direction::U) * sb.spans(Direction::V));
     curvature.resize(n);
     mean_curvature.resize(n);
     cells.resize(n);
   }
   const PatchCurvature& patch_curvature(int a, int b) {
-    auto& p = curvature[static_cast<std::size_t>(a * sb.spans('v') + b)];
+    auto& p = curvature[static_cast<std::size_t>(a * sb.spans(Direction::V) + b)];
     if (!p) p = std::make_unique<PatchCurvature>(surface, a, b);
     return *p;
   }
   // Sign of the mean-curvature numerator (flipped as the normal): -1 bends away.
   int mean_sign(int a, int b, double s, double t) {
-    auto& e = mean_curvature[static_cast<std::size_t>(a * sb.spans('v') + b)];
+    auto& e = mean_curvature[static_cast<std::size_t>(a * sb.spans(Direction::V) + b)];
     if (!e) e = mean_curvature_numerator(extract_bezier_patch<Interval>(*surface, a, b));
     Interval x;
     {
@@ -300,25 +304,29 @@ class Planner {
 
  private:
   // ---- step-over ----
-  double allowed_stepover(SurfaceContext& c, char d, int run_span, double x0, double x1, double ia,
-                          double ib, bool adaptive, bool* could_be_flat = nullptr,
+  double allowed_stepover(SurfaceContext& c, Direction d, int run_span, double x0, double x1,
+                          double ia, double ib, bool adaptive, bool* could_be_flat = nullptr,
                           const StripPolynomials* curves = nullptr) const;
-  bool strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
+  bool strip_needs(SurfaceContext& c, Direction d, int j, const StripPolynomials& sp, double lo,
                    double hi, double ia, double ib, bool adaptive, Intervals& out) const;
   /// The iso curves; empty (not computed to the end) when there would be more than
   /// `limit` of them.
-  std::vector<IsoPiece> iso_curves(SurfaceContext& c, char d, bool adaptive, long& floor_hits,
+  std::vector<IsoPiece> iso_curves(SurfaceContext& c, Direction d, bool adaptive, long& floor_hits,
                                    std::size_t limit = SIZE_MAX) const;
   // ---- split, trim, sample ----
-  std::vector<ToolPiece> split_piece(SurfaceContext& c, char d, double iso, double lo, double hi,
-                                     long& undecided) const;
-  Intervals aabb_near(SurfaceContext& c, char d, double iso, double lo, double hi,
+  std::vector<ToolPiece> split_piece(SurfaceContext& c, Direction d, double iso, double lo,
+                                     double hi, long& undecided) const;
+  Intervals aabb_near(SurfaceContext& c, Direction d, double iso, double lo, double hi,
                       const GougeClassifier& tree) const;
-  Vec3 unit_normal(SurfaceContext& c, char d, double iso, double t, double lo, double hi) const;
-  Pass sample(SurfaceContext& c, char d, double iso, const ToolPiece& p, int surface_file) const;
+  Vec3 unit_normal(SurfaceContext& c, Direction d, double iso, double t, double lo,
+                   double hi) const;
+  Pass sample(SurfaceContext& c, Direction d, double iso, const ToolPiece& p,
+              int surface_file) const;
   /// The CL length of these iso curves over their cut ranges (cut_ranges).
-  double path_length(SurfaceContext& c, char d, const std::vector<IsoPiece>& curves) const;
-  Vec2 uv(char d, double iso, double t) const { return d == 'u' ? Vec2(t, iso) : Vec2(iso, t); }
+  double path_length(SurfaceContext& c, Direction d, const std::vector<IsoPiece>& curves) const;
+  Vec2 uv(Direction d, double iso, double t) const {
+    return d == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
+  }
 
   double sampled_bend_away(SurfaceContext& c, double u, double v) const;
   BoxBounds cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0,
@@ -339,8 +347,8 @@ class Planner {
 
 // ---------------------------------------------------------------- step-over
 
-double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, double x1, double ia,
-                                 double ib, bool adaptive, bool* could_be_flat,
+double Planner::allowed_stepover(SurfaceContext& c, Direction d, int j, double x0, double x1,
+                                 double ia, double ib, bool adaptive, bool* could_be_flat,
                                  const StripPolynomials* curves) const {
   if (could_be_flat) *could_be_flat = false;
   // The flat end's step-over needs both bounding passes cut by the flat end over this
@@ -360,7 +368,7 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     }
     return *curves_far;
   };
-  const char other = d == 'u' ? 'v' : 'u';
+  const Direction other = opposite(d);
   const std::vector<double>& ob = c.sb.breaks(other);
   double sigma = std::numeric_limits<double>::infinity();
   const int k0 = c.sb.span_of(other, ia), k1 = c.sb.span_of(other, ib);
@@ -371,11 +379,11 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
     // Local box, widened by a few ulps so that rounding of the map cannot shrink it.
     const double y0 = std::max(0.0, (y0a - b0) / (b1 - b0) - 1e-15);
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
-    const BoxBounds bb =
-        d == 'u' ? cell_bounds(c, j, k, x0, x1, y0, y1) : cell_bounds(c, k, j, y0, y1, x0, x1);
+    const BoxBounds bb = d == Direction::U ? cell_bounds(c, j, k, x0, x1, y0, y1)
+                                           : cell_bounds(c, k, j, y0, y1, x0, x1);
     // The scallop lies in the normal section across the passes: its curvature, not the
     // largest principal one, sets the step-over.
-    const double kmax = bb.bend_away_across[d == 'u' ? 0 : 1];
+    const double kmax = bb.bend_away_across[d == Direction::U ? 0 : 1];
     double s = ball_stepover(rho_, h_cusp_, kmax);
     Vec3 lo, hi;
     for (int q = 0; q < 3; ++q) {
@@ -406,7 +414,7 @@ double Planner::allowed_stepover(SurfaceContext& c, char d, int j, double x0, do
 BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0,
                                double t1) const {
   constexpr int G = SurfaceContext::kGrid;
-  auto& cells = c.cells[static_cast<std::size_t>(a * c.sb.spans('v') + b)];
+  auto& cells = c.cells[static_cast<std::size_t>(a * c.sb.spans(Direction::V) + b)];
   if (cells.empty()) cells.resize(G * G);
   const int i0 = std::clamp(static_cast<int>(std::floor(s0 * G)), 0, G - 1);
   const int i1 = std::clamp(static_cast<int>(std::ceil(s1 * G)) - 1, i0, G - 1);
@@ -427,8 +435,8 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
         if (!std::isfinite(bb.bend_away_max)) {
           // n may vanish in the cell (a collapsed edge, a pole): no interval bound.
           // Sample the curvature where n != 0 and double it; counted, and reported.
-          const std::vector<double>& bu = c.sb.breaks('u');
-          const std::vector<double>& bv = c.sb.breaks('v');
+          const std::vector<double>& bu = c.sb.breaks(Direction::U);
+          const std::vector<double>& bv = c.sb.breaks(Direction::V);
           const double u0 = bu[static_cast<std::size_t>(a)],
                        u1 = bu[static_cast<std::size_t>(a + 1)];
           const double v0 = bv[static_cast<std::size_t>(b)],
@@ -479,8 +487,9 @@ double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
 // farther. The two polynomials are formed once per strip and span and split in half down
 // the recursion (a split is exact up to the intervals' rounding), not formed again from
 // the curves on every sub-range.
-bool Planner::strip_needs(SurfaceContext& c, char d, int j, const StripPolynomials& sp, double lo,
-                          double hi, double ia, double ib, bool adaptive, Intervals& out) const {
+bool Planner::strip_needs(SurfaceContext& c, Direction d, int j, const StripPolynomials& sp,
+                          double lo, double hi, double ia, double ib, bool adaptive,
+                          Intervals& out) const {
   CoefficientSign sign;
   bool could_be_flat = false;
   // Curves that coincide here (a closed surface's seam, a collapsed edge) need nothing.
@@ -517,9 +526,9 @@ bool Planner::strip_needs(SurfaceContext& c, char d, int j, const StripPolynomia
   return l || r;
 }
 
-std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, char d, bool adaptive,
+std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, Direction d, bool adaptive,
                                           long& floor_hits, std::size_t limit) const {
-  const char other = d == 'u' ? 'v' : 'u';
+  const Direction other = opposite(d);
   const std::vector<double>& rb = c.sb.breaks(d);
   const std::vector<double>& ob = c.sb.breaks(other);
   const double i0 = ob.front(), i1 = ob.back();
@@ -602,9 +611,9 @@ ToolPiece piece_for(SurfaceLabel l, int mean_sign, double lo, double hi) {
   return {lo, hi, ToolKind::Ball, PassReason::Undecided};
 }
 
-std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double iso, double lo,
+std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, Direction d, double iso, double lo,
                                             double hi, long& undecided) const {
-  const char other = d == 'u' ? 'v' : 'u';
+  const Direction other = opposite(d);
   const std::vector<double>& rb = c.sb.breaks(d);
   const std::vector<double>& ob = c.sb.breaks(other);
   const int k = c.sb.span_of(other, iso);
@@ -623,7 +632,7 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
     if (g0 >= hi) break;
     const double a = std::max(lo, g0), b = std::min(hi, g1);
     if (!(b > a)) continue;
-    const int pa = d == 'u' ? j : k, pb = d == 'u' ? k : j;
+    const int pa = d == Direction::U ? j : k, pb = d == Direction::U ? k : j;
     const PatchCurvature& pc = c.patch_curvature(pa, pb);
     auto label_at = [&](double t0, double t1) {
       const double t = 0.5 * (t0 + t1);
@@ -648,7 +657,7 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       [[maybe_unused]] RoundingGuard<Interval> guard;
       const Interval t = local_parameter(iso, o0, o1);
       const Bernstein<Interval> kr =
-          d == 'u' ? pc.enclosure().kappa.at_v(t) : pc.enclosure().kappa.at_u(t);
+          d == Direction::U ? pc.enclosure().kappa.at_v(t) : pc.enclosure().kappa.at_u(t);
       const Bernstein<Interval> piece = kr.restrict(Interval(la), Interval(lb));
       roots = isolate_roots(piece);
     }
@@ -657,7 +666,7 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
       // e.g. the teapot rim), or the enclosure cannot separate the roots: decide exactly.
       const Exact te = (Exact(iso) - Exact(o0)) / (Exact(o1) - Exact(o0));
       const Bernstein<Exact> full =
-          d == 'u' ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
+          d == Direction::U ? pc.exact().kappa.at_v(te) : pc.exact().kappa.at_u(te);
       const Bernstein<Exact> ke = full.restrict(Exact(la), Exact(lb));
       if (ke.coefficient_sign() == CoefficientSign::Zero) {
         add({a, b, ToolKind::Ball, PassReason::Parabolic});
@@ -707,7 +716,7 @@ std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, char d, double is
 
 // ---------------------------------------------------------------- trimming (AABB side)
 
-Intervals Planner::aabb_near(SurfaceContext& c, char d, double iso, double lo, double hi,
+Intervals Planner::aabb_near(SurfaceContext& c, Direction d, double iso, double lo, double hi,
                              const GougeClassifier& tree) const {
   // Samples dense enough that a gouge interval of CL length r/4 cannot hide between two.
   auto point = [&](double t) {
@@ -754,9 +763,9 @@ Intervals Planner::aabb_near(SurfaceContext& c, char d, double iso, double lo, d
 
 // ---------------------------------------------------------------- CL points
 
-Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, double lo,
+Vec3 Planner::unit_normal(SurfaceContext& c, Direction d, double iso, double t, double lo,
                           double hi) const {
-  const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+  const std::vector<double>& ob = c.sb.breaks(opposite(d));
   const double towards = 0.5 * (ob.front() + ob.back());
   {
     // The running derivative vanishes (the iso curve collapses to a point here: a pole,
@@ -765,11 +774,11 @@ Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, doubl
     // sign(w - iso) S_u x S_uv (iso = u).
     const Vec2 q = uv(d, iso, t);
     const SurfaceDerivatives sd = c.surface->derivatives(q.x(), q.y());
-    const Vec3& st = d == 'u' ? sd.su : sd.sv;
-    const Vec3& sw = d == 'u' ? sd.sv : sd.su;
+    const Vec3& st = d == Direction::U ? sd.su : sd.sv;
+    const Vec3& sw = d == Direction::U ? sd.sv : sd.su;
     if (st.norm() <= 1e-9 * sw.norm() && sw.norm() > 0) {
       const Vec3 m = (towards >= iso ? 1.0 : -1.0) *
-                     (d == 'u' ? Vec3(sd.suv.cross(sd.sv)) : Vec3(sd.su.cross(sd.suv)));
+                     (d == Direction::U ? Vec3(sd.suv.cross(sd.sv)) : Vec3(sd.su.cross(sd.suv)));
       const double l = m.norm();
       if (l > 0 && std::isfinite(l)) return (c.flip ? -m : m) / l;
     }
@@ -793,7 +802,7 @@ Vec3 Planner::unit_normal(SurfaceContext& c, char d, double iso, double t, doubl
   return Vec3::UnitZ();
 }
 
-Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p,
+Pass Planner::sample(SurfaceContext& c, Direction d, double iso, const ToolPiece& p,
                      int surface_file) const {
   Pass pass;
   pass.surface = surface_file;
@@ -857,8 +866,9 @@ Pass Planner::sample(SurfaceContext& c, char d, double iso, const ToolPiece& p,
   return pass;
 }
 
-double Planner::path_length(SurfaceContext& c, char d, const std::vector<IsoPiece>& curves) const {
-  const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+double Planner::path_length(SurfaceContext& c, Direction d,
+                            const std::vector<IsoPiece>& curves) const {
+  const std::vector<double>& ob = c.sb.breaks(opposite(d));
   const std::vector<Intervals> cut = cut_ranges(*c.ms, d, curves, ob.front(), ob.back());
   double length = 0;
   for (std::size_t k = 0; k < curves.size(); ++k)
@@ -879,7 +889,8 @@ MillResult Planner::run() {
   if (!std::isfinite(rho_)) throw ArgumentError("plan_toolpath: ball radius must be finite");
   if (!(o_.scallop > 0) || !(o_.scallop < rho_))
     throw ArgumentError("plan_toolpath: scallop height must be > 0 and < the ball radius");
-  if (o_.direction != 'u' && o_.direction != 'v' && o_.direction != 'a')
+  if (o_.direction != DirectionChoice::U && o_.direction != DirectionChoice::V &&
+      o_.direction != DirectionChoice::Auto)
     throw ArgumentError("plan_toolpath: direction must be u, v or auto");
   if (!(o_.flat_stepover_cap > 0 && o_.flat_stepover_cap <= 1))
     throw ArgumentError("plan_toolpath: flat_stepover_cap must be in (0, 1]");
@@ -966,7 +977,7 @@ MillResult Planner::run() {
   // planning runs in order below.
   struct SurfacePlan {
     std::unique_ptr<SurfaceContext> c;
-    char d = 'u', ball_only_d = 'u';
+    Direction d = Direction::U, ball_only_d = Direction::U;
     long floor_hits = 0;
     std::vector<IsoPiece> curves, ball_only_curves;
     std::vector<Intervals> cut;  ///< per curve, the running ranges it is cut over
@@ -981,23 +992,23 @@ MillResult Planner::run() {
     // shorter toolpath (its CL length over the cut ranges, before trimming and
     // interference). The shorter direction alone can need several times the passes (many
     // short ones: more linking moves and checking), so it only breaks ties.
-    sp.d = o_.direction;
     auto shorter_v = [&](const std::vector<IsoPiece>& cu, const std::vector<IsoPiece>& cv) {
       if (cv.size() != cu.size()) return cv.size() < cu.size();
-      return path_length(c, 'v', cv) < path_length(c, 'u', cu);
+      return path_length(c, Direction::V, cv) < path_length(c, Direction::U, cu);
     };
-    if (sp.d == 'a') {
+    if (o_.direction == DirectionChoice::Auto) {
       long fu = 0, fv = 0;
       // v is planned only as far as it can still win (a closed surface drops one curve
       // at the end, hence the one extra).
-      std::vector<IsoPiece> cu = iso_curves(c, 'u', adaptive, fu),
-                            cv = iso_curves(c, 'v', adaptive, fv, cu.size());
+      std::vector<IsoPiece> cu = iso_curves(c, Direction::U, adaptive, fu),
+                            cv = iso_curves(c, Direction::V, adaptive, fv, cu.size());
       if (!cv.empty() && shorter_v(cu, cv)) {
-        sp.d = 'v', sp.curves = std::move(cv), sp.floor_hits = fv;
+        sp.d = Direction::V, sp.curves = std::move(cv), sp.floor_hits = fv;
       } else {
-        sp.d = 'u', sp.curves = std::move(cu), sp.floor_hits = fu;
+        sp.d = Direction::U, sp.curves = std::move(cu), sp.floor_hits = fu;
       }
     } else {
+      sp.d = o_.direction == DirectionChoice::U ? Direction::U : Direction::V;
       sp.curves = iso_curves(c, sp.d, adaptive, sp.floor_hits);
     }
     // The ball-only toolpath of the same h, for the comparison (the same curves as
@@ -1006,12 +1017,14 @@ MillResult Planner::run() {
     // ball-only passes), not necessarily the adaptive toolpath's.
     if (adaptive) {
       long ignored = 0;
-      sp.ball_only_curves = iso_curves(c, o_.direction == 'a' ? 'u' : sp.d, false, ignored);
-      sp.ball_only_d = o_.direction == 'a' ? 'u' : sp.d;
-      if (o_.direction == 'a') {
-        std::vector<IsoPiece> bv = iso_curves(c, 'v', false, ignored, sp.ball_only_curves.size());
+      sp.ball_only_curves = iso_curves(
+          c, o_.direction == DirectionChoice::Auto ? Direction::U : sp.d, false, ignored);
+      sp.ball_only_d = o_.direction == DirectionChoice::Auto ? Direction::U : sp.d;
+      if (o_.direction == DirectionChoice::Auto) {
+        std::vector<IsoPiece> bv =
+            iso_curves(c, Direction::V, false, ignored, sp.ball_only_curves.size());
         if (!bv.empty() && shorter_v(sp.ball_only_curves, bv))
-          sp.ball_only_curves = std::move(bv), sp.ball_only_d = 'v';
+          sp.ball_only_curves = std::move(bv), sp.ball_only_d = Direction::V;
       }
     }
   });
@@ -1033,7 +1046,7 @@ MillResult Planner::run() {
     const int file = static_cast<int>(index_.empty() ? si : index_[si]);
     SurfacePlan& sp = plans[si];
     SurfaceContext& c = *sp.c;
-    const char d = sp.d;
+    const Direction d = sp.d;
     const std::vector<IsoPiece>& curves = sp.curves;
     const std::vector<IsoPiece>& ball_only_curves = sp.ball_only_curves;
     res.directions.push_back(d);
@@ -1042,9 +1055,9 @@ MillResult Planner::run() {
     t_phase = Clock::now();
     const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
     res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
-    const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
-    const char bd = adaptive ? sp.ball_only_d : d;
-    const std::vector<double>& bob = c.sb.breaks(bd == 'u' ? 'v' : 'u');
+    const std::vector<double>& ob = c.sb.breaks(opposite(d));
+    const Direction bd = adaptive ? sp.ball_only_d : d;
+    const std::vector<double>& bob = c.sb.breaks(opposite(bd));
     const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, bd, bo, bob.front(), bob.back());
     for (std::size_t k = 0; k < bo.size(); ++k)
       for (const ParamInterval& r : bo_cut[k]) {
@@ -1162,7 +1175,7 @@ MillResult Planner::run() {
           // next curve may be a step-over away. Its label is the limit from inside the
           // surface (n = 0 on the point itself): classify a point just off it.
           ++res.summary.collapsed_pieces;
-          const std::vector<double>& ob = c.sb.breaks(d == 'u' ? 'v' : 'u');
+          const std::vector<double>& ob = c.sb.breaks(opposite(d));
           const double inward = ip.iso + (0.5 * (ob.front() + ob.back()) - ip.iso) * 1e-6;
           long ignored = 0;
           const std::vector<ToolPiece> near_pole = split_piece(c, d, inward, tp.lo, tp.hi, ignored);
@@ -1190,8 +1203,8 @@ MillResult Planner::run() {
           auto flush = [&](bool up) {
             if (cur.cl.size() >= 2 || (!up && !cur.cc.empty())) {
               if (up) {
-                cur.t0 = d == 'u' ? cur.uv.front().x() : cur.uv.front().y();
-                cur.t1 = d == 'u' ? cur.uv.back().x() : cur.uv.back().y();
+                cur.t0 = d == Direction::U ? cur.uv.front().x() : cur.uv.front().y();
+                cur.t1 = d == Direction::U ? cur.uv.back().x() : cur.uv.back().y();
                 ball_here.push_back(cur);
               } else {
                 Pass u = cur;
@@ -1204,7 +1217,7 @@ MillResult Planner::run() {
           };
           for (std::size_t k = 0; k < reach.cc.size(); ++k) {
             const Vec2 q = reach.uv[k];
-            const double t = d == 'u' ? q.x() : q.y();
+            const double t = d == Direction::U ? q.x() : q.y();
             const bool up = unit_normal(c, d, ip.iso, t, tp.lo, tp.hi).z() > 1e-9;
             if (k > 0 && up != up_prev) flush(up_prev);
             cur.uv.push_back(reach.uv[k]);
@@ -1332,7 +1345,7 @@ MillResult Planner::run() {
     (void)nflat;
     // What the check's intermediate passes take as a pass's neighbours (every iso value
     // of its surface and direction), and the planned flat ranges per curve.
-    std::map<std::pair<int, char>, std::vector<double>> family;
+    std::map<std::pair<int, Direction>, std::vector<double>> family;
     std::map<std::pair<int, double>, Intervals> flat_ranges;
     for (const Pass& p : all) {
       family[{p.surface, p.direction}].push_back(p.iso);
@@ -1375,8 +1388,8 @@ MillResult Planner::run() {
           const std::size_t pos =
               static_cast<std::size_t>(std::lower_bound(w.begin(), w.end(), q.iso) - w.begin());
           SurfaceContext& c = *sp.c;
-          const char d = sp.d;
-          auto running = [&](const Vec2& x) { return d == 'u' ? x.x() : x.y(); };
+          const Direction d = sp.d;
+          auto running = [&](const Vec2& x) { return d == Direction::U ? x.x() : x.y(); };
           auto inside = [](const Intervals& v, double t) {
             for (const ParamInterval& x : v)
               if (x.lo <= t && t <= x.hi) return true;

@@ -30,10 +30,17 @@ enum class BallAxis {
   Normal,  ///< 5-axis: the ball's axis along the surface normal
   Z,       ///< 3-axis: +z; pieces whose normal points down are reported, not emitted
 };
-/// "paper", "adaptive", "ball-only"; "paper", "strict"; "normal", "z".
+/// The direction of the passes asked for: one for every surface, or chosen per surface.
+enum class DirectionChoice {
+  Auto,  ///< per surface, the direction with fewer passes (ties: the shorter toolpath)
+  U,     ///< passes run along u (iso curves v = const)
+  V,     ///< passes run along v (iso curves u = const)
+};
+/// "paper", "adaptive", "ball-only"; "paper", "strict"; "normal", "z"; "auto", "u", "v".
 const char* to_string(MillStrategy s);
 const char* to_string(GougeCheck g);
 const char* to_string(BallAxis a);
+const char* to_string(DirectionChoice d);
 
 struct MillOptions {
   double tool_radius = 0;  ///< r of the flat end, model units; required, > 0
@@ -42,10 +49,10 @@ struct MillOptions {
   MillStrategy strategy = MillStrategy::Adaptive;
   GougeCheck gouge_check = GougeCheck::Paper;
   BallAxis ball_axis = BallAxis::Normal;
-  /// 'u' (passes run along u, iso curves v = const), 'v', or 'a' (auto: per surface the
-  /// direction with fewer passes under this strategy; ties: the shorter planned toolpath).
-  /// The adaptive strategy's ball-only comparison picks its own direction the same way.
-  char direction = 'a';
+  /// U (passes run along u, iso curves v = const), V, or Auto (per surface the direction
+  /// with fewer passes under this strategy; ties: the shorter planned toolpath). The
+  /// adaptive strategy's ball-only comparison picks its own direction the same way.
+  DirectionChoice direction = DirectionChoice::Auto;
   /// Largest distance between the CL path's polyline and the exact CL curve, and
   /// between the CC polyline and the surface curve; 0 means scallop / 10. It comes out
   /// of the scallop budget: the step-over is planned for cusps of scallop - chordal.
@@ -100,7 +107,7 @@ class ToolpathLimitError : public LimitError {
 /// One u-interval (running parameter) of a flat piece that moves to the ball end.
 struct TrimInterval {
   int surface = 0;  ///< file index
-  char direction = 'u';
+  Direction direction = Direction::U;
   double iso = 0, lo = 0, hi = 0;
 };
 
@@ -149,8 +156,8 @@ struct MillSummary {
 
 struct MillResult {
   Toolpath toolpath;
-  std::vector<Pass> unreachable;  ///< --ball-axis z pieces without CL points
-  std::vector<char> directions;   ///< per model surface
+  std::vector<Pass> unreachable;      ///< --ball-axis z pieces without CL points
+  std::vector<Direction> directions;  ///< per model surface
   GougeReport gouge;
   CrossCheck cross_check;
   InterferenceReport interference;

@@ -30,7 +30,7 @@ ordered pass_json(const Pass& p, bool with_cl) {
   j["surface"] = p.surface;
   j["tool"] = to_string(p.tool);
   j["reason"] = to_string(p.reason);
-  j["direction"] = std::string(1, p.direction);
+  j["direction"] = std::string(1, to_char(p.direction));
   j["iso"] = p.iso;
   j["range"] = ordered::array({p.t0, p.t1});
   ordered uv = ordered::array(), cc = ordered::array(), cl = ordered::array();
@@ -56,7 +56,7 @@ ordered intervals(const std::vector<TrimInterval>& v) {
   ordered a = ordered::array();
   for (const TrimInterval& t : v)
     a.push_back(ordered{{"surface", t.surface},
-                        {"direction", std::string(1, t.direction)},
+                        {"direction", std::string(1, to_char(t.direction))},
                         {"iso", t.iso},
                         {"range", ordered::array({t.lo, t.hi})}});
   return a;
@@ -78,13 +78,13 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
       {"ball",
        {{"type", "ball"}, {"radius", r.toolpath.ball.radius}, {"number", r.toolpath.ball.number}}}};
   ordered dirs = ordered::array();
-  for (char d : r.directions) dirs.push_back(std::string(1, d));
+  for (Direction d : r.directions) dirs.push_back(std::string(1, to_char(d)));
   j["parameters"] =
       ordered{{"scallop", o.scallop},
               {"strategy", to_string(o.strategy)},
               {"gouge_check", to_string(o.gouge_check)},
               {"ball_axis", to_string(o.ball_axis)},
-              {"direction", o.direction == 'a' ? "auto" : std::string(1, o.direction)},
+              {"direction", to_string(o.direction)},
               {"directions", std::move(dirs)},
               {"chordal", r.chordal},
               {"region_tolerance", o.region_tolerance},
@@ -199,7 +199,7 @@ Pass awkward_pass(bool with_cl) {
   p.surface = 7;
   p.tool = ToolKind::Flat;
   p.reason = PassReason::Convex;
-  p.direction = 'v';
+  p.direction = Direction::V;
   p.iso = 0.0;
   p.t0 = 1.0, p.t1 = -0.0;
   for (std::size_t k = 0; k + 5 < x.size(); ++k) {
@@ -231,11 +231,11 @@ MillResult sample_result() {
   r.unreachable.push_back(awkward_pass(false));
   r.unreachable.back().cl.clear();
   r.unreachable.push_back(Pass{});
-  r.directions = {'u', 'v'};
+  r.directions = {Direction::U, Direction::V};
   r.chordal = 8e-4;
   r.summary.flat_length = 1.5;
   r.summary.seconds = 0.125;
-  r.gouge.symbolic.push_back({3, 'u', 0.5, 0.25, 0.75});
+  r.gouge.symbolic.push_back({3, Direction::U, 0.5, 0.25, 0.75});
   return r;
 }
 
@@ -276,16 +276,4 @@ TEST_CASE("toolpath json: no passes and no unreachable pieces", "[io][toolpath_j
   CHECK(text == dom_toolpath_json(r, info));
   CHECK(text.find("\n \"passes\": [],\n") != std::string::npos);
   CHECK(text.find("\n \"unreachable\": [],\n") != std::string::npos);
-}
-
-TEST_CASE("toolpath json: a direction that needs escaping is escaped as dump() does",
-          "[io][toolpath_json]") {
-  MillResult r;
-  for (const char c : {'"', '\\', '\n', '\x01'}) {
-    Pass p = test::sphere_pass(ToolKind::Flat, 0.2, 0, 1, 3, true, 0.5);
-    p.direction = c;
-    r.toolpath.passes.push_back(p);
-  }
-  const ToolpathReportInfo info = sample_info();
-  CHECK(write_toolpath_json(r, info) == dom_toolpath_json(r, info));
 }

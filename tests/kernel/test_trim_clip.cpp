@@ -206,9 +206,10 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
   for (const auto& [w0, w1] :
        {std::pair<double, double>{0.0, 0.2}, {0.2, 0.25}, {0.5, 0.5}, {0.9, 1.0}, {0.0, 1.0}}) {
     CAPTURE(w0, w1);
-    for (const char d : {'u', 'v'}) {
-      const Poly band = d == 'u' ? Poly{Vec2(0, w0), Vec2(1, w0), Vec2(1, w1), Vec2(0, w1)}
-                                 : Poly{Vec2(w0, 0), Vec2(w1, 0), Vec2(w1, 1), Vec2(w0, 1)};
+    for (const Direction d : {Direction::U, Direction::V}) {
+      const Poly band = d == Direction::U
+                            ? Poly{Vec2(0, w0), Vec2(1, w0), Vec2(1, w1), Vec2(0, w1)}
+                            : Poly{Vec2(w0, 0), Vec2(w1, 0), Vec2(w1, 1), Vec2(w0, 1)};
       Poly in = clip_convex(Poly(tri.uv.begin(), tri.uv.end()), band);
       const std::vector<std::pair<double, double>> sh = band_shadow(f, d, w0, w1, 0.0, 1.0);
       if (w0 == w1) {
@@ -218,7 +219,7 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
       }
       double lo = 1, hi = 0;
       for (const Vec2& p : in) {
-        const double t = d == 'u' ? p.x() : p.y();
+        const double t = d == Direction::U ? p.x() : p.y();
         lo = std::min(lo, t), hi = std::max(hi, t);
       }
       if (!(hi - lo > 1e-12)) {  // the band only touches a vertex (u = 0.9)
@@ -231,9 +232,9 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
     }
   }
   // The band [0, 0.1] misses the triangle.
-  CHECK(band_shadow(f, 'u', 0.0, 0.1, 0.0, 1.0).empty());
+  CHECK(band_shadow(f, Direction::U, 0.0, 0.1, 0.0, 1.0).empty());
   // Restricted running range.
-  const auto part = band_shadow(f, 'u', 0.0, 1.0, 0.3, 0.5);
+  const auto part = band_shadow(f, Direction::U, 0.0, 1.0, 0.3, 0.5);
   REQUIRE(part.size() == 1);
   CHECK(part[0].first == 0.3);
   CHECK(part[0].second == 0.5);
@@ -243,7 +244,7 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
   g.trims = {star(Vec2(0.5, 0.5), 0.3, 0.15, 300)};
   for (const double w0 : {0.05, 0.2, 0.33, 0.6, 0.72}) {
     const double w1 = w0 + 0.07;
-    const auto sh = band_shadow(g, 'u', w0, w1, 0.0, 1.0);
+    const auto sh = band_shadow(g, Direction::U, w0, w1, 0.0, 1.0);
     for (int i = 0; i <= 400; ++i)
       for (int j = 0; j <= 40; ++j) {
         const Vec2 q(i / 400.0, w0 + (w1 - w0) * j / 40.0);
@@ -254,10 +255,10 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
       }
     for (const auto& [a, b] : sh) {
       bool seen = false;
-      for (const auto& [c0, c1] : clip_iso_line(g, 'v', 0.5 * (a + b), 0.0, 1.0))
+      for (const auto& [c0, c1] : clip_iso_line(g, Direction::V, 0.5 * (a + b), 0.0, 1.0))
         seen = seen || (c0 <= w1 && c1 >= w0);
       CHECK(seen);
     }
   }
-  CHECK(band_shadow(g, 'u', 0.72, 0.79, 0.0, 1.0).size() >= 2);  // across two arms
+  CHECK(band_shadow(g, Direction::U, 0.72, 0.79, 0.0, 1.0).size() >= 2);  // across two arms
 }

@@ -283,7 +283,8 @@ TEST_CASE(
   CHECK(std::abs(a.saddle - map.totals.saddle) <= bound * saddle + map.totals.undecided);
   // The parabolic line u = 1/2 inside the face: the hole cuts it in two chains, which end
   // on the loops, where the line enters and leaves the face.
-  const std::vector<std::pair<double, double>> runs = clip_iso_line(face, 'v', 0.5, 0.0, 1.0);
+  const std::vector<std::pair<double, double>> runs =
+      clip_iso_line(face, Direction::V, 0.5, 0.0, 1.0);
   REQUIRE(runs.size() == 2);
   REQUIRE(tm.parabolic.size() == 2);
   double length = 0, expected = 0;

@@ -117,7 +117,7 @@ TEST_CASE("Interference: passes under a plate split, tilt and report what they c
   Pass flat, ball;
   for (Pass* p : {&flat, &ball}) {
     p->surface = 0;
-    p->direction = 'u';
+    p->direction = Direction::U;
     p->iso = 0.5;
     for (int k = 0; k <= 38; ++k) {
       const double x = -1.9 + 0.1 * k;
@@ -397,7 +397,7 @@ TEST_CASE("Interference: resolved passes are the same with the hierarchy and wit
   Pass flat, ball;
   for (Pass* p : {&flat, &ball}) {
     p->surface = 0;
-    p->direction = 'u';
+    p->direction = Direction::U;
     p->iso = 0.5;
     for (int k = 0; k <= 38; ++k) {
       const double x = -1.9 + 0.1 * k;

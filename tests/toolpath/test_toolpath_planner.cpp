@@ -67,7 +67,7 @@ TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic 
   const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(plane));
   const Vec3 p = plane.evaluate(0.0, 0.5), q = plane.evaluate(1.0, 0.5);
   REQUIRE(std::abs(q.x() - p.x()) > 0);
-  const HomogeneousCurve c = sb.iso_span('u', 0.5, 0);
+  const HomogeneousCurve c = sb.iso_span(Direction::U, 0.5, 0);
   const double r = 0.125, d = 0.0625;
   // A segment over x in [0.375, 0.5] (relative to the line), lifted by d along z.
   const Vec3 dir = (q - p) / (q - p).norm();
@@ -160,7 +160,7 @@ TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times 
           "[toolpath]") {
   const Model m = model_of(analytic::torus(2, 1), "torus");
   MillOptions o = options(0.3, 0.01, MillStrategy::Paper);
-  o.direction = 'u';
+  o.direction = DirectionChoice::U;
   o.feed_flat = 2000;
   o.feed_ball = 1000;
   const MillResult paper = plan_toolpath(m, o);
@@ -357,8 +357,8 @@ TEST_CASE("Far-from-R test on curve pieces never admits a piece within r (brute 
   const double r = 0.3;
   long admitted = 0, refused = 0, refused_far = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const char d = trial % 2 ? 'u' : 'v';
-    const char other = d == 'u' ? 'v' : 'u';
+    const Direction d = trial % 2 ? Direction::U : Direction::V;
+    const Direction other = opposite(d);
     const std::vector<double>& ob = sb.breaks(other);
     const std::vector<double>& rb = sb.breaks(d);
     const double iso = ob.front() + U(rng) * (ob.back() - ob.front());
@@ -378,7 +378,7 @@ TEST_CASE("Far-from-R test on curve pieces never admits a piece within r (brute 
     bool near_sample = false;
     for (int k = 0; k <= 200 && !near_sample; ++k) {
       const double t = g0 + (lo + (hi - lo) * k / 200.0) * (g1 - g0);
-      const Vec3 p = d == 'u' ? torus.evaluate(t, iso) : torus.evaluate(iso, t);
+      const Vec3 p = d == Direction::U ? torus.evaluate(t, iso) : torus.evaluate(iso, t);
       near_sample = tree.brute_force_closer_than(p, r);
     }
     if (far) {
@@ -408,11 +408,11 @@ TEST_CASE("Auto direction: fewer passes; the ball-only comparison is its own", "
   };
   for (MillStrategy st : {MillStrategy::Adaptive, MillStrategy::BallOnly}) {
     o.strategy = st;
-    o.direction = 'u';
+    o.direction = DirectionChoice::U;
     const MillResult ru = plan_toolpath(m, o);
-    o.direction = 'v';
+    o.direction = DirectionChoice::V;
     const MillResult rv = plan_toolpath(m, o);
-    o.direction = 'a';
+    o.direction = DirectionChoice::Auto;
     const MillResult a = plan_toolpath(m, o);
     const long nu = ru.summary.iso_curves, nv = rv.summary.iso_curves;
     CAPTURE(to_string(st), nu, nv, planned(ru), planned(rv));
@@ -481,15 +481,17 @@ TEST_CASE(
     std::uniform_real_distribution<double> U(0, 1);
     long boxes = 0, below = 0;
     for (int trial = 0; trial < 300; ++trial) {
-      const int a = std::min(sb.spans('u') - 1, static_cast<int>(U(rng) * sb.spans('u')));
-      const int b = std::min(sb.spans('v') - 1, static_cast<int>(U(rng) * sb.spans('v')));
+      const int a =
+          std::min(sb.spans(Direction::U) - 1, static_cast<int>(U(rng) * sb.spans(Direction::U)));
+      const int b =
+          std::min(sb.spans(Direction::V) - 1, static_cast<int>(U(rng) * sb.spans(Direction::V)));
       const double w = trial % 2 ? 1.0 / 64 : 1.0 / 8;
       const double s0 = U(rng) * (1 - w), t0 = U(rng) * (1 - w);
       const BoxBounds bb = sb.box_bounds(a, b, s0, s0 + w, t0, t0 + w, false);
       if (!std::isfinite(bb.bend_away_max)) continue;
       ++boxes;
-      const std::vector<double>& bu = sb.breaks('u');
-      const std::vector<double>& bv = sb.breaks('v');
+      const std::vector<double>& bu = sb.breaks(Direction::U);
+      const std::vector<double>& bv = sb.breaks(Direction::V);
       for (int q = 0; q < 2; ++q) {
         CHECK(bb.bend_away_across[q] <= bb.bend_away_max);
         for (int i = 0; i <= 6; ++i)
