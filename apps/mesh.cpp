@@ -206,7 +206,7 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const ParabolicHausdorff ph = parabolic_hausdorff(tm, map);
   std::map<std::string, long> polylines_by_kind{
       {"interior", 0}, {"boundary", 0}, {"discontinuity", 0}};
-  for (const MeshPolyline& pl : tm.parabolic) ++polylines_by_kind[pl.kind];
+  for (const MeshPolyline& pl : tm.parabolic) ++polylines_by_kind[to_string(pl.kind)];
   // Gouge cross-check (c) on mesh vertices (every k-th, at most 4000), at the radius
   // --tool-radius or 2 % of the control-box diagonal.
   double radius = 0.02 * model.control_box().diagonal();

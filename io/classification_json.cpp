@@ -69,7 +69,7 @@ std::string write_classification_json(const Model& model, const RegionMap& map,
       xyz.push_back(vec(c.xyz[i]));
       vs.push_back(file_index(c.surface[i]));
     }
-    cj["kind"] = c.kind;
+    cj["kind"] = to_string(c.kind);
     cj["closed"] = c.closed;
     cj["length"] = c.length;
     cj["topology_certified"] = c.topology_certified;
@@ -83,7 +83,7 @@ std::string write_classification_json(const Model& model, const RegionMap& map,
   ordered sing = ordered::array();
   for (const SingularPoint& p : map.singular_points)
     sing.push_back(ordered{{"surface", file_index(p.surface)},
-                           {"kind", p.kind},
+                           {"kind", to_string(p.kind)},
                            {"uv", vec(p.uv)},
                            {"xyz", vec(p.xyz)},
                            {"size", p.size}});

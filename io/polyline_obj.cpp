@@ -12,8 +12,8 @@ std::string write_parabolic_obj(const std::vector<ParabolicCurve>& curves) {
   std::size_t base = 1;
   for (std::size_t k = 0; k < curves.size(); ++k) {
     const ParabolicCurve& c = curves[k];
-    s << "o parabolic_" << k << "\n# kind " << c.kind << (c.closed ? ", closed" : ", open")
-      << ", length " << format_double(c.length) << "\n";
+    s << "o parabolic_" << k << "\n# kind " << to_string(c.kind)
+      << (c.closed ? ", closed" : ", open") << ", length " << format_double(c.length) << "\n";
     std::size_t count = c.xyz.size();
     if (c.closed && count > 1) --count;  // the last vertex repeats the first
     for (std::size_t i = 0; i < count; ++i)

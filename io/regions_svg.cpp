@@ -181,7 +181,8 @@ std::string write_regions_svg(const Model& model, const RegionMap& map,
   s << "<g fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-linejoin=\"round\">\n";
   for (const ParabolicCurve& c : map.curves) {
     // Sign jumps across seams are not zeros of K: dashed, dark red.
-    if (c.kind == "discontinuity") s << "<g stroke=\"#8b0000\" stroke-dasharray=\"5,3\">\n";
+    if (c.kind == CurveKind::Discontinuity)
+      s << "<g stroke=\"#8b0000\" stroke-dasharray=\"5,3\">\n";
     std::size_t k = 0;
     while (k < c.uv.size()) {
       std::size_t e = k;
@@ -196,13 +197,13 @@ std::string write_regions_svg(const Model& model, const RegionMap& map,
       }
       k = e + 1;
     }
-    if (c.kind == "discontinuity") s << "</g>\n";
+    if (c.kind == CurveKind::Discontinuity) s << "</g>\n";
   }
   s << "</g>\n";
   for (const SingularPoint& p : map.singular_points) {
     const auto [x, y] = map_pt(p.surface, p.uv);
     s << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"3.5\" fill=\""
-      << (p.kind == "degenerate" ? "white" : "#e53935") << "\" stroke=\"black\"/>\n";
+      << (p.kind == SingularKind::Degenerate ? "white" : "#e53935") << "\" stroke=\"black\"/>\n";
   }
   // Legend.
   const char* names[] = {"convex", "concave", "saddle", "developable", "flat", "undecided"};

@@ -18,6 +18,22 @@
 
 namespace regionmill {
 
+const char* to_string(CurveKind k) {
+  switch (k) {
+    case CurveKind::Interior:
+      return "interior";
+    case CurveKind::Boundary:
+      return "boundary";
+    case CurveKind::Discontinuity:
+      return "discontinuity";
+  }
+  return "interior";
+}
+
+const char* to_string(SingularKind k) {
+  return k == SingularKind::Degenerate ? "degenerate" : "unresolved";
+}
+
 const char* to_string(RegionLabel l) {
   switch (l) {
     case RegionLabel::Convex:
@@ -174,7 +190,7 @@ StripPolygons strip_polygons(const CurveStrip& st) {
 struct Segment {
   int surface;
   Vec2 a, b;  ///< in the surface's (u, v)
-  std::string kind;
+  CurveKind kind;
   double band;
 };
 
@@ -467,11 +483,11 @@ class PatchWork {
     add_signed(sp.above, st.above, Certificate::Interval);
     const auto p0 = st.start(), p1 = st.end();
     const double scale = st.transposed ? du_ : dv_;
-    segs_.push_back(
-        {si_, uv(p0.first, p0.second), uv(p1.first, p1.second), "interior", st.delta * scale});
+    segs_.push_back({si_, uv(p0.first, p0.second), uv(p1.first, p1.second), CurveKind::Interior,
+                     st.delta * scale});
   }
 
-  void add_singular(double s, double t, const char* kind, double size) {
+  void add_singular(double s, double t, SingularKind kind, double size) {
     SingularPoint sp;
     sp.surface = si_;
     sp.uv = uv(s, t);
@@ -487,15 +503,15 @@ class PatchWork {
     if (on_boundary && degenerate_edge(z)) {
       // A collapsed edge shows once per factor of kappa: report it once.
       for (const SingularPoint& q : out_.singular_points)
-        if (q.surface == si_ && q.kind == "degenerate" &&
+        if (q.surface == si_ && q.kind == SingularKind::Degenerate &&
             q.uv == uv(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1)))
           return;
-      add_singular(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1), "degenerate",
+      add_singular(0.5 * (z.s0 + z.s1), 0.5 * (z.t0 + z.t1), SingularKind::Degenerate,
                    std::max(z.s1 - z.s0, z.t1 - z.t0));
       return;
     }
-    segs_.push_back(
-        {si_, uv(z.s0, z.t0), uv(z.s1, z.t1), on_boundary ? "boundary" : "interior", 0.0});
+    segs_.push_back({si_, uv(z.s0, z.t0), uv(z.s1, z.t1),
+                     on_boundary ? CurveKind::Boundary : CurveKind::Interior, 0.0});
   }
 
   /// n == 0 along a patch edge (a collapsed edge), decided exactly.
@@ -569,7 +585,7 @@ class PatchWork {
             for (std::size_t j : it->second) visit(j);
           }
       }
-      add_singular(0.5 * (ext.s0 + ext.s1), 0.5 * (ext.t0 + ext.t1), "unresolved",
+      add_singular(0.5 * (ext.s0 + ext.s1), 0.5 * (ext.t0 + ext.t1), SingularKind::Unresolved,
                    std::max(ext.s1 - ext.s0, ext.t1 - ext.t0));
       ++groups;
     }
@@ -694,7 +710,7 @@ void discontinuities(const Model& model, const std::vector<PatchEdges>& pe, doub
           const int sa = certain_sign(va), sb = certain_sign(vb);
           if (sa == 0 || sb == 0 || sa == sb) continue;
           segs.push_back({pe[pa].surface, pe[pa].uv(ea, br[q]), pe[pa].uv(ea, br[q + 1]),
-                          "discontinuity", 0.0});
+                          CurveKind::Discontinuity, 0.0});
         }
       }
   }
@@ -969,7 +985,7 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   // A curve ending in an unresolved singular point passes through undecided cells.
   for (ParabolicCurve& c : out.curves)
     for (const SingularPoint& sp : out.singular_points)
-      if (sp.kind == "unresolved" && !c.closed)
+      if (sp.kind == SingularKind::Unresolved && !c.closed)
         for (const Vec3& e : {c.xyz.front(), c.xyz.back()})
           if ((e - sp.xyz).norm() <= 2 * sp.size * diag + 1e-9 * diag) c.topology_certified = false;
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

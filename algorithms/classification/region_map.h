@@ -53,12 +53,27 @@ struct RegionPiece {
   double area = 0;  ///< 3-D area
 };
 
+/// What a parabolic curve runs along. A chain has one kind.
+enum class CurveKind {
+  Interior,       ///< inside patches
+  Boundary,       ///< K == 0 along a patch or knot boundary
+  Discontinuity,  ///< K changes sign across a C0/C1 knot line or a boundary shared by two
+                  ///< surfaces without vanishing
+};
+/// "interior", "boundary", "discontinuity" (classification.json, parabolic.obj).
+const char* to_string(CurveKind k);
+
+/// What a singular point stands for.
+enum class SingularKind {
+  Unresolved,  ///< undecided cells (crossings, tangencies, isolated flat points)
+  Degenerate,  ///< n = 0 on an edge (a collapsed edge)
+};
+/// "unresolved", "degenerate".
+const char* to_string(SingularKind k);
+
 /// A parabolic curve (K = 0) as a polyline.
 struct ParabolicCurve {
-  /// "interior" (inside patches), "boundary" (K == 0 along a patch or knot
-  /// boundary), "discontinuity" (K changes sign across a C0/C1 knot line or a
-  /// boundary shared by two surfaces without vanishing). A chain has one kind.
-  std::string kind = "interior";
+  CurveKind kind = CurveKind::Interior;
   std::vector<int> surface;  ///< per vertex: the surface it lies on
   std::vector<Vec2> uv;      ///< per vertex, in that surface's (u, v)
   std::vector<Vec3> xyz;     ///< per vertex
@@ -77,8 +92,8 @@ struct SingularPoint {
   int surface = 0;
   Vec2 uv;
   Vec3 xyz;
-  std::string kind;  ///< "unresolved" (undecided cells) or "degenerate" (n = 0 on an edge)
-  double size = 0;   ///< parameter extent of the undecided cells it stands for
+  SingularKind kind = SingularKind::Unresolved;
+  double size = 0;  ///< parameter extent of the undecided cells it stands for
 };
 
 struct RegionTotals {

@@ -74,7 +74,7 @@ ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& 
   const Segments ms = parabolic_segments(mesh), all = symbolic_segments(map);
   Segments zero, jumps;
   for (const ParabolicCurve& c : map.curves) {
-    if (c.kind == "discontinuity") {
+    if (c.kind == CurveKind::Discontinuity) {
       ++out.discontinuity_curves;
       out.discontinuity_length += c.length;
       append_curve(jumps, c.xyz, c.closed);

@@ -993,7 +993,8 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     auto& ad = adj[kind];
     auto trace = [&](Mesh::Halfedge_index h) {
       MeshPolyline pl;
-      pl.kind = kind == 0 ? "interior" : (kind == 1 ? "boundary" : "discontinuity");
+      pl.kind = kind == 0 ? CurveKind::Interior
+                          : (kind == 1 ? CurveKind::Boundary : CurveKind::Discontinuity);
       push(pl, m.source(h));
       while (true) {
         seen[m.edge(h)] = true;

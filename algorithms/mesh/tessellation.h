@@ -72,7 +72,7 @@ struct MeshPolyline {
   /// "discontinuity": boundary edges of a surface along a seam with another surface where
   /// K jumps sign without vanishing (TessellationOptions::seam_sign_changes). The names
   /// are ParabolicCurve::kind's.
-  std::string kind = "interior";
+  CurveKind kind = CurveKind::Interior;
   std::vector<Mesh::Vertex_index> vertices;
   std::vector<int> surface;  ///< per vertex
   std::vector<Vec2> uv;      ///< per vertex, in that surface's (u, v)

@@ -937,7 +937,7 @@ MillResult Planner::run() {
   // Degenerate ones (n = 0 on a collapsed edge, e.g. a sphere's pole) are artefacts of
   // the parametrisation, not of the shape.
   for (const SingularPoint& sp : res.regions.singular_points)
-    if (sp.kind != "degenerate") segments_.push_back({sp.xyz, sp.xyz});
+    if (sp.kind != SingularKind::Degenerate) segments_.push_back({sp.xyz, sp.xyz});
   res.gouge.segments = static_cast<long>(segments_.size());
   {
     // The polylines' vertices lie within `band` (parameters) of the true curves and

@@ -80,14 +80,14 @@ TEST_CASE("Torus: two parabolic circles, convex and saddle fractions", "[algorit
   // Parabolic circles on the v knot lines: proved exactly, reported as boundary curves.
   const RegionMap on_knots = compute_region_map(model_of(analytic::torus(R, r)), {1e-4});
   check_torus_circles(on_knots, R, r, 1e-12);
-  CHECK(on_knots.curves[0].kind == "boundary");
+  CHECK(on_knots.curves[0].kind == CurveKind::Boundary);
   CHECK(fraction(on_knots, RegionLabel::Convex) == Approx(convex).margin(1e-3));
   CHECK(fraction(on_knots, RegionLabel::Saddle) == Approx(saddle).margin(1e-3));
   CHECK(on_knots.totals.total() == Approx(4 * M_PI * M_PI * R * r).epsilon(1e-6));
   // Circles inside the spans: traced, within 1e-6.
   const RegionMap inside = compute_region_map(model_of(rotated_torus(R, r)), {1e-7});
   check_torus_circles(inside, R, r, 1e-6);
-  CHECK(inside.curves[0].kind == "interior");
+  CHECK(inside.curves[0].kind == CurveKind::Interior);
   CHECK(fraction(inside, RegionLabel::Convex) == Approx(convex).margin(1e-3));
   CHECK(fraction(inside, RegionLabel::Saddle) == Approx(saddle).margin(1e-3));
   CHECK(fraction(inside, RegionLabel::Undecided) < 1e-5);
@@ -105,7 +105,7 @@ TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles",
   CHECK(sphere.totals.total() == Approx(M_PI * 4 / 2).epsilon(1e-9));
   CHECK(sphere.curves.empty());
   REQUIRE(sphere.singular_points.size() == 1);  // the collapsed pole edge, n = 0
-  CHECK(sphere.singular_points[0].kind == "degenerate");
+  CHECK(sphere.singular_points[0].kind == SingularKind::Degenerate);
   CHECK((sphere.singular_points[0].xyz - Vec3(0, 0, 2)).norm() < 1e-12);
   const RegionMap inner = compute_region_map(model_of(analytic::sphere_octant(2), true), {1e-4});
   CHECK(fraction(inner, RegionLabel::Concave) == Approx(1.0));
@@ -135,7 +135,7 @@ TEST_CASE("Analytic surfaces: sphere, cylinder, extrusion, plane, saddles",
   CHECK(fraction(monkey, RegionLabel::Saddle) > 1 - 1e-6);
   REQUIRE(!monkey.singular_points.empty());
   for (const SingularPoint& p : monkey.singular_points) {
-    CHECK(p.kind == "unresolved");
+    CHECK(p.kind == SingularKind::Unresolved);
     CHECK(p.xyz.norm() < 1e-3);
   }
 }
@@ -257,7 +257,7 @@ TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points ar
   long vertices = 0;
   long discontinuities = 0;
   for (const ParabolicCurve& c : map.curves) {
-    if (c.kind == "discontinuity") {
+    if (c.kind == CurveKind::Discontinuity) {
       ++discontinuities;
       continue;  // a sign jump across a C1 boundary: K does not vanish there
     }
@@ -302,7 +302,7 @@ TEST_CASE("Region map: two K = 0 boundary curves joining the same two points are
   auto distance_to_curves = [&](const Vec3& p) {
     double best = INFINITY;
     for (const ParabolicCurve& c : map.curves) {
-      if (c.kind != "boundary") continue;
+      if (c.kind != CurveKind::Boundary) continue;
       const std::size_t n = c.xyz.size();
       for (std::size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
         const Vec3 a = c.xyz[i], b = c.xyz[(i + 1) % n], d = b - a;

@@ -301,7 +301,7 @@ TEST_CASE(
   const auto vp = m.property_map<Mesh::Vertex_index, bool>("v:parabolic").first;
   bool junction = false;
   for (const MeshPolyline& pl : tm.parabolic) {
-    if (pl.kind != "interior") continue;
+    if (pl.kind != CurveKind::Interior) continue;
     for (const Mesh::Vertex_index v : {pl.vertices.front(), pl.vertices.back()}) {
       if (vuv[v].surface == 13 && vuv[v].u == 0) {
         INFO("end of the interior polyline at v = " << vuv[v].v);
@@ -314,7 +314,7 @@ TEST_CASE(
   // Every mesh vertex on u = 0 of surface 13 is on a "boundary" polyline.
   std::vector<Mesh::Vertex_index> on_boundary;
   for (const MeshPolyline& pl : tm.parabolic)
-    if (pl.kind == "boundary")
+    if (pl.kind == CurveKind::Boundary)
       on_boundary.insert(on_boundary.end(), pl.vertices.begin(), pl.vertices.end());
   long edge_vertices = 0;
   for (const Mesh::Vertex_index v : m.vertices()) {
@@ -347,7 +347,7 @@ TEST_CASE(
   CHECK(h.discontinuity_curves >= 3);
   CHECK(h.discontinuity_to_mesh <= tm.chordal);
   long jumps = 0;
-  for (const MeshPolyline& pl : tm.parabolic) jumps += pl.kind == "discontinuity";
+  for (const MeshPolyline& pl : tm.parabolic) jumps += pl.kind == CurveKind::Discontinuity;
   CHECK(jumps >= 8);  // at least the body/bottom seam: 4 lower-body and 4 bottom surfaces
 
   // Without them the mesh's sign borders miss those seams (no K = 0 there, and no face of

@@ -293,7 +293,7 @@ TEST_CASE(
   for (const auto& [lo, hi] : runs) expected += arc(2 * hi - 1) - arc(2 * lo - 1);
   std::multiset<double> ends;
   for (const MeshPolyline& pl : tm.parabolic) {
-    CHECK(pl.kind == "interior");
+    CHECK(pl.kind == CurveKind::Interior);
     CHECK(!pl.closed);
     for (const Vec2& q : pl.uv) CHECK(std::abs(q.x() - 0.5) < 1e-8);
     for (std::size_t i = 0; i + 1 < pl.xyz.size(); ++i)
