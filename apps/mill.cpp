@@ -165,9 +165,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     // Machine: 3-axis G-code when every axis is +z (ball-axis z and no flat end), else the
     // A/C table-table kinematics (io/gcode_writer.h) with the pivots given here.
     GcodeOptions g;
-    const std::string machine =
-        choice<std::string>(args, "--machine", all_vertical(r.toolpath) ? "xyz" : "ac-table",
-                            {{"xyz", "xyz"}, {"ac-table", "ac-table"}});
+    const Kinematics machine =
+        choice(args, "--machine", all_vertical(r.toolpath) ? Kinematics::Xyz : Kinematics::AcTable,
+               {{"xyz", Kinematics::Xyz}, {"ac-table", Kinematics::AcTable}});
     g.kinematics = machine;
     g.ac.c_axis = pair_option(args, "--c-axis", g.ac.c_axis);
     g.ac.a_axis = pair_option(args, "--a-axis", g.ac.a_axis);
@@ -175,7 +175,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     // normals point down); a real machine's travel is given with --a-limits.
     const Vec2 limits = pair_option(args, "--a-limits", Vec2(-180, 180));
     g.ac.a_min = limits.x(), g.ac.a_max = limits.y();
-    if (machine == "xyz" && !all_vertical(r.toolpath))
+    if (machine == Kinematics::Xyz && !all_vertical(r.toolpath))
       throw UsageError(
           "--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
           "--strategy ball-only, or --machine ac-table",

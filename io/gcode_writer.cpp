@@ -13,6 +13,10 @@
 
 namespace regionmill {
 
+const char* to_string(Kinematics k) {
+  return k == Kinematics::AcTable ? "ac-table" : "xyz";
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -49,8 +53,8 @@ std::string fixed(double x, int decimals) {
 }
 
 void check_options(const GcodeOptions& o) {
-  if (o.kinematics != "xyz" && o.kinematics != "ac-table")
-    throw ArgumentError("gcode: kinematics must be xyz or ac-table, not '" + o.kinematics + "'");
+  if (o.kinematics != Kinematics::Xyz && o.kinematics != Kinematics::AcTable)
+    throw ArgumentError("gcode: kinematics must be xyz or ac-table");
   if (o.decimals < 1 || o.decimals > 15) throw ArgumentError("gcode: decimals must lie in 1..15");
   if (!std::isfinite(o.spindle_rpm) || o.spindle_rpm < 0)
     throw ArgumentError("gcode: spindle_rpm must be finite and >= 0");
@@ -147,7 +151,7 @@ ClPoint ac_table_part_point(const AcTableKinematics& k, const MachinePose& m) {
 GcodeProgram generate_gcode(const Toolpath& tp, const std::vector<Move>& moves,
                             const GcodeOptions& o) {
   check_options(o);
-  const bool five = o.kinematics == "ac-table", inverse = five && o.inverse_time;
+  const bool five = o.kinematics == Kinematics::AcTable, inverse = five && o.inverse_time;
   std::string units;
   if (tp.units == "mm")
     units = "G21";

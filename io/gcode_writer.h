@@ -54,9 +54,17 @@ MachinePose ac_table_pose(const AcTableKinematics& k, const ClPoint& cl,
 /// The inverse: tool tip and axis in the part frame of machine pose `m`.
 ClPoint ac_table_part_point(const AcTableKinematics& k, const MachinePose& m);
 
+/// The machine the program is for.
+enum class Kinematics {
+  Xyz,      ///< 3-axis, tool along +Z: every tool axis must be +z
+  AcTable,  ///< 5-axis table-table: a C table about Z on an A cradle about X (AcTableKinematics)
+};
+/// "xyz", "ac-table" (as `mill --machine` names them).
+const char* to_string(Kinematics k);
+
 struct GcodeOptions {
-  std::string kinematics = "xyz";  ///< "xyz" or "ac-table"
-  AcTableKinematics ac;            ///< used by "ac-table"
+  Kinematics kinematics = Kinematics::Xyz;
+  AcTableKinematics ac;  ///< used by Kinematics::AcTable
   /// ac-table only: feed moves in inverse time (G93, F = feed / tip path length per
   /// move), so the tip moves over the part at the programmed feed whatever the
   /// rotary axes do; false: G94 units per minute as for "xyz".

@@ -125,7 +125,7 @@ TEST_CASE("rs274 runs the ac-table program; canonical moves match poses and CL p
   const Toolpath tp = test::sphere_toolpath(true);
   const std::vector<Move> moves = link_toolpath(tp);
   GcodeOptions o;
-  o.kinematics = "ac-table";
+  o.kinematics = Kinematics::AcTable;
   o.ac.c_axis = Vec2(2, -1);
   o.ac.a_axis = Vec2(0.5, -30);
   const GcodeProgram prog = generate_gcode(tp, moves, o);

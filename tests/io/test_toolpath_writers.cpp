@@ -211,7 +211,7 @@ TEST_CASE("G-code ac-table: parse back, inverse kinematics reproduces every CL p
   const Toolpath tp = test::sphere_toolpath(true);
   const std::vector<Move> moves = link_toolpath(tp);
   GcodeOptions o;
-  o.kinematics = "ac-table";
+  o.kinematics = Kinematics::AcTable;
   o.ac.c_axis = Vec2(2, -1);
   o.ac.a_axis = Vec2(0.5, -30);
   const GcodeProgram prog = generate_gcode(tp, moves, o);
@@ -267,7 +267,7 @@ TEST_CASE("G-code ac-table: rapids interpolated in X Y Z A C stay outside the sp
   const std::vector<Move> moves = link_toolpath(tp);
   for (const Vec2& pivot : {Vec2(0, 0), Vec2(0.5, -30), Vec2(40, -60)}) {
     GcodeOptions o;
-    o.kinematics = "ac-table";
+    o.kinematics = Kinematics::AcTable;
     o.ac.c_axis = Vec2(2, -1);
     o.ac.a_axis = pivot;
     const GcodeProgram prog = generate_gcode(tp, moves, o);
@@ -321,7 +321,7 @@ TEST_CASE("G-code xyz: G0/G1 X Y Z only, units, refusals", "[gcode]") {
   const Toolpath tilted = test::sphere_toolpath(true);
   CHECK_THROWS_AS(write_gcode(tilted, link_toolpath(tilted)), regionmill::ArgumentError);
   GcodeOptions o;
-  o.kinematics = "xyzbc";
+  o.kinematics = static_cast<Kinematics>(7);  // e.g. from a binding: still refused
   CHECK_THROWS_AS(write_gcode(tp, moves, o), regionmill::ArgumentError);
   o = {};
   o.decimals = 0;
