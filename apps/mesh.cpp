@@ -21,6 +21,7 @@
 #include <regionmill/io/mesh_export.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/polyline_obj.h>
+#include <regionmill/kernel/distance.h>
 #include <regionmill/mesh/tessellation.h>
 #include "commands.h"
 
@@ -78,13 +79,6 @@ std::pair<long, long> label_check(const TaggedMesh& tm, const RegionMap& map) {
   return {checked, contradictions};
 }
 
-double point_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
-
 // Largest distance from a mesh polyline vertex to the symbolic curves, sign jumps across
 // C1 seams included (the mesh's K-sign boundaries contain those too): one-sided Hausdorff,
 // vertices only; brute force, fine for the few thousand vertices involved.
@@ -95,37 +89,14 @@ double mesh_to_symbolic(const TaggedMesh& tm, const RegionMap& map) {
       double best = std::numeric_limits<double>::infinity();
       for (const ParabolicCurve& c : map.curves) {
         for (std::size_t i = 0; i + 1 < c.xyz.size(); ++i)
-          best = std::min(best, point_segment(p, c.xyz[i], c.xyz[i + 1]));
+          best = std::min(best, point_segment_distance(p, c.xyz[i], c.xyz[i + 1]));
         if (c.closed && c.xyz.size() > 2)
-          best = std::min(best, point_segment(p, c.xyz.back(), c.xyz.front()));
+          best = std::min(best, point_segment_distance(p, c.xyz.back(), c.xyz.front()));
       }
       if (std::isfinite(best)) worst = std::max(worst, best);
     }
   }
   return worst;
-}
-
-void add(RegionTotals& t, RegionLabel l, double a) {
-  switch (l) {
-    case RegionLabel::Convex:
-      t.convex += a;
-      break;
-    case RegionLabel::Concave:
-      t.concave += a;
-      break;
-    case RegionLabel::Saddle:
-      t.saddle += a;
-      break;
-    case RegionLabel::Developable:
-      t.developable += a;
-      break;
-    case RegionLabel::Flat:
-      t.flat += a;
-      break;
-    case RegionLabel::Undecided:
-      t.undecided += a;
-      break;
-  }
 }
 
 // Region areas per surface of the model: from the mesh faces (a face belongs to the surface
@@ -146,12 +117,12 @@ std::pair<std::vector<RegionTotals>, std::vector<RegionTotals>> areas_per_surfac
       ++k;
     }
     if (surface < 0 || static_cast<std::size_t>(surface) >= count || k != 3) continue;
-    add(mesh[static_cast<std::size_t>(surface)], reg[f],
-        0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm());
+    mesh[static_cast<std::size_t>(surface)].add(reg[f],
+                                                0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm());
   }
   for (const RegionPiece& p : map.pieces)
     if (p.surface >= 0 && static_cast<std::size_t>(p.surface) < count)
-      add(symbolic[static_cast<std::size_t>(p.surface)], p.label, p.area);
+      symbolic[static_cast<std::size_t>(p.surface)].add(p.label, p.area);
   return {mesh, symbolic};
 }
 

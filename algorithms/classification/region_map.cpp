@@ -34,6 +34,51 @@ const char* to_string(SingularKind k) {
   return k == SingularKind::Degenerate ? "degenerate" : "unresolved";
 }
 
+void RegionTotals::add(RegionLabel label, double area) {
+  switch (label) {
+    case RegionLabel::Convex:
+      convex += area;
+      break;
+    case RegionLabel::Concave:
+      concave += area;
+      break;
+    case RegionLabel::Saddle:
+      saddle += area;
+      break;
+    case RegionLabel::Developable:
+      developable += area;
+      break;
+    case RegionLabel::Flat:
+      flat += area;
+      break;
+    case RegionLabel::Undecided:
+      undecided += area;
+      break;
+  }
+}
+
+RegionTotals& RegionTotals::operator+=(const RegionTotals& o) {
+  convex += o.convex;
+  concave += o.concave;
+  saddle += o.saddle;
+  developable += o.developable;
+  developable_bends_away += o.developable_bends_away;
+  flat += o.flat;
+  undecided += o.undecided;
+  return *this;
+}
+
+RegionStats& RegionStats::operator+=(const RegionStats& o) {
+  cells += o.cells, interval += o.interval, exact += o.exact;
+  undecided += o.undecided, strips += o.strips, patches += o.patches;
+  developable_patches += o.developable_patches, flat_patches += o.flat_patches;
+  exact_edge_proofs += o.exact_edge_proofs, exact_skipped += o.exact_skipped;
+  nodes_skipped += o.nodes_skipped;
+  undecided_area_param += o.undecided_area_param;
+  largest_undecided = std::max(largest_undecided, o.largest_undecided);
+  return *this;
+}
+
 const char* to_string(RegionLabel l) {
   switch (l) {
     case RegionLabel::Convex:
@@ -452,27 +497,8 @@ class PatchWork {
       piece.area = polygon_area_3d(s_, piece.uv);
     }
     RegionTotals& t = out_.per_surface[static_cast<std::size_t>(si_)];
-    switch (label) {
-      case RegionLabel::Convex:
-        t.convex += piece.area;
-        break;
-      case RegionLabel::Concave:
-        t.concave += piece.area;
-        break;
-      case RegionLabel::Saddle:
-        t.saddle += piece.area;
-        break;
-      case RegionLabel::Developable:
-        t.developable += piece.area;
-        if (bends_away) t.developable_bends_away += piece.area;
-        break;
-      case RegionLabel::Flat:
-        t.flat += piece.area;
-        break;
-      case RegionLabel::Undecided:
-        t.undecided += piece.area;
-        break;
-    }
+    t.add(label, piece.area);
+    if (label == RegionLabel::Developable && bends_away) t.developable_bends_away += piece.area;
     out_.pieces.push_back(std::move(piece));
   }
 
@@ -882,39 +908,15 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   for (std::size_t k = 0; k < parts.size(); ++k) {
     Part& p = parts[k];
     const std::size_t si = static_cast<std::size_t>(jobs[k].si);
-    RegionTotals& t = out.per_surface[si];
-    const RegionTotals& q = p.map.per_surface[si];
-    t.convex += q.convex;
-    t.concave += q.concave;
-    t.saddle += q.saddle;
-    t.developable += q.developable;
-    t.developable_bends_away += q.developable_bends_away;
-    t.flat += q.flat;
-    t.undecided += q.undecided;
-    RegionStats& st = out.stats;
-    const RegionStats& ps = p.map.stats;
-    st.cells += ps.cells, st.interval += ps.interval, st.exact += ps.exact;
-    st.undecided += ps.undecided, st.strips += ps.strips, st.patches += ps.patches;
-    st.developable_patches += ps.developable_patches, st.flat_patches += ps.flat_patches;
-    st.exact_edge_proofs += ps.exact_edge_proofs, st.exact_skipped += ps.exact_skipped;
-    st.nodes_skipped += ps.nodes_skipped;
-    st.undecided_area_param += ps.undecided_area_param;
-    st.largest_undecided = std::max(st.largest_undecided, ps.largest_undecided);
+    out.per_surface[si] += p.map.per_surface[si];
+    out.stats += p.map.stats;
     for (RegionPiece& x : p.map.pieces) out.pieces.push_back(std::move(x));
     for (SingularPoint& x : p.map.singular_points) out.singular_points.push_back(std::move(x));
     for (Segment& x : p.segs) segs.push_back(std::move(x));
     for (PatchEdges& x : p.edges) edges.push_back(std::move(x));
     p = Part{};
   }
-  for (const RegionTotals& t : out.per_surface) {
-    out.totals.convex += t.convex;
-    out.totals.concave += t.concave;
-    out.totals.saddle += t.saddle;
-    out.totals.developable += t.developable;
-    out.totals.developable_bends_away += t.developable_bends_away;
-    out.totals.flat += t.flat;
-    out.totals.undecided += t.undecided;
-  }
+  for (const RegionTotals& t : out.per_surface) out.totals += t;
   const double diag = model.surfaces.empty() ? 1.0 : model.control_box().diagonal();
   // One singular point per place: a collapsed edge shared by several patches (the
   // teapot lid's apex) is reported once.

@@ -96,10 +96,18 @@ struct SingularPoint {
   double size = 0;  ///< parameter extent of the undecided cells it stands for
 };
 
+/// 3-D areas per region label. The one place totals are added up (the region map, the
+/// mesh, the CLI's summaries), so a new field is summed everywhere.
 struct RegionTotals {
   double convex = 0, concave = 0, saddle = 0, developable = 0, flat = 0, undecided = 0;
+  /// Of `developable`: where the other principal curvature bends away from the normal
+  /// (or is 0), so that a flat end may cut it.
   double developable_bends_away = 0;
   double total() const { return convex + concave + saddle + developable + flat + undecided; }
+  /// Adds `area` to the field of `label` (developable_bends_away is not touched).
+  void add(RegionLabel label, double area);
+  /// Adds every field of `other`.
+  RegionTotals& operator+=(const RegionTotals& other);
 };
 
 struct RegionStats {
@@ -114,6 +122,9 @@ struct RegionStats {
   double undecided_area_param = 0;  ///< sum over patches, in patch-local units
   double largest_undecided = 0;     ///< largest undecided cell edge, patch-local units
   double seconds = 0;
+  /// Adds the counts and areas of `other`, takes the larger largest_undecided; `seconds`
+  /// is not added (the parts of a map run side by side).
+  RegionStats& operator+=(const RegionStats& other);
 };
 
 struct RegionMap {

@@ -7,6 +7,7 @@
 
 #include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/gouge/parabolic_proximity.h>
+#include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 
 namespace regionmill {
@@ -15,10 +16,7 @@ namespace {
 using Segments = std::vector<std::array<Vec3, 2>>;
 
 double point_segment(const Vec3& p, const std::array<Vec3, 2>& s) {
-  const Vec3 d = s[1] - s[0];
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - s[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (s[0] + t * d)).norm();
+  return point_segment_distance(p, s[0], s[1]);
 }
 
 double distance_to(const Vec3& p, const Segments& segs) {

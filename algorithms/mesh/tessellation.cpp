@@ -23,6 +23,7 @@
 
 #include <regionmill/classification/curvature_numerators.h>
 #include <regionmill/classification/point_classifier.h>
+#include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_loops.h>
 
@@ -248,14 +249,6 @@ struct TrimmedDomain {
   std::vector<std::array<int, 3>> tris;  ///< counter-clockwise in (u, v)
 };
 
-// Distance from p to the segment [a, b].
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
-
 // The triangles of the trimmed domain of `ms`, whose grid is gu x gv.
 TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
                                   const std::vector<double>& gv) {
@@ -346,7 +339,7 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
       const int jb = std::min(j1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + clearance)));
       for (int i = ia; i <= ib; ++i)
         for (int j = ja; j <= jb; ++j)
-          if (segment_distance(Vec2(i, j), a, b) < clearance)
+          if (point_segment_distance(Vec2(i, j), a, b) < clearance)
             near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
                  static_cast<std::size_t>(j - j0)] = 1;
     }
@@ -1061,27 +1054,7 @@ RegionTotals mesh_region_areas(const TaggedMesh& tm) {
   const auto reg = m.property_map<Mesh::Face_index, RegionLabel>("f:region").first;
   RegionTotals r;
   for (const Mesh::Face_index f : m.faces()) {
-    const double a = CGAL::Polygon_mesh_processing::face_area(f, m);
-    switch (reg[f]) {
-      case RegionLabel::Convex:
-        r.convex += a;
-        break;
-      case RegionLabel::Concave:
-        r.concave += a;
-        break;
-      case RegionLabel::Saddle:
-        r.saddle += a;
-        break;
-      case RegionLabel::Developable:
-        r.developable += a;
-        break;
-      case RegionLabel::Flat:
-        r.flat += a;
-        break;
-      case RegionLabel::Undecided:
-        r.undecided += a;
-        break;
-    }
+    r.add(reg[f], CGAL::Polygon_mesh_processing::face_area(f, m));
   }
   return r;
 }

@@ -428,3 +428,35 @@ TEST_CASE("Trimmed faces: the parabolic line is clipped to the face, areas integ
   const double len = 0.5 * std::sqrt(2.0) + 0.5 * std::asinh(1.0);
   CHECK(c.length == Approx(len).epsilon(1e-4));
 }
+
+TEST_CASE("RegionTotals: add() by label and += field by field", "[classification][regions]") {
+  RegionTotals t;
+  t.add(RegionLabel::Convex, 1);
+  t.add(RegionLabel::Concave, 2);
+  t.add(RegionLabel::Saddle, 4);
+  t.add(RegionLabel::Developable, 8);
+  t.add(RegionLabel::Flat, 16);
+  t.add(RegionLabel::Undecided, 32);
+  CHECK(t.convex == 1);
+  CHECK(t.concave == 2);
+  CHECK(t.saddle == 4);
+  CHECK(t.developable == 8);
+  CHECK(t.flat == 16);
+  CHECK(t.undecided == 32);
+  CHECK(t.developable_bends_away == 0);
+  CHECK(t.total() == 63);
+  RegionTotals u = t;
+  u.developable_bends_away = 0.5;
+  u += t;
+  CHECK(u.total() == 126);
+  CHECK(u.developable == 16);
+  CHECK(u.developable_bends_away == 0.5);
+  RegionStats a, b;
+  a.cells = 3, a.largest_undecided = 0.25, a.undecided_area_param = 1;
+  b.cells = 4, b.largest_undecided = 0.125, b.undecided_area_param = 2, b.exact_skipped = 1;
+  a += b;
+  CHECK(a.cells == 7);
+  CHECK(a.largest_undecided == 0.25);
+  CHECK(a.undecided_area_param == 3);
+  CHECK(a.exact_skipped == 1);
+}

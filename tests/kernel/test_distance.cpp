@@ -1,0 +1,38 @@
+// point_segment_distance against the closed form on known configurations and against
+// dense sampling of the segment on random ones.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include <regionmill/kernel/distance.h>
+#include <regionmill/kernel/vec.h>
+
+using namespace regionmill;
+
+TEST_CASE("point_segment_distance: interior projection, clamped ends, a point segment",
+          "[kernel][distance]") {
+  const Vec3 a(0, 0, 0), b(2, 0, 0);
+  CHECK(point_segment_distance(Vec3(1, 3, 4), a, b) == 5.0);   // foot inside: |(0,3,4)|
+  CHECK(point_segment_distance(Vec3(-3, 4, 0), a, b) == 5.0);  // before a: |p - a|
+  CHECK(point_segment_distance(Vec3(5, 0, 4), a, b) == 5.0);   // past b: |p - b|
+  CHECK(point_segment_distance(Vec3(3, 4, 0), a, a) == 5.0);   // a == b
+  CHECK(point_segment_distance(Vec2(1, -2), Vec2(0, 0), Vec2(2, 0)) == 2.0);
+}
+
+TEST_CASE("point_segment_distance: never above, and within sampling of, the sampled minimum",
+          "[kernel][distance]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-10, 10);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 p(U(rng), U(rng), U(rng)), a(U(rng), U(rng), U(rng)), b(U(rng), U(rng), U(rng));
+    const double d = point_segment_distance(p, a, b);
+    double sampled = std::numeric_limits<double>::infinity();
+    const int n = 20000;
+    for (int k = 0; k <= n; ++k)
+      sampled = std::min(sampled, (p - (a + (b - a) * (k / double(n)))).norm());
+    // The sampled points lie on the segment: none is closer than the distance; the
+    // nearest sample is at most half a step from the foot point.
+    CHECK(d <= sampled + 1e-12);
+    CHECK(sampled - d <= 0.5 * (b - a).norm() / n + 1e-12);
+  }
+}
