@@ -28,9 +28,23 @@
 //     tan((theta - (a + b) / 2) / 2) = tan((b - a) / 4) * (2 s - 1),   s = (t - a) / (b - a),
 // the tangent-half-angle form of the rational quadratic arc. CadFace::u / v hold
 // this map (ParameterMap), trims are stored in model parameters, and every
-// converted face is checked on a grid: the model surface at the mapped (u, v)
-// must match OCCT's face within 1e-9 of the part's bounding-box diagonal, or the
-// face is refused.
+// converted face is checked on a grid that includes the face's (u, v) bounds: the
+// model surface at the mapped (u, v) must match OCCT's face within 1e-9 of the
+// part's bounding-box diagonal, or the face is refused.
+//
+// OCCT's range of a face. Along each direction: the face's BRepTools::UVBounds,
+// within the surface's own parameter range where that is not periodic (p-curves
+// overshoot a B-spline's end knots or a sphere's poles by their tolerance; OCCT's
+// surface does not go on there). A B-spline face's domain is the B-spline's knot
+// range, bit for bit. Along an angle, a converted face's domain ends are OCCT's
+// bounds of the face exactly; along a polynomial direction the conversion keeps
+// OCCT's knots (a profile's own end knot, say), which contain the face's bounds up
+// to a rounding. Where the face goes all the way round, the domain is whole
+// periods, which the face's bounds may overhang by the rounding of its file.
+// ParameterMap::to_model takes such an overhang (at most 1e-9 of the domain's
+// width) onto the domain's end, and the grid check above covers those points;
+// every other parameter beyond OCCT's range maps outside the domain, so the domain
+// check (NurbsSurface::contains) refuses it.
 //
 // Trims. Every wire of a face becomes a TrimLoop: the p-curves
 // (BRep_Tool::CurveOnSurface) of its edges in wire order, sampled into a polyline
@@ -66,6 +80,7 @@
 // exceptions (SIGINT, SIGHUP, SIGQUIT keep their handlers).
 // The previous printers, stream buffers, signal handlers and floating-point
 // environment are restored afterwards.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,11 +109,21 @@ struct CadReadOptions {
 /// `breaks` are the knots of the rational spans (see the file comment).
 struct ParameterMap {
   std::vector<double> breaks;
+  /// OCCT's range of the face along this direction, and the model domain's ends
+  /// (see the file comment); NaN when not known. Outside the domain, only the part
+  /// of OCCT's range that overhangs it is taken onto the domain's ends.
+  double occt_lo = std::numeric_limits<double>::quiet_NaN();
+  double occt_hi = std::numeric_limits<double>::quiet_NaN();
+  double domain_lo = std::numeric_limits<double>::quiet_NaN();
+  double domain_hi = std::numeric_limits<double>::quiet_NaN();
 
   bool identity() const { return breaks.empty(); }
-  /// OCCT parameter -> model parameter (clamped to [breaks.front(), breaks.back()]).
+  /// OCCT parameter -> model parameter: exact at the knots (the domain's ends
+  /// included); OCCT's range overhanging the domain goes to the domain's ends; any
+  /// other parameter beyond the breaks is returned as it is, outside the domain.
   double to_model(double occt) const;
-  /// Model parameter -> OCCT parameter (clamped likewise).
+  /// Model parameter -> OCCT parameter: exact at the knots; beyond the breaks
+  /// returned as it is.
   double to_occt(double model) const;
 };
 

@@ -11,7 +11,7 @@
 namespace regionmill {
 
 /// Bumped whenever CadModel, CadReadOptions or this table change.
-constexpr int kCadModuleAbi = 1;
+constexpr int kCadModuleAbi = 2;
 
 struct CadModuleApi {
   int abi;

@@ -442,6 +442,9 @@ struct Converted {
   Param pu = Param::Identity, pv = Param::Identity;
   bool converted = false;
   double period_u = 0.0, period_v = 0.0;  ///< 0: not periodic
+  /// OCCT's bounds of the face that the end knots of a converted angle direction
+  /// stand for (NaN: GeomConvert's knots are kept).
+  Range ends_u{std::nan(""), std::nan("")}, ends_v{std::nan(""), std::nan("")};
 };
 
 /// What to build in one direction: the range [lo, hi] in OCCT's parameters and, for
@@ -597,6 +600,9 @@ Converted to_bspline(const opencascade::handle<Geom_Surface>& s, const Range& fu
                           : Target{{std::max(fv.lo, v1), std::min(fv.hi, v2)}};
     if (!(tu.range.hi > tu.range.lo) || !(tv.range.hi > tv.range.lo))
       face_error("the face has an empty (u, v) range");
+    // Part of a period or no period: the domain is to end where the face does.
+    if (c.pu == Param::Angle && tu.periods == 0) c.ends_u = tu.range;
+    if (c.pv == Param::Angle && tv.periods == 0) c.ends_v = tv.range;
     auto one = [](const Target& t) { return t.periods > 0 ? t.range.lo + t.period : t.range.hi; };
     const Handle(Geom_RectangularTrimmedSurface) trimmed =
         new Geom_RectangularTrimmedSurface(s, tu.range.lo, one(tu), tv.range.lo, one(tv));
@@ -618,8 +624,23 @@ Converted to_bspline(const opencascade::handle<Geom_Surface>& s, const Range& fu
   return c;
 }
 
+/// GeomConvert puts the knots of an arc from U1 to U2 at U1 + i (U2 - U1) / n: the
+/// last one a rounding away from U2 (and, after a shift by whole periods, the first
+/// from U1). They are OCCT's bounds of the face; a knot vector that is not within a
+/// rounding of them is left as it is (check_mapping judges it).
+void put_ends(std::vector<double>& k, const Range& ends) {
+  if (!(ends.hi > ends.lo)) return;
+  const double tol = 1e-9 * (ends.hi - ends.lo);
+  const double lo = k.front(), hi = k.back();
+  if (!(std::fabs(lo - ends.lo) <= tol && std::fabs(hi - ends.hi) <= tol)) return;
+  for (double& t : k) {
+    if (t == lo) t = ends.lo;
+    if (t == hi) t = ends.hi;
+  }
+}
+
 std::vector<double> flat_knots(const opencascade::handle<Geom_BSplineSurface>& bs, bool u,
-                               double shift) {
+                               double shift, const Range& ends) {
   const int n = u ? bs->NbUPoles() + bs->UDegree() + 1 : bs->NbVPoles() + bs->VDegree() + 1;
   TColStd_Array1OfReal seq(1, n);
   if (u)
@@ -629,6 +650,7 @@ std::vector<double> flat_knots(const opencascade::handle<Geom_BSplineSurface>& b
   std::vector<double> k;
   k.reserve(static_cast<std::size_t>(n));
   for (int i = 1; i <= n; ++i) k.push_back(seq(i) - shift);
+  put_ends(k, ends);
   return k;
 }
 
@@ -646,16 +668,32 @@ NurbsSurface to_nurbs(const Converted& c) {
       if (rational) weights.push_back(bs->Weight(i, j));
     }
   try {
-    return NurbsSurface(bs->UDegree(), bs->VDegree(), flat_knots(bs, true, c.shift_u),
-                        flat_knots(bs, false, c.shift_v), std::move(points), std::move(weights));
+    return NurbsSurface(bs->UDegree(), bs->VDegree(), flat_knots(bs, true, c.shift_u, c.ends_u),
+                        flat_knots(bs, false, c.shift_v, c.ends_v), std::move(points),
+                        std::move(weights));
   } catch (const NurbsError& e) {
     face_error(std::string("its B-spline is not valid for regionmill: ") + e.what());
   }
 }
 
-ParameterMap angle_map(Param p, const KnotVector& k) {
+/// OCCT's range of the face along one direction (see cad_reader.h): the face's
+/// bounds, within the surface's own range [lo, hi] unless that is periodic.
+Range occt_range(const Range& face, double lo, double hi, bool periodic) {
+  return periodic ? face : Range{std::max(face.lo, lo), std::min(face.hi, hi)};
+}
+
+/// The map of one direction. OCCT's range overhangs the domain only where a face goes
+/// all the way round (or a conversion's end knot rounds inside the face's bound), by
+/// at most the 1e-9 of a period that periodic_target and to_bspline allow; beyond
+/// that nothing is taken onto the domain's ends.
+ParameterMap parameter_map(Param p, const KnotVector& k, const Range& occt) {
   ParameterMap m;
   if (p == Param::Angle) m.breaks = k.breakpoints();
+  const double reach = 1e-9 * (k.back() - k.front());
+  m.occt_lo = std::max(occt.lo, k.front() - reach);
+  m.occt_hi = std::min(occt.hi, k.back() + reach);
+  m.domain_lo = k.front();
+  m.domain_hi = k.back();
   return m;
 }
 
@@ -850,14 +888,18 @@ std::vector<TrimLoop> trim_loops(const TopoDS_Face& fwd, const FaceFrame& frame,
 void check_mapping(const BRepAdaptor_Surface& occt, const NurbsSurface& s, const CadFace& info,
                    const Range& fu, const Range& fv, double tol) {
   constexpr int n = 5;
+  // The face's bounds exactly (fu.lo + (fu.hi - fu.lo) may round past fu.hi): there
+  // the maps take an overhang of the domain onto its ends.
+  auto at = [](const Range& r, int i) {
+    return i == 0 ? r.lo : i == n - 1 ? r.hi : r.lo + (r.hi - r.lo) * i / (n - 1);
+  };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
-      const double u = fu.lo + (fu.hi - fu.lo) * i / (n - 1),
-                   v = fv.lo + (fv.hi - fv.lo) * j / (n - 1);
-      const double mu = std::clamp(info.u.to_model(u), s.knots_u().front(), s.knots_u().back());
-      const double mv = std::clamp(info.v.to_model(v), s.knots_v().front(), s.knots_v().back());
-      // Outside our domain (a p-curve's overshoot) the trims check the 3-D shift.
-      if (mu != info.u.to_model(u) || mv != info.v.to_model(v)) continue;
+      const double u = at(fu, i), v = at(fv, j);
+      const double mu = info.u.to_model(u), mv = info.v.to_model(v);
+      // Beyond OCCT's range of the face (a p-curve's overshoot past a pole or an
+      // end knot) the trims check the 3-D shift.
+      if (!s.contains(mu, mv)) continue;
       const gp_Pnt p = occt.Value(u, v);
       const double d = (s.evaluate(mu, mv) - Vec3(p.X(), p.Y(), p.Z())).norm();
       if (!(d <= tol))
@@ -888,8 +930,10 @@ ModelSurface convert_face(const TopoDS_Face& face, int k, double diagonal,
   info.face = k;
   info.converted = c.converted;
   NurbsSurface ns = to_nurbs(c);
-  info.u = angle_map(c.pu, ns.knots_u());
-  info.v = angle_map(c.pv, ns.knots_v());
+  double su0, su1, sv0, sv1;
+  s->Bounds(su0, su1, sv0, sv1);
+  info.u = parameter_map(c.pu, ns.knots_u(), occt_range(fu, su0, su1, s->IsUPeriodic()));
+  info.v = parameter_map(c.pv, ns.knots_v(), occt_range(fv, sv0, sv1, s->IsVPeriodic()));
   const BRepAdaptor_Surface occt(face, false);
   check_mapping(occt, ns, info, fu, fv, kMappingTolerance * diagonal);
   const FaceFrame frame{
