@@ -3,6 +3,7 @@
 // (the region map).
 #include <charconv>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/region_map.h>
 #include <regionmill/io/atomic_file.h>
+#include <regionmill/io/cad_reader.h>
 #include <regionmill/io/classification_json.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
@@ -34,15 +36,33 @@ std::string shortest(double x) {
   return std::string(buf, r.ptr);
 }
 
-std::string domain_text(const NurbsSurface& s) {
-  return "[" + shortest(s.knots_u().front()) + ", " + shortest(s.knots_u().back()) + "] x [" +
-         shortest(s.knots_v().front()) + ", " + shortest(s.knots_v().back()) + "]";
+/// The domain in the parameters the rows are given in: OCCT's for a CAD face (the face's
+/// map is exact at the domain's ends), the model's otherwise.
+std::string domain_text(const NurbsSurface& s, const CadFace* f) {
+  double u0 = s.knots_u().front(), u1 = s.knots_u().back();
+  double v0 = s.knots_v().front(), v1 = s.knots_v().back();
+  if (f) {
+    u0 = f->u.to_occt(u0), u1 = f->u.to_occt(u1);
+    v0 = f->v.to_occt(v0), v1 = f->v.to_occt(v1);
+  }
+  return "[" + shortest(u0) + ", " + shortest(u1) + "] x [" + shortest(v0) + ", " + shortest(v1) +
+         "]";
+}
+
+/// A row's (u, v) in the model's parameters: a CAD face's rows are OCCT's (u, v) of the
+/// face, mapped through its ParameterMap (the identity on B-spline faces; on a face
+/// converted from an analytic surface, OCCT's angle to the rational parameter).
+Vec2 model_uv(const ParamPoint& p, const std::vector<CadFace>& cad) {
+  if (cad.empty()) return Vec2(p.u, p.v);
+  const CadFace& f = cad[static_cast<std::size_t>(p.surface)];
+  return Vec2(f.u.to_model(p.u), f.v.to_model(p.v));
 }
 
 /// Every point must name an existing surface and lie in its domain; checked for
 /// all rows before any output so that a bad row never leaves a partial CSV.
 void check_points(const std::vector<ParamPoint>& points, const Model& model,
-                  const std::string& csv_path, const std::string& surface_path) {
+                  const std::vector<CadFace>& cad, const std::string& csv_path,
+                  const std::string& surface_path) {
   const std::size_t n = model.surfaces.size();
   for (const ParamPoint& p : points) {
     const std::string place = line_place(p.line);
@@ -53,11 +73,14 @@ void check_points(const std::vector<ParamPoint>& points, const Model& model,
                            (n == 1 ? " surface, index 0)"
                                    : " surfaces, indices 0.." + std::to_string(n - 1) + ")"));
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(p.surface)];
-    if (!ms.surface.contains(p.u, p.v))
-      throw InputError(csv_path, place,
-                       "(u, v) = (" + shortest(p.u) + ", " + shortest(p.v) +
-                           ") is outside the domain " + domain_text(ms.surface) + " of surface " +
-                           std::to_string(p.surface) + " (\"" + ms.name + "\")");
+    const Vec2 uv = model_uv(p, cad);
+    if (!ms.surface.contains(uv.x(), uv.y()))
+      throw InputError(
+          csv_path, place,
+          "(u, v) = (" + shortest(p.u) + ", " + shortest(p.v) + ") is outside the domain " +
+              domain_text(ms.surface,
+                          cad.empty() ? nullptr : &cad[static_cast<std::size_t>(p.surface)]) +
+              " of surface " + std::to_string(p.surface) + " (\"" + ms.name + "\")");
   }
 }
 
@@ -155,9 +178,18 @@ int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         "region map",
         "classify");
   const std::string& surface_path = args.positionals.at(0);
-  const Model model = read_model(surface_path);
+  // CAD files: the rows are in OCCT's parameters of the faces (see model_uv).
+  Model model;
+  std::vector<CadFace> cad;
+  if (const std::optional<CadFormat> format = cad_format_for_path(surface_path)) {
+    CadModel c = read_cad_model(surface_path, *format);
+    model = std::move(c.model);
+    cad = std::move(c.faces);
+  } else {
+    model = read_model(surface_path);
+  }
   const std::vector<ParamPoint> points = read_points_csv(*csv_path);
-  check_points(points, model, *csv_path, surface_path);
+  check_points(points, model, cad, *csv_path, surface_path);
 
   const bool flip_all = args.has("--flip-normals");
   // One classifier per surface, built when first needed: it caches patch shapes.
@@ -169,11 +201,13 @@ int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(p.surface)];
     std::unique_ptr<PointClassifier>& c = classifiers[static_cast<std::size_t>(p.surface)];
     if (!c) c = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != flip_all);
-    const PointLabel l = c->classify(p.u, p.v);
+    const Vec2 uv = model_uv(p, cad);
+    const PointLabel l = c->classify(uv.x(), uv.y());
     const std::string cert = contract_name(l.certificate);
     (cert == "exact" ? exact : interval) += 1;
+    // The row echoes the (u, v) as given.
     rows.push_back(
-        {p.surface, p.u, p.v, ms.surface.evaluate(p.u, p.v), l.K, to_string(l.label), cert});
+        {p.surface, p.u, p.v, ms.surface.evaluate(uv.x(), uv.y()), l.K, to_string(l.label), cert});
   }
   out << write_classified_csv(rows);
   if (!args.has("--quiet"))

@@ -343,3 +343,43 @@ TEST_CASE("cad parameters: classify --points takes OCCT's bound points and refus
   CHECK(bad.out.empty());
   CHECK_THAT(bad.err, Catch::Contains("line 2") && Catch::Contains("is outside the domain"));
 }
+
+TEST_CASE("cad parameters: classify --points reads OCCT's angles on converted faces",
+          "[cad][cad_parameters][apps]") {
+  // Inside a converted face the rational parameter and OCCT's angle differ (they agree at
+  // the knots only): a row in OCCT's (u, v) must name OCCT's point, through the face's map.
+  const std::string path = occt_data("step/linkrods.step");
+  const OcctPart part = occt_read(path);
+  const CadModel m = read_cad_model(path, CadFormat::Step);
+  std::string csv = "surface,u,v\n";
+  std::vector<std::pair<int, gp_Pnt>> expect;
+  int differ = 0;
+  for (std::size_t k = 0; k < part.faces.size() && expect.size() < 12; ++k) {
+    if (!m.faces[k].converted) continue;
+    const OcctRange r = occt_range(part.faces[k]);
+    for (double f : {0.31, 0.5, 0.69}) {
+      const double u = r.u0 + f * (r.u1 - r.u0), v = r.v0 + (1 - f) * (r.v1 - r.v0);
+      const TopAbs_State st =
+          BRepClass_FaceClassifier(part.faces[k], gp_Pnt2d(u, v), Precision::Confusion()).State();
+      if (st != TopAbs_IN) continue;
+      differ += m.faces[k].u.to_model(u) != u || m.faces[k].v.to_model(v) != v;
+      csv += std::to_string(k) + "," + text(u) + "," + text(v) + "\n";
+      expect.emplace_back(static_cast<int>(k),
+                          BRepAdaptor_Surface(part.faces[k], false).Value(u, v));
+      break;
+    }
+  }
+  REQUIRE(expect.size() >= 4);
+  REQUIRE(differ >= 2);  // else the case would not tell the two readings apart
+  const std::string points = scratch().write("occt_angle_points.csv", csv);
+  const CliResult r = run_cli({"classify", path, "--points", points, "--quiet"});
+  INFO(csv << r.err);
+  REQUIRE(r.status == 0);
+  const Csv out(r.out);
+  REQUIRE(out.size() == expect.size());
+  for (std::size_t i = 0; i < expect.size(); ++i) {
+    CHECK(out.at(i, "surface") == std::to_string(expect[i].first));
+    const Vec3 x(out.number(i, "x"), out.number(i, "y"), out.number(i, "z"));
+    CHECK((x - vec(expect[i].second)).norm() <= 1e-9 * part.diagonal);
+  }
+}
