@@ -5,12 +5,18 @@
 #include <nlohmann/json.hpp>
 
 #include <regionmill/io/input_error.h>
+#include <regionmill/io/number_text.h>
 #include <regionmill/io/text_file.h>
 
 namespace regionmill {
 namespace {
 
 using nlohmann::json;
+
+/// A number as JSON writes it (shortest round trip).
+std::string j_number(double x) {
+  return json(x).dump();
+}
 
 std::string at_index(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
@@ -153,9 +159,18 @@ class ReportReader {
         q.tip = Vec3(x[0], x[1], x[2]);
         const Vec3 a(x[3], x[4], x[5]);
         const double n = a.norm();
-        if (!(n > 1e-9)) fail(rowpath, "the tool axis (i, j, k) has zero length");
+        // report.json writes unit axes; anything but their rounding is not one.
+        if (!(std::abs(n - 1) <= 1e-6))
+          fail(rowpath, "the tool axis (i, j, k) has length " + format_double(n) + ", not 1");
         q.axis = a / n;
         pass.cl.push_back(q);
+      }
+      if (cl.empty()) fail(clpath, "expected at least one CL point");
+      if (const auto it = p.find("cc"); it != p.end()) {
+        const json& cc = array(*it, at_key(path, "cc"));
+        if (cc.size() != cl.size())
+          fail(at_key(path, "cc"), "has " + std::to_string(cc.size()) + " points, \"cl\" has " +
+                                       std::to_string(cl.size()));
       }
       tp.passes.push_back(std::move(pass));
     }

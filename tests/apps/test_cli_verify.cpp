@@ -156,6 +156,28 @@ TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps
   CHECK(d.status == 2);
   CHECK(d.err.find("scallop") != std::string::npos);
 
+  // A tool axis that is not a unit vector is refused, not normalised (report.json writes
+  // unit axes: only their rounding is taken).
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["passes"][2]["cl"][4] = {0.4, 2.0, 0.0, 0.0, 0.0, 2.0};
+  const CliResult e =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_axis.json", j.dump())});
+  CHECK(e.status == 2);
+  CHECK_THAT(e.err, Catch::Contains("passes[2].cl[4]") && Catch::Contains("has length 2, not 1"));
+  // cc, where given, has a point per CL point; a pass has CL points.
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["passes"][1]["cc"] = nlohmann::json::array({{0, 1, 0}, {0.1, 1, 0}});
+  const CliResult f =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_cc.json", j.dump())});
+  CHECK(f.status == 2);
+  CHECK_THAT(f.err, Catch::Contains("passes[1].cc: has 2 points, \"cl\" has 31"));
+  j = nlohmann::json::parse(plane_report(0.5, 3, 0.01));
+  j["passes"][0]["cl"] = nlohmann::json::array();
+  const CliResult g =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_empty.json", j.dump())});
+  CHECK(g.status == 2);
+  CHECK_THAT(g.err, Catch::Contains("passes[0].cl: expected at least one CL point"));
+
   CHECK(run_cli({"verify", surface, "--toolpath", scratch().file("does_not_exist.json")}).status ==
         2);
   CHECK(run_cli({"verify", surface}).status == 2);  // --toolpath is required
