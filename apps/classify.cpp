@@ -3,7 +3,6 @@
 // (the region map).
 #include <charconv>
 #include <memory>
-#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -179,15 +178,9 @@ int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         "classify");
   const std::string& surface_path = args.positionals.at(0);
   // CAD files: the rows are in OCCT's parameters of the faces (see model_uv).
-  Model model;
-  std::vector<CadFace> cad;
-  if (const std::optional<CadFormat> format = cad_format_for_path(surface_path)) {
-    CadModel c = read_cad_model(surface_path, *format);
-    model = std::move(c.model);
-    cad = std::move(c.faces);
-  } else {
-    model = read_model(surface_path);
-  }
+  const CadModel file = read_surface_file(surface_path);
+  const Model& model = file.model;
+  const std::vector<CadFace>& cad = file.faces;
   const std::vector<ParamPoint> points = read_points_csv(*csv_path);
   check_points(points, model, cad, *csv_path, surface_path);
 

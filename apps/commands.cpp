@@ -46,6 +46,14 @@ OptionSpec faces_option() {
           "index is the face's place in the file; outputs keep it)"};
 }
 
+CadModel read_surface_file(const std::string& path) {
+  if (const std::optional<CadFormat> format = cad_format_for_path(path))
+    return read_cad_model(path, *format);
+  CadModel out;
+  out.model = read_model(path);
+  return out;
+}
+
 LoadedModel load_model(const ParsedArgs& args) {
   const std::string& path = args.positionals.at(0);
   const std::string* text = args.value("--faces");
@@ -54,15 +62,9 @@ LoadedModel load_model(const ParsedArgs& args) {
   const std::vector<FaceRange> ranges =
       text ? parse_face_list(*text, command) : std::vector<FaceRange>{};
   LoadedModel out;
-  Model all;
-  std::vector<CadFace> cad;
-  if (const std::optional<CadFormat> format = cad_format_for_path(path)) {
-    CadModel c = read_cad_model(path, *format);
-    all = std::move(c.model);
-    cad = std::move(c.faces);
-  } else {
-    all = read_model(path);
-  }
+  CadModel file = read_surface_file(path);
+  Model& all = file.model;
+  std::vector<CadFace>& cad = file.faces;
   out.file_count = all.surfaces.size();
   out.selection = text;
   if (text) {

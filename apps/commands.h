@@ -27,6 +27,11 @@ struct LoadedModel {
   Model whole;
 };
 
+/// Every surface of `path` in file order; for STEP/IGES/BREP files also what the reader
+/// knows per face (`faces` is empty for the native formats, `diagonal` 0).
+/// @throws InputError from the reader
+CadModel read_surface_file(const std::string& path);
+
 /// Reads SURFACE (the first positional) and applies --faces.
 /// @throws InputError from the reader; UsageError for a bad --faces list or an index
 ///         the file does not have.

@@ -118,24 +118,19 @@ int run(int argc, const char* const* argv) {
     std::cerr << "regionmill: " << e.what() << "\n(run 'regionmill"
               << (e.command().empty() ? "" : " " + e.command()) << " --help' for usage)\n";
     return kExitBadInput;
-  } catch (const InputError& e) {
-    std::cerr << "regionmill: " << e.what() << '\n';
-    return kExitBadInput;
   } catch (const OutputLimitError& e) {
     // Asked-for detail, not a fault: the user can coarsen the settings or raise the limit.
     std::cerr << "regionmill: " << e.what() << " (coarsen the settings, or set "
               << "REGIONMILL_MAX_OUTPUT_MB, now " << (e.limit() >> 20) << ")\n";
     return kExitBadInput;
-  } catch (const LimitError& e) {
-    std::cerr << "regionmill: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const ArgumentError& e) {
-    // The library's own validation of values that came from the command line or the file.
-    std::cerr << "regionmill: " << e.what() << '\n';
-    return kExitBadInput;
   } catch (const EnvironmentError& e) {
     std::cerr << "regionmill: " << e.what() << '\n';
     return kExitEnvironment;
+  } catch (const Error& e) {
+    // InputError, and the library's own refusals of what the user gave (ArgumentError:
+    // values out of range; LimitError: a bound on the work the options would exceed).
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitBadInput;
   }
 }
 
