@@ -14,6 +14,7 @@
 #include <regionmill/kernel/bernstein_roots.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/parallel_for.h>
+#include <regionmill/kernel/parameter_interval.h>
 #include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
@@ -238,20 +239,6 @@ struct Segment {
   CurveKind kind;
   double band;
 };
-
-/// The point at fraction x in [0, 1] of the parameter interval [a, b] (a <= b).
-/// The exact value a + x (b - a) lies in [a, b], but its floating-point evaluation
-/// need not: a + 1 * (b - a) rounds to one ulp above b for many (a, b) (hammer.iges:
-/// u in [-0.00293838206, 0.717049977] gives 0.71704997700000006 > b), and b is the
-/// surface's last knot, so evaluating there throws. The ends are therefore returned
-/// exactly, and an interior value is clamped to [a, b]: the clamp only undoes that
-/// rounding (it moves a value by at most one rounding error of the affine map, never
-/// a value whose exact counterpart is outside the interval).
-double lerp_in(double a, double b, double x) {
-  if (x <= 0) return a;
-  if (x >= 1) return b;
-  return std::clamp(a + x * (b - a), a, b);
-}
 
 /// kappa restricted to the four edges of a patch (s = 0, s = 1, t = 0, t = 1), for
 /// finding sign jumps across shared boundaries.

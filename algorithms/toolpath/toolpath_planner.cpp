@@ -19,6 +19,7 @@
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/iso_curve.h>
 #include <regionmill/kernel/parallel_for.h>
+#include <regionmill/kernel/parameter_interval.h>
 #include <regionmill/kernel/trim_loops.h>
 #include <regionmill/mesh/tessellation.h>
 
@@ -444,8 +445,8 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
           double k = 0;
           for (int p = 0; p <= 4; ++p)
             for (int q = 0; q <= 4; ++q)
-              k = std::max(k, sampled_bend_away(c, u0 + (i + p / 4.0) / G * (u1 - u0),
-                                                v0 + (j + q / 4.0) / G * (v1 - v0)));
+              k = std::max(k, sampled_bend_away(c, lerp_in(u0, u1, (i + p / 4.0) / G),
+                                                lerp_in(v0, v1, (j + q / 4.0) / G)));
           bb.bend_away_max = 2 * k;
           bb.bend_away_across = {bb.bend_away_max, bb.bend_away_max};
           ++sampled_boxes_;
@@ -579,7 +580,7 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, Direction d, bool a
   bool same = out.size() > 2;
   const double scale = c.surface->control_box().diagonal();
   for (int k = 0; k <= 16 && same; ++k) {
-    const double t = rb.front() + (rb.back() - rb.front()) * k / 16.0;
+    const double t = lerp_in(rb.front(), rb.back(), k / 16.0);
     const Vec2 a = uv(d, i0, t), b = uv(d, i1, t);
     same = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <=
            1e-12 * scale;
@@ -727,7 +728,7 @@ Intervals Planner::aabb_near(SurfaceContext& c, Direction d, double iso, double 
   {
     Vec3 prev = point(lo);
     for (int k = 1; k <= 32; ++k) {
-      const Vec3 p = point(lo + (hi - lo) * k / 32.0);
+      const Vec3 p = point(lerp_in(lo, hi, k / 32.0));
       length += (p - prev).norm();
       prev = p;
     }
@@ -955,7 +956,7 @@ MillResult Planner::run() {
         for (int i = 0; i <= 32; ++i)
           for (int j = 0; j <= 32; ++j) {
             const SurfaceDerivatives sd =
-                S.derivatives(u0 + (u1 - u0) * i / 32.0, v0 + (v1 - v0) * j / 32.0);
+                S.derivatives(lerp_in(u0, u1, i / 32.0), lerp_in(v0, v1, j / 32.0));
             if (std::isfinite(sd.su.norm()) && std::isfinite(sd.sv.norm()))
               lip = std::max({lip, sd.su.norm(), sd.sv.norm()});
           }

@@ -240,3 +240,18 @@ TEST_CASE("cli: OpenCASCADE is loaded only to read a CAD file; without its modul
   CHECK(r.err.find("CAD module") != std::string::npos);
   CHECK(r.err.find("/nonexistent/libregionmill_cad.so") != std::string::npos);
 }
+
+TEST_CASE("cli: mill plans a face whose domain's end the affine map a + 1 (b - a) overshoots",
+          "[apps][cad][mill]") {
+  // hammer.iges face 12: u in [-6.589091811, 1.421085e-14], and -6.589091811 + 1 * (b - a)
+  // rounds to 1.4210854715202004e-14 > b: sampling the last knot that way left the domain
+  // (an internal error before). The planner samples by lerp_in, which ends exactly at b.
+  const std::string dir = scratch().file("hammer-face12");
+  const CliResult r = run_cli({"mill", kHammer, "--faces", "12", "--tool-radius", "4", "--scallop",
+                               "0.5", "--out", dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
+  CHECK(rep["passes"].size() > 10);
+  for (const auto& p : rep["passes"]) CHECK(p["surface"] == 12);
+}

@@ -1,10 +1,10 @@
-// point_segment_distance against the closed form on known configurations and against
-// dense sampling of the segment on random ones.
+// point_segment_distance against the closed form and dense sampling; lerp_in at the ends.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
 #include <regionmill/kernel/distance.h>
+#include <regionmill/kernel/parameter_interval.h>
 #include <regionmill/kernel/vec.h>
 
 using namespace regionmill;
@@ -34,5 +34,22 @@ TEST_CASE("point_segment_distance: never above, and within sampling of, the samp
     // nearest sample is at most half a step from the foot point.
     CHECK(d <= sampled + 1e-12);
     CHECK(sampled - d <= 0.5 * (b - a).norm() / n + 1e-12);
+  }
+}
+
+TEST_CASE("lerp_in: the ends exactly, never outside, a + x (b - a) inside", "[kernel][lerp_in]") {
+  const double a = -6.589091811, b = 1.421085e-14;
+  REQUIRE(a + 1.0 * (b - a) > b);  // the rounding this guards against
+  CHECK(lerp_in(a, b, 1.0) == b);
+  CHECK(lerp_in(a, b, 0.0) == a);
+  CHECK(lerp_in(a, b, 0.25) == a + 0.25 * (b - a));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1e3, 1e3), X(0, 1);
+  for (int k = 0; k < 10000; ++k) {
+    double lo = U(rng), hi = U(rng);
+    if (lo > hi) std::swap(lo, hi);
+    const double t = lerp_in(lo, hi, X(rng));
+    CHECK((t >= lo && t <= hi));
+    CHECK(lerp_in(lo, hi, 1.0) == hi);
   }
 }
