@@ -144,6 +144,8 @@ regionmill_library(regionmill_io io io)
 target_link_libraries(regionmill_io PUBLIC regionmill_kernel regionmill_classification
   regionmill_mesh regionmill_gouge regionmill_toolpath regionmill_verify
   ${CMAKE_DL_LIBS} PRIVATE nlohmann_json::nlohmann_json)
+# The documents name the program that wrote them (io/model_documents.h).
+target_compile_definitions(regionmill_io PRIVATE REGIONMILL_VERSION="${PROJECT_VERSION}")
 
 set(REGIONMILL_LIBRARIES regionmill_kernel regionmill_classification regionmill_mesh
   regionmill_gouge regionmill_toolpath_types regionmill_toolpath regionmill_verify

@@ -46,14 +46,6 @@ OptionSpec faces_option() {
           "index is the face's place in the file; outputs keep it)"};
 }
 
-CadModel read_surface_file(const std::string& path) {
-  if (const std::optional<CadFormat> format = cad_format_for_path(path))
-    return read_cad_model(path, *format);
-  CadModel out;
-  out.model = read_model(path);
-  return out;
-}
-
 LoadedModel load_model(const ParsedArgs& args) {
   const std::string& path = args.positionals.at(0);
   const std::string* text = args.value("--faces");
@@ -61,25 +53,11 @@ LoadedModel load_model(const ParsedArgs& args) {
   // A bad list is a usage error, reported before a large file is read.
   const std::vector<FaceRange> ranges =
       text ? parse_face_list(*text, command) : std::vector<FaceRange>{};
-  LoadedModel out;
   CadModel file = read_surface_file(path);
-  Model& all = file.model;
-  std::vector<CadFace>& cad = file.faces;
-  out.file_count = all.surfaces.size();
-  out.selection = text;
-  if (text) {
-    out.index = select_faces(ranges, out.file_count, path, command);
-  } else {
-    out.index.resize(out.file_count);
-    for (std::size_t k = 0; k < out.file_count; ++k) out.index[k] = k;
-  }
-  out.model.units = all.units;
-  for (std::size_t k : out.index) {
-    out.model.surfaces.push_back(text ? all.surfaces[k] : std::move(all.surfaces[k]));
-    if (!cad.empty()) out.cad.push_back(std::move(cad[k]));
-  }
-  if (text) out.whole = std::move(all);
-  return out;
+  if (!text) return take_all_surfaces(std::move(file));
+  const std::vector<std::size_t> index =
+      select_faces(ranges, file.model.surfaces.size(), path, command);
+  return select_surfaces(std::move(file), index, *text);
 }
 
 const std::vector<OptionSpec>& common_options() {

@@ -6,33 +6,12 @@
 #include <string>
 #include <vector>
 
-#include <regionmill/io/cad_reader.h>
-#include <regionmill/kernel/model.h>
+#include <regionmill/io/loaded_model.h>
 #include "cli_args.h"
 
 namespace regionmill::cli {
 
-/// The model a command works on: the file's surfaces, or the faces --faces selects,
-/// each with its index in the file (outputs show that index, never a renumbering).
-struct LoadedModel {
-  Model model;                             ///< the selected surfaces, in file order
-  std::vector<std::size_t> index;          ///< index[k]: file index of model.surfaces[k]
-  std::size_t file_count = 0;              ///< surfaces (faces) in the file
-  const std::string* selection = nullptr;  ///< the --faces text, if given
-  /// For STEP/IGES/BREP files: what the reader knows per selected face (cad[k]
-  /// describes model.surfaces[k]); empty for the native formats.
-  std::vector<CadFace> cad;
-  /// With --faces: every surface of the file (the part the tool must clear while it mills
-  /// the selected faces); empty otherwise (then `model` is the whole file).
-  Model whole;
-};
-
-/// Every surface of `path` in file order; for STEP/IGES/BREP files also what the reader
-/// knows per face (`faces` is empty for the native formats, `diagonal` 0).
-/// @throws InputError from the reader
-CadModel read_surface_file(const std::string& path);
-
-/// Reads SURFACE (the first positional) and applies --faces.
+/// Reads SURFACE (the first positional; io/surface_reader.h) and applies --faces.
 /// @throws InputError from the reader; UsageError for a bad --faces list or an index
 ///         the file does not have.
 LoadedModel load_model(const ParsedArgs& args);

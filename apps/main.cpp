@@ -1,7 +1,9 @@
 // regionmill: the command-line program. It parses the arguments, runs one
 // command and maps the outcome to an exit status:
 //   0 success, 2 bad input or usage (message names file, place and problem),
-//   1 internal failure.
+//   3 verify: the check failed, 4 the environment failed (a write), 1 internal failure.
+#include <malloc.h>
+
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -138,6 +140,14 @@ int run(int argc, const char* const* argv) {
 }  // namespace regionmill::cli
 
 int main(int argc, char** argv) {
+  // The commands allocate and free many blocks of a megabyte and more (meshes, plans,
+  // documents), which glibc maps and unmaps one by one, so every reuse faults the pages
+  // in again (costly in a virtual machine). Keep freed memory in the heap for reuse
+  // instead (it is returned at exit): on the teapot `mill` about a fifth fewer page
+  // faults. (With tcmalloc, the program's allocator where it is installed, these only
+  // tune glibc's unused heap.) A process-wide policy: set here, not by a library.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // Ctrl-C or a kill during a write must not leave DIR/file.tmp.PID behind.
   regionmill::install_interrupt_cleanup();
   int status = 1;

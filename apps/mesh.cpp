@@ -3,15 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <optional>
 #include <ostream>
-#include <utility>
 #include <vector>
 
 #include <regionmill/classification/region_map.h>
@@ -21,110 +17,11 @@
 #include <regionmill/io/mesh_export.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/polyline_obj.h>
-#include <regionmill/kernel/distance.h>
 #include <regionmill/mesh/tessellation.h>
 #include "commands.h"
 
 namespace regionmill::cli {
 namespace {
-
-bool strictly_inside(const std::vector<Vec2>& poly, const Vec2& p) {
-  double size = 0;
-  for (const Vec2& q : poly) size = std::max(size, (q - poly[0]).norm());
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i], w = p - poly[i];
-    if (e.x() * w.y() - e.y() * w.x() <= 1e-9 * size * e.norm()) return false;
-  }
-  return true;
-}
-
-// Mesh vertices strictly inside certified convex / concave / saddle pieces, and how many
-// of them carry another label (0 unless something is wrong: both labels are certified).
-std::pair<long, long> label_check(const TaggedMesh& tm, const RegionMap& map) {
-  const Mesh& m = tm.mesh;
-  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
-  const auto vs = m.property_map<Mesh::Vertex_index, SurfaceLabel>("v:sign").first;
-  std::vector<std::vector<Mesh::Vertex_index>> by_surface;
-  for (const Mesh::Vertex_index v : m.vertices()) {
-    const std::size_t s = static_cast<std::size_t>(vuv[v].surface);
-    if (by_surface.size() <= s) by_surface.resize(s + 1);
-    by_surface[s].push_back(v);
-  }
-  long checked = 0, contradictions = 0;
-  for (const RegionPiece& p : map.pieces) {
-    SurfaceLabel want;
-    if (p.label == RegionLabel::Convex)
-      want = SurfaceLabel::Convex;
-    else if (p.label == RegionLabel::Concave)
-      want = SurfaceLabel::Concave;
-    else if (p.label == RegionLabel::Saddle)
-      want = SurfaceLabel::Saddle;
-    else
-      continue;
-    if (static_cast<std::size_t>(p.surface) >= by_surface.size()) continue;
-    Vec2 lo = p.uv[0], hi = p.uv[0];
-    for (const Vec2& q : p.uv) {
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-    for (const Mesh::Vertex_index v : by_surface[static_cast<std::size_t>(p.surface)]) {
-      const Vec2 q(vuv[v].u, vuv[v].v);
-      if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any() ||
-          !strictly_inside(p.uv, q))
-        continue;
-      ++checked;
-      contradictions += vs[v] != want;
-    }
-  }
-  return {checked, contradictions};
-}
-
-// Largest distance from a mesh polyline vertex to the symbolic curves, sign jumps across
-// C1 seams included (the mesh's K-sign boundaries contain those too): one-sided Hausdorff,
-// vertices only; brute force, fine for the few thousand vertices involved.
-double mesh_to_symbolic(const TaggedMesh& tm, const RegionMap& map) {
-  double worst = 0;
-  for (const MeshPolyline& pl : tm.parabolic) {
-    for (const Vec3& p : pl.xyz) {
-      double best = std::numeric_limits<double>::infinity();
-      for (const ParabolicCurve& c : map.curves) {
-        for (std::size_t i = 0; i + 1 < c.xyz.size(); ++i)
-          best = std::min(best, point_segment_distance(p, c.xyz[i], c.xyz[i + 1]));
-        if (c.closed && c.xyz.size() > 2)
-          best = std::min(best, point_segment_distance(p, c.xyz.back(), c.xyz.front()));
-      }
-      if (std::isfinite(best)) worst = std::max(worst, best);
-    }
-  }
-  return worst;
-}
-
-// Region areas per surface of the model: from the mesh faces (a face belongs to the surface
-// of its first vertex: faces never span two surfaces) and from the region map's pieces.
-std::pair<std::vector<RegionTotals>, std::vector<RegionTotals>> areas_per_surface(
-    const TaggedMesh& tm, const RegionMap& map, std::size_t count) {
-  std::vector<RegionTotals> mesh(count), symbolic(count);
-  const Mesh& m = tm.mesh;
-  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
-  const auto reg = m.property_map<Mesh::Face_index, RegionLabel>("f:region").first;
-  for (const Mesh::Face_index f : m.faces()) {
-    std::array<Vec3, 3> x;
-    int surface = -1, k = 0;
-    for (const Mesh::Vertex_index v : m.vertices_around_face(m.halfedge(f))) {
-      const MeshPoint& p = m.point(v);
-      if (k == 0) surface = vuv[v].surface;
-      if (k < 3) x[static_cast<std::size_t>(k)] = Vec3(p.x(), p.y(), p.z());
-      ++k;
-    }
-    if (surface < 0 || static_cast<std::size_t>(surface) >= count || k != 3) continue;
-    mesh[static_cast<std::size_t>(surface)].add(reg[f],
-                                                0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm());
-  }
-  for (const RegionPiece& p : map.pieces)
-    if (p.surface >= 0 && static_cast<std::size_t>(p.surface) < count)
-      symbolic[static_cast<std::size_t>(p.surface)].add(p.label, p.area);
-  return {mesh, symbolic};
-}
 
 nlohmann::json areas(const RegionTotals& t) {
   return {{"convex", t.convex}, {"concave", t.concave},
@@ -170,8 +67,8 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   ro.flip_normals = o.flip_normals;
   const RegionMap map = compute_region_map(model, ro);
   const RegionTotals ma = mesh_region_areas(tm);
-  const auto [checked, contradictions] = label_check(tm, map);
-  const double hausdorff = mesh_to_symbolic(tm, map);
+  const auto [checked, contradictions] = mesh_label_check(tm, map);
+  const double hausdorff = parabolic_vertex_distance(tm, map);
   // Cross-check (b) proper: sampled along segments, not only at vertices; the symbolic
   // K = 0 curves and the sign jumps across seams (not K = 0) measured apart.
   const ParabolicHausdorff ph = parabolic_hausdorff(tm, map);
@@ -219,8 +116,9 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       curves.push_back(std::move(c));
     }
     const std::string mesh_name = std::string("mesh.") + file_extension(format);
-    const auto [mesh_by_surface, symbolic_by_surface] =
-        areas_per_surface(tm, map, model.surfaces.size());
+    const std::vector<RegionTotals> mesh_by_surface =
+        mesh_region_areas_by_surface(tm, model.surfaces.size());
+    const std::vector<RegionTotals>& symbolic_by_surface = map.per_surface;
     nlohmann::json surfaces = nlohmann::json::array();
     for (std::size_t k = 0; k < model.surfaces.size(); ++k)
       surfaces.push_back(

@@ -1,32 +1,20 @@
-// `regionmill mill`: parse, plan, link, write.
+// `regionmill mill`: parse the options, run the mill job (io/mill_job.h), report.
 #include "mill.h"
 
-#include <malloc.h>
-
 #include <cmath>
-#include <filesystem>
-#include <future>
 #include <ostream>
 #include <sstream>
+#include <string>
 #include <utility>
-#include <vector>
 
-#include <regionmill/io/apt_writer.h>
-#include <regionmill/io/atomic_file.h>
-#include <regionmill/io/classification_json.h>
-#include <regionmill/io/gcode_writer.h>
 #include <regionmill/io/input_error.h>
+#include <regionmill/io/loaded_model.h>
+#include <regionmill/io/mill_job.h>
 #include <regionmill/io/number_text.h>
-#include <regionmill/io/regions_svg.h>
-#include <regionmill/io/report_html.h>
-#include <regionmill/io/toolpath_json.h>
-#include <regionmill/io/toolpath_svg.h>
-#include <regionmill/toolpath/toolpath_linking.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
 #include "report.h"
-
-#include <regionmill/kernel/error.h>
 
 namespace regionmill::cli {
 namespace {
@@ -70,13 +58,6 @@ Vec2 pair_option(const ParsedArgs& args, const char* option, Vec2 fallback) {
   throw UsageError(std::string(option) + " must be two numbers 'A,B', not '" + *t + "'", "mill");
 }
 
-bool all_vertical(const Toolpath& tp) {
-  for (const Pass& p : tp.passes)
-    for (const ClPoint& c : p.cl)
-      if (c.axis != Vec3::UnitZ()) return false;
-  return true;
-}
-
 }  // namespace
 
 /// The interference check's line of the summary ("" when it is off).
@@ -93,19 +74,11 @@ std::string interference_line(const MillResult& r) {
 }
 
 int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
-  // Planning and the documents allocate and free many blocks of a megabyte and more,
-  // which glibc maps and unmaps one by one, so every reuse faults the pages in again
-  // (costly in a virtual machine). Keep freed memory in the heap for reuse instead (it is
-  // returned at exit): on the teapot about a fifth fewer page faults. (With tcmalloc, the
-  // program's allocator where it is installed, these only tune glibc's unused heap.)
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  MillOptions o;
+  MillJobOptions job;
+  MillOptions& o = job.plan;
   o.tool_radius = positive(args, "--tool-radius", 0, true);
   o.ball_radius = positive(args, "--ball-radius", o.tool_radius, false);
   o.scallop = positive(args, "--scallop", 0, true);
-  if (!(o.scallop < o.ball_radius))
-    throw UsageError("--scallop must be smaller than the ball radius", "mill");
   o.strategy = choice(args, "--strategy", MillStrategy::Adaptive,
                       {{"adaptive", MillStrategy::Adaptive},
                        {"paper", MillStrategy::Paper},
@@ -120,8 +93,6 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   o.feed_flat = positive(args, "--feed-flat", o.feed_flat, false);
   o.feed_ball = positive(args, "--feed-ball", o.feed_ball, false);
   o.chordal = positive(args, "--chordal", 0.1 * o.scallop, false);
-  if (!(o.chordal < o.scallop))
-    throw UsageError("--chordal must be smaller than --scallop", "mill");
   if (const std::string* t = args.value("--tolerance")) {
     const ParsedDouble d = parse_double(*t);
     if (d.status != NumberStatus::Ok || !(d.value >= 1e-9 && d.value <= 0.1))
@@ -144,99 +115,40 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                        "mill");
     o.max_check_positions = static_cast<long>(d.value);
   }
+  // The planner's own checks (scallop below the ball radius, chordal below the scallop),
+  // before a large file is read.
+  check_mill_options(o);
+  if (args.value("--machine"))
+    job.machine = choice(args, "--machine", Kinematics::Xyz,
+                         {{"xyz", Kinematics::Xyz}, {"ac-table", Kinematics::AcTable}});
+  job.gcode.ac.c_axis = pair_option(args, "--c-axis", job.gcode.ac.c_axis);
+  job.gcode.ac.a_axis = pair_option(args, "--a-axis", job.gcode.ac.a_axis);
+  const Vec2 limits = pair_option(args, "--a-limits", Vec2(job.gcode.ac.a_min, job.gcode.ac.a_max));
+  job.gcode.ac.a_min = limits.x(), job.gcode.ac.a_max = limits.y();
+  const std::string* dir = args.value("--out");
+  job.documents = dir != nullptr;
+  job.report_html = report_requested(args, "mill");
+  job.source = args.positionals.at(0);
   const bool quiet = args.has("--quiet");
-  const bool report = report_requested(args, "mill");
 
   const LoadedModel m = load_model(args);
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
-  // With --faces the rest of the part is still there: the tool must clear it too.
-  MillResult r;
+  MillJob j;
   try {
-    r = plan_toolpath(m.model, o, m.index, m.selection ? &m.whole : nullptr);
+    j = run_mill_job(m, job);
   } catch (const ToolpathLimitError& e) {
     throw UsageError(std::string(e.what()) + " (or raise --max-check-positions)", "mill");
-  }
-  const MillSummary& s = r.summary;
-  if (const std::string* dir = args.value("--out")) {
-    std::error_code ec;
-    std::filesystem::create_directories(*dir, ec);
-    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
-    const std::filesystem::path d(*dir);
-    // Machine: 3-axis G-code when every axis is +z (ball-axis z and no flat end), else the
-    // A/C table-table kinematics (io/gcode_writer.h) with the pivots given here.
-    GcodeOptions g;
-    const Kinematics machine =
-        choice(args, "--machine", all_vertical(r.toolpath) ? Kinematics::Xyz : Kinematics::AcTable,
-               {{"xyz", Kinematics::Xyz}, {"ac-table", Kinematics::AcTable}});
-    g.kinematics = machine;
-    g.ac.c_axis = pair_option(args, "--c-axis", g.ac.c_axis);
-    g.ac.a_axis = pair_option(args, "--a-axis", g.ac.a_axis);
-    // A generic table-table machine: A may turn the part fully over (a teapot's base
-    // normals point down); a real machine's travel is given with --a-limits.
-    const Vec2 limits = pair_option(args, "--a-limits", Vec2(-180, 180));
-    g.ac.a_min = limits.x(), g.ac.a_max = limits.y();
-    if (machine == Kinematics::Xyz && !all_vertical(r.toolpath))
+  } catch (const MachineError& e) {
+    if (e.problem() == MachineError::Problem::AxisNotVertical)
       throw UsageError(
           "--machine xyz needs a vertical tool axis everywhere: use --ball-axis z and "
           "--strategy ball-only, or --machine ac-table",
           "mill");
-    LinkOptions lo;
-    lo.feed_flat = o.feed_flat;
-    lo.feed_ball = o.feed_ball;
-    const std::vector<Move> moves = link_toolpath(r.toolpath, lo);
-    ToolpathReportInfo info{args.positionals.at(0), m.index, o};
-    // Everything is generated before anything is written: a failure leaves no new file.
-    // The four documents are independent: generated side by side (megabytes of text).
-    auto apt_job = std::async(std::launch::async, [&] { return write_apt(r.toolpath, moves); });
-    auto svg_job = std::async(std::launch::async, [&] { return toolpath_svg_text(m, r); });
-    auto json_job = std::async(std::launch::async, [&] { return write_toolpath_json(r, info); });
-    std::string ngc;
-    std::string ngc_error;
-    try {
-      ngc = write_gcode(r.toolpath, moves, g);
-    } catch (const ArgumentError& e) {
-      ngc_error = e.what();
-    }
-    const std::string apt = apt_job.get();
-    const std::string svg = svg_job.get();
-    const std::string report_json = json_job.get();
-    if (!ngc_error.empty())
-      // The toolpath is fine; this machine cannot reach it.
-      throw UsageError("the G-code machine cannot follow the toolpath: " + ngc_error, "mill");
-    // --report: report.html from this plan's documents (its region map, report.json and
-    // toolpath.svg as written here; nothing is planned again).
-    std::string html;
-    if (report) {
-      RegionMapOptions ro;
-      ro.tolerance = o.region_tolerance;
-      ro.flip_normals = o.flip_normals;
-      const std::string& file = args.positionals.at(0);
-      ReportDocuments docs = report_documents(
-          m, file, o.flip_normals,
-          write_classification_json(m.model, r.regions, classification_info(m, file, ro)),
-          write_regions_svg(m.model, r.regions, regions_svg_options(m, file)),
-          "regionmill mill --report");
-      docs.toolpath_json = report_json;
-      docs.toolpath_svg = svg;
-      html = write_report_html(docs);
-    }
-    // Written side by side too (each write ends with an fsync); a failure is reported in
-    // this order, after every write has ended.
-    const std::pair<const char*, const std::string*> files[] = {{"toolpath.apt", &apt},
-                                                                {"toolpath.ngc", &ngc},
-                                                                {"toolpath.svg", &svg},
-                                                                {"report.json", &report_json},
-                                                                {"report.html", &html}};
-    std::vector<std::future<void>> writes;
-    for (const auto& [name, text] : files) {
-      if (!report && text == &html) continue;
-      const std::string path = (d / name).string();
-      writes.push_back(
-          std::async(std::launch::async, [path, text] { write_file_atomically(path, *text); }));
-    }
-    for (std::future<void>& w : writes) w.wait();
-    for (std::future<void>& w : writes) w.get();
+    throw UsageError(e.what(), "mill");
   }
+  if (dir) write_mill_documents(j.documents, *dir);
+  const MillResult& r = j.result;
+  const MillSummary& s = r.summary;
   const double total = s.total_length();
   out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";
   if (s.unreachable_passes) out << ", " << s.unreachable_passes << " unreachable (not emitted)";

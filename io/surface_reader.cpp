@@ -28,4 +28,12 @@ Model read_model(const std::string& path) {
                        "; supported extensions: " + supported_surface_extensions());
 }
 
+CadModel read_surface_file(const std::string& path) {
+  if (const std::optional<CadFormat> format = cad_format_for_path(path))
+    return read_cad_model(path, *format);
+  CadModel out;
+  out.model = read_model(path);
+  return out;
+}
+
 }  // namespace regionmill

@@ -2,6 +2,7 @@
 // One entry point for every surface file format the project reads.
 #include <string>
 
+#include <regionmill/io/cad_reader.h>
 #include <regionmill/kernel/model.h>
 
 namespace regionmill {
@@ -16,5 +17,10 @@ const char* supported_surface_extensions();
 ///         lists the supported ones) or a file that cannot be read; otherwise as the
 ///         chosen reader.
 Model read_model(const std::string& path);
+
+/// Every surface of `path` in file order, as read_model; for STEP/IGES/BREP files also
+/// what the reader knows per face (`faces` is empty for the native formats, `diagonal` 0).
+/// @throws InputError as read_model
+CadModel read_surface_file(const std::string& path);
 
 }  // namespace regionmill

@@ -13,11 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-/// A number as JSON writes it (shortest round trip).
-std::string j_number(double x) {
-  return json(x).dump();
-}
-
 std::string at_index(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }

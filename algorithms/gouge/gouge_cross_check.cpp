@@ -13,6 +13,17 @@
 namespace regionmill {
 namespace {
 
+// Strictly inside a convex polygon (counter-clockwise), by a margin relative to its size.
+bool strictly_inside(const std::vector<Vec2>& poly, const Vec2& p) {
+  double size = 0;
+  for (const Vec2& q : poly) size = std::max(size, (q - poly[0]).norm());
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i], w = p - poly[i];
+    if (e.x() * w.y() - e.y() * w.x() <= 1e-9 * size * e.norm()) return false;
+  }
+  return true;
+}
+
 using Segments = std::vector<std::array<Vec3, 2>>;
 
 double point_segment(const Vec3& p, const std::array<Vec3, 2>& s) {
@@ -134,6 +145,62 @@ GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
     if (std::abs(d - r) > out.band * (1 + 1e-9) + 1e-12 * r) ++out.outside_band;
   }
   return out;
+}
+
+MeshLabelCheck mesh_label_check(const TaggedMesh& tm, const RegionMap& map) {
+  const Mesh& m = tm.mesh;
+  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
+  const auto vs = m.property_map<Mesh::Vertex_index, SurfaceLabel>("v:sign").first;
+  std::vector<std::vector<Mesh::Vertex_index>> by_surface;
+  for (const Mesh::Vertex_index v : m.vertices()) {
+    const std::size_t s = static_cast<std::size_t>(vuv[v].surface);
+    if (by_surface.size() <= s) by_surface.resize(s + 1);
+    by_surface[s].push_back(v);
+  }
+  long checked = 0, contradictions = 0;
+  for (const RegionPiece& p : map.pieces) {
+    SurfaceLabel want;
+    if (p.label == RegionLabel::Convex)
+      want = SurfaceLabel::Convex;
+    else if (p.label == RegionLabel::Concave)
+      want = SurfaceLabel::Concave;
+    else if (p.label == RegionLabel::Saddle)
+      want = SurfaceLabel::Saddle;
+    else
+      continue;
+    if (static_cast<std::size_t>(p.surface) >= by_surface.size()) continue;
+    Vec2 lo = p.uv[0], hi = p.uv[0];
+    for (const Vec2& q : p.uv) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    for (const Mesh::Vertex_index v : by_surface[static_cast<std::size_t>(p.surface)]) {
+      const Vec2 q(vuv[v].u, vuv[v].v);
+      if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any() ||
+          !strictly_inside(p.uv, q))
+        continue;
+      ++checked;
+      contradictions += vs[v] != want;
+    }
+  }
+  return {checked, contradictions};
+}
+
+double parabolic_vertex_distance(const TaggedMesh& tm, const RegionMap& map) {
+  double worst = 0;
+  for (const MeshPolyline& pl : tm.parabolic) {
+    for (const Vec3& p : pl.xyz) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const ParabolicCurve& c : map.curves) {
+        for (std::size_t i = 0; i + 1 < c.xyz.size(); ++i)
+          best = std::min(best, point_segment_distance(p, c.xyz[i], c.xyz[i + 1]));
+        if (c.closed && c.xyz.size() > 2)
+          best = std::min(best, point_segment_distance(p, c.xyz.back(), c.xyz.front()));
+      }
+      if (std::isfinite(best)) worst = std::max(worst, best);
+    }
+  }
+  return worst;
 }
 
 }  // namespace regionmill

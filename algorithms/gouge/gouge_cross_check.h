@@ -1,5 +1,6 @@
 #pragma once
-// Issue 4's cross-check (c): "within r of the parabolic set" decided two independent
+// The mesh path checked against the symbolic path (they share no code: each is the
+// other's test). Gouge cross-check: "within r of the parabolic set" decided two independent
 // ways for sample points — the mesh path (AABB tree over the mesh's parabolic
 // polylines, exact predicates) and the symbolic path (Bernstein subdivision of
 // min_w ||P - R(w)||^2 - r^2 over the region map's curves) — and their disagreements,
@@ -25,7 +26,7 @@ struct GougeCrossCheck {
   long symbolic_undecided = 0;  ///< points the interval subdivision could not decide (not counted)
 };
 
-/// Issue 4's cross-check (b): Hausdorff distances between the mesh's parabolic polylines
+/// Parabolic cross-check: Hausdorff distances between the mesh's parabolic polylines
 /// and the symbolic curves, sampled at polyline vertices and `samples` points per
 /// segment. The symbolic K = 0 curves and the symbolic sign jumps ("discontinuity": K
 /// changes sign across a seam without vanishing, so not K = 0) are measured apart. The
@@ -49,5 +50,20 @@ ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& 
 /// @pre r > 0
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r);
+
+/// Mesh vertices strictly inside certified convex, concave and saddle pieces of the region
+/// map, and how many of them the mesh labels otherwise (0 unless a path is wrong: both
+/// labels are certified).
+struct MeshLabelCheck {
+  long checked = 0;
+  long contradictions = 0;
+};
+MeshLabelCheck mesh_label_check(const TaggedMesh& mesh, const RegionMap& map);
+
+/// Largest distance from a vertex of the mesh's parabolic polylines to the symbolic
+/// curves, sign jumps across C1 seams included (the mesh's K-sign boundaries contain those
+/// too): one-sided Hausdorff at vertices only, by brute force (meant for the few thousand
+/// vertices of a mesh's polylines; parabolic_hausdorff samples the segments too).
+double parabolic_vertex_distance(const TaggedMesh& mesh, const RegionMap& map);
 
 }  // namespace regionmill

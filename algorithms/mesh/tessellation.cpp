@@ -1059,4 +1059,26 @@ RegionTotals mesh_region_areas(const TaggedMesh& tm) {
   return r;
 }
 
+std::vector<RegionTotals> mesh_region_areas_by_surface(const TaggedMesh& tm, std::size_t count) {
+  // A face belongs to the surface of its first vertex: faces never span two surfaces.
+  std::vector<RegionTotals> mesh(count);
+  const Mesh& m = tm.mesh;
+  const auto vuv = m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
+  const auto reg = m.property_map<Mesh::Face_index, RegionLabel>("f:region").first;
+  for (const Mesh::Face_index f : m.faces()) {
+    std::array<Vec3, 3> x;
+    int surface = -1, k = 0;
+    for (const Mesh::Vertex_index v : m.vertices_around_face(m.halfedge(f))) {
+      const MeshPoint& p = m.point(v);
+      if (k == 0) surface = vuv[v].surface;
+      if (k < 3) x[static_cast<std::size_t>(k)] = Vec3(p.x(), p.y(), p.z());
+      ++k;
+    }
+    if (surface < 0 || static_cast<std::size_t>(surface) >= count || k != 3) continue;
+    mesh[static_cast<std::size_t>(surface)].add(reg[f],
+                                                0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm());
+  }
+  return mesh;
+}
+
 }  // namespace regionmill

@@ -121,5 +121,7 @@ std::vector<std::array<Vec3, 2>> parabolic_segments(const TaggedMesh& m);
 std::vector<std::array<Vec3, 3>> concave_saddle_triangles(const TaggedMesh& m);
 /// 3-D area of the mesh faces per region label.
 RegionTotals mesh_region_areas(const TaggedMesh& m);
+/// The same per model surface (`surfaces` entries; faces of other surfaces are skipped).
+std::vector<RegionTotals> mesh_region_areas_by_surface(const TaggedMesh& m, std::size_t surfaces);
 
 }  // namespace regionmill

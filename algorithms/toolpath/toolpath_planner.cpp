@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -89,6 +90,13 @@ bool curve_piece_far(const HomogeneousCurve& c, const GougeClassifier& tree, dou
 }
 
 namespace {
+
+// Shortest text that reads back as the same double, for messages.
+std::string format_number(double x) {
+  char text[32];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, x);
+  return std::string(text, r.ptr);
+}
 
 using Segments = std::vector<std::array<Vec3, 2>>;
 using Clock = std::chrono::steady_clock;
@@ -884,28 +892,11 @@ double Planner::path_length(SurfaceContext& c, Direction d,
 MillResult Planner::run() {
   const auto start = std::chrono::steady_clock::now();
   if (model_.surfaces.empty()) throw ArgumentError("plan_toolpath: empty model");
-  if (!(o_.tool_radius > 0) || !std::isfinite(o_.tool_radius))
-    throw ArgumentError("plan_toolpath: tool radius must be > 0");
-  rho_ = o_.ball_radius > 0 ? o_.ball_radius : o_.tool_radius;
-  if (!std::isfinite(rho_)) throw ArgumentError("plan_toolpath: ball radius must be finite");
-  if (!(o_.scallop > 0) || !(o_.scallop < rho_))
-    throw ArgumentError("plan_toolpath: scallop height must be > 0 and < the ball radius");
-  if (o_.direction != DirectionChoice::U && o_.direction != DirectionChoice::V &&
-      o_.direction != DirectionChoice::Auto)
-    throw ArgumentError("plan_toolpath: direction must be u, v or auto");
-  if (!(o_.flat_stepover_cap > 0 && o_.flat_stepover_cap <= 1))
-    throw ArgumentError("plan_toolpath: flat_stepover_cap must be in (0, 1]");
-  if (!(o_.min_iso_gap > 0 && o_.min_iso_gap < 0.5) ||
-      !(o_.min_subrange > 0 && o_.min_subrange < 1))
-    throw ArgumentError("plan_toolpath: min_iso_gap / min_subrange out of range");
-  if (!(o_.feed_flat > 0) || !(o_.feed_ball > 0))
-    throw ArgumentError("plan_toolpath: feeds must be > 0");
-  if (o_.max_check_positions < 0)
-    throw ArgumentError("plan_toolpath: max_check_positions must be >= 0");
+  check_mill_options(o_);
   if (!index_.empty() && index_.size() != model_.surfaces.size())
     throw ArgumentError("plan_toolpath: one file index per surface");
+  rho_ = o_.ball_radius > 0 ? o_.ball_radius : o_.tool_radius;
   chordal_ = o_.chordal > 0 ? o_.chordal : 0.1 * o_.scallop;
-  if (!(chordal_ < o_.scallop)) throw ArgumentError("plan_toolpath: chordal must be < scallop");
   // The chord error along a pass lifts the tool off the surface by up to `chordal`
   // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
   h_cusp_ = o_.scallop - chordal_;
@@ -1501,6 +1492,37 @@ MillResult Planner::run() {
 }
 
 }  // namespace
+
+void check_mill_options(const MillOptions& o) {
+  auto refuse = [](const std::string& what, double value) {
+    throw ArgumentError("mill options: " + what + " (it is " + format_number(value) + ")");
+  };
+  if (!(o.tool_radius > 0) || !std::isfinite(o.tool_radius))
+    refuse("the tool radius must be a finite number > 0", o.tool_radius);
+  const double rho = o.ball_radius > 0 ? o.ball_radius : o.tool_radius;
+  if (!std::isfinite(rho)) refuse("the ball radius must be finite", rho);
+  if (!(o.scallop > 0) || !(o.scallop < rho))
+    refuse("the scallop height must be > 0 and smaller than the ball radius " + format_number(rho),
+           o.scallop);
+  if (o.direction != DirectionChoice::U && o.direction != DirectionChoice::V &&
+      o.direction != DirectionChoice::Auto)
+    refuse("the direction must be u, v or auto", static_cast<double>(o.direction));
+  if (!(o.flat_stepover_cap > 0 && o.flat_stepover_cap <= 1))
+    refuse("flat_stepover_cap must be in (0, 1]", o.flat_stepover_cap);
+  if (!(o.min_iso_gap > 0 && o.min_iso_gap < 0.5))
+    refuse("min_iso_gap must be in (0, 0.5)", o.min_iso_gap);
+  if (!(o.min_subrange > 0 && o.min_subrange < 1))
+    refuse("min_subrange must be in (0, 1)", o.min_subrange);
+  if (!(o.feed_flat > 0)) refuse("the flat end's feed must be > 0", o.feed_flat);
+  if (!(o.feed_ball > 0)) refuse("the ball end's feed must be > 0", o.feed_ball);
+  if (o.max_check_positions < 0)
+    refuse("max_check_positions must be >= 0", static_cast<double>(o.max_check_positions));
+  const double chordal = o.chordal > 0 ? o.chordal : 0.1 * o.scallop;
+  if (!(chordal < o.scallop))
+    refuse(
+        "the chordal tolerance must be smaller than the scallop height " + format_number(o.scallop),
+        chordal);
+}
 
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
                          const std::vector<std::size_t>& file_index, const Model* obstacles) {

@@ -166,12 +166,18 @@ struct MillResult {
   double chordal = 0;  ///< the absolute CL spacing tolerance used
 };
 
+/// Checks the options on their own (what plan_toolpath checks before it reads the model),
+/// so that a caller can refuse bad options before it reads a large file.
+/// @throws ArgumentError naming the first option out of range and its value
+void check_mill_options(const MillOptions& options);
+
 /// Plans the toolpath of every surface of the model.
 /// @param file_index per model surface the index it has in the file (Pass::surface);
 ///        empty means 0, 1, 2, ...
 /// @param obstacles the whole part, which the interference check keeps the tool clear of
 ///        when only some of its faces are milled (nullptr: the milled model itself)
-/// @throws ArgumentError for options out of range or an empty model
+/// @throws ArgumentError for options out of range (check_mill_options), an empty model,
+///         or a file_index of the wrong size
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
                          const std::vector<std::size_t>& file_index = {},
                          const Model* obstacles = nullptr);

@@ -10,6 +10,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include <regionmill/io/loaded_model.h>
+#include <regionmill/io/mill_job.h>
+#include <regionmill/io/surface_reader.h>
+
 #include "cli_runner.h"
 
 using namespace regionmill::test;
@@ -226,4 +230,68 @@ TEST_CASE("cli: mill refuses a toolpath over --max-check-positions, writing noth
     CHECK(b.status == 2);
     CHECK_THAT(b.err, Catch::Contains("--max-check-positions must be a whole number"));
   }
+}
+
+namespace {
+
+// report.json without what depends on the clock.
+nlohmann::json without_timing(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string& k = it.key();
+      if (k.find("second") != std::string::npos || k.find("time") != std::string::npos) continue;
+      out[k] = without_timing(it.value());
+    }
+    return out;
+  }
+  if (j.is_array())
+    for (auto& x : j) x = without_timing(x);
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("library: run_mill_job + write_mill_documents write what `mill` writes",
+          "[apps][mill][library]") {
+  const std::string surface = scratch().write("monge-lib.json", monge_json());
+  const std::string cli_dir = scratch().file("mill-cli"), lib_dir = scratch().file("mill-lib");
+  const CliResult r = run_cli({"mill", surface, "--tool-radius", "0.1", "--scallop", "0.002",
+                               "--feed-flat", "2000", "--out", cli_dir, "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+
+  regionmill::MillJobOptions o;
+  o.plan.tool_radius = 0.1;
+  o.plan.scallop = 0.002;
+  o.plan.chordal = 0.1 * o.plan.scallop;  // as the CLI's default
+  o.plan.feed_flat = 2000;
+  o.source = surface;
+  const regionmill::LoadedModel m =
+      regionmill::take_all_surfaces(regionmill::read_surface_file(surface));
+  const regionmill::MillJob job = regionmill::run_mill_job(m, o);
+  CHECK(job.result.summary.flat_passes > 0);
+  CHECK(job.documents.report_html.empty());
+  regionmill::write_mill_documents(job.documents, lib_dir);
+  for (const char* f : {"toolpath.apt", "toolpath.ngc", "toolpath.svg"}) {
+    INFO(f);
+    CHECK(slurp(lib_dir + "/" + f) == slurp(cli_dir + "/" + f));
+  }
+  CHECK(!std::filesystem::exists(lib_dir + "/report.html"));
+  CHECK(without_timing(nlohmann::json::parse(slurp(lib_dir + "/report.json"))) ==
+        without_timing(nlohmann::json::parse(slurp(cli_dir + "/report.json"))));
+
+  // A machine that cannot follow the plan is refused by kind, before anything is written.
+  regionmill::MillJobOptions xyz = o;
+  xyz.machine = regionmill::Kinematics::Xyz;
+  try {
+    (void)regionmill::run_mill_job(m, xyz);
+    FAIL("an xyz machine was accepted for a 5-axis toolpath");
+  } catch (const regionmill::MachineError& e) {
+    CHECK(e.problem() == regionmill::MachineError::Problem::AxisNotVertical);
+  }
+  // The planner's option checks are the library's: a scallop above the ball radius.
+  regionmill::MillOptions bad = o.plan;
+  bad.scallop = 0.2;
+  CHECK_THROWS_AS(regionmill::check_mill_options(bad), regionmill::ArgumentError);
 }

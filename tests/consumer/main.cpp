@@ -1,8 +1,10 @@
-// Classifies a point of the unit-sphere octant built here and checks the answer.
+// Classifies a point of the unit-sphere octant built here and checks the answer; then
+// mills the octant through the library's mill job (no file written).
 #include <cmath>
 #include <cstdio>
 
 #include <regionmill/classification/point_classifier.h>
+#include <regionmill/io/mill_job.h>
 
 int main() {
   using namespace regionmill;
@@ -21,5 +23,22 @@ int main() {
   const bool ok = (l.label == SurfaceLabel::Convex || l.label == SurfaceLabel::Concave) &&
                   std::fabs(l.K - 1.0) < 1e-9;
   std::printf("label %s K %.17g\n", to_string(l.label), l.K);
-  return ok ? 0 : 1;
+
+  // S_u x S_v points into the sphere (the label above is concave): flipped, the tool comes
+  // from outside, where the octant is convex.
+  LoadedModel part;
+  part.model.surfaces.push_back(
+      ModelSurface{"octant", s, l.label == SurfaceLabel::Concave, {}, ""});
+  part.index = {0};
+  part.file_count = 1;
+  MillJobOptions o;
+  o.plan.tool_radius = 0.1;
+  o.plan.scallop = 0.005;
+  o.source = "octant";
+  const MillJob job = run_mill_job(part, o);
+  const bool milled = job.result.summary.flat_passes > 0 && !job.documents.apt.empty() &&
+                      job.documents.ngc.find("M2") != std::string::npos;
+  std::printf("mill: %ld flat, %ld ball passes\n", job.result.summary.flat_passes,
+              job.result.summary.ball_passes);
+  return ok && milled ? 0 : 1;
 }

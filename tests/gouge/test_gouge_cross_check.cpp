@@ -1,5 +1,6 @@
-// Issue 4 (c): the mesh path's gouge answer (AABB on mesh polylines) against the symbolic
-// one (Bernstein subdivision over the region map's curves) on torus and teapot points.
+// The mesh path against the symbolic one: the gouge answer (AABB on mesh polylines against
+// Bernstein subdivision over the region map's curves) on torus and teapot points, and the
+// mesh's vertex labels and polylines against the region map.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -70,4 +71,34 @@ TEST_CASE("Gouge cross-check: teapot, disagreements only inside the Hausdorff ba
   CHECK(c.mesh_to_symbolic <= tm.chordal);
   CHECK(c.symbolic_to_mesh <= tm.chordal);
   CHECK(c.band >= c.mesh_to_symbolic);
+}
+
+TEST_CASE("Mesh labels against the region map: torus agrees, a relabelled mesh is caught",
+          "[mesh][gouge]") {
+  Model m;
+  m.surfaces.push_back(ModelSurface{"torus", analytic::torus(2, 1), false, {}, ""});
+  TessellationOptions to;
+  to.chordal_relative = 2e-3;
+  TaggedMesh tm = tessellate(m, to);
+  const RegionMap map = compute_region_map(m);
+  const MeshLabelCheck ok = mesh_label_check(tm, map);
+  CHECK(ok.checked > 0.8 * static_cast<double>(tm.mesh.number_of_vertices()));
+  CHECK(ok.contradictions == 0);
+  // The torus's parabolic circles z = +-1 lie on knot lines: mesh polyline vertices are
+  // on the symbolic circles up to the chordal tolerance.
+  const double d = parabolic_vertex_distance(tm, map);
+  CHECK(d <= tm.chordal);
+  // Every convex vertex relabelled saddle: each one inside a certified convex piece counts.
+  auto sign = tm.mesh.property_map<Mesh::Vertex_index, SurfaceLabel>("v:sign").first;
+  long convex = 0;
+  for (const Mesh::Vertex_index v : tm.mesh.vertices())
+    if (sign[v] == SurfaceLabel::Convex) {
+      sign[v] = SurfaceLabel::Saddle;
+      ++convex;
+    }
+  REQUIRE(convex > 0);
+  const MeshLabelCheck bad = mesh_label_check(tm, map);
+  CHECK(bad.checked == ok.checked);
+  CHECK(bad.contradictions > 0.8 * static_cast<double>(convex));
+  CHECK(bad.contradictions <= convex);
 }
