@@ -47,8 +47,8 @@ std::string report_html_text(const LoadedModel& m, const MillJobOptions& o, cons
 MillDocuments generate_documents(const LoadedModel& m, const MillJobOptions& o,
                                  const MillResult& r) {
   GcodeOptions g = o.gcode;
-  g.kinematics = o.machine ? *o.machine
-                           : (all_vertical(r.toolpath) ? Kinematics::Xyz : Kinematics::AcTable);
+  g.kinematics =
+      o.machine ? *o.machine : (all_vertical(r.toolpath) ? Kinematics::Xyz : Kinematics::AcTable);
   if (g.kinematics == Kinematics::Xyz && !all_vertical(r.toolpath))
     throw MachineError(MachineError::Problem::AxisNotVertical,
                        "an xyz machine needs a vertical tool axis everywhere");

@@ -11,7 +11,9 @@
 
 namespace regionmill {
 
-const char* regionmill_generator() { return "regionmill " REGIONMILL_VERSION; }
+const char* regionmill_generator() {
+  return "regionmill " REGIONMILL_VERSION;
+}
 
 ClassificationInfo classification_info(const LoadedModel& m, const std::string& file,
                                        const RegionMapOptions& options) {

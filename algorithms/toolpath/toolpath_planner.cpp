@@ -312,6 +312,75 @@ class Planner {
   MillResult run();
 
  private:
+  /// One surface's iso curves (plan_iso_curves), with its caches.
+  struct SurfacePlan {
+    std::unique_ptr<SurfaceContext> c;
+    Direction d = Direction::U, ball_only_d = Direction::U;
+    long floor_hits = 0;
+    std::vector<IsoPiece> curves, ball_only_curves;
+    std::vector<Intervals> cut;  ///< per curve, the running ranges it is cut over
+  };
+  /// One surface's share of the result (plan_surface): its passes before the
+  /// interference check, its counts, gouge intervals and unreachable pieces.
+  struct SurfaceOut {
+    MillResult res;
+    std::vector<Pass> flat_passes, ball_passes;
+  };
+
+  // ---- the phases of run(), in order ----
+  /// Options and file indices (@throws ArgumentError); the radii and tolerances derived.
+  void check_inputs();
+  /// The tools, units and safety sphere of the toolpath; nothing planned.
+  MillResult empty_result() const;
+  /// The region map, the parabolic set R as segments, the local-gouge distance r_gouge_
+  /// and the trees that answer "closer than r_gouge_ to R" (and, strict, to the concave
+  /// and saddle triangles).
+  void find_parabolic_set(MillResult& res);
+  /// Per surface (in parallel): the direction and the iso curves, and the ball-only
+  /// toolpath's curves for the comparison.
+  std::vector<SurfacePlan> plan_iso_curves(MillResult& res) const;
+  /// Per surface (in parallel, plan_surface), merged in surface order into `res` and the
+  /// two pass lists.
+  void plan_surfaces(std::vector<SurfacePlan>& plans, MillResult& res,
+                     std::vector<Pass>& flat_passes, std::vector<Pass>& ball_passes) const;
+  /// One surface: the ball-only length, then per iso curve split (tool by region),
+  /// trimming near R, merging, sampling, zig-zag order.
+  SurfaceOut plan_surface(std::size_t si, SurfacePlan& sp) const;
+  /// A flat piece with its ranges within r_gouge_ of R (symbolic and AABB, cross-checked)
+  /// handed to the ball end, appended to `out`.
+  void trim_near_parabolic(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
+                           int file, MillResult& res, std::vector<ToolPiece>& out) const;
+  /// Neighbouring pieces with one tool and reason joined.
+  static std::vector<ToolPiece> merge_pieces(const std::vector<ToolPiece>& pieces);
+  /// The pieces of one iso curve sampled into passes (collapsed curves as one point,
+  /// 3-axis ball passes split where the normal turns down).
+  void sample_pieces(SurfaceContext& c, Direction d, double iso,
+                     const std::vector<ToolPiece>& pieces, int file, MillResult& res,
+                     std::vector<Pass>& flat_here, std::vector<Pass>& ball_here) const;
+  /// A collapsed iso curve (a pole, an apex) as the one-point pass that cuts it.
+  Pass sample_collapsed(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp, int file,
+                        const Pass& pass) const;
+  /// --ball-axis z: the pass split into the runs the ball reaches from above; the others
+  /// go to res.unreachable.
+  void split_by_reach(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
+                      const Pass& pass, MillResult& res, std::vector<Pass>& ball_here) const;
+  /// The global interference check over all passes (interference.h), with the strips it
+  /// hands to the ball end completed; passes regrouped into the two lists.
+  void check_interference(std::vector<SurfacePlan>& plans, MillResult& res,
+                          std::vector<Pass>& flat_passes, std::vector<Pass>& ball_passes) const;
+  /// @throws ToolpathLimitError when the check would test more than max_check_positions
+  void check_budget(const InterferenceOptions& io, const std::vector<Pass>& flat_passes,
+                    const std::vector<Pass>& ball_passes) const;
+  /// Ball passes for the strips whose real neighbour lies beyond the next iso value.
+  std::vector<Pass> strip_completion_passes(
+      std::vector<SurfacePlan>& plans, const InterferenceResult& ir,
+      const std::map<std::pair<int, Direction>, std::vector<double>>& family,
+      const std::map<std::pair<int, double>, Intervals>& flat_ranges,
+      const std::map<int, std::size_t>& model_of, double s_ball) const;
+  /// Lengths, times, counts; the passes into the toolpath (flat first).
+  void summarise(MillResult& res, std::vector<Pass> flat_passes,
+                 std::vector<Pass> ball_passes) const;
+
   // ---- step-over ----
   double allowed_stepover(SurfaceContext& c, Direction d, int run_span, double x0, double x1,
                           double ia, double ib, bool adaptive, bool* could_be_flat = nullptr,
@@ -347,6 +416,7 @@ class Planner {
   mutable std::atomic<long> sampled_boxes_{0};
   std::vector<std::size_t> index_;
   double rho_ = 0, chordal_ = 0, h_cusp_ = 0;
+  double diag_ = 0;  ///< the model's control-box diagonal
   /// The local-gouge distance: r, plus how far the true parabolic set may lie from its
   /// polylines (their chord error and band), so that r from the polylines is r from R.
   double r_gouge_ = 0;
@@ -891,6 +961,22 @@ double Planner::path_length(SurfaceContext& c, Direction d,
 
 MillResult Planner::run() {
   const auto start = std::chrono::steady_clock::now();
+  check_inputs();
+  MillResult res = empty_result();
+  find_parabolic_set(res);
+  std::vector<SurfacePlan> plans = plan_iso_curves(res);
+  std::vector<Pass> flat_passes, ball_passes;
+  plan_surfaces(plans, res, flat_passes, ball_passes);
+  for (const Pass& p : flat_passes) res.summary.planned_flat_length += p.length();
+  for (const Pass& p : ball_passes) res.summary.planned_ball_length += p.length();
+  if (o_.interference) check_interference(plans, res, flat_passes, ball_passes);
+  summarise(res, std::move(flat_passes), std::move(ball_passes));
+  res.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+void Planner::check_inputs() {
   if (model_.surfaces.empty()) throw ArgumentError("plan_toolpath: empty model");
   check_mill_options(o_);
   if (!index_.empty() && index_.size() != model_.surfaces.size())
@@ -900,7 +986,10 @@ MillResult Planner::run() {
   // The chord error along a pass lifts the tool off the surface by up to `chordal`
   // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
   h_cusp_ = o_.scallop - chordal_;
+  diag_ = model_.control_box().diagonal();
+}
 
+MillResult Planner::empty_result() const {
   MillResult res;
   res.chordal = chordal_;
   const Box3 box = model_.control_box();
@@ -910,13 +999,16 @@ MillResult Planner::run() {
   res.toolpath.ball = {ToolKind::Ball, rho_, 2};
   res.toolpath.safe_centre = 0.5 * (box.lo + box.hi);
   res.toolpath.safe_radius = 0.5 * diag + (o_.clearance > 0 ? o_.clearance : 0.05 * diag) + rho_;
+  return res;
+}
 
+void Planner::find_parabolic_set(MillResult& res) {
   // The parabolic set R: the region map's curves (every kind: each bounds a region)
   // and its unresolved singular points, as segments in 3-D.
   RegionMapOptions ro;
   ro.tolerance = o_.region_tolerance;
   ro.flip_normals = o_.flip_normals;
-  auto t_phase = Clock::now();
+  const auto t_phase = Clock::now();
   res.regions = compute_region_map(model_, ro);
   res.summary.seconds_region_map = since(t_phase);
   for (const ParabolicCurve& pc : res.regions.curves) {
@@ -952,7 +1044,7 @@ MillResult Planner::run() {
               lip = std::max({lip, sd.su.norm(), sd.sv.norm()});
           }
       }
-    r_gouge_ = o_.tool_radius + ro.chord_tolerance * diag + 2 * band * lip;
+    r_gouge_ = o_.tool_radius + ro.chord_tolerance * diag_ + 2 * band * lip;
   }
   if (!segments_.empty()) tree_ = std::make_unique<GougeClassifier>(segments_);
   if (o_.gouge_check == GougeCheck::Strict) {
@@ -962,20 +1054,14 @@ MillResult Planner::run() {
     if (!tris.empty())
       strict_tree_ = std::make_unique<GougeClassifier>(Segments{}, std::move(tris));
   }
+}
 
-  std::vector<Pass> flat_passes, ball_passes;
+std::vector<Planner::SurfacePlan> Planner::plan_iso_curves(MillResult& res) const {
   const bool adaptive = o_.strategy == MillStrategy::Adaptive;
-  // Iso curves of every surface in parallel (each has its own caches); the rest of the
-  // planning runs in order below.
-  struct SurfacePlan {
-    std::unique_ptr<SurfaceContext> c;
-    Direction d = Direction::U, ball_only_d = Direction::U;
-    long floor_hits = 0;
-    std::vector<IsoPiece> curves, ball_only_curves;
-    std::vector<Intervals> cut;  ///< per curve, the running ranges it is cut over
-  };
+  // Every surface in parallel (each has its own caches); the rest of the planning runs
+  // in order.
   std::vector<SurfacePlan> plans(model_.surfaces.size());
-  t_phase = Clock::now();
+  const auto t_phase = Clock::now();
   parallel_for(plans.size(), 0, [&](unsigned, std::size_t si) {
     SurfacePlan& sp = plans[si];
     sp.c = std::make_unique<SurfaceContext>(model_.surfaces[si], o_.flip_normals);
@@ -1021,451 +1107,486 @@ MillResult Planner::run() {
     }
   });
   res.summary.seconds_iso_curves = since(t_phase);
-  // Per surface, on all cores: split, trim, sample. Each surface fills its own result,
-  // merged in surface order below (the toolpath does not depend on the threads).
-  struct SurfaceOut {
-    MillResult res;
-    std::vector<Pass> flat_passes, ball_passes;
-  };
+  return plans;
+}
+
+void Planner::plan_surfaces(std::vector<SurfacePlan>& plans, MillResult& res,
+                            std::vector<Pass>& flat_passes, std::vector<Pass>& ball_passes) const {
+  // On all cores: each surface fills its own result, merged in surface order below (the
+  // toolpath does not depend on the threads).
   std::vector<SurfaceOut> outs(model_.surfaces.size());
   const auto t_surfaces = Clock::now();
-  parallel_for(model_.surfaces.size(), 0, [&](unsigned, std::size_t si) {
-    // These shadow the whole run's: the body below writes only its surface's share.
-    MillResult& res = outs[si].res;
-    std::vector<Pass>& flat_passes = outs[si].flat_passes;
-    std::vector<Pass>& ball_passes = outs[si].ball_passes;
-    auto t_phase = Clock::now();
-    const int file = static_cast<int>(index_.empty() ? si : index_[si]);
-    SurfacePlan& sp = plans[si];
-    SurfaceContext& c = *sp.c;
-    const Direction d = sp.d;
-    const std::vector<IsoPiece>& curves = sp.curves;
-    const std::vector<IsoPiece>& ball_only_curves = sp.ball_only_curves;
-    res.directions.push_back(d);
-    res.summary.iso_gap_floor_hits += sp.floor_hits;
-    res.summary.iso_curves += static_cast<long>(curves.size());
-    t_phase = Clock::now();
-    const std::vector<IsoPiece>& bo = adaptive ? ball_only_curves : curves;
-    res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
-    const std::vector<double>& ob = c.sb.breaks(opposite(d));
-    const Direction bd = adaptive ? sp.ball_only_d : d;
-    const std::vector<double>& bob = c.sb.breaks(opposite(bd));
-    const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, bd, bo, bob.front(), bob.back());
-    for (std::size_t k = 0; k < bo.size(); ++k)
-      for (const ParamInterval& r : bo_cut[k]) {
-        ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
-        res.summary.ball_only_length += sample(c, bd, bo[k].iso, tp, file).length();
-      }
+  parallel_for(model_.surfaces.size(), 0,
+               [&](unsigned, std::size_t si) { outs[si] = plan_surface(si, plans[si]); });
+  // The per-surface phases' wall time, shared out in proportion to their CPU time.
+  const double wall = since(t_surfaces);
+  double cpu = 0;
+  MillSummary& S = res.summary;
+  for (SurfaceOut& o : outs) {
+    const MillSummary& s = o.res.summary;
+    cpu += s.seconds_ball_only + s.seconds_split + s.seconds_trimming + s.seconds_sampling;
+    res.directions.push_back(o.res.directions.front());
+    S.iso_gap_floor_hits += s.iso_gap_floor_hits;
+    S.iso_curves += s.iso_curves;
+    S.ball_only_iso_curves += s.ball_only_iso_curves;
+    S.ball_only_length += s.ball_only_length;
+    S.undecided_pieces += s.undecided_pieces;
+    S.collapsed_pieces += s.collapsed_pieces;
+    S.seconds_ball_only += s.seconds_ball_only;
+    S.seconds_split += s.seconds_split;
+    S.seconds_trimming += s.seconds_trimming;
+    S.seconds_sampling += s.seconds_sampling;
+    GougeReport& g = o.res.gouge;
+    res.gouge.flat_pieces_checked += g.flat_pieces_checked;
+    res.gouge.symbolic_unresolved += g.symbolic_unresolved;
+    for (auto* v : {&g.symbolic, &g.aabb, &g.strict}) {
+      std::vector<TrimInterval>& to = v == &g.symbolic ? res.gouge.symbolic
+                                      : v == &g.aabb   ? res.gouge.aabb
+                                                       : res.gouge.strict;
+      to.insert(to.end(), v->begin(), v->end());
+    }
+    const CrossCheck& x = o.res.cross_check;
+    res.cross_check.matched += x.matched;
+    res.cross_check.symbolic_only += x.symbolic_only;
+    res.cross_check.aabb_only += x.aabb_only;
+    res.cross_check.max_boundary_difference =
+        std::max(res.cross_check.max_boundary_difference, x.max_boundary_difference);
+    for (Pass& p : o.res.unreachable) res.unreachable.push_back(std::move(p));
+    for (Pass& p : o.flat_passes) flat_passes.push_back(std::move(p));
+    for (Pass& p : o.ball_passes) ball_passes.push_back(std::move(p));
+    o = SurfaceOut{};
+  }
+  if (cpu > 0)
+    for (double* x :
+         {&S.seconds_ball_only, &S.seconds_split, &S.seconds_trimming, &S.seconds_sampling})
+      *x *= wall / cpu;
+}
 
-    res.summary.seconds_ball_only += since(t_phase);
+Planner::SurfaceOut Planner::plan_surface(std::size_t si, SurfacePlan& sp) const {
+  SurfaceOut out;
+  MillResult& res = out.res;
+  const bool adaptive = o_.strategy == MillStrategy::Adaptive;
+  const int file = static_cast<int>(index_.empty() ? si : index_[si]);
+  SurfaceContext& c = *sp.c;
+  const Direction d = sp.d;
+  const std::vector<IsoPiece>& curves = sp.curves;
+  res.directions.push_back(d);
+  res.summary.iso_gap_floor_hits += sp.floor_hits;
+  res.summary.iso_curves += static_cast<long>(curves.size());
+  auto t_phase = Clock::now();
+  const std::vector<IsoPiece>& bo = adaptive ? sp.ball_only_curves : curves;
+  res.summary.ball_only_iso_curves += static_cast<long>(bo.size());
+  const std::vector<double>& ob = c.sb.breaks(opposite(d));
+  const Direction bd = adaptive ? sp.ball_only_d : d;
+  const std::vector<double>& bob = c.sb.breaks(opposite(bd));
+  const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, bd, bo, bob.front(), bob.back());
+  for (std::size_t k = 0; k < bo.size(); ++k)
+    for (const ParamInterval& r : bo_cut[k]) {
+      ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
+      res.summary.ball_only_length += sample(c, bd, bo[k].iso, tp, file).length();
+    }
+  res.summary.seconds_ball_only += since(t_phase);
+  const std::vector<Intervals> cut =
+      adaptive ? cut_ranges(*c.ms, d, curves, ob.front(), ob.back()) : bo_cut;
+  sp.cut = cut;
+  for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+    const IsoPiece& ip = curves[ci];
+    t_phase = Clock::now();
+    std::vector<ToolPiece> pieces;
+    for (const ParamInterval& r : cut[ci])
+      for (const ToolPiece& tp :
+           split_piece(c, d, ip.iso, r.lo, r.hi, res.summary.undecided_pieces))
+        pieces.push_back(tp);
+    res.summary.seconds_split += since(t_phase);
+    t_phase = Clock::now();
+    std::vector<ToolPiece> final_pieces;
+    for (ToolPiece tp : pieces) {
+      if (o_.strategy == MillStrategy::BallOnly) tp.tool = ToolKind::Ball;
+      if (tp.tool != ToolKind::Flat) {
+        final_pieces.push_back(tp);
+        continue;
+      }
+      trim_near_parabolic(c, d, ip.iso, tp, file, res, final_pieces);
+    }
+    res.summary.seconds_trimming += since(t_phase);
+    t_phase = Clock::now();
+    std::vector<Pass> flat_here, ball_here;
+    sample_pieces(c, d, ip.iso, merge_pieces(final_pieces), file, res, flat_here, ball_here);
     // Zig-zag: every other iso value runs backwards.
-    int parity = 0;
-    const std::vector<Intervals> cut =
-        adaptive ? cut_ranges(*c.ms, d, curves, ob.front(), ob.back()) : bo_cut;
-    sp.cut = cut;
-    for (std::size_t ci = 0; ci < curves.size(); ++ci) {
-      const IsoPiece& ip = curves[ci];
-      t_phase = Clock::now();
-      std::vector<ToolPiece> pieces;
-      for (const ParamInterval& r : cut[ci])
-        for (const ToolPiece& tp :
-             split_piece(c, d, ip.iso, r.lo, r.hi, res.summary.undecided_pieces))
-          pieces.push_back(tp);
-      res.summary.seconds_split += since(t_phase);
-      t_phase = Clock::now();
-      std::vector<ToolPiece> final_pieces;
-      for (ToolPiece tp : pieces) {
-        if (o_.strategy == MillStrategy::BallOnly) tp.tool = ToolKind::Ball;
-        if (tp.tool != ToolKind::Flat) {
-          final_pieces.push_back(tp);
-          continue;
-        }
-        // Local-gouge trimming: symbolic and AABB, cross-checked; the union moves to ball.
-        ++res.gouge.flat_pieces_checked;
-        Intervals near;
-        if (!segments_.empty()) {
-          Intervals sym;
-          for (int j = c.sb.span_of(d, tp.lo); j < c.sb.spans(d); ++j) {
-            const std::vector<double>& rb = c.sb.breaks(d);
-            const double g0 = rb[static_cast<std::size_t>(j)],
-                         g1 = rb[static_cast<std::size_t>(j + 1)];
-            if (g0 >= tp.hi) break;
-            const double a = std::max(tp.lo, g0), b = std::min(tp.hi, g1);
-            if (!(b > a)) continue;
-            ProximityOptions po;
-            po.resolution = o_.trim_resolution;
-            const ProximityResult pr =
-                near_intervals(c.sb.iso_span(d, ip.iso, j), g0, g1, a, b, segments_, r_gouge_, po);
-            res.gouge.symbolic_unresolved += pr.unresolved;
-            for (const ParamInterval& x : pr.near) push_merged(sym, x.lo, x.hi);
-          }
-          const Intervals ab = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *tree_);
-          for (const ParamInterval& x : sym)
-            res.gouge.symbolic.push_back({file, d, ip.iso, x.lo, x.hi});
-          for (const ParamInterval& x : ab) res.gouge.aabb.push_back({file, d, ip.iso, x.lo, x.hi});
-          // Cross-check: match intervals by overlap.
-          std::vector<bool> used(ab.size(), false);
-          for (const ParamInterval& x : sym) {
-            bool found = false;
-            for (std::size_t k = 0; k < ab.size(); ++k)
-              if (ab[k].hi >= x.lo && ab[k].lo <= x.hi) {
-                found = true;
-                used[k] = true;
-                const double diff = std::max(std::abs(ab[k].lo - x.lo), std::abs(ab[k].hi - x.hi));
-                res.cross_check.max_boundary_difference =
-                    std::max(res.cross_check.max_boundary_difference, diff);
-                ++res.cross_check.matched;
-              }
-            if (!found) ++res.cross_check.symbolic_only;
-          }
-          for (bool u : used) res.cross_check.aabb_only += !u;
-          Intervals all = sym;
-          all.insert(all.end(), ab.begin(), ab.end());
-          std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
-          for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
-        }
-        if (strict_tree_) {
-          const Intervals st = aabb_near(c, d, ip.iso, tp.lo, tp.hi, *strict_tree_);
-          for (const ParamInterval& x : st)
-            res.gouge.strict.push_back({file, d, ip.iso, x.lo, x.hi});
-          Intervals all = near;
-          all.insert(all.end(), st.begin(), st.end());
-          std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
-          near.clear();
-          for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
-        }
-        double at = tp.lo;
-        for (const ParamInterval& x : near) {
-          const double a = std::max(tp.lo, x.lo), b = std::min(tp.hi, x.hi);
-          if (!(b > a)) continue;
-          if (a > at) final_pieces.push_back({at, a, tp.tool, tp.reason});
-          final_pieces.push_back({a, b, ToolKind::Ball, PassReason::NearParabolic});
-          at = b;
-        }
-        if (tp.hi > at) final_pieces.push_back({at, tp.hi, tp.tool, tp.reason});
-      }
-      res.summary.seconds_trimming += since(t_phase);
-      t_phase = Clock::now();
-      // Merge neighbours with one tool and reason; then sample and order.
-      std::vector<ToolPiece> merged;
-      for (const ToolPiece& tp : final_pieces) {
-        if (!merged.empty() && merged.back().tool == tp.tool && merged.back().reason == tp.reason &&
-            merged.back().hi == tp.lo)
-          merged.back().hi = tp.hi;
-        else
-          merged.push_back(tp);
-      }
-      std::vector<Pass> flat_here, ball_here;
-      for (const ToolPiece& tp : merged) {
-        Pass pass = sample(c, d, ip.iso, tp, file);
-        // A collapsed iso curve (a pole, an apex) is one point: nothing to cut.
-        double cc_length = 0;
-        for (std::size_t k = 1; k < pass.cc.size(); ++k)
-          cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
-        if (cc_length <= 1e-12 * diag) {
-          // A collapsed iso curve (a pole, an apex) is one point, but it must be cut: the
-          // next curve may be a step-over away. Its label is the limit from inside the
-          // surface (n = 0 on the point itself): classify a point just off it.
-          ++res.summary.collapsed_pieces;
-          const std::vector<double>& ob = c.sb.breaks(opposite(d));
-          const double inward = ip.iso + (0.5 * (ob.front() + ob.back()) - ip.iso) * 1e-6;
-          long ignored = 0;
-          const std::vector<ToolPiece> near_pole = split_piece(c, d, inward, tp.lo, tp.hi, ignored);
-          ToolPiece keep = tp;
-          if (near_pole.size() == 1 && o_.strategy != MillStrategy::BallOnly) {
-            keep.tool = near_pole.front().tool;
-            keep.reason = near_pole.front().reason;
-          }
-          if (keep.tool == ToolKind::Flat && tree_ && tree_->closer_than(pass.cc.front(), r_gouge_))
-            keep = {tp.lo, tp.hi, ToolKind::Ball, PassReason::NearParabolic};
-          Pass point = sample(c, d, ip.iso, keep, file);
-          point.uv.resize(1), point.cc.resize(1), point.cl.resize(1);
-          (keep.tool == ToolKind::Flat ? flat_here : ball_here).push_back(std::move(point));
-          continue;
-        }
-        if (tp.tool == ToolKind::Flat) {
-          flat_here.push_back(std::move(pass));
-          continue;
-        }
-        if (o_.ball_axis == BallAxis::Z) {
-          // 3-axis: the ball reaches a point only where the normal points up.
-          Pass reach = pass, cur = pass;
-          cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
-          bool up_prev = true;
-          auto flush = [&](bool up) {
-            if (cur.cl.size() >= 2 || (!up && !cur.cc.empty())) {
-              if (up) {
-                cur.t0 = d == Direction::U ? cur.uv.front().x() : cur.uv.front().y();
-                cur.t1 = d == Direction::U ? cur.uv.back().x() : cur.uv.back().y();
-                ball_here.push_back(cur);
-              } else {
-                Pass u = cur;
-                u.reason = PassReason::Unreachable;
-                u.cl.clear();
-                res.unreachable.push_back(u);
-              }
-            }
-            cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
-          };
-          for (std::size_t k = 0; k < reach.cc.size(); ++k) {
-            const Vec2 q = reach.uv[k];
-            const double t = d == Direction::U ? q.x() : q.y();
-            const bool up = unit_normal(c, d, ip.iso, t, tp.lo, tp.hi).z() > 1e-9;
-            if (k > 0 && up != up_prev) flush(up_prev);
-            cur.uv.push_back(reach.uv[k]);
-            cur.cc.push_back(reach.cc[k]);
-            cur.cl.push_back(reach.cl[k]);
-            up_prev = up;
-          }
-          flush(up_prev);
-          continue;
-        }
-        ball_here.push_back(std::move(pass));
-      }
-      if (parity % 2 == 1) {
-        for (auto* group : {&flat_here, &ball_here}) {
-          std::reverse(group->begin(), group->end());
-          for (Pass& p : *group) {
-            std::reverse(p.uv.begin(), p.uv.end());
-            std::reverse(p.cc.begin(), p.cc.end());
-            std::reverse(p.cl.begin(), p.cl.end());
-            std::swap(p.t0, p.t1);
-          }
+    if (ci % 2 == 1) {
+      for (auto* group : {&flat_here, &ball_here}) {
+        std::reverse(group->begin(), group->end());
+        for (Pass& p : *group) {
+          std::reverse(p.uv.begin(), p.uv.end());
+          std::reverse(p.cc.begin(), p.cc.end());
+          std::reverse(p.cl.begin(), p.cl.end());
+          std::swap(p.t0, p.t1);
         }
       }
-      ++parity;
-      res.summary.seconds_sampling += since(t_phase);
-      for (Pass& p : flat_here) flat_passes.push_back(std::move(p));
-      for (Pass& p : ball_here) ball_passes.push_back(std::move(p));
     }
-  });
-  {
-    // The per-surface phases' wall time, shared out in proportion to their CPU time.
-    const double wall = since(t_surfaces);
-    double cpu = 0;
-    MillSummary& S = res.summary;
-    for (SurfaceOut& o : outs) {
-      const MillSummary& s = o.res.summary;
-      cpu += s.seconds_ball_only + s.seconds_split + s.seconds_trimming + s.seconds_sampling;
-      res.directions.push_back(o.res.directions.front());
-      S.iso_gap_floor_hits += s.iso_gap_floor_hits;
-      S.iso_curves += s.iso_curves;
-      S.ball_only_iso_curves += s.ball_only_iso_curves;
-      S.ball_only_length += s.ball_only_length;
-      S.undecided_pieces += s.undecided_pieces;
-      S.collapsed_pieces += s.collapsed_pieces;
-      S.seconds_ball_only += s.seconds_ball_only;
-      S.seconds_split += s.seconds_split;
-      S.seconds_trimming += s.seconds_trimming;
-      S.seconds_sampling += s.seconds_sampling;
-      GougeReport& g = o.res.gouge;
-      res.gouge.flat_pieces_checked += g.flat_pieces_checked;
-      res.gouge.symbolic_unresolved += g.symbolic_unresolved;
-      for (auto* v : {&g.symbolic, &g.aabb, &g.strict}) {
-        std::vector<TrimInterval>& to = v == &g.symbolic ? res.gouge.symbolic
-                                        : v == &g.aabb   ? res.gouge.aabb
-                                                         : res.gouge.strict;
-        to.insert(to.end(), v->begin(), v->end());
-      }
-      const CrossCheck& x = o.res.cross_check;
-      res.cross_check.matched += x.matched;
-      res.cross_check.symbolic_only += x.symbolic_only;
-      res.cross_check.aabb_only += x.aabb_only;
-      res.cross_check.max_boundary_difference =
-          std::max(res.cross_check.max_boundary_difference, x.max_boundary_difference);
-      for (Pass& p : o.res.unreachable) res.unreachable.push_back(std::move(p));
-      for (Pass& p : o.flat_passes) flat_passes.push_back(std::move(p));
-      for (Pass& p : o.ball_passes) ball_passes.push_back(std::move(p));
-      o = SurfaceOut{};
-    }
-    if (cpu > 0)
-      for (double* x :
-           {&S.seconds_ball_only, &S.seconds_split, &S.seconds_trimming, &S.seconds_sampling})
-        *x *= wall / cpu;
+    res.summary.seconds_sampling += since(t_phase);
+    for (Pass& p : flat_here) out.flat_passes.push_back(std::move(p));
+    for (Pass& p : ball_here) out.ball_passes.push_back(std::move(p));
   }
-  for (const Pass& p : flat_passes) res.summary.planned_flat_length += p.length();
-  for (const Pass& p : ball_passes) res.summary.planned_ball_length += p.length();
-  if (o_.interference) {
-    // Global interference: flat positions that meet the model go to the ball end, ball
-    // axes tilt, positions with no clear axis are reported and not emitted.
-    InterferenceOptions io;
-    io.tolerance = o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
-    io.tool_length = o_.tool_length;
-    io.max_tilt = o_.max_tilt;
-    if (o_.max_check_positions > 0) {
-      // The positions resolve_interference() will test, before it starts (the sub-
-      // position spacing of the smaller tool; bisections and axis searches come on top).
-      const double spacing = std::sqrt(8 * io.tolerance * std::min(o_.tool_radius, rho_));
-      double n = 0;
-      for (const std::vector<Pass>* group : {&flat_passes, &ball_passes})
-        for (const Pass& p : *group) n += static_cast<double>(p.cl.size()) + p.length() / spacing;
-      if (n > static_cast<double>(o_.max_check_positions)) {
-        char msg[400];
-        std::snprintf(msg, sizeof msg,
-                      "the interference check would test about %.3g tool positions (limit %ld): "
-                      "a larger scallop or tool, fewer faces, or no interference check makes "
-                      "it smaller",
-                      n, o_.max_check_positions);
-        throw ToolpathLimitError(msg);
+  return out;
+}
+
+void Planner::trim_near_parabolic(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
+                                  int file, MillResult& res, std::vector<ToolPiece>& out) const {
+  // Local-gouge trimming: symbolic and AABB, cross-checked; the union moves to ball.
+  ++res.gouge.flat_pieces_checked;
+  Intervals near;
+  if (!segments_.empty()) {
+    Intervals sym;
+    for (int j = c.sb.span_of(d, tp.lo); j < c.sb.spans(d); ++j) {
+      const std::vector<double>& rb = c.sb.breaks(d);
+      const double g0 = rb[static_cast<std::size_t>(j)], g1 = rb[static_cast<std::size_t>(j + 1)];
+      if (g0 >= tp.hi) break;
+      const double a = std::max(tp.lo, g0), b = std::min(tp.hi, g1);
+      if (!(b > a)) continue;
+      ProximityOptions po;
+      po.resolution = o_.trim_resolution;
+      const ProximityResult pr =
+          near_intervals(c.sb.iso_span(d, iso, j), g0, g1, a, b, segments_, r_gouge_, po);
+      res.gouge.symbolic_unresolved += pr.unresolved;
+      for (const ParamInterval& x : pr.near) push_merged(sym, x.lo, x.hi);
+    }
+    const Intervals ab = aabb_near(c, d, iso, tp.lo, tp.hi, *tree_);
+    for (const ParamInterval& x : sym) res.gouge.symbolic.push_back({file, d, iso, x.lo, x.hi});
+    for (const ParamInterval& x : ab) res.gouge.aabb.push_back({file, d, iso, x.lo, x.hi});
+    // Cross-check: match intervals by overlap.
+    std::vector<bool> used(ab.size(), false);
+    for (const ParamInterval& x : sym) {
+      bool found = false;
+      for (std::size_t k = 0; k < ab.size(); ++k)
+        if (ab[k].hi >= x.lo && ab[k].lo <= x.hi) {
+          found = true;
+          used[k] = true;
+          const double diff = std::max(std::abs(ab[k].lo - x.lo), std::abs(ab[k].hi - x.hi));
+          res.cross_check.max_boundary_difference =
+              std::max(res.cross_check.max_boundary_difference, diff);
+          ++res.cross_check.matched;
+        }
+      if (!found) ++res.cross_check.symbolic_only;
+    }
+    for (bool u : used) res.cross_check.aabb_only += !u;
+    Intervals all = sym;
+    all.insert(all.end(), ab.begin(), ab.end());
+    std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
+    for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
+  }
+  if (strict_tree_) {
+    const Intervals st = aabb_near(c, d, iso, tp.lo, tp.hi, *strict_tree_);
+    for (const ParamInterval& x : st) res.gouge.strict.push_back({file, d, iso, x.lo, x.hi});
+    Intervals all = near;
+    all.insert(all.end(), st.begin(), st.end());
+    std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.lo < y.lo; });
+    near.clear();
+    for (const ParamInterval& x : all) push_merged(near, x.lo, x.hi);
+  }
+  double at = tp.lo;
+  for (const ParamInterval& x : near) {
+    const double a = std::max(tp.lo, x.lo), b = std::min(tp.hi, x.hi);
+    if (!(b > a)) continue;
+    if (a > at) out.push_back({at, a, tp.tool, tp.reason});
+    out.push_back({a, b, ToolKind::Ball, PassReason::NearParabolic});
+    at = b;
+  }
+  if (tp.hi > at) out.push_back({at, tp.hi, tp.tool, tp.reason});
+}
+
+std::vector<ToolPiece> Planner::merge_pieces(const std::vector<ToolPiece>& pieces) {
+  std::vector<ToolPiece> merged;
+  for (const ToolPiece& tp : pieces) {
+    if (!merged.empty() && merged.back().tool == tp.tool && merged.back().reason == tp.reason &&
+        merged.back().hi == tp.lo)
+      merged.back().hi = tp.hi;
+    else
+      merged.push_back(tp);
+  }
+  return merged;
+}
+
+void Planner::sample_pieces(SurfaceContext& c, Direction d, double iso,
+                            const std::vector<ToolPiece>& pieces, int file, MillResult& res,
+                            std::vector<Pass>& flat_here, std::vector<Pass>& ball_here) const {
+  for (const ToolPiece& tp : pieces) {
+    Pass pass = sample(c, d, iso, tp, file);
+    double cc_length = 0;
+    for (std::size_t k = 1; k < pass.cc.size(); ++k)
+      cc_length += (pass.cc[k] - pass.cc[k - 1]).norm();
+    if (cc_length <= 1e-12 * diag_) {
+      ++res.summary.collapsed_pieces;
+      Pass point = sample_collapsed(c, d, iso, tp, file, pass);
+      (point.tool == ToolKind::Flat ? flat_here : ball_here).push_back(std::move(point));
+      continue;
+    }
+    if (tp.tool == ToolKind::Flat) {
+      flat_here.push_back(std::move(pass));
+      continue;
+    }
+    if (o_.ball_axis == BallAxis::Z) {
+      split_by_reach(c, d, iso, tp, pass, res, ball_here);
+      continue;
+    }
+    ball_here.push_back(std::move(pass));
+  }
+}
+
+Pass Planner::sample_collapsed(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
+                               int file, const Pass& pass) const {
+  // A collapsed iso curve (a pole, an apex) is one point, but it must be cut: the next
+  // curve may be a step-over away. Its label is the limit from inside the surface (n = 0
+  // on the point itself): classify a point just off it.
+  const std::vector<double>& ob = c.sb.breaks(opposite(d));
+  const double inward = iso + (0.5 * (ob.front() + ob.back()) - iso) * 1e-6;
+  long ignored = 0;
+  const std::vector<ToolPiece> near_pole = split_piece(c, d, inward, tp.lo, tp.hi, ignored);
+  ToolPiece keep = tp;
+  if (near_pole.size() == 1 && o_.strategy != MillStrategy::BallOnly) {
+    keep.tool = near_pole.front().tool;
+    keep.reason = near_pole.front().reason;
+  }
+  if (keep.tool == ToolKind::Flat && tree_ && tree_->closer_than(pass.cc.front(), r_gouge_))
+    keep = {tp.lo, tp.hi, ToolKind::Ball, PassReason::NearParabolic};
+  Pass point = sample(c, d, iso, keep, file);
+  point.uv.resize(1), point.cc.resize(1), point.cl.resize(1);
+  return point;
+}
+
+void Planner::split_by_reach(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
+                             const Pass& pass, MillResult& res,
+                             std::vector<Pass>& ball_here) const {
+  // 3-axis: the ball reaches a point only where the normal points up.
+  Pass cur = pass;
+  cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
+  bool up_prev = true;
+  auto flush = [&](bool up) {
+    if (cur.cl.size() >= 2 || (!up && !cur.cc.empty())) {
+      if (up) {
+        cur.t0 = d == Direction::U ? cur.uv.front().x() : cur.uv.front().y();
+        cur.t1 = d == Direction::U ? cur.uv.back().x() : cur.uv.back().y();
+        ball_here.push_back(cur);
+      } else {
+        Pass u = cur;
+        u.reason = PassReason::Unreachable;
+        u.cl.clear();
+        res.unreachable.push_back(u);
       }
     }
-    const auto t_check = Clock::now();
-    const InterferenceChecker checker(obstacles_, io);
-    // Surface points for positions moved across their iso curve (file index -> model).
-    std::map<int, std::size_t> model_of;
-    for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
-      model_of[static_cast<int>(index_.empty() ? si : index_[si])] = si;
-    const SurfacePointFn evaluate = [&](int file,
-                                        const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
-      const auto it = model_of.find(file);
-      if (it == model_of.end()) return std::nullopt;
-      const ModelSurface& ms = model_.surfaces[it->second];
-      if (!ms.surface.contains(q.x(), q.y())) return std::nullopt;
-      if (!ms.trims.empty() && !inside_trims(ms, q)) return std::nullopt;
-      const SurfaceDerivatives der = ms.surface.derivatives(q.x(), q.y());
-      const Vec3 n = der.normal();
-      const double l = n.norm();
-      if (!(l > 0) || !std::isfinite(l)) return std::nullopt;
-      const bool flip = ms.flip_normal != o_.flip_normals;
-      return std::make_pair(der.s, Vec3((flip ? -n : n) / l));
-    };
-    // Flat and ball passes together: a pass's neighbours may belong to either group.
-    const std::size_t nflat = flat_passes.size();
-    std::vector<Pass> all = std::move(flat_passes);
-    for (Pass& p : ball_passes) all.push_back(std::move(p));
-    flat_passes.clear(), ball_passes.clear();
-    (void)nflat;
-    // What the check's intermediate passes take as a pass's neighbours (every iso value
-    // of its surface and direction), and the planned flat ranges per curve.
-    std::map<std::pair<int, Direction>, std::vector<double>> family;
-    std::map<std::pair<int, double>, Intervals> flat_ranges;
-    for (const Pass& p : all) {
-      family[{p.surface, p.direction}].push_back(p.iso);
-      if (p.tool == ToolKind::Flat)
-        flat_ranges[{p.surface, p.iso}].push_back({std::min(p.t0, p.t1), std::max(p.t0, p.t1)});
-    }
-    for (auto& [key, w] : family) {
-      std::sort(w.begin(), w.end());
-      w.erase(std::unique(w.begin(), w.end()), w.end());
-    }
-    const double s_ball = ball_stepover(rho_, h_cusp_, 1 / rho_);
-    InterferenceResult ir = resolve_interference(
-        std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
-        // Conservative for surfaces bending away by up to 1 / rho.
-        s_ball);
-    {
-      // The check adds ball passes across the strips of flat positions it hands to the
-      // ball end, up to the next iso value of the surface. Elber-Cohen curves run only
-      // where they are needed: the next iso value may belong to a curve that does not run
-      // here, and the strip's real neighbour lies beyond it (its far half uncut). Such
-      // strips get the missing ball passes here, at the ball's step-over across the
-      // planned strip up to its middle, and go through the check as ball passes.
-      // (--ball-axis z: not added; the check's own intermediate passes are 5-axis too.)
-      std::vector<Pass> extra;
-      for (const std::vector<Pass>* group : {&ir.passes, &ir.inaccessible})
-        for (const Pass& q : *group) {
-          if (o_.ball_axis != BallAxis::Normal) break;
-          if (q.tool != ToolKind::Ball || q.uv.empty()) continue;
-          const auto mit = model_of.find(q.surface);
-          if (mit == model_of.end()) continue;
-          SurfacePlan& sp = plans[mit->second];
-          if (q.direction != sp.d) continue;
-          const auto fr = flat_ranges.find({q.surface, q.iso});
-          if (fr == flat_ranges.end()) continue;
-          const auto cit = std::lower_bound(sp.curves.begin(), sp.curves.end(), q.iso,
-                                            [](const IsoPiece& a, double x) { return a.iso < x; });
-          if (cit == sp.curves.end() || cit->iso != q.iso) continue;
-          const std::size_t k = static_cast<std::size_t>(cit - sp.curves.begin());
-          const std::vector<double>& w = family[{q.surface, q.direction}];
-          const std::size_t pos =
-              static_cast<std::size_t>(std::lower_bound(w.begin(), w.end(), q.iso) - w.begin());
-          SurfaceContext& c = *sp.c;
-          const Direction d = sp.d;
-          auto running = [&](const Vec2& x) { return d == Direction::U ? x.x() : x.y(); };
-          auto inside = [](const Intervals& v, double t) {
-            for (const ParamInterval& x : v)
-              if (x.lo <= t && t <= x.hi) return true;
-            return false;
-          };
-          for (int side : {-1, 1}) {
-            const double fam =
-                side < 0 ? (pos > 0 ? w[pos - 1] : NAN) : (pos + 1 < w.size() ? w[pos + 1] : NAN);
-            // Per sample: the strip's real neighbour on this side (NaN: none, or the one
-            // the check used); runs of samples with one neighbour.
-            std::vector<double> nb(q.uv.size(), NAN);
-            for (std::size_t i = 0; i < q.uv.size(); ++i) {
-              const double t = running(q.uv[i]);
-              if (!inside(fr->second, t)) continue;
-              for (std::size_t m = k;;) {
-                if (side < 0 ? m == 0 : m + 1 >= sp.curves.size()) break;
-                m = side < 0 ? m - 1 : m + 1;
-                if (inside(sp.cut[m], t)) {
-                  if (sp.curves[m].iso != fam) nb[i] = sp.curves[m].iso;
-                  break;
-                }
-              }
-            }
-            for (std::size_t i = 0; i < nb.size();) {
-              if (std::isnan(nb[i])) {
-                ++i;
-                continue;
-              }
-              std::size_t e = i;
-              while (e + 1 < nb.size() && nb[e + 1] == nb[i]) ++e;
-              const double other = nb[i];
-              // The run widened to the samples on either side (the strip's change of
-              // neighbour lies between two samples).
-              const double ta = running(q.uv[i > 0 ? i - 1 : i]);
-              const double tb = running(q.uv[e + 1 < nb.size() ? e + 1 : e]);
-              double width = 0;
-              for (std::size_t m = i; m <= e; ++m) {
-                const double t = running(q.uv[m]);
-                const Vec2 a = uv(d, q.iso, t), b = uv(d, other, t);
-                width = std::max(
-                    width,
-                    (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm());
-              }
-              const int parts = static_cast<int>(std::ceil(width / s_ball));
-              for (int m = 1; m <= (parts + 1) / 2 && m < parts; ++m) {
-                const double iso = q.iso + (other - q.iso) * m / parts;
-                const ToolPiece tp{std::min(ta, tb), std::max(ta, tb), ToolKind::Ball,
-                                   PassReason::Interference};
-                if (!(tp.hi > tp.lo)) continue;
-                extra.push_back(sample(c, d, iso, tp, q.surface));
-              }
-              i = e + 1;
+    cur.uv.clear(), cur.cc.clear(), cur.cl.clear();
+  };
+  for (std::size_t k = 0; k < pass.cc.size(); ++k) {
+    const Vec2 q = pass.uv[k];
+    const double t = d == Direction::U ? q.x() : q.y();
+    const bool up = unit_normal(c, d, iso, t, tp.lo, tp.hi).z() > 1e-9;
+    if (k > 0 && up != up_prev) flush(up_prev);
+    cur.uv.push_back(pass.uv[k]);
+    cur.cc.push_back(pass.cc[k]);
+    cur.cl.push_back(pass.cl[k]);
+    up_prev = up;
+  }
+  flush(up_prev);
+}
+
+void Planner::check_interference(std::vector<SurfacePlan>& plans, MillResult& res,
+                                 std::vector<Pass>& flat_passes,
+                                 std::vector<Pass>& ball_passes) const {
+  // Global interference: flat positions that meet the model go to the ball end, ball
+  // axes tilt, positions with no clear axis are reported and not emitted.
+  InterferenceOptions io;
+  io.tolerance = o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
+  io.tool_length = o_.tool_length;
+  io.max_tilt = o_.max_tilt;
+  check_budget(io, flat_passes, ball_passes);
+  const auto t_check = Clock::now();
+  const InterferenceChecker checker(obstacles_, io);
+  // Surface points for positions moved across their iso curve (file index -> model).
+  std::map<int, std::size_t> model_of;
+  for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
+    model_of[static_cast<int>(index_.empty() ? si : index_[si])] = si;
+  const SurfacePointFn evaluate = [&](int file,
+                                      const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
+    const auto it = model_of.find(file);
+    if (it == model_of.end()) return std::nullopt;
+    const ModelSurface& ms = model_.surfaces[it->second];
+    if (!ms.surface.contains(q.x(), q.y())) return std::nullopt;
+    if (!ms.trims.empty() && !inside_trims(ms, q)) return std::nullopt;
+    const SurfaceDerivatives der = ms.surface.derivatives(q.x(), q.y());
+    const Vec3 n = der.normal();
+    const double l = n.norm();
+    if (!(l > 0) || !std::isfinite(l)) return std::nullopt;
+    const bool flip = ms.flip_normal != o_.flip_normals;
+    return std::make_pair(der.s, Vec3((flip ? -n : n) / l));
+  };
+  // Flat and ball passes together: a pass's neighbours may belong to either group.
+  std::vector<Pass> all = std::move(flat_passes);
+  for (Pass& p : ball_passes) all.push_back(std::move(p));
+  flat_passes.clear(), ball_passes.clear();
+  // What the check's intermediate passes take as a pass's neighbours (every iso value
+  // of its surface and direction), and the planned flat ranges per curve.
+  std::map<std::pair<int, Direction>, std::vector<double>> family;
+  std::map<std::pair<int, double>, Intervals> flat_ranges;
+  for (const Pass& p : all) {
+    family[{p.surface, p.direction}].push_back(p.iso);
+    if (p.tool == ToolKind::Flat)
+      flat_ranges[{p.surface, p.iso}].push_back({std::min(p.t0, p.t1), std::max(p.t0, p.t1)});
+  }
+  for (auto& [key, w] : family) {
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+  }
+  const double s_ball = ball_stepover(rho_, h_cusp_, 1 / rho_);
+  InterferenceResult ir =
+      resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
+                           // Conservative for surfaces bending away by up to 1 / rho.
+                           s_ball);
+  std::vector<Pass> extra =
+      strip_completion_passes(plans, ir, family, flat_ranges, model_of, s_ball);
+  if (!extra.empty()) {
+    const long added = static_cast<long>(extra.size());
+    InterferenceResult ex = resolve_interference(std::move(extra), res.toolpath.flat,
+                                                 res.toolpath.ball, checker, evaluate, s_ball);
+    for (Pass& p : ex.passes) ir.passes.push_back(std::move(p));
+    for (Pass& p : ex.inaccessible) ir.inaccessible.push_back(std::move(p));
+    ir.report.positions_checked += ex.report.positions_checked;
+    ir.report.tilted += ex.report.tilted;
+    ir.report.inaccessible += ex.report.inaccessible;
+    ir.report.shifted += ex.report.shifted;
+    ir.report.intermediate_passes += added;
+    ir.report.max_tilt_used = std::max(ir.report.max_tilt_used, ex.report.max_tilt_used);
+  }
+  std::vector<Pass> converted;
+  for (Pass& p : ir.passes) {
+    if (p.tool == ToolKind::Flat)
+      flat_passes.push_back(std::move(p));
+    else if (p.reason == PassReason::Interference)
+      converted.push_back(std::move(p));
+    else
+      ball_passes.push_back(std::move(p));
+  }
+  for (Pass& p : converted) ball_passes.push_back(std::move(p));
+  for (Pass& p : ir.inaccessible) res.unreachable.push_back(std::move(p));
+  res.interference = ir.report;
+  res.interference.tool_length = o_.tool_length;
+  res.interference.seconds = since(t_check);
+}
+
+std::vector<Pass> Planner::strip_completion_passes(
+    std::vector<SurfacePlan>& plans, const InterferenceResult& ir,
+    const std::map<std::pair<int, Direction>, std::vector<double>>& family,
+    const std::map<std::pair<int, double>, Intervals>& flat_ranges,
+    const std::map<int, std::size_t>& model_of, double s_ball) const {
+  // The check adds ball passes across the strips of flat positions it hands to the
+  // ball end, up to the next iso value of the surface. Elber-Cohen curves run only
+  // where they are needed: the next iso value may belong to a curve that does not run
+  // here, and the strip's real neighbour lies beyond it (its far half uncut). Such
+  // strips get the missing ball passes here, at the ball's step-over across the
+  // planned strip up to its middle, and go through the check as ball passes.
+  // (--ball-axis z: not added; the check's own intermediate passes are 5-axis too.)
+  std::vector<Pass> extra;
+  for (const std::vector<Pass>* group : {&ir.passes, &ir.inaccessible})
+    for (const Pass& q : *group) {
+      if (o_.ball_axis != BallAxis::Normal) break;
+      if (q.tool != ToolKind::Ball || q.uv.empty()) continue;
+      const auto mit = model_of.find(q.surface);
+      if (mit == model_of.end()) continue;
+      SurfacePlan& sp = plans[mit->second];
+      if (q.direction != sp.d) continue;
+      const auto fr = flat_ranges.find({q.surface, q.iso});
+      if (fr == flat_ranges.end()) continue;
+      const auto cit = std::lower_bound(sp.curves.begin(), sp.curves.end(), q.iso,
+                                        [](const IsoPiece& a, double x) { return a.iso < x; });
+      if (cit == sp.curves.end() || cit->iso != q.iso) continue;
+      const std::size_t k = static_cast<std::size_t>(cit - sp.curves.begin());
+      const auto fam_it = family.find({q.surface, q.direction});
+      static const std::vector<double> kNone;
+      const std::vector<double>& w = fam_it == family.end() ? kNone : fam_it->second;
+      const std::size_t pos =
+          static_cast<std::size_t>(std::lower_bound(w.begin(), w.end(), q.iso) - w.begin());
+      SurfaceContext& c = *sp.c;
+      const Direction d = sp.d;
+      auto running = [&](const Vec2& x) { return d == Direction::U ? x.x() : x.y(); };
+      auto inside = [](const Intervals& v, double t) {
+        for (const ParamInterval& x : v)
+          if (x.lo <= t && t <= x.hi) return true;
+        return false;
+      };
+      for (int side : {-1, 1}) {
+        const double fam =
+            side < 0 ? (pos > 0 ? w[pos - 1] : NAN) : (pos + 1 < w.size() ? w[pos + 1] : NAN);
+        // Per sample: the strip's real neighbour on this side (NaN: none, or the one
+        // the check used); runs of samples with one neighbour.
+        std::vector<double> nb(q.uv.size(), NAN);
+        for (std::size_t i = 0; i < q.uv.size(); ++i) {
+          const double t = running(q.uv[i]);
+          if (!inside(fr->second, t)) continue;
+          for (std::size_t m = k;;) {
+            if (side < 0 ? m == 0 : m + 1 >= sp.curves.size()) break;
+            m = side < 0 ? m - 1 : m + 1;
+            if (inside(sp.cut[m], t)) {
+              if (sp.curves[m].iso != fam) nb[i] = sp.curves[m].iso;
+              break;
             }
           }
         }
-      if (!extra.empty()) {
-        const long added = static_cast<long>(extra.size());
-        InterferenceResult ex = resolve_interference(std::move(extra), res.toolpath.flat,
-                                                     res.toolpath.ball, checker, evaluate, s_ball);
-        for (Pass& p : ex.passes) ir.passes.push_back(std::move(p));
-        for (Pass& p : ex.inaccessible) ir.inaccessible.push_back(std::move(p));
-        ir.report.positions_checked += ex.report.positions_checked;
-        ir.report.tilted += ex.report.tilted;
-        ir.report.inaccessible += ex.report.inaccessible;
-        ir.report.shifted += ex.report.shifted;
-        ir.report.intermediate_passes += added;
-        ir.report.max_tilt_used = std::max(ir.report.max_tilt_used, ex.report.max_tilt_used);
+        for (std::size_t i = 0; i < nb.size();) {
+          if (std::isnan(nb[i])) {
+            ++i;
+            continue;
+          }
+          std::size_t e = i;
+          while (e + 1 < nb.size() && nb[e + 1] == nb[i]) ++e;
+          const double other = nb[i];
+          // The run widened to the samples on either side (the strip's change of
+          // neighbour lies between two samples).
+          const double ta = running(q.uv[i > 0 ? i - 1 : i]);
+          const double tb = running(q.uv[e + 1 < nb.size() ? e + 1 : e]);
+          double width = 0;
+          for (std::size_t m = i; m <= e; ++m) {
+            const double t = running(q.uv[m]);
+            const Vec2 a = uv(d, q.iso, t), b = uv(d, other, t);
+            width = std::max(
+                width,
+                (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm());
+          }
+          const int parts = static_cast<int>(std::ceil(width / s_ball));
+          for (int m = 1; m <= (parts + 1) / 2 && m < parts; ++m) {
+            const double iso = q.iso + (other - q.iso) * m / parts;
+            const ToolPiece tp{std::min(ta, tb), std::max(ta, tb), ToolKind::Ball,
+                               PassReason::Interference};
+            if (!(tp.hi > tp.lo)) continue;
+            extra.push_back(sample(c, d, iso, tp, q.surface));
+          }
+          i = e + 1;
+        }
       }
     }
-    std::vector<Pass> converted;
-    for (Pass& p : ir.passes) {
-      if (p.tool == ToolKind::Flat)
-        flat_passes.push_back(std::move(p));
-      else if (p.reason == PassReason::Interference)
-        converted.push_back(std::move(p));
-      else
-        ball_passes.push_back(std::move(p));
-    }
-    for (Pass& p : converted) ball_passes.push_back(std::move(p));
-    for (Pass& p : ir.inaccessible) res.unreachable.push_back(std::move(p));
-    res.interference = ir.report;
-    res.interference.tool_length = o_.tool_length;
-    res.interference.seconds = since(t_check);
+  return extra;
+}
+
+void Planner::check_budget(const InterferenceOptions& io, const std::vector<Pass>& flat_passes,
+                           const std::vector<Pass>& ball_passes) const {
+  if (!(o_.max_check_positions > 0)) return;
+  // The positions resolve_interference() will test, before it starts (the sub-
+  // position spacing of the smaller tool; bisections and axis searches come on top).
+  const double spacing = std::sqrt(8 * io.tolerance * std::min(o_.tool_radius, rho_));
+  double n = 0;
+  for (const std::vector<Pass>* group : {&flat_passes, &ball_passes})
+    for (const Pass& p : *group) n += static_cast<double>(p.cl.size()) + p.length() / spacing;
+  if (n > static_cast<double>(o_.max_check_positions)) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "the interference check would test about %.3g tool positions (limit %ld): "
+                  "a larger scallop or tool, fewer faces, or no interference check makes "
+                  "it smaller",
+                  n, o_.max_check_positions);
+    throw ToolpathLimitError(msg);
   }
+}
+
+void Planner::summarise(MillResult& res, std::vector<Pass> flat_passes,
+                        std::vector<Pass> ball_passes) const {
   for (const Pass& p : flat_passes) {
     res.summary.flat_length += p.length();
     ++res.summary.flat_passes;
@@ -1475,7 +1596,6 @@ MillResult Planner::run() {
     ++res.summary.ball_passes;
   }
   res.summary.unreachable_passes = static_cast<long>(res.unreachable.size());
-  for (const TrimInterval& t : res.gouge.symbolic) (void)t;
   res.toolpath.passes = std::move(flat_passes);
   for (Pass& p : ball_passes) res.toolpath.passes.push_back(std::move(p));
   for (const Pass& p : res.toolpath.passes)
@@ -1486,9 +1606,6 @@ MillResult Planner::run() {
   res.cross_check.agree = res.cross_check.symbolic_only == 0 && res.cross_check.aabb_only == 0 &&
                           res.cross_check.max_boundary_difference <= res.cross_check.tolerance;
   res.summary.sampled_curvature_boxes = sampled_boxes_;
-  res.summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return res;
 }
 
 }  // namespace
