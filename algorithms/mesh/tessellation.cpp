@@ -438,257 +438,256 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
   return d;
 }
 
-}  // namespace
+// ---------------------------------------------------------------- per surface
 
-TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
-  if (model.surfaces.empty()) throw ArgumentError("tessellate: empty model");
-  if (!(o.chordal >= 0) || !(o.chordal_relative > 0) || o.min_segments_per_span < 1 ||
-      o.max_segments_per_span < o.min_segments_per_span || o.crossing_steps < 1 ||
-      o.crossing_steps > 60) {
-    throw ArgumentError("tessellate: option out of range");
+// Segments per span from sampled second derivatives: a triangle with legs hu, hv
+// deviates from the surface by about (hu^2 Suu + 2 hu hv Suv + hv^2 Svv) / 8; bounding
+// hu^2 (Suu + Suv) / 8 and hv^2 (Svv + Suv) / 8 by tol / 3 each keeps the sum below tol
+// (AM-GM on the cross term). The factor 1.5 covers what a 5 x 5 sample misses.
+// The grid lines of a surface (every breakpoint among them) in u and v.
+std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurface& s, double tol,
+                                                                 const TessellationOptions& o) {
+  const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
+  const int pu = static_cast<int>(bu.size()) - 1, pv = static_cast<int>(bv.size()) - 1;
+  std::vector<int> nu(static_cast<std::size_t>(pu), o.min_segments_per_span);
+  std::vector<int> nv(static_cast<std::size_t>(pv), o.min_segments_per_span);
+  for (int a = 0; a < pu; ++a) {
+    for (int c = 0; c < pv; ++c) {
+      double muu = 0, muv = 0, mvv = 0;
+      for (int i = 0; i <= 4; ++i) {
+        for (int j = 0; j <= 4; ++j) {
+          // a + (b - a) can round past b: keep the samples in the span (in the domain).
+          const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / 4.0, bu[a + 1]);
+          const double v = std::min(bv[c] + (bv[c + 1] - bv[c]) * j / 4.0, bv[c + 1]);
+          const SurfaceDerivatives d = s.derivatives(u, v);
+          muu = std::max(muu, d.suu.norm());
+          muv = std::max(muv, d.suv.norm());
+          mvv = std::max(mvv, d.svv.norm());
+        }
+      }
+      auto count = [&](double width, double m) {
+        const double h = std::sqrt(8.0 * tol / (3.0 * 1.5 * std::max(m, 1e-300)));
+        const double n = std::ceil(width / h);
+        return static_cast<int>(std::clamp(n, static_cast<double>(o.min_segments_per_span),
+                                           static_cast<double>(o.max_segments_per_span)));
+      };
+      nu[a] = std::max(nu[a], count(bu[a + 1] - bu[a], muu + muv));
+      nv[c] = std::max(nv[c], count(bv[c + 1] - bv[c], mvv + muv));
+    }
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  TaggedMesh out;
-  const double diag = model.control_box().diagonal();
-  const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
-  out.chordal = tol;
-  Builder b;
-  const double weld_eps = 1e-10 * diag;
+  return {grid_values(bu, nu), grid_values(bv, nv)};
+}
 
-  for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
-    const ModelSurface& ms = model.surfaces[si];
-    const NurbsSurface& s = ms.surface;
-    const bool flip = ms.flip_normal != o.flip_normals;
-    PointClassifier classifier(s, flip);
-    BoundaryZeros boundary_zeros(s);
-    const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
-    const int pu = static_cast<int>(bu.size()) - 1, pv = static_cast<int>(bv.size()) - 1;
-    // Segments per span from sampled second derivatives: a triangle with legs hu, hv
-    // deviates from the surface by about (hu^2 Suu + 2 hu hv Suv + hv^2 Svv) / 8; bounding
-    // hu^2 (Suu + Suv) / 8 and hv^2 (Svv + Suv) / 8 by tol / 3 each keeps the sum below
-    // tol (AM-GM on the cross term). The factor 1.5 covers what a 5 x 5 sample misses.
-    std::vector<int> nu(static_cast<std::size_t>(pu), o.min_segments_per_span);
-    std::vector<int> nv(static_cast<std::size_t>(pv), o.min_segments_per_span);
-    for (int a = 0; a < pu; ++a) {
-      for (int c = 0; c < pv; ++c) {
-        double muu = 0, muv = 0, mvv = 0;
-        for (int i = 0; i <= 4; ++i) {
-          for (int j = 0; j <= 4; ++j) {
-            // a + (b - a) can round past b: keep the samples in the span (in the domain).
-            const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / 4.0, bu[a + 1]);
-            const double v = std::min(bv[c] + (bv[c + 1] - bv[c]) * j / 4.0, bv[c + 1]);
-            const SurfaceDerivatives d = s.derivatives(u, v);
-            muu = std::max(muu, d.suu.norm());
-            muv = std::max(muv, d.suv.norm());
-            mvv = std::max(mvv, d.svv.norm());
+// Union-find representatives of `count` vertices from `base` on: candidates (builder
+// indices) that coincide in 3-D within eps are joined (sorted by x, compared within eps).
+// rep[x] is the smallest vertex x is welded to, relative to base.
+std::vector<int> weld(const std::vector<Vec3>& pos, std::vector<int> candidates, int base,
+                      int count, double eps) {
+  std::sort(candidates.begin(), candidates.end(), [&](int x, int y) {
+    return pos[static_cast<std::size_t>(x)].x() < pos[static_cast<std::size_t>(y)].x();
+  });
+  std::vector<int> rep(static_cast<std::size_t>(count));
+  std::iota(rep.begin(), rep.end(), 0);
+  auto find = [&](int x) {
+    while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
+    return x;
+  };
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Vec3& p = pos[static_cast<std::size_t>(candidates[k])];
+    for (std::size_t l = k + 1; l < candidates.size(); ++l) {
+      const Vec3& q = pos[static_cast<std::size_t>(candidates[l])];
+      if (q.x() - p.x() > eps) break;
+      if ((p - q).norm() <= eps) {
+        const int rx = find(candidates[k] - base), ry = find(candidates[l] - base);
+        if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
+      }
+    }
+  }
+  for (int x = 0; x < count; ++x) rep[static_cast<std::size_t>(x)] = find(x);
+  return rep;
+}
+
+// One surface's share of the soup: its vertices (certified labels), triangles, and
+// their split along K = 0.
+class SurfaceMesher {
+ public:
+  SurfaceMesher(Builder& b, TessellationStats& stats, const TessellationOptions& o, std::size_t si,
+                const ModelSurface& ms, double weld_eps)
+      : b_(b),
+        stats_(stats),
+        o_(o),
+        si_(si),
+        ms_(ms),
+        s_(ms.surface),
+        flip_(ms.flip_normal != o.flip_normals),
+        classifier_(s_, flip_),
+        boundary_zeros_(s_),
+        weld_eps_(weld_eps) {}
+
+  void run(double tol) {
+    const auto [gu, gv] = chordal_grid(s_, tol, o_);
+    const std::size_t tri_start = b_.tris.size();
+    if (ms_.trims.empty())
+      add_grid(gu, gv);
+    else
+      add_trimmed(gu, gv);
+    split_at_parabolic(tri_start);
+  }
+
+ private:
+  // A vertex with its certified label; an exact zero on a kappa = 0 boundary edge takes
+  // the side of the faces next to it.
+  int add_vertex(double u, double v, const PointLabel& pl) {
+    const int id = static_cast<int>(b_.pos.size());
+    b_.pos.push_back(s_.evaluate(u, v));
+    b_.uv.push_back({static_cast<int>(si_), u, v});
+    b_.label.push_back(pl.label);
+    b_.K.push_back(pl.K);
+    b_.normal.push_back(unit_normal(s_, u, v, flip_));
+    b_.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros_.one_sided(u, v)
+                                                            : kappa_class(pl.label));
+    b_.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
+    return id;
+  }
+
+  // Untrimmed: the grid, its coinciding boundary vertices welded, quads split along the
+  // shorter 3-D diagonal.
+  void add_grid(const std::vector<double>& gu, const std::vector<double>& gv) {
+    const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
+    const int base = static_cast<int>(b_.pos.size());
+    for (int i = 0; i < NU; ++i)
+      for (int j = 0; j < NV; ++j) add_vertex(gu[i], gv[j], classifier_.classify(gu[i], gv[j]));
+    stats_.grid_vertices += NU * NV;
+    std::vector<int> bnd;
+    for (int i = 0; i < NU; ++i)
+      for (int j = 0; j < NV; ++j)
+        if (i == 0 || j == 0 || i == NU - 1 || j == NV - 1) bnd.push_back(base + i * NV + j);
+    const std::vector<int> rep = weld(b_.pos, std::move(bnd), base, NU * NV, weld_eps_);
+    std::vector<int> id(static_cast<std::size_t>(NU * NV));
+    for (int x = 0; x < NU * NV; ++x) {
+      const int r = rep[static_cast<std::size_t>(x)];
+      if (r != x) ++stats_.welded;
+      id[static_cast<std::size_t>(x)] = base + r;
+    }
+    // Quads, counter-clockwise in (u, v) so that S_u x S_v is the face normal; reversed
+    // when the normal is flipped so that the mesh orientation follows the tool side.
+    for (int i = 0; i + 1 < NU; ++i) {
+      for (int j = 0; j + 1 < NV; ++j) {
+        std::array<int, 4> g = {i * NV + j, (i + 1) * NV + j, (i + 1) * NV + j + 1, i * NV + j + 1};
+        if (flip_) std::swap(g[1], g[3]);
+        std::vector<int> c;  // distinct corners in cyclic order (grid indices)
+        for (int k = 0; k < 4; ++k) {
+          const int v = id[static_cast<std::size_t>(g[k])];
+          if (c.empty() || (id[static_cast<std::size_t>(c.back())] != v &&
+                            (k < 3 || id[static_cast<std::size_t>(c.front())] != v))) {
+            c.push_back(g[k]);
           }
         }
-        auto count = [&](double width, double m) {
-          const double h = std::sqrt(8.0 * tol / (3.0 * 1.5 * std::max(m, 1e-300)));
-          const double n = std::ceil(width / h);
-          return static_cast<int>(std::clamp(n, static_cast<double>(o.min_segments_per_span),
-                                             static_cast<double>(o.max_segments_per_span)));
+        auto tri = [&](int x, int y, int z) {
+          Builder::Tri t;
+          t.v = {id[static_cast<std::size_t>(x)], id[static_cast<std::size_t>(y)],
+                 id[static_cast<std::size_t>(z)]};
+          for (int k = 0; k < 3; ++k) {
+            const int gk = k == 0 ? x : (k == 1 ? y : z);
+            t.uv[static_cast<std::size_t>(k)] = Vec2(gu[gk / NV], gv[gk % NV]);
+          }
+          t.region = RegionLabel::Undecided;
+          t.ksign = 0;
+          b_.tris.push_back(t);
         };
-        nu[a] = std::max(nu[a], count(bu[a + 1] - bu[a], muu + muv));
-        nv[c] = std::max(nv[c], count(bv[c + 1] - bv[c], mvv + muv));
-      }
-    }
-    const std::vector<double> gu = grid_values(bu, nu), gv = grid_values(bv, nv);
-    const std::size_t tri_start = b.tris.size();
-    if (ms.trims.empty()) {
-      const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
-      const int base = static_cast<int>(b.pos.size());
-      std::vector<int> id(static_cast<std::size_t>(NU * NV));
-      for (int i = 0; i < NU; ++i) {
-        for (int j = 0; j < NV; ++j) {
-          const double u = gu[i], v = gv[j];
-          const PointLabel pl = classifier.classify(u, v);
-          b.pos.push_back(s.evaluate(u, v));
-          b.uv.push_back({static_cast<int>(si), u, v});
-          b.label.push_back(pl.label);
-          b.K.push_back(pl.K);
-          b.normal.push_back(unit_normal(s, u, v, flip));
-          // An exact zero on a kappa = 0 boundary edge takes the side of the faces next to it.
-          b.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros.one_sided(u, v)
-                                                                 : kappa_class(pl.label));
-          b.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
-          id[static_cast<std::size_t>(i * NV + j)] = base + i * NV + j;
-        }
-      }
-      out.stats.grid_vertices += NU * NV;
-      // Weld boundary vertices that coincide in 3-D: sort by x, compare within weld_eps.
-      std::vector<int> bnd;
-      for (int i = 0; i < NU; ++i) {
-        for (int j = 0; j < NV; ++j) {
-          if (i == 0 || j == 0 || i == NU - 1 || j == NV - 1) bnd.push_back(i * NV + j);
-        }
-      }
-      std::sort(bnd.begin(), bnd.end(), [&](int x, int y) {
-        return b.pos[static_cast<std::size_t>(base + x)].x() <
-               b.pos[static_cast<std::size_t>(base + y)].x();
-      });
-      std::vector<int> rep(static_cast<std::size_t>(NU * NV));
-      std::iota(rep.begin(), rep.end(), 0);
-      auto find = [&](int x) {
-        while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
-        return x;
-      };
-      for (std::size_t k = 0; k < bnd.size(); ++k) {
-        const Vec3& p = b.pos[static_cast<std::size_t>(base + bnd[k])];
-        for (std::size_t l = k + 1; l < bnd.size(); ++l) {
-          const Vec3& q = b.pos[static_cast<std::size_t>(base + bnd[l])];
-          if (q.x() - p.x() > weld_eps) break;
-          if ((p - q).norm() <= weld_eps) {
-            const int rx = find(bnd[k]), ry = find(bnd[l]);
-            if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
-          }
-        }
-      }
-      for (int x = 0; x < NU * NV; ++x) {
-        const int r = find(x);
-        if (r != x) ++out.stats.welded;
-        id[static_cast<std::size_t>(x)] = base + r;
-      }
-      // Quads, counter-clockwise in (u, v) so that S_u x S_v is the face normal; reversed
-      // when the normal is flipped so that the mesh orientation follows the tool side.
-      for (int i = 0; i + 1 < NU; ++i) {
-        for (int j = 0; j + 1 < NV; ++j) {
-          std::array<int, 4> g = {i * NV + j, (i + 1) * NV + j, (i + 1) * NV + j + 1,
-                                  i * NV + j + 1};
-          if (flip) std::swap(g[1], g[3]);
-          std::vector<int> c;  // distinct corners in cyclic order (grid indices)
-          for (int k = 0; k < 4; ++k) {
-            const int v = id[static_cast<std::size_t>(g[k])];
-            if (c.empty() || (id[static_cast<std::size_t>(c.back())] != v &&
-                              (k < 3 || id[static_cast<std::size_t>(c.front())] != v))) {
-              c.push_back(g[k]);
-            }
-          }
-          auto tri = [&](int x, int y, int z) {
-            Builder::Tri t;
-            t.v = {id[static_cast<std::size_t>(x)], id[static_cast<std::size_t>(y)],
-                   id[static_cast<std::size_t>(z)]};
-            for (int k = 0; k < 3; ++k) {
-              const int gk = k == 0 ? x : (k == 1 ? y : z);
-              t.uv[static_cast<std::size_t>(k)] = Vec2(gu[gk / NV], gv[gk % NV]);
-            }
-            t.region = RegionLabel::Undecided;
-            t.ksign = 0;
-            b.tris.push_back(t);
-          };
-          if (c.size() == 4) {
-            // The shorter 3-D diagonal gives the better-shaped pair.
-            const double d02 = (b.pos[static_cast<std::size_t>(id[c[0]])] -
-                                b.pos[static_cast<std::size_t>(id[c[2]])])
-                                   .norm();
-            const double d13 = (b.pos[static_cast<std::size_t>(id[c[1]])] -
-                                b.pos[static_cast<std::size_t>(id[c[3]])])
-                                   .norm();
-            if (d02 <= d13) {
-              tri(c[0], c[1], c[2]);
-              tri(c[0], c[2], c[3]);
-            } else {
-              tri(c[0], c[1], c[3]);
-              tri(c[1], c[2], c[3]);
-            }
-          } else if (c.size() == 3) {
+        if (c.size() == 4) {
+          // The shorter 3-D diagonal gives the better-shaped pair.
+          const double d02 = (b_.pos[static_cast<std::size_t>(id[c[0]])] -
+                              b_.pos[static_cast<std::size_t>(id[c[2]])])
+                                 .norm();
+          const double d13 = (b_.pos[static_cast<std::size_t>(id[c[1]])] -
+                              b_.pos[static_cast<std::size_t>(id[c[3]])])
+                                 .norm();
+          if (d02 <= d13) {
             tri(c[0], c[1], c[2]);
-            ++out.stats.dropped_triangles;
+            tri(c[0], c[2], c[3]);
           } else {
-            out.stats.dropped_triangles += 2;
+            tri(c[0], c[1], c[3]);
+            tri(c[1], c[2], c[3]);
           }
+        } else if (c.size() == 3) {
+          tri(c[0], c[1], c[2]);
+          ++stats_.dropped_triangles;
+        } else {
+          stats_.dropped_triangles += 2;
         }
-      }
-    } else {
-      // Trimmed: constrained Delaunay triangulation of the trimmed domain.
-      const TrimmedDomain dom = triangulate_trimmed(ms, gu, gv);
-      std::vector<int> local(dom.uv.size(), -1);
-      for (const std::array<int, 3>& t : dom.tris)
-        for (int k : t) local[static_cast<std::size_t>(k)] = 0;
-      const int base = static_cast<int>(b.pos.size());
-      std::vector<int> weld;  // builder indices of boundary vertices, the candidates
-      for (std::size_t k = 0; k < dom.uv.size(); ++k) {
-        if (local[k] < 0) continue;
-        const double u = dom.uv[k].x(), v = dom.uv[k].y();
-        const PointLabel pl = classifier.classify(u, v);
-        local[k] = static_cast<int>(b.pos.size());
-        if (dom.on_boundary[k]) {
-          weld.push_back(local[k]);
-          ++out.stats.trim_vertices;
-        }
-        b.pos.push_back(s.evaluate(u, v));
-        b.uv.push_back({static_cast<int>(si), u, v});
-        b.label.push_back(pl.label);
-        b.K.push_back(pl.K);
-        b.normal.push_back(unit_normal(s, u, v, flip));
-        b.kclass.push_back(pl.label == SurfaceLabel::Parabolic ? boundary_zeros.one_sided(u, v)
-                                                               : kappa_class(pl.label));
-        b.parabolic.push_back(pl.label == SurfaceLabel::Parabolic);
-      }
-      const int count = static_cast<int>(b.pos.size()) - base;
-      out.stats.grid_vertices += count;
-      ++out.stats.trimmed_surfaces;
-      // Weld boundary vertices that coincide in 3-D (a loop along both sides of a closed
-      // surface's seam, or through a collapsed edge), as the grid path does.
-      std::sort(weld.begin(), weld.end(), [&](int x, int y) {
-        return b.pos[static_cast<std::size_t>(x)].x() < b.pos[static_cast<std::size_t>(y)].x();
-      });
-      std::vector<int> rep(static_cast<std::size_t>(count));
-      std::iota(rep.begin(), rep.end(), 0);
-      auto find = [&](int x) {
-        while (rep[static_cast<std::size_t>(x)] != x) x = rep[static_cast<std::size_t>(x)];
-        return x;
-      };
-      for (std::size_t k = 0; k < weld.size(); ++k) {
-        const Vec3& p = b.pos[static_cast<std::size_t>(weld[k])];
-        for (std::size_t l = k + 1; l < weld.size(); ++l) {
-          const Vec3& q = b.pos[static_cast<std::size_t>(weld[l])];
-          if (q.x() - p.x() > weld_eps) break;
-          if ((p - q).norm() <= weld_eps) {
-            const int rx = find(weld[k] - base), ry = find(weld[l] - base);
-            if (rx != ry) rep[static_cast<std::size_t>(std::max(rx, ry))] = std::min(rx, ry);
-          }
-        }
-      }
-      for (int x = 0; x < count; ++x)
-        if (find(x) != x) ++out.stats.welded;
-      for (const std::array<int, 3>& t : dom.tris) {
-        std::array<int, 3> c = t;
-        if (flip) std::swap(c[1], c[2]);
-        Builder::Tri r;
-        for (int k = 0; k < 3; ++k) {
-          const std::size_t ck = static_cast<std::size_t>(c[static_cast<std::size_t>(k)]);
-          r.v[static_cast<std::size_t>(k)] = base + find(local[ck] - base);
-          r.uv[static_cast<std::size_t>(k)] = dom.uv[ck];
-        }
-        if (r.v[0] == r.v[1] || r.v[1] == r.v[2] || r.v[0] == r.v[2]) {
-          ++out.stats.dropped_triangles;
-          continue;
-        }
-        r.region = RegionLabel::Undecided;
-        r.ksign = 0;
-        b.tris.push_back(r);
       }
     }
-    // Split along K = 0 (needs this surface's classifier, so done per surface).
-    std::vector<Builder::Tri> mine(b.tris.begin() + static_cast<std::ptrdiff_t>(tri_start),
-                                   b.tris.end());
-    b.tris.resize(tri_start);
+  }
+
+  // Trimmed: constrained Delaunay triangulation of the trimmed domain; boundary vertices
+  // that coincide in 3-D (a loop along both sides of a closed surface's seam, or through
+  // a collapsed edge) welded as in the grid.
+  void add_trimmed(const std::vector<double>& gu, const std::vector<double>& gv) {
+    const TrimmedDomain dom = triangulate_trimmed(ms_, gu, gv);
+    std::vector<int> local(dom.uv.size(), -1);
+    for (const std::array<int, 3>& t : dom.tris)
+      for (int k : t) local[static_cast<std::size_t>(k)] = 0;
+    const int base = static_cast<int>(b_.pos.size());
+    std::vector<int> candidates;  // builder indices of boundary vertices
+    for (std::size_t k = 0; k < dom.uv.size(); ++k) {
+      if (local[k] < 0) continue;
+      const double u = dom.uv[k].x(), v = dom.uv[k].y();
+      const PointLabel pl = classifier_.classify(u, v);
+      local[k] = static_cast<int>(b_.pos.size());
+      if (dom.on_boundary[k]) {
+        candidates.push_back(local[k]);
+        ++stats_.trim_vertices;
+      }
+      add_vertex(u, v, pl);
+    }
+    const int count = static_cast<int>(b_.pos.size()) - base;
+    stats_.grid_vertices += count;
+    ++stats_.trimmed_surfaces;
+    const std::vector<int> rep = weld(b_.pos, std::move(candidates), base, count, weld_eps_);
+    for (int x = 0; x < count; ++x)
+      if (rep[static_cast<std::size_t>(x)] != x) ++stats_.welded;
+    for (const std::array<int, 3>& t : dom.tris) {
+      std::array<int, 3> c = t;
+      if (flip_) std::swap(c[1], c[2]);
+      Builder::Tri r;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t ck = static_cast<std::size_t>(c[static_cast<std::size_t>(k)]);
+        r.v[static_cast<std::size_t>(k)] = base + rep[static_cast<std::size_t>(local[ck] - base)];
+        r.uv[static_cast<std::size_t>(k)] = dom.uv[ck];
+      }
+      if (r.v[0] == r.v[1] || r.v[1] == r.v[2] || r.v[0] == r.v[2]) {
+        ++stats_.dropped_triangles;
+        continue;
+      }
+      r.region = RegionLabel::Undecided;
+      r.ksign = 0;
+      b_.tris.push_back(r);
+    }
+  }
+
+  // The surface's triangles from tri_start on, split along K = 0 where their corners'
+  // certified signs differ (a certified bracket of the crossing on each such edge,
+  // shared by the triangles on both sides), each piece tagged with its region.
+  void split_at_parabolic(std::size_t tri_start) {
+    std::vector<Builder::Tri> mine(b_.tris.begin() + static_cast<std::ptrdiff_t>(tri_start),
+                                   b_.tris.end());
+    b_.tris.resize(tri_start);
     auto cross = [&](const Builder::Tri& t, int k0, int k1) {
       const int a = t.v[static_cast<std::size_t>(k0)], c = t.v[static_cast<std::size_t>(k1)];
       const auto key = std::make_pair(std::min(a, c), std::max(a, c));
-      const auto it = b.crossing.find(key);
-      if (it != b.crossing.end()) return it->second;
+      const auto it = b_.crossing.find(key);
+      if (it != b_.crossing.end()) return it->second;
       // Certified bracket [lo, hi] of a sign change of K along the corner-to-corner segment.
       const Vec2 pa = t.uv[static_cast<std::size_t>(k0)], pc = t.uv[static_cast<std::size_t>(k1)];
-      const int sa = b.kclass[static_cast<std::size_t>(a)];
+      const int sa = b_.kclass[static_cast<std::size_t>(a)];
       double lo = 0, hi = 1, root = -1;
-      for (int step = 0; step < o.crossing_steps; ++step) {
+      for (int step = 0; step < o_.crossing_steps; ++step) {
         const double m = 0.5 * (lo + hi);
         const Vec2 p = pa + m * (pc - pa);
-        int sm = static_cast<int>(classifier.kappa_sign(p.x(), p.y()).sign);
+        int sm = static_cast<int>(classifier_.kappa_sign(p.x(), p.y()).sign);
         // Along a kappa = 0 boundary edge the side is the one-sided sign.
-        if (sm == 0) sm = boundary_zeros.one_sided(p.x(), p.y());
+        if (sm == 0) sm = boundary_zeros_.one_sided(p.x(), p.y());
         if (sm == 0) {
           root = m;
           break;
@@ -701,27 +700,27 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
       // would make a sliver, so the corner itself stands for the crossing.
       if (tm < 1e-6 || tm > 1 - 1e-6) {
         vid = tm < 1e-6 ? a : c;
-        b.parabolic[static_cast<std::size_t>(vid)] = 1;  // on the sign boundary (a jump)
-        ++out.stats.snapped;
+        b_.parabolic[static_cast<std::size_t>(vid)] = 1;  // on the sign boundary (a jump)
+        ++stats_.snapped;
       } else {
         const Vec2 p = pa + tm * (pc - pa);
-        const PointLabel pl = classifier.classify(p.x(), p.y());
-        vid = static_cast<int>(b.pos.size());
-        b.pos.push_back(s.evaluate(p.x(), p.y()));
-        b.uv.push_back({static_cast<int>(si), p.x(), p.y()});
-        b.label.push_back(pl.label);
-        b.K.push_back(pl.K);
-        b.normal.push_back(unit_normal(s, p.x(), p.y(), flip));
-        b.kclass.push_back(0);
-        b.parabolic.push_back(1);
-        ++out.stats.crossings;
+        const PointLabel pl = classifier_.classify(p.x(), p.y());
+        vid = static_cast<int>(b_.pos.size());
+        b_.pos.push_back(s_.evaluate(p.x(), p.y()));
+        b_.uv.push_back({static_cast<int>(si_), p.x(), p.y()});
+        b_.label.push_back(pl.label);
+        b_.K.push_back(pl.K);
+        b_.normal.push_back(unit_normal(s_, p.x(), p.y(), flip_));
+        b_.kclass.push_back(0);
+        b_.parabolic.push_back(1);
+        ++stats_.crossings;
       }
-      b.crossing.emplace(key, vid);
+      b_.crossing.emplace(key, vid);
       return vid;
     };
     auto region_of = [&](const std::vector<int>& corners, int ksign) {
       for (int v : corners) {
-        const SurfaceLabel l = b.label[static_cast<std::size_t>(v)];
+        const SurfaceLabel l = b_.label[static_cast<std::size_t>(v)];
         if (ksign > 0 && (l == SurfaceLabel::Convex || l == SurfaceLabel::Concave)) {
           return l == SurfaceLabel::Convex ? RegionLabel::Convex : RegionLabel::Concave;
         }
@@ -735,8 +734,8 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
       std::array<int, 3> k;
       for (int i = 0; i < 3; ++i)
         k[static_cast<std::size_t>(i)] =
-            b.kclass[static_cast<std::size_t>(t.v[static_cast<std::size_t>(i)])];
-      const bool split = o.split_parabolic && std::find(k.begin(), k.end(), 1) != k.end() &&
+            b_.kclass[static_cast<std::size_t>(t.v[static_cast<std::size_t>(i)])];
+      const bool split = o_.split_parabolic && std::find(k.begin(), k.end(), 1) != k.end() &&
                          std::find(k.begin(), k.end(), -1) != k.end();
       if (!split) {
         Builder::Tri r = t;
@@ -744,7 +743,7 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
                       ? 1
                       : (*std::min_element(k.begin(), k.end()) < 0 ? -1 : 0);
         r.region = region_of({t.v[0], t.v[1], t.v[2]}, r.ksign);
-        b.tris.push_back(r);
+        b_.tris.push_back(r);
         continue;
       }
       // Walk the boundary; corners go to their side (zeros to both), crossings to both.
@@ -772,16 +771,32 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
           r.v = {p[0], p[i], p[i + 1]};
           r.ksign = ksign;
           r.region = reg;
-          b.tris.push_back(r);
+          b_.tris.push_back(r);
         }
-        if (p.size() < 3) ++out.stats.dropped_triangles;
+        if (p.size() < 3) ++stats_.dropped_triangles;
       };
       emit(pos_poly, 1);
       emit(neg_poly, -1);
     }
   }
 
-  // Build the Surface_mesh with the vertices that some face uses.
+  Builder& b_;
+  TessellationStats& stats_;
+  const TessellationOptions& o_;
+  std::size_t si_;
+  const ModelSurface& ms_;
+  const NurbsSurface& s_;
+  bool flip_;
+  PointClassifier classifier_;
+  BoundaryZeros boundary_zeros_;
+  double weld_eps_;
+};
+
+// ---------------------------------------------------------------- the whole mesh
+
+// The Surface_mesh from the soup, with the vertices that some face uses; its property
+// maps v:uv, v:normal, v:K, v:sign, v:parabolic, f:region, f:ksign.
+void build_surface_mesh(const Builder& b, TaggedMesh& out) {
   Mesh& m = out.mesh;
   auto vuv = m.add_property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
   auto vn =
@@ -819,64 +834,104 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
     freg[f] = t.region;
     fks[f] = t.ksign;
   }
+}
 
-  // Parabolic edges, three kinds (chained separately, so a chain has one kind):
-  // 0 "interior": both ends on the parabolic set, faces on either side of opposite K sign.
-  // 1 "boundary": a boundary edge of a surface (one face) along which K = 0: both ends on
-  //   the parabolic set and, at the edge's mid point, K certainly 0 or of the sign opposite
-  //   to the face's (then K = 0 lies between the edge and the face, within the 1e-6 of the
-  //   edge that made its crossings snap onto the edge's vertices: the teapot body's top
-  //   circle, where K is -1e-14 on the edge and positive just inside). These curves have no
-  //   face of the other sign in this surface's mesh, but they are K = 0 all the same, and
-  //   the symbolic solver reports them ("boundary", or "interior" hugging the edge).
-  // 2 "discontinuity": a boundary edge of one surface lying along a boundary of another
-  //   surface whose face there has the opposite K sign: K jumps sign across a seam
-  //   between separate surfaces (the teapot's body/bottom and spout/tip seams). Not
-  //   K = 0, but a border of the sign regions all the same, which the gouge check needs
-  //   (the symbolic solver reports these as "discontinuity" curves).
-  std::map<Mesh::Vertex_index, std::vector<Mesh::Halfedge_index>> adj[3];
-  std::vector<std::unique_ptr<PointClassifier>> classifiers(model.surfaces.size());
+// Parabolic edges, three kinds (chained separately, so a chain has one kind):
+// 0 "interior": both ends on the parabolic set, faces on either side of opposite K sign.
+// 1 "boundary": a boundary edge of a surface (one face) along which K = 0: both ends on
+//   the parabolic set and, at the edge's mid point, K certainly 0 or of the sign opposite
+//   to the face's (then K = 0 lies between the edge and the face, within the 1e-6 of the
+//   edge that made its crossings snap onto the edge's vertices: the teapot body's top
+//   circle, where K is -1e-14 on the edge and positive just inside). These curves have no
+//   face of the other sign in this surface's mesh, but they are K = 0 all the same, and
+//   the symbolic solver reports them ("boundary", or "interior" hugging the edge).
+// 2 "discontinuity": a boundary edge of one surface lying along a boundary of another
+//   surface whose face there has the opposite K sign: K jumps sign across a seam
+//   between separate surfaces (the teapot's body/bottom and spout/tip seams). Not
+//   K = 0, but a border of the sign regions all the same, which the gouge check needs
+//   (the symbolic solver reports these as "discontinuity" curves).
+class ParabolicEdges {
+ public:
+  ParabolicEdges(const Model& model, const TessellationOptions& o, const Mesh& m)
+      : model_(model),
+        o_(o),
+        m_(m),
+        vuv_(m.property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first),
+        vp_(m.property_map<Mesh::Vertex_index, bool>("v:parabolic").first),
+        fks_(m.property_map<Mesh::Face_index, int>("f:ksign").first),
+        classifiers_(model.surfaces.size()) {}
+
+  std::vector<MeshPolyline> run(double diag) {
+    classify_edges();
+    if (o_.seam_sign_changes && !open_edges_.empty()) add_seam_sign_changes(diag);
+    std::vector<MeshPolyline> out;
+    chain(out);
+    return out;
+  }
+
+ private:
   struct BoundaryEdge {
     Mesh::Halfedge_index h;  ///< the halfedge with the face
     int ksign;               ///< of the face
   };
-  std::vector<BoundaryEdge> open_edges;  // boundary edges not on K = 0
-  for (const Mesh::Edge_index e : m.edges()) {
-    Mesh::Halfedge_index h = m.halfedge(e);
-    Mesh::Face_index f0 = m.face(h), f1 = m.face(m.opposite(h));
-    int kind = 0;
-    if (f0 != Mesh::null_face() && f1 != Mesh::null_face()) {
-      if (!vp[m.source(h)] || !vp[m.target(h)]) continue;
-      if (fks[f0] * fks[f1] >= 0) continue;
-    } else {
-      if (f0 == Mesh::null_face()) {
-        h = m.opposite(h);
-        std::swap(f0, f1);
-      }
-      if (f0 == Mesh::null_face() || fks[f0] == 0) continue;
-      const SurfaceUV a = vuv[m.source(h)], c = vuv[m.target(h)];
-      bool zero = false;
-      if (vp[m.source(h)] && vp[m.target(h)] && a.surface == c.surface && a.surface >= 0) {
-        const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(a.surface)];
-        if ((domain_sides(ms.surface, a.u, a.v) & domain_sides(ms.surface, c.u, c.v)) != 0) {
-          auto& cl = classifiers[static_cast<std::size_t>(a.surface)];
-          if (!cl)
-            cl = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != o.flip_normals);
-          const int mid =
-              static_cast<int>(cl->kappa_sign(0.5 * (a.u + c.u), 0.5 * (a.v + c.v)).sign);
-          zero = mid * fks[f0] <= 0;
-        }
-      }
-      if (!zero) {
-        open_edges.push_back({h, fks[f0]});
-        continue;
-      }
-      kind = 1;
-    }
-    adj[kind][m.source(h)].push_back(h);
-    adj[kind][m.target(h)].push_back(m.opposite(h));
+
+  PointClassifier& classifier(int surface) {
+    auto& cl = classifiers_[static_cast<std::size_t>(surface)];
+    const ModelSurface& ms = model_.surfaces[static_cast<std::size_t>(surface)];
+    if (!cl) cl = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != o_.flip_normals);
+    return *cl;
   }
-  if (o.seam_sign_changes && !open_edges.empty()) {
+
+  // Kinds 0 and 1; the boundary edges not on K = 0 are kept for the seams.
+  void classify_edges() {
+    const Mesh& m = m_;
+    auto& vp = vp_;
+    auto& vuv = vuv_;
+    auto& fks = fks_;
+    auto& adj = adj_;
+    auto& open_edges = open_edges_;
+    const Model& model = model_;
+    for (const Mesh::Edge_index e : m.edges()) {
+      Mesh::Halfedge_index h = m.halfedge(e);
+      Mesh::Face_index f0 = m.face(h), f1 = m.face(m.opposite(h));
+      int kind = 0;
+      if (f0 != Mesh::null_face() && f1 != Mesh::null_face()) {
+        if (!vp[m.source(h)] || !vp[m.target(h)]) continue;
+        if (fks[f0] * fks[f1] >= 0) continue;
+      } else {
+        if (f0 == Mesh::null_face()) {
+          h = m.opposite(h);
+          std::swap(f0, f1);
+        }
+        if (f0 == Mesh::null_face() || fks[f0] == 0) continue;
+        const SurfaceUV a = vuv[m.source(h)], c = vuv[m.target(h)];
+        bool zero = false;
+        if (vp[m.source(h)] && vp[m.target(h)] && a.surface == c.surface && a.surface >= 0) {
+          const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(a.surface)];
+          if ((domain_sides(ms.surface, a.u, a.v) & domain_sides(ms.surface, c.u, c.v)) != 0) {
+            const int mid = static_cast<int>(
+                classifier(a.surface).kappa_sign(0.5 * (a.u + c.u), 0.5 * (a.v + c.v)).sign);
+            zero = mid * fks[f0] <= 0;
+          }
+        }
+        if (!zero) {
+          open_edges.push_back({h, fks[f0]});
+          continue;
+        }
+        kind = 1;
+      }
+      adj[kind][m.source(h)].push_back(h);
+      adj[kind][m.target(h)].push_back(m.opposite(h));
+    }
+  }
+
+  // Kind 2: boundary edges of one surface on a seam with another whose K there has the
+  // opposite sign.
+  void add_seam_sign_changes(double diag) {
+    const Mesh& m = m_;
+    auto& vuv = vuv_;
+    auto& adj = adj_;
+    const Model& model = model_;
     // Seams between surfaces, matched as the region map matches them: boundary patch
     // edges of two surfaces that coincide in 3-D at 7 samples, in the same or the
     // reversed direction (so the edge parameter carries over). Nearness of the mesh
@@ -942,7 +997,7 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
         }
       }
     }
-    for (const BoundaryEdge& be : open_edges) {
+    for (const BoundaryEdge& be : open_edges_) {
       const SurfaceUV a = vuv[m.source(be.h)], c = vuv[m.target(be.h)];
       if (a.surface != c.surface || a.surface < 0) continue;
       const NurbsSurface& sf = model.surfaces[static_cast<std::size_t>(a.surface)].surface;
@@ -959,12 +1014,8 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
           const double t = (mid - pe.lo) / (pe.hi - pe.lo);
           const PatchEdge& qe = pes[theirs];
           const Vec2 q = edge_uv(qe.surface, qe.side, qe.lo, qe.hi, forward ? t : 1 - t);
-          const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(qe.surface)];
-          auto& cl = classifiers[static_cast<std::size_t>(qe.surface)];
-          if (!cl)
-            cl = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != o.flip_normals);
           // Certified sign of K on the other side of the seam, where it is not 0.
-          const int other = static_cast<int>(cl->kappa_sign(q.x(), q.y()).sign);
+          const int other = static_cast<int>(classifier(qe.surface).kappa_sign(q.x(), q.y()).sign);
           if (other * be.ksign >= 0) continue;
           adj[2][m.source(be.h)].push_back(be.h);
           adj[2][m.target(be.h)].push_back(m.opposite(be.h));
@@ -974,50 +1025,87 @@ TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
       }
     }
   }
-  std::map<Mesh::Edge_index, bool> seen;
-  auto push = [&](MeshPolyline& pl, Mesh::Vertex_index v) {
-    pl.vertices.push_back(v);
-    pl.surface.push_back(vuv[v].surface);
-    pl.uv.emplace_back(vuv[v].u, vuv[v].v);
-    const MeshPoint& p = m.point(v);
-    pl.xyz.emplace_back(p.x(), p.y(), p.z());
-  };
-  for (int kind = 0; kind < 3; ++kind) {
-    auto& ad = adj[kind];
-    auto trace = [&](Mesh::Halfedge_index h) {
-      MeshPolyline pl;
-      pl.kind = kind == 0 ? CurveKind::Interior
-                          : (kind == 1 ? CurveKind::Boundary : CurveKind::Discontinuity);
-      push(pl, m.source(h));
-      while (true) {
-        seen[m.edge(h)] = true;
-        const Mesh::Vertex_index w = m.target(h);
-        if (w == pl.vertices.front()) {
-          pl.closed = true;
-          break;
-        }
-        push(pl, w);
-        const auto& nb = ad[w];
-        if (nb.size() != 2) break;  // an end or a junction: the chain stops
-        const Mesh::Halfedge_index next = seen.count(m.edge(nb[0])) ? nb[1] : nb[0];
-        if (seen.count(m.edge(next))) break;
-        h = next;
-      }
-      out.parabolic.push_back(std::move(pl));
+
+  // Each kind chained into polylines: from ends and junctions first, then the closed loops.
+  void chain(std::vector<MeshPolyline>& out) {
+    const Mesh& m = m_;
+    auto& vuv = vuv_;
+    std::map<Mesh::Edge_index, bool> seen;
+    auto push = [&](MeshPolyline& pl, Mesh::Vertex_index v) {
+      pl.vertices.push_back(v);
+      pl.surface.push_back(vuv[v].surface);
+      pl.uv.emplace_back(vuv[v].u, vuv[v].v);
+      const MeshPoint& p = m.point(v);
+      pl.xyz.emplace_back(p.x(), p.y(), p.z());
     };
-    // Chains from ends and junctions first, then the remaining closed loops.
-    for (const auto& [v, hs] : ad) {
-      if (hs.size() == 2) continue;
-      for (const Mesh::Halfedge_index h : hs) {
-        if (!seen.count(m.edge(h))) trace(h);
+    for (int kind = 0; kind < 3; ++kind) {
+      auto& ad = adj_[kind];
+      auto trace = [&](Mesh::Halfedge_index h) {
+        MeshPolyline pl;
+        pl.kind = kind == 0 ? CurveKind::Interior
+                            : (kind == 1 ? CurveKind::Boundary : CurveKind::Discontinuity);
+        push(pl, m.source(h));
+        while (true) {
+          seen[m.edge(h)] = true;
+          const Mesh::Vertex_index w = m.target(h);
+          if (w == pl.vertices.front()) {
+            pl.closed = true;
+            break;
+          }
+          push(pl, w);
+          const auto& nb = ad[w];
+          if (nb.size() != 2) break;  // an end or a junction: the chain stops
+          const Mesh::Halfedge_index next = seen.count(m.edge(nb[0])) ? nb[1] : nb[0];
+          if (seen.count(m.edge(next))) break;
+          h = next;
+        }
+        out.push_back(std::move(pl));
+      };
+      // Chains from ends and junctions first, then the remaining closed loops.
+      for (const auto& [v, hs] : ad) {
+        if (hs.size() == 2) continue;
+        for (const Mesh::Halfedge_index h : hs) {
+          if (!seen.count(m.edge(h))) trace(h);
+        }
       }
-    }
-    for (const auto& [v, hs] : ad) {
-      for (const Mesh::Halfedge_index h : hs) {
-        if (!seen.count(m.edge(h))) trace(h);
+      for (const auto& [v, hs] : ad) {
+        for (const Mesh::Halfedge_index h : hs) {
+          if (!seen.count(m.edge(h))) trace(h);
+        }
       }
     }
   }
+
+  const Model& model_;
+  const TessellationOptions& o_;
+  const Mesh& m_;
+  Mesh::Property_map<Mesh::Vertex_index, SurfaceUV> vuv_;
+  Mesh::Property_map<Mesh::Vertex_index, bool> vp_;
+  Mesh::Property_map<Mesh::Face_index, int> fks_;
+  std::vector<std::unique_ptr<PointClassifier>> classifiers_;
+  std::map<Mesh::Vertex_index, std::vector<Mesh::Halfedge_index>> adj_[3];
+  std::vector<BoundaryEdge> open_edges_;
+};
+
+}  // namespace
+
+TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
+  if (model.surfaces.empty()) throw ArgumentError("tessellate: empty model");
+  if (!(o.chordal >= 0) || !(o.chordal_relative > 0) || o.min_segments_per_span < 1 ||
+      o.max_segments_per_span < o.min_segments_per_span || o.crossing_steps < 1 ||
+      o.crossing_steps > 60) {
+    throw ArgumentError("tessellate: option out of range");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  TaggedMesh out;
+  const double diag = model.control_box().diagonal();
+  const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
+  out.chordal = tol;
+  Builder b;
+  for (std::size_t si = 0; si < model.surfaces.size(); ++si)
+    SurfaceMesher(b, out.stats, o, si, model.surfaces[si], 1e-10 * diag).run(tol);
+  build_surface_mesh(b, out);
+  out.parabolic = ParabolicEdges(model, o, out.mesh).run(diag);
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
