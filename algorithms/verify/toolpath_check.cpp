@@ -676,272 +676,320 @@ struct ScallopAccumulator {
   std::vector<Failing> failing;
 };
 
-}  // namespace
-
-ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& tp,
-                                   const ToolpathCheckOptions& o) {
-  const auto started = std::chrono::steady_clock::now();
-  if (model.surfaces.empty()) throw ArgumentError("check_toolpath: the model has no surfaces");
-  const double h = o.scallop > 0 ? o.scallop : tp.scallop;
-  if (!(h > 0) || !std::isfinite(h))
-    throw ArgumentError("check_toolpath: the scallop height must be > 0");
-  if (!(o.samples_per_stepover > 0) || o.max_samples < 1 || o.target_samples < 0 ||
-      !(o.subsample_error > 0) || !(o.gouge_relative > 0) || o.gouge_tolerance < 0 ||
-      o.search_radius < 0 || o.tool_length < 0 || o.mesh_chordal < 0 || o.max_mesh_triangles < 2 ||
-      o.max_uncovered_fraction < 0)
-    throw ArgumentError("check_toolpath: an option is out of range");
-  const int nsurf = static_cast<int>(model.surfaces.size());
-  if (tp.has_flat && !(tp.flat.radius > 0))
-    throw ArgumentError("check_toolpath: flat radius must be > 0");
-  if (tp.has_ball && !(tp.ball.radius > 0))
-    throw ArgumentError("check_toolpath: ball radius must be > 0");
-  for (std::size_t i = 0; i < tp.passes.size(); ++i) {
-    const CheckPass& p = tp.passes[i];
-    if (p.surface < 0 || p.surface >= nsurf)
-      throw ArgumentError("check_toolpath: pass " + std::to_string(i) + " names surface " +
-                          std::to_string(p.surface) + ", the model has " + std::to_string(nsurf));
-    if ((p.tool == ToolKind::Flat && !tp.has_flat) || (p.tool == ToolKind::Ball && !tp.has_ball))
-      throw ArgumentError("check_toolpath: pass " + std::to_string(i) +
-                          " uses a tool the toolpath lacks");
-  }
-  std::vector<int> faces = tp.faces;
-  if (faces.empty())
-    for (int k = 0; k < nsurf; ++k) faces.push_back(k);
-  for (int f : faces)
-    if (f < 0 || f >= nsurf)
-      throw ArgumentError("check_toolpath: face " + std::to_string(f) + " is not in the model");
-
+// One run of the check: its inputs, what each phase leaves for the next, the result.
+struct ToolpathCheck {
+  const Model& model;
+  const ToolpathDescription& tp;
+  const ToolpathCheckOptions& o;
+  double h = 0;            ///< the scallop limit
+  int nsurf = 0;           ///< surfaces in the model
+  std::vector<int> faces;  ///< the faces checked for scallop
+  unsigned threads = 1;
   ToolpathCheckResult res;
-  res.scallop_limit = h;
-  res.gouge_tolerance = o.gouge_tolerance > 0 ? o.gouge_tolerance : o.gouge_relative * h;
-  res.search_radius = o.search_radius > 0 ? o.search_radius : 10 * h;
-  res.move_error = o.subsample_error * h;
-  res.allowed_uncovered = o.max_uncovered_fraction;
-  const unsigned threads =
-      o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-
-  // Swept pieces and tool positions.
+  // check_inputs, build_tool_moves
   std::vector<ToolPosition> positions;
   std::vector<Piece> pieces;
-  build_moves(tp, res.move_error, positions, pieces);
-  res.tool_positions = static_cast<long>(positions.size());
-  res.primitives = static_cast<long>(pieces.size());
-  double rmin = kInf, rmax = 0;
-  if (tp.has_flat) rmin = std::min(rmin, tp.flat.radius), rmax = std::max(rmax, tp.flat.radius);
-  if (tp.has_ball) rmin = std::min(rmin, tp.ball.radius), rmax = std::max(rmax, tp.ball.radius);
-  if (!std::isfinite(rmin)) rmin = rmax = std::max(h, 1e-3 * model.control_box().diagonal());
-  const PieceTree grid(pieces);
+  double rmin = 0, rmax = 0;
+  std::unique_ptr<PieceTree> grid;
+  // choose_sample_spacing (surface statistics computed on first use)
+  std::vector<SurfaceStats> stats;
+  std::vector<bool> have;
+  double d = 0;
+  // sample_scallop: samples within the limit, and the failing ones (decided later)
+  std::vector<double> values;
+  std::vector<ScallopAccumulator::Failing> failing;
+  double sum = 0, best = -1;
+  // build_gouge_mesh, measure_gouge
+  std::vector<Triangle3> triangles;
+  std::vector<int> triangle_surface;
+  Vec3 box_lo = Vec3::Constant(kInf), box_hi = Vec3::Constant(-kInf);
+  std::unique_ptr<TriangleTree> tree;
 
-  // Sample spacing from the step-over of a ball of the smallest radius on a plane.
-  std::vector<SurfaceStats> stats(model.surfaces.size());
-  std::vector<bool> have(model.surfaces.size(), false);
-  auto stats_of = [&](int k) -> const SurfaceStats& {
+  ToolpathCheck(const Model& m, const ToolpathDescription& t, const ToolpathCheckOptions& opt)
+      : model(m), tp(t), o(opt), stats(m.surfaces.size()), have(m.surfaces.size(), false) {}
+
+  ToolpathCheckResult run() {
+    const auto started = std::chrono::steady_clock::now();
+    check_inputs();
+    start_result();
+    build_tool_moves();
+    choose_sample_spacing();
+    sample_scallop();
+    res.seconds_scallop =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    auto lap = [t0 = std::chrono::steady_clock::now()]() mutable {
+      const auto t1 = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(t1 - t0).count();
+      t0 = t1;
+      return dt;
+    };
+    build_gouge_mesh();
+    tree = std::make_unique<TriangleTree>(triangles.begin(), triangles.end());
+    if (!triangles.empty()) tree->build();
+    res.seconds_mesh = lap();
+    measure_gouge();
+    res.seconds_gouge = lap();
+    tally_failures(find_inaccessible());
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return std::move(res);
+  }
+
+  /// @throws ArgumentError for an empty model, options out of range, passes naming
+  ///         surfaces or tools the model or toolpath lacks
+  void check_inputs() {
+    if (model.surfaces.empty()) throw ArgumentError("check_toolpath: the model has no surfaces");
+    h = o.scallop > 0 ? o.scallop : tp.scallop;
+    if (!(h > 0) || !std::isfinite(h))
+      throw ArgumentError("check_toolpath: the scallop height must be > 0");
+    if (!(o.samples_per_stepover > 0) || o.max_samples < 1 || o.target_samples < 0 ||
+        !(o.subsample_error > 0) || !(o.gouge_relative > 0) || o.gouge_tolerance < 0 ||
+        o.search_radius < 0 || o.tool_length < 0 || o.mesh_chordal < 0 ||
+        o.max_mesh_triangles < 2 || o.max_uncovered_fraction < 0)
+      throw ArgumentError("check_toolpath: an option is out of range");
+    nsurf = static_cast<int>(model.surfaces.size());
+    if (tp.has_flat && !(tp.flat.radius > 0))
+      throw ArgumentError("check_toolpath: flat radius must be > 0");
+    if (tp.has_ball && !(tp.ball.radius > 0))
+      throw ArgumentError("check_toolpath: ball radius must be > 0");
+    for (std::size_t i = 0; i < tp.passes.size(); ++i) {
+      const CheckPass& p = tp.passes[i];
+      if (p.surface < 0 || p.surface >= nsurf)
+        throw ArgumentError("check_toolpath: pass " + std::to_string(i) + " names surface " +
+                            std::to_string(p.surface) + ", the model has " + std::to_string(nsurf));
+      if ((p.tool == ToolKind::Flat && !tp.has_flat) || (p.tool == ToolKind::Ball && !tp.has_ball))
+        throw ArgumentError("check_toolpath: pass " + std::to_string(i) +
+                            " uses a tool the toolpath lacks");
+    }
+    faces = tp.faces;
+    if (faces.empty())
+      for (int k = 0; k < nsurf; ++k) faces.push_back(k);
+    for (int f : faces)
+      if (f < 0 || f >= nsurf)
+        throw ArgumentError("check_toolpath: face " + std::to_string(f) + " is not in the model");
+  }
+
+  void start_result() {
+    res.scallop_limit = h;
+    res.gouge_tolerance = o.gouge_tolerance > 0 ? o.gouge_tolerance : o.gouge_relative * h;
+    res.search_radius = o.search_radius > 0 ? o.search_radius : 10 * h;
+    res.move_error = o.subsample_error * h;
+    res.allowed_uncovered = o.max_uncovered_fraction;
+    threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  }
+
+  /// The swept pieces and tool positions of every move, and the tree over the pieces.
+  void build_tool_moves() {
+    // Swept pieces and tool positions.
+    build_moves(tp, res.move_error, positions, pieces);
+    res.tool_positions = static_cast<long>(positions.size());
+    res.primitives = static_cast<long>(pieces.size());
+    rmin = kInf, rmax = 0;
+    if (tp.has_flat) rmin = std::min(rmin, tp.flat.radius), rmax = std::max(rmax, tp.flat.radius);
+    if (tp.has_ball) rmin = std::min(rmin, tp.ball.radius), rmax = std::max(rmax, tp.ball.radius);
+    if (!std::isfinite(rmin)) rmin = rmax = std::max(h, 1e-3 * model.control_box().diagonal());
+    grid = std::make_unique<PieceTree>(pieces);
+  }
+
+  const SurfaceStats& stats_of(int k) {
     if (!have[static_cast<std::size_t>(k)]) {
       stats[static_cast<std::size_t>(k)] =
           surface_stats(model.surfaces[static_cast<std::size_t>(k)].surface);
       have[static_cast<std::size_t>(k)] = true;
     }
     return stats[static_cast<std::size_t>(k)];
-  };
-  const double stepover = 2 * std::sqrt(std::max(2 * rmin * h - h * h, h * h));
-  double d = stepover / o.samples_per_stepover;
-  auto count_for = [&](double spacing) {
-    double n = 0;
+  }
+
+  /// Sample spacing from the step-over of a ball of the smallest radius on a plane,
+  /// coarsened to the sample budget.
+  void choose_sample_spacing() {
+    const double stepover = 2 * std::sqrt(std::max(2 * rmin * h - h * h, h * h));
+    d = stepover / o.samples_per_stepover;
+    auto count_for = [&](double spacing) {
+      double n = 0;
+      for (int f : faces) {
+        const SurfaceStats& st = stats_of(f);
+        n += (std::ceil(st.lu / spacing) + 1) * (std::ceil(st.lv / spacing) + 1);
+      }
+      return n;
+    };
+    const double target = o.target_samples > 0 ? static_cast<double>(o.target_samples) : 0.0;
+    if (target > 0 || count_for(d) > static_cast<double>(o.max_samples)) {
+      const double want = target > 0 ? std::min(target, static_cast<double>(o.max_samples))
+                                     : static_cast<double>(o.max_samples);
+      // Counts scale like 1/d^2; a few corrections settle the +1 terms.
+      for (int it = 0; it < 6; ++it) d *= std::sqrt(std::max(count_for(d), 1.0) / want);
+      while (count_for(d) > static_cast<double>(o.max_samples)) d *= 1.05;
+    }
+    res.sample_spacing = d;
+  }
+
+  /// Scallop height at every sample of a (u, v) grid per face (a ray along the normal
+  /// into the swept tool pieces); samples over the limit or uncovered are kept failing.
+  void sample_scallop() {
+    struct Row {
+      int surface;
+      long i, nu, nv;
+    };
+    std::vector<Row> rows;
     for (int f : faces) {
       const SurfaceStats& st = stats_of(f);
-      n += (std::ceil(st.lu / spacing) + 1) * (std::ceil(st.lv / spacing) + 1);
+      const long nu = std::max(1L, static_cast<long>(std::ceil(st.lu / d)));
+      const long nv = std::max(1L, static_cast<long>(std::ceil(st.lv / d)));
+      for (long i = 0; i <= nu; ++i) rows.push_back({f, i, nu, nv});
     }
-    return n;
-  };
-  const double target = o.target_samples > 0 ? static_cast<double>(o.target_samples) : 0.0;
-  if (target > 0 || count_for(d) > static_cast<double>(o.max_samples)) {
-    const double want = target > 0 ? std::min(target, static_cast<double>(o.max_samples))
-                                   : static_cast<double>(o.max_samples);
-    // Counts scale like 1/d^2; a few corrections settle the +1 terms.
-    for (int it = 0; it < 6; ++it) d *= std::sqrt(std::max(count_for(d), 1.0) / want);
-    while (count_for(d) > static_cast<double>(o.max_samples)) d *= 1.05;
-  }
-  res.sample_spacing = d;
-
-  // ---- scallop ----
-  struct Row {
-    int surface;
-    long i, nu, nv;
-  };
-  std::vector<Row> rows;
-  for (int f : faces) {
-    const SurfaceStats& st = stats_of(f);
-    const long nu = std::max(1L, static_cast<long>(std::ceil(st.lu / d)));
-    const long nv = std::max(1L, static_cast<long>(std::ceil(st.lv / d)));
-    for (long i = 0; i <= nu; ++i) rows.push_back({f, i, nu, nv});
-  }
-  std::vector<ScallopAccumulator> acc(threads);
-  const double tmax = res.search_radius;
-  parallel_for(rows.size(), threads, [&](unsigned t, std::size_t r) {
-    ScallopAccumulator& a = acc[t];
-    const Row& row = rows[r];
-    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(row.surface)];
-    const SurfaceStats& st = stats[static_cast<std::size_t>(row.surface)];
-    const bool flip = (ms.flip_normal != tp.flip_normals) != o.flip_normals;
-    const double u = row.i == row.nu ? st.u1
-                                     : st.u0 + (st.u1 - st.u0) * static_cast<double>(row.i) /
-                                                   static_cast<double>(row.nu);
-    for (long j = 0; j <= row.nv; ++j) {
-      const double v = j == row.nv ? st.v1
-                                   : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) /
-                                                 static_cast<double>(row.nv);
-      if (!ms.trims.empty() && !inside_loops(ms.trims, Vec2(u, v))) {
-        ++a.trimmed;
-        continue;
-      }
-      const SurfaceDerivatives der = ms.surface.derivatives(u, v);
-      Vec3 n = der.normal();
-      const double nn = n.norm();
-      if (!(nn > 1e-14 * der.su.norm() * der.sv.norm()) || nn == 0) {
-        ++a.degenerate;
-        continue;
-      }
-      n /= flip ? -nn : nn;
-      const bool boundary = row.i == 0 || row.i == row.nu || j == 0 || j == row.nv;
-      ++a.samples;
-      a.boundary += boundary;
-      const double s = grid.entry(der.s, n, tmax);
-      if (!std::isfinite(s) || s > h) {
-        // Decided after the gouge mesh exists: uncovered / over the limit, or exempt.
-        a.failing.push_back({{row.surface, u, v, der.s}, n, s, boundary});
-        continue;
-      }
-      a.values.push_back(s);
-      a.sum += s;
-      if (s > a.max) {
-        a.max = s;
-        a.max_at = {row.surface, u, v, der.s};
-      }
-    }
-  });
-  std::vector<double> values;
-  std::vector<ScallopAccumulator::Failing> failing;
-  double sum = 0, best = -1;
-  for (ScallopAccumulator& a : acc) {
-    res.samples += a.samples;
-    res.boundary_samples += a.boundary;
-    res.skipped_trimmed += a.trimmed;
-    res.skipped_degenerate += a.degenerate;
-    sum += a.sum;
-    if (a.max > best) {
-      best = a.max;
-      res.max_scallop_at = a.max_at;
-    }
-    values.insert(values.end(), a.values.begin(), a.values.end());
-    failing.insert(failing.end(), a.failing.begin(), a.failing.end());
-  }
-  // Rows ran in parallel: sort the failing samples for a reproducible "first uncovered".
-  std::sort(failing.begin(), failing.end(), [](const auto& x, const auto& y) {
-    return std::tie(x.at.surface, x.at.u, x.at.v) < std::tie(y.at.surface, y.at.u, y.at.v);
-  });
-  auto lap = [t0 = std::chrono::steady_clock::now()]() mutable {
-    const auto t1 = std::chrono::steady_clock::now();
-    const double dt = std::chrono::duration<double>(t1 - t0).count();
-    t0 = t1;
-    return dt;
-  };
-  res.seconds_scallop =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  // ---- gouge mesh: exact surface points on grids fine for the chordal estimate ----
-  std::vector<int> gouge_faces = faces;
-  if (o.gouge_all_faces) {
-    gouge_faces.clear();
-    for (int k = 0; k < nsurf; ++k) gouge_faces.push_back(k);
-  }
-  double chordal = o.mesh_chordal > 0 ? o.mesh_chordal : res.gouge_tolerance / 4;
-  auto triangles_for = [&](double c) {
-    double n = 0;
-    for (int f : gouge_faces) {
-      const auto [mu, mv] = mesh_grid(stats_of(f), c);
-      n += 2.0 * static_cast<double>(mu) * static_cast<double>(mv);
-    }
-    return n;
-  };
-  while (triangles_for(chordal) > static_cast<double>(o.max_mesh_triangles)) chordal *= 1.25;
-  res.mesh_chordal = chordal;
-  std::vector<Triangle3> triangles;
-  std::vector<int> triangle_surface;
-  Vec3 box_lo = Vec3::Constant(kInf), box_hi = Vec3::Constant(-kInf);
-  for (int f : gouge_faces) {
-    const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(f)];
-    const SurfaceStats& st = stats_of(f);
-    // Plain variables, not a structured binding: lambdas capture them (clang < 16).
-    const auto grid_size = mesh_grid(st, chordal);
-    const long mu = grid_size.first, mv = grid_size.second;
-    std::vector<Vec3> pts(static_cast<std::size_t>((mu + 1) * (mv + 1)));
-    parallel_for(static_cast<std::size_t>(mu + 1), threads, [&](unsigned, std::size_t i) {
-      const double u =
-          static_cast<long>(i) == mu
-              ? st.u1
-              : st.u0 + (st.u1 - st.u0) * static_cast<double>(i) / static_cast<double>(mu);
-      for (long j = 0; j <= mv; ++j) {
-        const double v =
-            j == mv ? st.v1
-                    : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) / static_cast<double>(mv);
-        pts[i * static_cast<std::size_t>(mv + 1) + static_cast<std::size_t>(j)] =
-            ms.surface.evaluate(u, v);
-      }
-    });
-    for (const Vec3& p : pts) {
-      box_lo = box_lo.cwiseMin(p);
-      box_hi = box_hi.cwiseMax(p);
-    }
-    auto at = [&](long i, long j) { return pts[static_cast<std::size_t>(i * (mv + 1) + j)]; };
-    // Trimmed faces: the cells' triangles clipped to the trim loops in (u, v) (kernel's
-    // TrimClipper, shared like surface evaluation: it defines the face), so that the mesh
-    // is the face's material, no more (phantom gouges) and no less (missed ones).
-    const std::unique_ptr<TrimClipper> clip =
-        ms.trims.empty() ? nullptr : std::make_unique<TrimClipper>(ms);
-    auto uv_at = [&](long i, long j) {
-      return Vec2(
-          i == mu ? st.u1
-                  : st.u0 + (st.u1 - st.u0) * static_cast<double>(i) / static_cast<double>(mu),
-          j == mv ? st.v1
-                  : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) / static_cast<double>(mv));
-    };
-    auto push = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
-      const Triangle3 t(cgal(a), cgal(b), cgal(c));
-      if (t.is_degenerate()) return;
-      triangles.push_back(t);
-      triangle_surface.push_back(f);
-    };
-    for (long i = 0; i < mu; ++i)
-      for (long j = 0; j < mv; ++j) {
-        const long corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
-        for (const auto& tri : corner) {
-          if (clip) {
-            const UVTriangle uv{uv_at(i + tri[0][0], j + tri[0][1]),
-                                uv_at(i + tri[1][0], j + tri[1][1]),
-                                uv_at(i + tri[2][0], j + tri[2][1])};
-            const TrimClipper::Side side = clip->side(uv);
-            if (side == TrimClipper::Side::outside) continue;
-            if (side == TrimClipper::Side::crossed) {
-              for (const UVTriangle& q : clip->clip(uv))
-                push(ms.surface.evaluate(q[0].x(), q[0].y()),
-                     ms.surface.evaluate(q[1].x(), q[1].y()),
-                     ms.surface.evaluate(q[2].x(), q[2].y()));
-              continue;
-            }
-          }
-          push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
-               at(i + tri[2][0], j + tri[2][1]));
+    std::vector<ScallopAccumulator> acc(threads);
+    const double tmax = res.search_radius;
+    parallel_for(rows.size(), threads, [&](unsigned t, std::size_t r) {
+      ScallopAccumulator& a = acc[t];
+      const Row& row = rows[r];
+      const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(row.surface)];
+      const SurfaceStats& st = stats[static_cast<std::size_t>(row.surface)];
+      const bool flip = (ms.flip_normal != tp.flip_normals) != o.flip_normals;
+      const double u = row.i == row.nu ? st.u1
+                                       : st.u0 + (st.u1 - st.u0) * static_cast<double>(row.i) /
+                                                     static_cast<double>(row.nu);
+      for (long j = 0; j <= row.nv; ++j) {
+        const double v = j == row.nv ? st.v1
+                                     : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) /
+                                                   static_cast<double>(row.nv);
+        if (!ms.trims.empty() && !inside_loops(ms.trims, Vec2(u, v))) {
+          ++a.trimmed;
+          continue;
+        }
+        const SurfaceDerivatives der = ms.surface.derivatives(u, v);
+        Vec3 n = der.normal();
+        const double nn = n.norm();
+        if (!(nn > 1e-14 * der.su.norm() * der.sv.norm()) || nn == 0) {
+          ++a.degenerate;
+          continue;
+        }
+        n /= flip ? -nn : nn;
+        const bool boundary = row.i == 0 || row.i == row.nu || j == 0 || j == row.nv;
+        ++a.samples;
+        a.boundary += boundary;
+        const double s = grid->entry(der.s, n, tmax);
+        if (!std::isfinite(s) || s > h) {
+          // Decided after the gouge mesh exists: uncovered / over the limit, or exempt.
+          a.failing.push_back({{row.surface, u, v, der.s}, n, s, boundary});
+          continue;
+        }
+        a.values.push_back(s);
+        a.sum += s;
+        if (s > a.max) {
+          a.max = s;
+          a.max_at = {row.surface, u, v, der.s};
         }
       }
+    });
+    for (ScallopAccumulator& a : acc) {
+      res.samples += a.samples;
+      res.boundary_samples += a.boundary;
+      res.skipped_trimmed += a.trimmed;
+      res.skipped_degenerate += a.degenerate;
+      sum += a.sum;
+      if (a.max > best) {
+        best = a.max;
+        res.max_scallop_at = a.max_at;
+      }
+      values.insert(values.end(), a.values.begin(), a.values.end());
+      failing.insert(failing.end(), a.failing.begin(), a.failing.end());
+    }
+    // Rows ran in parallel: sort the failing samples for a reproducible "first uncovered".
+    std::sort(failing.begin(), failing.end(), [](const auto& x, const auto& y) {
+      return std::tie(x.at.surface, x.at.u, x.at.v) < std::tie(y.at.surface, y.at.u, y.at.v);
+    });
   }
-  res.mesh_triangles = static_cast<long>(triangles.size());
 
-  // ---- gouge per tool position ----
-  TriangleTree tree(triangles.begin(), triangles.end());
-  if (!triangles.empty()) tree.build();
-  res.seconds_mesh = lap();
-  // The deepest point of a tool solid above `thr` (-1 when none), holder up to `reach`.
-  auto solid_depth = [&](const ToolPosition& p, double reach_max, double thr,
-                         std::size_t* deepest) {
+  /// The gouge mesh: exact surface points on grids fine for the chordal estimate.
+  void build_gouge_mesh() {
+    std::vector<int> gouge_faces = faces;
+    if (o.gouge_all_faces) {
+      gouge_faces.clear();
+      for (int k = 0; k < nsurf; ++k) gouge_faces.push_back(k);
+    }
+    double chordal = o.mesh_chordal > 0 ? o.mesh_chordal : res.gouge_tolerance / 4;
+    auto triangles_for = [&](double c) {
+      double n = 0;
+      for (int f : gouge_faces) {
+        const auto [mu, mv] = mesh_grid(stats_of(f), c);
+        n += 2.0 * static_cast<double>(mu) * static_cast<double>(mv);
+      }
+      return n;
+    };
+    while (triangles_for(chordal) > static_cast<double>(o.max_mesh_triangles)) chordal *= 1.25;
+    res.mesh_chordal = chordal;
+    for (int f : gouge_faces) {
+      const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(f)];
+      const SurfaceStats& st = stats_of(f);
+      // Plain variables, not a structured binding: lambdas capture them (clang < 16).
+      const auto grid_size = mesh_grid(st, chordal);
+      const long mu = grid_size.first, mv = grid_size.second;
+      std::vector<Vec3> pts(static_cast<std::size_t>((mu + 1) * (mv + 1)));
+      parallel_for(static_cast<std::size_t>(mu + 1), threads, [&](unsigned, std::size_t i) {
+        const double u =
+            static_cast<long>(i) == mu
+                ? st.u1
+                : st.u0 + (st.u1 - st.u0) * static_cast<double>(i) / static_cast<double>(mu);
+        for (long j = 0; j <= mv; ++j) {
+          const double v =
+              j == mv ? st.v1
+                      : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) / static_cast<double>(mv);
+          pts[i * static_cast<std::size_t>(mv + 1) + static_cast<std::size_t>(j)] =
+              ms.surface.evaluate(u, v);
+        }
+      });
+      for (const Vec3& p : pts) {
+        box_lo = box_lo.cwiseMin(p);
+        box_hi = box_hi.cwiseMax(p);
+      }
+      auto at = [&](long i, long j) { return pts[static_cast<std::size_t>(i * (mv + 1) + j)]; };
+      // Trimmed faces: the cells' triangles clipped to the trim loops in (u, v) (kernel's
+      // TrimClipper, shared like surface evaluation: it defines the face), so that the mesh
+      // is the face's material, no more (phantom gouges) and no less (missed ones).
+      const std::unique_ptr<TrimClipper> clip =
+          ms.trims.empty() ? nullptr : std::make_unique<TrimClipper>(ms);
+      auto uv_at = [&](long i, long j) {
+        return Vec2(
+            i == mu ? st.u1
+                    : st.u0 + (st.u1 - st.u0) * static_cast<double>(i) / static_cast<double>(mu),
+            j == mv ? st.v1
+                    : st.v0 + (st.v1 - st.v0) * static_cast<double>(j) / static_cast<double>(mv));
+      };
+      auto push = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+        const Triangle3 t(cgal(a), cgal(b), cgal(c));
+        if (t.is_degenerate()) return;
+        triangles.push_back(t);
+        triangle_surface.push_back(f);
+      };
+      for (long i = 0; i < mu; ++i)
+        for (long j = 0; j < mv; ++j) {
+          const long corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+          for (const auto& tri : corner) {
+            if (clip) {
+              const UVTriangle uv{uv_at(i + tri[0][0], j + tri[0][1]),
+                                  uv_at(i + tri[1][0], j + tri[1][1]),
+                                  uv_at(i + tri[2][0], j + tri[2][1])};
+              const TrimClipper::Side side = clip->side(uv);
+              if (side == TrimClipper::Side::outside) continue;
+              if (side == TrimClipper::Side::crossed) {
+                for (const UVTriangle& q : clip->clip(uv))
+                  push(ms.surface.evaluate(q[0].x(), q[0].y()),
+                       ms.surface.evaluate(q[1].x(), q[1].y()),
+                       ms.surface.evaluate(q[2].x(), q[2].y()));
+                continue;
+              }
+            }
+            push(at(i + tri[0][0], j + tri[0][1]), at(i + tri[1][0], j + tri[1][1]),
+                 at(i + tri[2][0], j + tri[2][1]));
+          }
+        }
+    }
+    res.mesh_triangles = static_cast<long>(triangles.size());
+  }
+
+  /// The deepest point of a tool solid above `thr` (-1 when none), holder up to `reach`.
+  double solid_depth(const ToolPosition& p, double reach_max, double thr,
+                     std::size_t* deepest) const {
     GougeTraversal tr;
     tr.triangles = &triangles;
     tr.tool = &p;
@@ -957,138 +1005,155 @@ ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription
     tr.resolution = 1e-6 * res.gouge_tolerance;
     const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
     if (p.flat) tr.flat = &fd;
-    tree.traversal(0, tr);
+    tree->traversal(0, tr);
     if (deepest) *deepest = tr.best_triangle;
     return tr.best;
-  };
-  if (!triangles.empty() && !positions.empty()) {
-    // Per position, the deepest point above the tolerance (so that every pass's
-    // figures are exact, not just the overall maximum).
-    std::vector<double> depth(positions.size(), -1);
-    std::vector<std::size_t> deepest(positions.size(), 0);
-    const double tol = res.gouge_tolerance;
-    parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
-      std::size_t tri = 0;
-      const double dk = solid_depth(positions[k], kInf, tol, &tri);
-      if (dk <= tol) return;
-      depth[k] = dk;
-      deepest[k] = tri;
-    });
-    double gmax = -1;
-    for (std::size_t k = 0; k < positions.size(); ++k) {
-      if (depth[k] <= tol) continue;
-      const ToolPosition& p = positions[k];
-      const Triangle3& tri = triangles[deepest[k]];
-      const Point3 c = CGAL::centroid(tri);
-      const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[deepest[k]],
-                        Vec3(c.x(), c.y(), c.z())};
-      ++res.gouging_positions;
-      if (res.gouging_passes.empty() || res.gouging_passes.back().pass != p.pass) {
-        PassGouge g;
-        g.pass = p.pass;
-        g.surface = tp.passes[static_cast<std::size_t>(p.pass)].surface;
-        g.tool = p.flat ? ToolKind::Flat : ToolKind::Ball;
-        res.gouging_passes.push_back(g);
-      }
-      PassGouge& g = res.gouging_passes.back();
-      ++g.positions;
-      if (depth[k] > g.max_depth) {
-        g.max_depth = depth[k];
-        g.max_at = at;
-      }
-      if (depth[k] > gmax) {
-        gmax = depth[k];
-        res.max_gouge_at = at;
-      }
-    }
-    res.max_gouge = std::max(gmax, 0.0);
   }
-  res.seconds_gouge = lap();
 
-  // ---- accessibility of the failing samples ----
-  // A sample x (normal n) is inaccessible when every tool position touching it gouges:
-  // the ball of radius rho tangent at x (centre x + rho n) alone, or with its holder
-  // along every axis of the cone; without a ball end, the flat end along n.
-  std::vector<char> exempt(failing.size(), 0);
-  if (o.exempt_inaccessible && !triangles.empty() && !failing.empty()) {
-    const double tol = res.gouge_tolerance;
-    std::vector<Vec3> axes_local;  // (tilt, azimuth) in the frame (e1, e2, n)
-    axes_local.push_back(Vec3::UnitZ());
-    const double step = tp.max_tilt / std::max(1, o.access_tilt_steps);
-    for (int k = 1; step > 0 && k <= o.access_tilt_steps; ++k)
-      for (int j = 0; j < o.access_azimuths; ++j) {
-        const double th = k * step, ph = 2 * M_PI * j / o.access_azimuths;
-        axes_local.push_back(
-            Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+  /// The gouge depth per tool position, per pass and overall.
+  void measure_gouge() {
+    if (!triangles.empty() && !positions.empty()) {
+      // Per position, the deepest point above the tolerance (so that every pass's
+      // figures are exact, not just the overall maximum).
+      std::vector<double> depth(positions.size(), -1);
+      std::vector<std::size_t> deepest(positions.size(), 0);
+      const double tol = res.gouge_tolerance;
+      parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
+        std::size_t tri = 0;
+        const double dk = solid_depth(positions[k], kInf, tol, &tri);
+        if (dk <= tol) return;
+        depth[k] = dk;
+        deepest[k] = tri;
+      });
+      double gmax = -1;
+      for (std::size_t k = 0; k < positions.size(); ++k) {
+        if (depth[k] <= tol) continue;
+        const ToolPosition& p = positions[k];
+        const Triangle3& tri = triangles[deepest[k]];
+        const Point3 c = CGAL::centroid(tri);
+        const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[deepest[k]],
+                          Vec3(c.x(), c.y(), c.z())};
+        ++res.gouging_positions;
+        if (res.gouging_passes.empty() || res.gouging_passes.back().pass != p.pass) {
+          PassGouge g;
+          g.pass = p.pass;
+          g.surface = tp.passes[static_cast<std::size_t>(p.pass)].surface;
+          g.tool = p.flat ? ToolKind::Flat : ToolKind::Ball;
+          res.gouging_passes.push_back(g);
+        }
+        PassGouge& g = res.gouging_passes.back();
+        ++g.positions;
+        if (depth[k] > g.max_depth) {
+          g.max_depth = depth[k];
+          g.max_at = at;
+        }
+        if (depth[k] > gmax) {
+          gmax = depth[k];
+          res.max_gouge_at = at;
+        }
       }
-    parallel_for(failing.size(), threads, [&](unsigned, std::size_t k) {
-      const ScallopAccumulator::Failing& f = failing[k];
-      ToolPosition p;
-      p.flat = !tp.has_ball;
-      p.radius = tp.has_ball ? tp.ball.radius : tp.flat.radius;
-      if (p.flat) {
-        p.tip = f.at.point, p.axis = f.n, p.c1 = p.tip;
-        exempt[k] = solid_depth(p, kInf, tol, nullptr) > tol;
-        return;
-      }
-      const Vec3 c = f.at.point + p.radius * f.n;
-      p.c1 = c;
-      p.axis = f.n;
-      p.tip = c - p.radius * f.n;
-      if (solid_depth(p, 0.0, tol, nullptr) > tol) {  // the ball alone
+      res.max_gouge = std::max(gmax, 0.0);
+    }
+  }
+
+  /// Per failing sample: whether every tool position touching it gouges.
+  std::vector<char> find_inaccessible() {
+    // A sample x (normal n) is inaccessible when every tool position touching it gouges:
+    // the ball of radius rho tangent at x (centre x + rho n) alone, or with its holder
+    // along every axis of the cone; without a ball end, the flat end along n.
+    std::vector<char> exempt(failing.size(), 0);
+    if (o.exempt_inaccessible && !triangles.empty() && !failing.empty()) {
+      const double tol = res.gouge_tolerance;
+      std::vector<Vec3> axes_local;  // (tilt, azimuth) in the frame (e1, e2, n)
+      axes_local.push_back(Vec3::UnitZ());
+      const double step = tp.max_tilt / std::max(1, o.access_tilt_steps);
+      for (int k = 1; step > 0 && k <= o.access_tilt_steps; ++k)
+        for (int j = 0; j < o.access_azimuths; ++j) {
+          const double th = k * step, ph = 2 * M_PI * j / o.access_azimuths;
+          axes_local.push_back(
+              Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+        }
+      parallel_for(failing.size(), threads, [&](unsigned, std::size_t k) {
+        const ScallopAccumulator::Failing& f = failing[k];
+        ToolPosition p;
+        p.flat = !tp.has_ball;
+        p.radius = tp.has_ball ? tp.ball.radius : tp.flat.radius;
+        if (p.flat) {
+          p.tip = f.at.point, p.axis = f.n, p.c1 = p.tip;
+          exempt[k] = solid_depth(p, kInf, tol, nullptr) > tol;
+          return;
+        }
+        const Vec3 c = f.at.point + p.radius * f.n;
+        p.c1 = c;
+        p.axis = f.n;
+        p.tip = c - p.radius * f.n;
+        if (solid_depth(p, 0.0, tol, nullptr) > tol) {  // the ball alone
+          exempt[k] = 1;
+          return;
+        }
+        // The tool-axis model of the planner (tool_interference.h): the normal and a cone
+        // grid with azimuth 0 towards +z.
+        Vec3 e1 = Vec3::UnitZ() - Vec3::UnitZ().dot(f.n) * f.n;
+        if (e1.norm() < 1e-6) e1 = f.n.unitOrthogonal();
+        e1.normalize();
+        const Vec3 e2 = f.n.cross(e1);
+        for (const Vec3& l : axes_local) {
+          p.axis = l.x() * e1 + l.y() * e2 + l.z() * f.n;
+          p.tip = c - p.radius * p.axis;
+          if (solid_depth(p, kInf, tol, nullptr) <= tol) return;  // a clear position
+        }
         exempt[k] = 1;
-        return;
+      });
+      res.failing_checked = static_cast<long>(failing.size());
+    }
+    return exempt;
+  }
+
+  /// The failing samples into the result (inaccessible, uncovered, over the limit) and
+  /// the scallop statistics.
+  void tally_failures(const std::vector<char>& exempt) {
+    for (std::size_t k = 0; k < failing.size(); ++k) {
+      const ScallopAccumulator::Failing& f = failing[k];
+      if (exempt[k]) {
+        ++res.inaccessible;
+        if (std::isfinite(f.scallop))
+          res.inaccessible_max_scallop = std::max(res.inaccessible_max_scallop, f.scallop);
+        continue;
       }
-      // The tool-axis model of the planner (tool_interference.h): the normal and a cone
-      // grid with azimuth 0 towards +z.
-      Vec3 e1 = Vec3::UnitZ() - Vec3::UnitZ().dot(f.n) * f.n;
-      if (e1.norm() < 1e-6) e1 = f.n.unitOrthogonal();
-      e1.normalize();
-      const Vec3 e2 = f.n.cross(e1);
-      for (const Vec3& l : axes_local) {
-        p.axis = l.x() * e1 + l.y() * e2 + l.z() * f.n;
-        p.tip = c - p.radius * p.axis;
-        if (solid_depth(p, kInf, tol, nullptr) <= tol) return;  // a clear position
+      if (res.failures.size() < o.max_failures_listed) res.failures.push_back({f.at, f.scallop});
+      if (!std::isfinite(f.scallop)) {
+        if (res.uncovered == 0) res.first_uncovered_at = f.at;
+        ++res.uncovered;
+        res.uncovered_boundary += f.boundary;
+        continue;
       }
-      exempt[k] = 1;
-    });
-    res.failing_checked = static_cast<long>(failing.size());
-  }
-  for (std::size_t k = 0; k < failing.size(); ++k) {
-    const ScallopAccumulator::Failing& f = failing[k];
-    if (exempt[k]) {
-      ++res.inaccessible;
-      if (std::isfinite(f.scallop))
-        res.inaccessible_max_scallop = std::max(res.inaccessible_max_scallop, f.scallop);
-      continue;
+      ++res.over_limit;
+      values.push_back(f.scallop);
+      sum += f.scallop;
+      if (f.scallop > best) {
+        best = f.scallop;
+        res.max_scallop_at = f.at;
+      }
     }
-    if (res.failures.size() < o.max_failures_listed) res.failures.push_back({f.at, f.scallop});
-    if (!std::isfinite(f.scallop)) {
-      if (res.uncovered == 0) res.first_uncovered_at = f.at;
-      ++res.uncovered;
-      res.uncovered_boundary += f.boundary;
-      continue;
-    }
-    ++res.over_limit;
-    values.push_back(f.scallop);
-    sum += f.scallop;
-    if (f.scallop > best) {
-      best = f.scallop;
-      res.max_scallop_at = f.at;
+    res.max_scallop = std::max(best, 0.0);
+    res.uncovered_fraction =
+        res.samples > 0 ? static_cast<double>(res.uncovered) / static_cast<double>(res.samples)
+                        : 0.0;
+    if (!values.empty()) {
+      res.mean_scallop = sum / static_cast<double>(values.size());
+      const std::size_t k =
+          static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(values.size() - 1)));
+      std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+      res.p99_scallop = values[k];
     }
   }
-  res.max_scallop = std::max(best, 0.0);
-  res.uncovered_fraction =
-      res.samples > 0 ? static_cast<double>(res.uncovered) / static_cast<double>(res.samples) : 0.0;
-  if (!values.empty()) {
-    res.mean_scallop = sum / static_cast<double>(values.size());
-    const std::size_t k =
-        static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(values.size() - 1)));
-    std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-    res.p99_scallop = values[k];
-  }
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return res;
+};
+
+}  // namespace
+
+ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& tp,
+                                   const ToolpathCheckOptions& o) {
+  return ToolpathCheck(model, tp, o).run();
 }
 
 }  // namespace regionmill
