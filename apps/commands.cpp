@@ -150,6 +150,11 @@ const std::vector<Command>& commands() {
          {"--ball-axis", "A",
           "normal (default, 5-axis) or z (3-axis; unreachable pieces reported)"},
          {"--direction", "D", "u, v or auto (default: per surface the one with fewer passes)"},
+         {"--orientation", "O",
+          "the side each surface is milled from: auto (default: outward where the\n"
+          "part encloses a volume, else the B-rep's side (STEP, BREP), else the side\n"
+          "more of the surface is reachable from), as-is (its normal), or flip\n"
+          "(the other side; --flip-normals says the same)"},
          {"--feed-flat", "F", "flat-end feed, model units per minute (default 1000)"},
          {"--feed-ball", "F", "ball-end feed, model units per minute (default 1000)"},
          {"--chordal", "T",

@@ -2,6 +2,7 @@
 #include "mill.h"
 
 #include <cmath>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -12,6 +13,7 @@
 #include <regionmill/io/mill_job.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/kernel/error.h>
+#include <regionmill/toolpath/tool_side.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
 #include "report.h"
@@ -60,6 +62,27 @@ Vec2 pair_option(const ParsedArgs& args, const char* option, Vec2 fallback) {
 
 }  // namespace
 
+/// The tool sides auto found: how many surfaces are milled from the other side of their
+/// normal, and what the sides rest on.
+std::string tool_side_line(const std::vector<ToolSide>& sides) {
+  int flipped = 0;
+  std::map<ToolSideBasis, int> by_basis;
+  for (const ToolSide& t : sides) {
+    flipped += t.flip;
+    ++by_basis[t.basis];
+  }
+  std::ostringstream s;
+  s << "tool side (auto): " << flipped << " of " << sides.size()
+    << " surface(s) milled from the other side of their normal;";
+  const char* sep = " ";
+  for (const auto& [basis, n] : by_basis) {
+    s << sep << n << " " << to_string(basis);
+    sep = ", ";
+  }
+  s << "\n";
+  return s.str();
+}
+
 /// The interference check's line of the summary ("" when it is off).
 std::string interference_line(const MillResult& r) {
   const InterferenceReport& x = r.interference;
@@ -99,7 +122,13 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       throw UsageError("--tolerance must be a number in [1e-9, 0.1], not '" + *t + "'", "mill");
     o.region_tolerance = d.value;
   }
-  o.flip_normals = args.has("--flip-normals");
+  job.orientation = choice(
+      args, "--orientation", args.has("--flip-normals") ? Orientation::Flip : Orientation::Auto,
+      {{"auto", Orientation::Auto}, {"as-is", Orientation::AsIs}, {"flip", Orientation::Flip}});
+  if (args.has("--flip-normals") && job.orientation != Orientation::Flip)
+    throw UsageError("--flip-normals is --orientation flip: give one of them", "mill");
+  // As before --orientation: a flipped plan is the one with every normal reversed.
+  o.flip_normals = job.orientation == Orientation::Flip;
   o.interference = choice(args, "--interference", true, {{"on", true}, {"off", false}});
   o.tool_length = positive(args, "--tool-length", 0, false);
   if (args.value("--max-tilt")) {
@@ -149,6 +178,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (dir) write_mill_documents(j.documents, *dir);
   const MillResult& r = j.result;
   const MillSummary& s = r.summary;
+  if (job.orientation == Orientation::Auto) out << tool_side_line(j.sides);
   const double total = s.total_length();
   out << "passes: " << s.flat_passes << " flat, " << s.ball_passes << " ball";
   if (s.unreachable_passes) out << ", " << s.unreachable_passes << " unreachable (not emitted)";

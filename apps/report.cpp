@@ -13,6 +13,7 @@
 #include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
 #include <regionmill/io/input_error.h>
+#include <regionmill/io/mill_job.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/regions_svg.h>
 #include <regionmill/io/report_html.h>
@@ -164,9 +165,16 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   if (mill) {
     if (!quiet) err << "report: planning the toolpath\n";
-    const MillResult r = plan_toolpath(model, mo, m.index, m.selection ? &m.whole : nullptr);
-    docs.toolpath_json = write_toolpath_json(r, {surface_path, m.index, mo});
-    docs.toolpath_svg = toolpath_svg_text(m, r);
+    // As `mill` plans it: the tool side found (auto), or flipped with --flip-normals.
+    MillJobOptions jo;
+    jo.plan = mo;
+    jo.source = surface_path;
+    jo.orientation = ro.flip_normals ? Orientation::Flip : Orientation::Auto;
+    jo.documents = false;
+    const MillJob j = run_mill_job(m, jo);
+    docs.toolpath_json =
+        write_toolpath_json(j.result, {surface_path, m.index, mo, jo.orientation, j.sides});
+    docs.toolpath_svg = toolpath_svg_text(m, j.result);
   }
   // Everything is generated before anything is written: a failure leaves no report.
   const std::string html = write_report_html(docs);

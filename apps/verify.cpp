@@ -114,6 +114,11 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       throw InputError(*report_path, "faces",
                        "face " + std::to_string(f) + " is not in " + args.positionals.at(0) + " (" +
                            std::to_string(count) + " surfaces)");
+  for (int f : report.toolpath.flipped_surfaces)
+    if (f >= count)
+      throw InputError(*report_path, "tool_sides",
+                       "surface " + std::to_string(f) + " is not in " + args.positionals.at(0) +
+                           " (" + std::to_string(count) + " surfaces)");
   if (!args.has("--quiet"))
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";

@@ -32,6 +32,7 @@ LoadedModel select_surfaces(CadModel file, const std::vector<std::size_t>& index
   out.index = index;
   out.selection = std::move(selection);
   out.model.units = file.model.units;
+  out.model.oriented = file.model.oriented;
   for (std::size_t k : index) {
     out.model.surfaces.push_back(file.model.surfaces[k]);
     if (!file.faces.empty()) out.cad.push_back(std::move(file.faces[k]));

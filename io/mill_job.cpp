@@ -44,8 +44,8 @@ std::string report_html_text(const LoadedModel& m, const MillJobOptions& o, cons
 
 // Phase: every document of a plan, in memory. The documents are independent and
 // megabytes of text each: generated side by side.
-MillDocuments generate_documents(const LoadedModel& m, const MillJobOptions& o,
-                                 const MillResult& r) {
+MillDocuments generate_documents(const LoadedModel& m, const MillJobOptions& o, const MillResult& r,
+                                 const std::vector<ToolSide>& sides) {
   GcodeOptions g = o.gcode;
   g.kinematics =
       o.machine ? *o.machine : (all_vertical(r.toolpath) ? Kinematics::Xyz : Kinematics::AcTable);
@@ -56,7 +56,7 @@ MillDocuments generate_documents(const LoadedModel& m, const MillJobOptions& o,
   lo.feed_flat = o.plan.feed_flat;
   lo.feed_ball = o.plan.feed_ball;
   const std::vector<Move> moves = link_toolpath(r.toolpath, lo);
-  const ToolpathReportInfo info{o.source, m.index, o.plan};
+  const ToolpathReportInfo info{o.source, m.index, o.plan, o.orientation, sides};
   MillDocuments d;
   auto apt_job = std::async(std::launch::async, [&] { return write_apt(r.toolpath, moves); });
   auto svg_job = std::async(std::launch::async, [&] { return toolpath_svg_text(m, r); });
@@ -86,10 +86,34 @@ GcodeOptions MillJobOptions::default_gcode_options() {
   return g;
 }
 
+namespace {
+
+// Phase: the tool side of every selected surface, found on the whole part.
+std::vector<ToolSide> tool_sides(const LoadedModel& m, const MillJobOptions& o) {
+  if (o.orientation != Orientation::Auto) return find_tool_sides(m.model, o.orientation);
+  Model part = m.selection ? m.whole : m.model;
+  if (o.plan.flip_normals)
+    for (ModelSurface& s : part.surfaces) s.flip_normal = !s.flip_normal;
+  const std::vector<ToolSide> all = find_tool_sides(part, Orientation::Auto);
+  if (!m.selection) return all;
+  std::vector<ToolSide> mine;
+  for (const std::size_t k : m.index) mine.push_back(all.at(k));
+  return mine;
+}
+
+}  // namespace
+
 MillJob run_mill_job(const LoadedModel& m, const MillJobOptions& options) {
   MillJob job;
-  job.result = plan_toolpath(m.model, options.plan, m.index, m.selection ? &m.whole : nullptr);
-  if (options.documents) job.documents = generate_documents(m, options, job.result);
+  MillJobOptions o = options;
+  if (o.orientation == Orientation::Flip) o.plan.flip_normals = true;
+  job.sides = tool_sides(m, o);
+  const Model* obstacles = m.selection ? &m.whole : nullptr;
+  if (o.orientation == Orientation::Auto)
+    job.result = plan_toolpath(with_tool_sides(m.model, job.sides), o.plan, m.index, obstacles);
+  else
+    job.result = plan_toolpath(m.model, o.plan, m.index, obstacles);
+  if (o.documents) job.documents = generate_documents(m, o, job.result, job.sides);
   return job;
 }
 

@@ -8,12 +8,17 @@
 
 #include <regionmill/io/gcode_writer.h>
 #include <regionmill/io/loaded_model.h>
+#include <regionmill/toolpath/tool_side.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 
 namespace regionmill {
 
 struct MillJobOptions {
   MillOptions plan;
+  /// The side each surface is milled from (toolpath/tool_side.h). Auto: found from the
+  /// whole part's geometry (with a selection, the whole file's) on top of
+  /// plan.flip_normals; Flip: as plan.flip_normals = true; AsIs: the normals as given.
+  Orientation orientation = Orientation::Auto;
   /// The surface file as the documents name it (report.json's "file", report.html).
   std::string source;
   /// The G-code machine; empty: Kinematics::Xyz when every tool axis of the plan is +z
@@ -43,6 +48,9 @@ struct MillDocuments {
 struct MillJob {
   MillResult result;
   MillDocuments documents;
+  /// Per model surface the side it was milled from (flip: the other side of its normal
+  /// after plan.flip_normals, for Orientation::Auto).
+  std::vector<ToolSide> sides;
 };
 
 /// Why the G-code of a plan cannot be written: the machine cannot follow the toolpath

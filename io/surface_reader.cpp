@@ -29,8 +29,13 @@ Model read_model(const std::string& path) {
 }
 
 CadModel read_surface_file(const std::string& path) {
-  if (const std::optional<CadFormat> format = cad_format_for_path(path))
-    return read_cad_model(path, *format);
+  if (const std::optional<CadFormat> format = cad_format_for_path(path)) {
+    CadModel m = read_cad_model(path, *format);
+    // STEP and BREP describe solids by their oriented faces; IGES files mostly hold
+    // surfaces without a side.
+    m.model.oriented = *format == CadFormat::Step || *format == CadFormat::Brep;
+    return m;
+  }
   CadModel out;
   out.model = read_model(path);
   return out;

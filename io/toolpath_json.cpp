@@ -186,6 +186,16 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
   j["units"] = r.toolpath.units;
   j["flip_normals"] = o.flip_normals;
   j["faces"] = info.faces;
+  j["orientation"] = to_string(info.orientation);
+  ordered sides = ordered::array();
+  for (std::size_t k = 0; k < info.sides.size(); ++k) {
+    const ToolSide& t = info.sides[k];
+    sides.push_back(ordered{{"surface", k < info.faces.size() ? info.faces[k] : k},
+                            {"flipped", t.flip && info.orientation == Orientation::Auto},
+                            {"basis", to_string(t.basis)},
+                            {"samples", t.samples}});
+  }
+  j["tool_sides"] = std::move(sides);
   j["tools"] = ordered{
       {"flat",
        {{"type", "flat"}, {"radius", r.toolpath.flat.radius}, {"number", r.toolpath.flat.number}}},

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <regionmill/toolpath/tool_side.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 
 namespace regionmill {
@@ -13,6 +14,10 @@ struct ToolpathReportInfo {
   std::string file;                ///< the input, as given
   std::vector<std::size_t> faces;  ///< file index of every model surface
   MillOptions options;
+  /// How the tool sides were chosen, and per model surface the side found
+  /// (tool_side.h); empty: every surface as its normal points (after flip_normals).
+  Orientation orientation = Orientation::AsIs;
+  std::vector<ToolSide> sides;
 };
 
 std::string write_toolpath_json(const MillResult& result, const ToolpathReportInfo& info);

@@ -102,6 +102,23 @@ class ReportReader {
       std::sort(tp.faces.begin(), tp.faces.end());
       tp.faces.erase(std::unique(tp.faces.begin(), tp.faces.end()), tp.faces.end());
     }
+    // The surfaces the plan milled from the other side of their normal (its tool side,
+    // found on top of flip_normals); absent in reports that predate it.
+    if (const auto it = root.find("tool_sides"); it != root.end()) {
+      array(*it, "tool_sides");
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        const std::string path = at_index("tool_sides", i);
+        const json& t = object((*it)[i], path);
+        const int surface =
+            static_cast<int>(index(member(t, path, "surface"), at_key(path, "surface")));
+        const json& flipped = member(t, path, "flipped");
+        if (!flipped.is_boolean()) fail(at_key(path, "flipped"), "expected true or false");
+        if (flipped.get<bool>()) tp.flipped_surfaces.push_back(surface);
+      }
+      std::sort(tp.flipped_surfaces.begin(), tp.flipped_surfaces.end());
+      tp.flipped_surfaces.erase(std::unique(tp.flipped_surfaces.begin(), tp.flipped_surfaces.end()),
+                                tp.flipped_surfaces.end());
+    }
     const json& tools = object(member(root, "", "tools"), "tools");
     if (tools.contains("flat")) {
       tp.has_flat = true;

@@ -30,6 +30,10 @@ struct ModelSurface {
 struct Model {
   std::string units = "mm";
   std::vector<ModelSurface> surfaces;
+  /// The surfaces' flip_normal make every normal point out of the solid they bound: the
+  /// orientation of a B-rep (STEP, BREP). false: the normals are as the surfaces happen
+  /// to be parametrised (IGES surfaces, .bpt, surface JSON).
+  bool oriented = false;
   /// Box of all control points. @pre !surfaces.empty()
   Box3 control_box() const;
 };

@@ -151,7 +151,10 @@ GougeClassifier::GougeClassifier(std::vector<std::array<Vec3, 2>> segments,
   if (!impl_->triangles.empty()) {
     impl_->tri_tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());
     impl_->tri_tree.build();
-    impl_->tri_tree.accelerate_distance_queries();
+    // No Kd-tree of reference points for distance hints: it recurses without end where
+    // thousands of triangles share their first vertex (a pole or apex welded to one
+    // point). Only the clearance of reports asks triangles for distances.
+    impl_->tri_tree.do_not_accelerate_distance_queries();
   }
 }
 
@@ -213,6 +216,25 @@ bool GougeClassifier::brute_force_closer_than(const Vec3& pv, double r) const {
     if (closer(p, t, q)) return true;
   }
   return false;
+}
+
+namespace {
+K::Ray_3 ray(const Vec3& origin, const Vec3& dir) {
+  if (!(dir.squaredNorm() > 0)) throw ArgumentError("GougeClassifier: the ray has no direction");
+  const Point o = point(origin);
+  return K::Ray_3(o, K::Vector_3(dir.x(), dir.y(), dir.z()));
+}
+}  // namespace
+
+std::size_t GougeClassifier::ray_triangle_hits(const Vec3& origin, const Vec3& dir) const {
+  const K::Ray_3 r = ray(origin, dir);
+  if (impl_->triangles.empty()) return 0;
+  return impl_->tri_tree.number_of_intersected_primitives(r);
+}
+
+bool GougeClassifier::ray_meets_triangle(const Vec3& origin, const Vec3& dir) const {
+  const K::Ray_3 r = ray(origin, dir);
+  return !impl_->triangles.empty() && impl_->tri_tree.do_intersect(r);
 }
 
 std::size_t GougeClassifier::segment_count() const {

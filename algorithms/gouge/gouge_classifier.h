@@ -1,6 +1,7 @@
 #pragma once
 // Gouge queries against the parabolic set: is a cutter-contact point P within
-// distance r of a primitive? Built once over segment primitives (the mesh's parabolic
+// distance r of a primitive? (And rays against the triangles: the one spatial hierarchy
+// of the planner's stages answers both.) Built once over segment primitives (the mesh's parabolic
 // polylines) and, in strict mode, triangles (the concave and saddle faces); queried
 // many times. An AABB tree gathers candidates (the primitives meeting the box P +- r,
 // rounded outward); each is decided by the kernel's exact predicate, so the answer is
@@ -55,6 +56,14 @@ class GougeClassifier {
                                             const GougeClassifierOptions& options = {}) const;
   /// The same decision by an exact scan over all primitives (reference for tests and benchmarks).
   bool brute_force_closer_than(const Vec3& p, double r) const;
+
+  /// Triangles the ray origin + t dir, t > 0, meets (exact predicates; a ray through
+  /// an edge or vertex meets every triangle there). Segments are not counted.
+  /// @throws ArgumentError when a coordinate is not finite or dir is zero
+  std::size_t ray_triangle_hits(const Vec3& origin, const Vec3& dir) const;
+  /// Whether that ray meets some triangle.
+  /// @throws ArgumentError as ray_triangle_hits
+  bool ray_meets_triangle(const Vec3& origin, const Vec3& dir) const;
 
   std::size_t segment_count() const;
   std::size_t triangle_count() const;

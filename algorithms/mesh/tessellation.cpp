@@ -531,10 +531,16 @@ class SurfaceMesher {
       add_grid(gu, gv);
     else
       add_trimmed(gu, gv);
-    split_at_parabolic(tri_start);
+    if (o_.classify) split_at_parabolic(tri_start);
   }
 
  private:
+  PointLabel label(double u, double v) {
+    if (o_.classify) return classifier_.classify(u, v);
+    return {SurfaceLabel::Degenerate, Certificate::Interval,
+            std::numeric_limits<double>::quiet_NaN()};
+  }
+
   // A vertex with its certified label; an exact zero on a kappa = 0 boundary edge takes
   // the side of the faces next to it.
   int add_vertex(double u, double v, const PointLabel& pl) {
@@ -556,7 +562,7 @@ class SurfaceMesher {
     const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
     const int base = static_cast<int>(b_.pos.size());
     for (int i = 0; i < NU; ++i)
-      for (int j = 0; j < NV; ++j) add_vertex(gu[i], gv[j], classifier_.classify(gu[i], gv[j]));
+      for (int j = 0; j < NV; ++j) add_vertex(gu[i], gv[j], label(gu[i], gv[j]));
     stats_.grid_vertices += NU * NV;
     std::vector<int> bnd;
     for (int i = 0; i < NU; ++i)
@@ -633,7 +639,7 @@ class SurfaceMesher {
     for (std::size_t k = 0; k < dom.uv.size(); ++k) {
       if (local[k] < 0) continue;
       const double u = dom.uv[k].x(), v = dom.uv[k].y();
-      const PointLabel pl = classifier_.classify(u, v);
+      const PointLabel pl = label(u, v);
       local[k] = static_cast<int>(b_.pos.size());
       if (dom.on_boundary[k]) {
         candidates.push_back(local[k]);
@@ -1089,23 +1095,50 @@ class ParabolicEdges {
 
 }  // namespace
 
-TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
+namespace {
+
+// The soup of every surface (SurfaceMesher), before the mesh is built.
+Builder tessellate_surfaces(const Model& model, const TessellationOptions& o, TaggedMesh& out) {
   if (model.surfaces.empty()) throw ArgumentError("tessellate: empty model");
   if (!(o.chordal >= 0) || !(o.chordal_relative > 0) || o.min_segments_per_span < 1 ||
       o.max_segments_per_span < o.min_segments_per_span || o.crossing_steps < 1 ||
       o.crossing_steps > 60) {
     throw ArgumentError("tessellate: option out of range");
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  TaggedMesh out;
   const double diag = model.control_box().diagonal();
   const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
   out.chordal = tol;
   Builder b;
   for (std::size_t si = 0; si < model.surfaces.size(); ++si)
     SurfaceMesher(b, out.stats, o, si, model.surfaces[si], 1e-10 * diag).run(tol);
+  return b;
+}
+
+}  // namespace
+
+std::vector<SoupTriangle> tessellate_soup(const Model& model, const TessellationOptions& o) {
+  TaggedMesh unused;
+  const Builder b = tessellate_surfaces(model, o, unused);
+  std::vector<SoupTriangle> out;
+  out.reserve(b.tris.size());
+  for (const Builder::Tri& t : b.tris) {
+    SoupTriangle s;
+    for (int k = 0; k < 3; ++k)
+      s.p[static_cast<std::size_t>(k)] =
+          b.pos[static_cast<std::size_t>(t.v[static_cast<std::size_t>(k)])];
+    s.surface = b.uv[static_cast<std::size_t>(t.v[0])].surface;
+    out.push_back(s);
+  }
+  return out;
+}
+
+TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TaggedMesh out;
+  const Builder b = tessellate_surfaces(model, o, out);
+  const double diag = model.control_box().diagonal();
   build_surface_mesh(b, out);
-  out.parabolic = ParabolicEdges(model, o, out.mesh).run(diag);
+  if (o.classify) out.parabolic = ParabolicEdges(model, o, out.mesh).run(diag);
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -51,6 +51,10 @@ struct TessellationOptions {
   int max_segments_per_span = 512;
   /// Reverse every surface's normal (XOR with each surface's flip_normal), as RegionMapOptions.
   bool flip_normals = false;
+  /// Certified curvature labels per vertex, and with them the K = 0 split and the
+  /// parabolic polylines. false: the shape only (every vertex Degenerate with K NaN, every
+  /// face Undecided, no polylines), for callers that need no signs and no time for them.
+  bool classify = true;
   /// Insert the K = 0 crossings and split faces by the sign of K.
   bool split_parabolic = true;
   /// Also extract the sign jumps of K across seams between separate surfaces (boundary
@@ -113,6 +117,18 @@ struct TaggedMesh {
 
 /// @throws ArgumentError for options out of range or an empty model
 TaggedMesh tessellate(const Model& model, const TessellationOptions& options = {});
+
+/// A triangle of the tessellation, facing the side its surface's normal points to.
+struct SoupTriangle {
+  std::array<Vec3, 3> p;
+  int surface = 0;  ///< model surface index
+};
+
+/// The triangles tessellate() would build its mesh from, without the mesh (no
+/// connectivity, no polylines): for callers that need the shape only, and cheaper where
+/// a vertex joins very many faces (a collapsed edge welded to one point).
+/// @throws ArgumentError as tessellate
+std::vector<SoupTriangle> tessellate_soup(const Model& model, const TessellationOptions& options);
 
 /// The parabolic polylines as segments, all kinds (for GougeClassifier: the borders of the
 /// sign regions, as the symbolic gouge check uses all of the region map's curves).

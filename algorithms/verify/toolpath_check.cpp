@@ -766,6 +766,11 @@ struct ToolpathCheck {
     for (int f : faces)
       if (f < 0 || f >= nsurf)
         throw ArgumentError("check_toolpath: face " + std::to_string(f) + " is not in the model");
+    for (std::size_t k = 0; k < tp.flipped_surfaces.size(); ++k) {
+      const int f = tp.flipped_surfaces[k];
+      if (f < 0 || f >= nsurf || (k > 0 && !(tp.flipped_surfaces[k - 1] < f)))
+        throw ArgumentError("check_toolpath: flipped surfaces must be model surfaces, ascending");
+    }
   }
 
   void start_result() {
@@ -844,7 +849,9 @@ struct ToolpathCheck {
       const Row& row = rows[r];
       const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(row.surface)];
       const SurfaceStats& st = stats[static_cast<std::size_t>(row.surface)];
-      const bool flip = (ms.flip_normal != tp.flip_normals) != o.flip_normals;
+      const bool flip =
+          ((ms.flip_normal != tp.flip_normals) != o.flip_normals) !=
+          std::binary_search(tp.flipped_surfaces.begin(), tp.flipped_surfaces.end(), row.surface);
       const double u = row.i == row.nu ? st.u1
                                        : st.u0 + (st.u1 - st.u0) * static_cast<double>(row.i) /
                                                      static_cast<double>(row.nu);

@@ -68,6 +68,9 @@ struct ToolpathDescription {
   /// The planner's --flip-normals: reverses every surface's normal (XOR with the
   /// surface's own flip_normal).
   bool flip_normals = false;
+  /// Surfaces (model indices) the planner milled from the other side of their normal
+  /// after flip_normals (its tool side: report.json "tool_sides"), ascending.
+  std::vector<int> flipped_surfaces;
   /// Indices (into Model::surfaces) of the milled surfaces; empty means all.
   std::vector<int> faces;
   std::vector<CheckPass> passes;

@@ -10,8 +10,9 @@
 
 namespace regionmill {
 
-/// Bumped whenever CadModel, CadReadOptions or this table change.
-constexpr int kCadModuleAbi = 2;
+/// Bumped whenever CadModel (Model, ModelSurface, CadFace), CadReadOptions or this table
+/// change.
+constexpr int kCadModuleAbi = 4;
 
 struct CadModuleApi {
   int abi;

@@ -295,3 +295,48 @@ TEST_CASE("library: run_mill_job + write_mill_documents write what `mill` writes
   bad.scallop = 0.2;
   CHECK_THROWS_AS(regionmill::check_mill_options(bad), regionmill::ArgumentError);
 }
+
+TEST_CASE("cli: mill finds the teapot's tool side (auto = --flip-normals), verify follows it",
+          "[apps][mill][orientation]") {
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string a = scratch().file("side-auto"), f = scratch().file("side-flip");
+  const std::vector<std::string> common = {"--tool-radius", "0.3", "--scallop", "0.02", "--quiet"};
+  auto mill_to = [&](const std::string& dir, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"mill", teapot, "--out", dir};
+    args.insert(args.end(), common.begin(), common.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cli(args);
+  };
+  const CliResult ra = mill_to(a, {}), rf = mill_to(f, {"--flip-normals"});
+  INFO(ra.err << rf.err);
+  REQUIRE(ra.status == 0);
+  REQUIRE(rf.status == 0);
+  CHECK_THAT(ra.out, Catch::Contains("tool side (auto): 32 of 32 surface(s)"));
+  // The same toolpath: auto turns every patch (Newell's point into the pot) out.
+  CHECK(slurp(a + "/toolpath.apt") == slurp(f + "/toolpath.apt"));
+  const nlohmann::json ja = nlohmann::json::parse(slurp(a + "/report.json"));
+  const nlohmann::json jf = nlohmann::json::parse(slurp(f + "/report.json"));
+  CHECK(ja["orientation"] == "auto");
+  CHECK(ja["flip_normals"] == false);
+  REQUIRE(ja["tool_sides"].size() == 32);
+  for (const auto& s : ja["tool_sides"]) CHECK(s["flipped"] == true);
+  CHECK(jf["orientation"] == "flip");
+  CHECK(jf["flip_normals"] == true);
+  for (const auto& s : jf["tool_sides"]) CHECK(s["flipped"] == false);
+  // verify takes each surface's side from the report: both pass.
+  for (const std::string& dir : {a, f}) {
+    const CliResult v = run_cli({"verify", teapot, "--toolpath", dir + "/report.json", "--quiet"});
+    INFO(v.out << v.err);
+    CHECK(v.status == 0);
+  }
+  // A report whose tool side is dropped is checked from the wrong side: verify fails.
+  nlohmann::json wrong = ja;
+  wrong.erase("tool_sides");
+  const std::string w = scratch().write("side-wrong.json", wrong.dump());
+  CHECK(run_cli({"verify", teapot, "--toolpath", w, "--no-exemption", "--quiet"}).status == 3);
+  // Contradicting options are refused.
+  const CliResult bad =
+      mill_to(scratch().file("side-bad"), {"--flip-normals", "--orientation", "as-is"});
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--orientation"));
+}

@@ -72,6 +72,14 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
   j["units"] = r.toolpath.units;
   j["flip_normals"] = o.flip_normals;
   j["faces"] = info.faces;
+  j["orientation"] = to_string(info.orientation);
+  j["tool_sides"] = ordered::array();
+  for (std::size_t k = 0; k < info.sides.size(); ++k)
+    j["tool_sides"].push_back(
+        ordered{{"surface", k < info.faces.size() ? info.faces[k] : k},
+                {"flipped", info.sides[k].flip && info.orientation == Orientation::Auto},
+                {"basis", to_string(info.sides[k].basis)},
+                {"samples", info.sides[k].samples}});
   j["tools"] = ordered{
       {"flat",
        {{"type", "flat"}, {"radius", r.toolpath.flat.radius}, {"number", r.toolpath.flat.number}}},
@@ -245,6 +253,14 @@ ToolpathReportInfo sample_info() {
   info.faces = {0, 1, 2, 3, 4, 5, 7};
   info.options.scallop = 0.008;
   info.options.tool_radius = 0.16;
+  info.orientation = Orientation::Auto;
+  for (std::size_t k = 0; k < info.faces.size(); ++k) {
+    ToolSide t;
+    t.flip = k % 3 == 1;
+    t.basis = t.flip ? ToolSideBasis::Enclosed : ToolSideBasis::Reachable;
+    t.samples = static_cast<int>(k);
+    info.sides.push_back(t);
+  }
   return info;
 }
 
@@ -267,6 +283,13 @@ TEST_CASE("toolpath json: the passes are written as the DOM dump(1) wrote them",
   CHECK(j["passes"][8]["uv"] == nlohmann::json::array());
   CHECK(j["unreachable"].size() == 2);
   CHECK(!j["unreachable"][0].contains("cl"));
+  // Tool sides by file index: faces[1] = 1 and faces[4] = 4 flipped.
+  REQUIRE(j["tool_sides"].size() == 7);
+  CHECK(j["tool_sides"][4]["surface"] == 4);
+  CHECK(j["tool_sides"][4]["flipped"] == true);
+  CHECK(j["tool_sides"][6]["surface"] == 7);
+  CHECK(j["tool_sides"][6]["flipped"] == false);
+  CHECK(j["tool_sides"][6]["basis"] == "reachable");
 }
 
 TEST_CASE("toolpath json: no passes and no unreachable pieces", "[io][toolpath_json]") {
