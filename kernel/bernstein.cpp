@@ -74,6 +74,45 @@ T casteljau_value(std::vector<T> c, const T& t) {
   return c[0];
 }
 
+/// Exact values by one homogeneous Horner pass in integers: with t = p / q and the
+/// coefficients c_i = a_i / L over their common denominator L,
+/// f(t) = sum_i a_i C(n, i) p^i (q - p)^(n - i) / (L q^n). The rational de Casteljau
+/// reduces every intermediate by a gcd, which made exact evaluation of the curvature
+/// numerators (degree up to (44, 76)) cost milliseconds per point.
+template <>
+Exact casteljau_value<Exact>(std::vector<Exact> c, const Exact& t) {
+  const int n = static_cast<int>(c.size()) - 1;
+  mpz_t l, p, q, y, ypow, acc, term, binom;
+  for (mpz_ptr z : {l, p, q, y, ypow, acc, term, binom}) mpz_init(z);
+  mpz_set_ui(l, 1);
+  for (const Exact& x : c) mpz_lcm(l, l, mpq_denref(x.mpq()));
+  mpz_set(p, mpq_numref(t.mpq()));
+  mpz_set(q, mpq_denref(t.mpq()));
+  mpz_sub(y, q, p);
+  mpz_set_ui(ypow, 1);
+  // acc = sum_{i >= k} b_i p^(i - k) y^(n - i) after step k, b_i = a_i C(n, i).
+  for (int k = n; k >= 0; --k) {
+    const Exact& x = c[static_cast<std::size_t>(k)];
+    mpz_divexact(term, l, mpq_denref(x.mpq()));
+    mpz_mul(term, term, mpq_numref(x.mpq()));
+    mpz_bin_uiui(binom, static_cast<unsigned long>(n), static_cast<unsigned long>(k));
+    mpz_mul(term, term, binom);
+    mpz_mul(term, term, ypow);
+    mpz_mul(acc, acc, p);
+    mpz_add(acc, acc, term);
+    mpz_mul(ypow, ypow, y);
+  }
+  // The denominator L q^n.
+  mpz_pow_ui(q, q, static_cast<unsigned long>(n));
+  mpz_mul(l, l, q);
+  Exact r;
+  mpq_set_num(r.mpq(), acc);
+  mpq_set_den(r.mpq(), l);
+  mpq_canonicalize(r.mpq());
+  for (mpz_ptr z : {l, p, q, y, ypow, acc, term, binom}) mpz_clear(z);
+  return r;
+}
+
 template <class T>
 CoefficientSign coefficient_sign_of(const std::vector<T>& c) {
   bool pos = true, neg = true, zero = true;
@@ -112,7 +151,6 @@ template std::pair<std::vector<Exact>, std::vector<Exact>> casteljau_split(std::
                                                                            const Exact&);
 template double casteljau_value(std::vector<double>, const double&);
 template Interval casteljau_value(std::vector<Interval>, const Interval&);
-template Exact casteljau_value(std::vector<Exact>, const Exact&);
 template CoefficientSign coefficient_sign_of(const std::vector<double>&);
 template CoefficientSign coefficient_sign_of(const std::vector<Interval>&);
 template CoefficientSign coefficient_sign_of(const std::vector<Exact>&);

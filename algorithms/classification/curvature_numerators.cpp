@@ -1,5 +1,7 @@
 #include <regionmill/classification/curvature_numerators.h>
 
+#include <regionmill/kernel/scaled_bernstein2.h>
+
 namespace regionmill {
 
 const char* to_string(PatchShape s) {
@@ -108,6 +110,106 @@ template CurvatureNumerators<double> curvature_numerators(const BezierPatch<doub
 template CurvatureNumerators<Interval> curvature_numerators(const BezierPatch<Interval>&);
 template CurvatureNumerators<Exact> curvature_numerators(const BezierPatch<Exact>&);
 
+namespace {
+
+/// Coordinate c of the patch's homogeneous control points times d, in the scaled basis.
+ScaledBernstein2 scaled_component(const BezierPatch<Exact>& patch, int c, const mpz_class& d) {
+  ScaledBernstein2 out(patch.degree_u, patch.degree_v);
+  mpz_class bi, bj, q;
+  for (int i = 0; i <= patch.degree_u; ++i) {
+    mpz_bin_uiui(bi.get_mpz_t(), static_cast<unsigned long>(patch.degree_u),
+                 static_cast<unsigned long>(i));
+    for (int j = 0; j <= patch.degree_v; ++j) {
+      mpz_bin_uiui(bj.get_mpz_t(), static_cast<unsigned long>(patch.degree_v),
+                   static_cast<unsigned long>(j));
+      const mpq_t& x = patch.at(i, j)[c].mpq();
+      mpz_divexact(q.get_mpz_t(), d.get_mpz_t(), mpq_denref(x));
+      mpz_mul(q.get_mpz_t(), q.get_mpz_t(), mpq_numref(x));
+      out(i, j) = q * bi * bj;
+    }
+  }
+  return out;
+}
+
+ScaledBernstein2 scaled_dot(const ScaledBernstein2* a, const ScaledBernstein2* b, int n) {
+  std::vector<ScaledProduct> t;
+  for (int c = 0; c < n; ++c) t.push_back({&a[c], &b[c], 1});
+  return sum_of_products(t);
+}
+
+Exact power_factor(const mpz_class& d, int k, long e) {
+  mpz_class num, den = 1;
+  mpz_pow_ui(num.get_mpz_t(), d.get_mpz_t(), static_cast<unsigned long>(k));
+  mpz_mul_2exp(den.get_mpz_t(), den.get_mpz_t(), static_cast<mp_bitcnt_t>(e));
+  Exact f;
+  mpq_set_num(f.mpq(), num.get_mpz_t());
+  mpq_set_den(f.mpq(), den.get_mpz_t());
+  mpq_canonicalize(f.mpq());
+  return f;
+}
+
+}  // namespace
+
+ScaledCurvatureNumerators scaled_curvature_numerators(const BezierPatch<Exact>& patch) {
+  const int dims = patch.rational ? 4 : 3;
+  mpz_class d = 1;
+  for (const Arr4<Exact>& h : patch.hw)
+    for (int c = 0; c < dims; ++c) mpz_lcm(d.get_mpz_t(), d.get_mpz_t(), mpq_denref(h[c].mpq()));
+  ScaledBernstein2 h[4], hu[4], hv[4], huu[4], huv[4], hvv[4];
+  for (int c = 0; c < dims; ++c) {
+    h[c] = scaled_component(patch, c, d);
+    hu[c] = h[c].derivative_u();
+    hv[c] = h[c].derivative_v();
+    huu[c] = hu[c].derivative_u();
+    huv[c] = hu[c].derivative_v();
+    hvv[c] = hv[c].derivative_v();
+  }
+  ScaledBernstein2 cvec[4];
+  if (!patch.rational) {
+    // n = S_s x S_t.
+    for (int c = 0; c < 3; ++c) {
+      const int i = (c + 1) % 3, j = (c + 2) % 3;
+      cvec[c] = sum_of_products({{&hu[i], &hv[j], 1}, {&hu[j], &hv[i], -1}});
+    }
+  } else {
+    // C = -(cofactors of X in det(H, H_s, H_t, X)) as in curvature_numerators: with the
+    // minors m_kl = H_s,k H_t,l - H_s,l H_t,k, det of rows (H, H_s, H_t) on columns
+    // (i, j, k) is h_i m_jk - h_j m_ik + h_k m_ij.
+    ScaledBernstein2 m[4][4];
+    for (int k = 0; k < 4; ++k)
+      for (int l = k + 1; l < 4; ++l)
+        m[k][l] = sum_of_products({{&hu[k], &hv[l], 1}, {&hu[l], &hv[k], -1}});
+    auto det = [&](int i, int j, int k, int sign) {
+      return sum_of_products(
+          {{&h[i], &m[j][k], sign}, {&h[j], &m[i][k], -sign}, {&h[k], &m[i][j], sign}});
+    };
+    cvec[0] = det(1, 2, 3, 1);
+    cvec[1] = det(0, 2, 3, -1);
+    cvec[2] = det(0, 1, 3, 1);
+    cvec[3] = det(0, 1, 2, -1);
+  }
+  const ScaledBernstein2 L = scaled_dot(cvec, huu, dims), M = scaled_dot(cvec, huv, dims),
+                         N = scaled_dot(cvec, hvv, dims);
+  const ScaledBernstein2 kappa = sum_of_products({{&L, &N, 1}, {&M, &M, -1}});
+  // Powers of d per polynomial: n, L (M, N), kappa.
+  const int pn = patch.rational ? 3 : 2, pl = pn + 1, pk = 2 * pl;
+  ScaledCurvatureNumerators out;
+  long e = 0;
+  for (int c = 0; c < 3; ++c) {
+    out.poly.n[c] = cvec[c].to_bernstein(&e);
+    out.factor.n[c] = power_factor(d, pn, e);
+  }
+  out.poly.L = L.to_bernstein(&e);
+  out.factor.L = power_factor(d, pl, e);
+  out.poly.M = M.to_bernstein(&e);
+  out.factor.M = power_factor(d, pl, e);
+  out.poly.N = N.to_bernstein(&e);
+  out.factor.N = power_factor(d, pl, e);
+  out.poly.kappa = kappa.to_bernstein(&e);
+  out.factor.kappa = power_factor(d, pk, e);
+  return out;
+}
+
 PatchCurvature::PatchCurvature(const NurbsSurface& surface, int a, int b)
     : PatchCurvature(std::make_shared<const NurbsSurface>(surface), a, b) {}
 
@@ -122,12 +224,16 @@ PatchCurvature::PatchCurvature(std::shared_ptr<const NurbsSurface> surface, int 
   enclosure_ = curvature_numerators(patch);
 }
 
-const CurvatureNumerators<Exact>& PatchCurvature::exact() const {
+const ScaledCurvatureNumerators& PatchCurvature::exact_scaled() const {
   std::call_once(exact_once_, [this] {
-    exact_ = std::make_unique<CurvatureNumerators<Exact>>(
-        curvature_numerators(extract_bezier_patch<Exact>(*surface_, a_, b_)));
+    exact_ = std::make_unique<ScaledCurvatureNumerators>(
+        scaled_curvature_numerators(extract_bezier_patch<Exact>(*surface_, a_, b_)));
   });
   return *exact_;
+}
+
+const CurvatureNumerators<Exact>& PatchCurvature::exact() const {
+  return exact_scaled().poly;
 }
 
 PatchShape PatchCurvature::shape() const {

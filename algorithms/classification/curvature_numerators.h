@@ -42,6 +42,29 @@ Bernstein2<T> mean_curvature_numerator(const BezierPatch<T>& patch);
 extern template Bernstein2<Interval> mean_curvature_numerator(const BezierPatch<Interval>&);
 extern template Bernstein2<Exact> mean_curvature_numerator(const BezierPatch<Exact>&);
 
+/// The exact numerators up to one positive factor per polynomial, computed in
+/// integers: the homogeneous control points times D (the lcm of their denominators)
+/// are integers, and scaling H by D > 0 scales n by D^3, L, M, N by D^4 and kappa by
+/// D^8 (polynomial patches: S by D, n by D^2, L, M, N by D^3, kappa by D^6). The
+/// products are Kronecker-substituted integer convolutions in the scaled Bernstein
+/// basis (kernel/scaled_bernstein2.h), and each polynomial is finally divided by a
+/// power of two so that its largest coefficient is below 2 in magnitude (D^8 alone
+/// would overflow a double in the outward rounding the callers do). So
+/// poly.X == factor.X * (exact X) coefficient by coefficient, factor.X = D^k 2^-e > 0:
+/// the signs of the coefficients and of every value, the zero sets and the
+/// identically-zero tests are those of the exact numerators; magnitudes are not, and
+/// the polynomials carry different factors (kappa is not poly.L * poly.N - poly.M^2).
+struct ScaledCurvatureNumerators {
+  CurvatureNumerators<Exact> poly;
+  struct Factors {
+    Arr3<Exact> n;
+    Exact L, M, N, kappa;
+  } factor;
+};
+
+/// The same numerators as curvature_numerators<Exact>, times the positive factors above.
+ScaledCurvatureNumerators scaled_curvature_numerators(const BezierPatch<Exact>& patch);
+
 /// What the exact numerators say about a whole patch.
 enum class PatchShape {
   Generic,      ///< kappa is not identically zero
@@ -66,8 +89,17 @@ class PatchCurvature {
   double v1() const { return v1_; }
   /// Coefficients as intervals, each containing the exact coefficient.
   const CurvatureNumerators<Interval>& enclosure() const { return enclosure_; }
-  /// Exact rational coefficients (computed on first call).
+  /// The exact coefficients, each polynomial times its own positive factor (computed
+  /// on first call, in integers: scaled_curvature_numerators). Every user needs only
+  /// what a positive factor keeps: coefficient signs and identically-zero tests (shape(),
+  /// zero edges, the sign map's exact cells and its exact de Casteljau splits, which are
+  /// linear), signs of values at points (L' of convex / concave cells, point labels),
+  /// root locations (the planner's kappa along iso curves, the mesh's kappa derivative
+  /// on edges) and outward-rounded enclosures of the same scaled polynomial, which the
+  /// sign map and the point classifier use only for signs.
   const CurvatureNumerators<Exact>& exact() const;
+  /// exact() with its factors.
+  const ScaledCurvatureNumerators& exact_scaled() const;
   /// Decided exactly (uses exact() unless the enclosure already decides).
   PatchShape shape() const;
   const NurbsSurface& surface() const { return *surface_; }
@@ -80,7 +112,7 @@ class PatchCurvature {
   double u0_, u1_, v0_, v1_;
   CurvatureNumerators<Interval> enclosure_;
   mutable std::once_flag exact_once_;
-  mutable std::unique_ptr<CurvatureNumerators<Exact>> exact_;
+  mutable std::unique_ptr<ScaledCurvatureNumerators> exact_;
 };
 
 }  // namespace regionmill

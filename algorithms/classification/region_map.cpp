@@ -293,9 +293,9 @@ class PatchWork {
 
   void run() {
     ++out_.stats.patches;
-    // Exact numerators of high degree cost seconds to minutes per patch (linkrods.step's
-    // degree (6, 10) rational faces: kappa of degree (44, 76), 30 patches a face); such
-    // patches are mapped by intervals alone, and what those cannot decide is undecided.
+    // Exact numerators of very high degree are mapped by intervals alone (what those
+    // cannot decide is undecided); linkrods.step's degree (6, 10) rational faces (kappa of
+    // degree (44, 76)) cost about 20 ms a patch in integers.
     exact_ok_ = pc_.enclosure().kappa.coefficients().size() <= kExactCoefficients;
     bool certainly_generic = false;
     for (const Interval& c : pc_.enclosure().kappa.coefficients())
@@ -366,9 +366,9 @@ class PatchWork {
 
  private:
   /// Patches whose kappa has at most this many coefficients use exact arithmetic
-  /// (and get their enclosure from the exact coefficients when it is loose); for
-  /// more the exact numerators cost seconds (linkrods.step's kappa of degree (44, 76)).
-  static constexpr std::size_t kExactCoefficients = 450;
+  /// (and get their enclosure from the exact coefficients when it is loose): up to
+  /// rational degree (10, 10), kappa of degree (76, 76).
+  static constexpr std::size_t kExactCoefficients = 77 * 77;
 
   /// Not decided by its coefficients, and some coefficient's width is large against
   /// the largest magnitude (the intervals cannot resolve the polynomial's small values).

@@ -104,10 +104,12 @@ struct SignMap {
   double area(SignClass c) const;
 };
 
-/// Provides the exact coefficients of the same polynomial (computed lazily by the caller).
+/// Provides the exact coefficients of the same polynomial (computed lazily by the caller),
+/// or of a positive multiple of it: only their signs are used.
 using ExactPolynomial = std::function<const Bernstein2<Exact>&()>;
 
-/// @pre every exact coefficient lies in the matching interval of `f`
+/// @pre the exact polynomial is c g with c > 0 and every coefficient of g in the
+///      matching interval of `f`
 /// @throws ArgumentError when options.tolerance is outside [1e-12, 0.5]
 SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact,
                  const SignMapOptions& options = {});

@@ -14,6 +14,9 @@ template <class T>
 std::pair<std::vector<T>, std::vector<T>> casteljau_split(std::vector<T> c, const T& t);
 template <class T>
 T casteljau_value(std::vector<T> c, const T& t);
+/// Exact values are computed in integers (one gcd per value).
+template <>
+Exact casteljau_value<Exact>(std::vector<Exact> c, const Exact& t);
 template <class T>
 CoefficientSign coefficient_sign_of(const std::vector<T>& c);
 template <class T>

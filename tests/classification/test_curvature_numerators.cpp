@@ -37,6 +37,7 @@ TEST_CASE("Symbolic patch numerators equal the pointwise ones exactly (scaled to
       for (int b = 0; b < nb; ++b) {
         const PatchCurvature pc(s, a, b);
         const CurvatureNumerators<Exact>& e = pc.exact();
+        const ScaledCurvatureNumerators::Factors& f = pc.exact_scaled().factor;
         if (s.degree_u() < 2 || s.degree_v() < 2) {
           // A zero second derivative keeps degree 0 instead of -1: degrees are only upper bounds
           // here.
@@ -55,17 +56,21 @@ TEST_CASE("Symbolic patch numerators equal the pointwise ones exactly (scaled to
           const PointNumerators<Exact> pn = point_numerators<Exact>(s, u, v);
           // Chain rule: d/ds = du d/du, so n scales by du dv, L by du^3 dv, M by du^2 dv^2,
           // N by du dv^3 and kappa by (du dv)^4.
-          for (int c = 0; c < 3; ++c) CHECK(e.n[c].evaluate(ls, lt) == du * dv * pn.n[c]);
-          CHECK(e.L.evaluate(ls, lt) == du * du * du * dv * pn.L);
-          CHECK(e.M.evaluate(ls, lt) == du * du * dv * dv * pn.M);
-          CHECK(e.N.evaluate(ls, lt) == du * dv * dv * dv * pn.N);
-          CHECK(e.kappa.evaluate(ls, lt) == pow4(du * dv) * pn.kappa);
+          // exact() holds each polynomial times its positive factor.
+          for (int c = 0; c < 3; ++c) CHECK(e.n[c].evaluate(ls, lt) == f.n[c] * du * dv * pn.n[c]);
+          CHECK(e.L.evaluate(ls, lt) == f.L * du * du * du * dv * pn.L);
+          CHECK(e.M.evaluate(ls, lt) == f.M * du * du * dv * dv * pn.M);
+          CHECK(e.N.evaluate(ls, lt) == f.N * du * dv * dv * dv * pn.N);
+          CHECK(e.kappa.evaluate(ls, lt) == f.kappa * pow4(du * dv) * pn.kappa);
+          CHECK(f.kappa > 0);
+          CHECK(f.L > 0);
           // The interval enclosure contains the exact value.
           [[maybe_unused]] RoundingGuard<Interval> guard;
           const Interval ki = pc.enclosure().kappa.evaluate(Interval(CGAL::to_interval(ls)),
                                                             Interval(CGAL::to_interval(lt)));
-          CHECK(Exact(ki.inf()) <= e.kappa.evaluate(ls, lt));
-          CHECK(e.kappa.evaluate(ls, lt) <= Exact(ki.sup()));
+          const Exact kappa = e.kappa.evaluate(ls, lt) / f.kappa;
+          CHECK(Exact(ki.inf()) <= kappa);
+          CHECK(kappa <= Exact(ki.sup()));
         }
       }
   }

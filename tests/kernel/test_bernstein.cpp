@@ -139,3 +139,29 @@ TEST_CASE("Coefficient signs certify polynomial signs (convex hull property)",
   CHECK_THROWS_AS(Bernstein2<double>(2, 2, std::vector<double>(8, 1.0)), regionmill::ArgumentError);
   CHECK_THROWS_AS(sq.elevate(1), regionmill::ArgumentError);
 }
+
+TEST_CASE("Exact evaluation equals the Bernstein sum at rational parameters",
+          "[kernel][bernstein][exact]") {
+  std::mt19937_64 rng(73);
+  std::uniform_int_distribution<int> deg(0, 12), num(-1000, 1000), den(1, 999);
+  for (int k = 0; k < 200; ++k) {
+    const int n = deg(rng);
+    std::vector<Exact> c;
+    for (int i = 0; i <= n; ++i) c.push_back(Exact(num(rng)) / Exact(den(rng)));
+    // Dyadic and general rationals in [0, 1], the ends included.
+    const Exact t = k % 4 == 0   ? Exact(k % 8 == 0 ? 0 : 1)
+                    : k % 4 == 1 ? Exact(std::ldexp(static_cast<double>(den(rng)), -10))
+                                 : Exact(den(rng)) / Exact(1000);
+    Exact sum = 0;
+    for (int i = 0; i <= n; ++i) {
+      Exact b = binomial<Exact>(n, i);
+      for (int r = 0; r < i; ++r) b *= t;
+      for (int r = 0; r < n - i; ++r) b *= Exact(1) - t;
+      sum += c[static_cast<std::size_t>(i)] * b;
+    }
+    const Bernstein<Exact> f(c);
+    REQUIRE(f.evaluate(t) == sum);
+    // The value is the common end coefficient of the two de Casteljau pieces.
+    if (t > 0 && t < 1) CHECK(f.split(t).first.coefficients().back() == sum);
+  }
+}
