@@ -63,6 +63,20 @@ TEST_CASE("Kronecker products equal direct convolution, signs and zeros included
     for (int j = 0; j <= 3; ++j) neg(i, j) = -(mpz_class(1) << (64 * i + j));
   CHECK((neg * neg).coefficients() == multiply_naive(neg, neg).coefficients());
   CHECK((neg * zero).coefficients() == multiply_naive(neg, zero).coefficients());
+  // Extremal magnitudes, all of one sign: the sums reach the guard-bit bound.
+  for (const int bits : {1, 63, 64, 65, 300}) {
+    const mpz_class big = (mpz_class(1) << bits) - 1;
+    ScaledBernstein2 x(5, 7), y(6, 3);
+    for (int i = 0; i <= 5; ++i)
+      for (int j = 0; j <= 7; ++j) x(i, j) = -big;
+    for (int i = 0; i <= 6; ++i)
+      for (int j = 0; j <= 3; ++j) y(i, j) = big;
+    CHECK((x * y).coefficients() == multiply_naive(x, y).coefficients());
+    const ScaledBernstein2 s = sum_of_products({{&x, &y, -1}, {&x, &y, -1}, {&x, &y, -1}});
+    const ScaledBernstein2 xy = multiply_naive(x, y);
+    const ScaledBernstein2 none(xy.degree_u(), xy.degree_v());
+    CHECK(s.coefficients() == (none - xy - xy - xy).coefficients());
+  }
 }
 
 TEST_CASE(
