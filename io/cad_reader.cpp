@@ -20,12 +20,6 @@
 namespace regionmill {
 namespace {
 
-/// Span [a, b] of the sorted breaks with a <= x < b. @pre front < x < back
-std::pair<double, double> span_of(const std::vector<double>& breaks, double x) {
-  const auto it = std::upper_bound(breaks.begin(), breaks.end(), x);
-  return {*(it - 1), *it};
-}
-
 /// The module's table, loaded once; on failure, why (every candidate and its error).
 struct Loaded {
   const CadModuleApi* api = nullptr;
@@ -95,31 +89,6 @@ const CadModuleApi& cad_module(const std::string& path) {
 }
 
 }  // namespace
-
-double ParameterMap::to_model(double occt) const {
-  // A bound of the face that overhangs the domain (a face all the way round, its
-  // bounds as its file rounds them) is the domain's end; the comparisons fail for
-  // NaN, so an unknown range takes nothing in.
-  if (occt >= occt_lo && occt < domain_lo) return domain_lo;
-  if (occt <= occt_hi && occt > domain_hi) return domain_hi;
-  // The ends and anything beyond: the knots are OCCT's angles there, and a
-  // parameter beyond stays outside the domain.
-  if (breaks.size() < 2 || !(occt > breaks.front() && occt < breaks.back())) return occt;
-  const auto [a, b] = span_of(breaks, occt);
-  if (occt == a) return a;
-  const double d = b - a, m = 0.5 * (a + b);
-  const double s = 0.5 * (1.0 + std::tan(0.5 * (occt - m)) / std::tan(0.25 * d));
-  return std::clamp(a + s * d, a, b);
-}
-
-double ParameterMap::to_occt(double model) const {
-  if (breaks.size() < 2 || !(model > breaks.front() && model < breaks.back())) return model;
-  const auto [a, b] = span_of(breaks, model);
-  if (model == a) return a;
-  const double d = b - a, m = 0.5 * (a + b);
-  const double s = (model - a) / d;
-  return std::clamp(m + 2.0 * std::atan((2.0 * s - 1.0) * std::tan(0.25 * d)), a, b);
-}
 
 std::optional<CadFormat> cad_format_for_path(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();

@@ -86,6 +86,7 @@
 #include <vector>
 
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/parameter_map.h>
 
 namespace regionmill {
 
@@ -102,29 +103,6 @@ struct CadReadOptions {
   /// Largest 3-D distance between a trim polyline and its p-curve on the surface,
   /// as a fraction of the part's bounding-box diagonal.
   double trim_tolerance = 1e-5;
-};
-
-/// How one direction of a model surface's parameters relates to OCCT's parameter of
-/// the face. Empty `breaks`: identity. Otherwise OCCT's parameter is an angle and
-/// `breaks` are the knots of the rational spans (see the file comment).
-struct ParameterMap {
-  std::vector<double> breaks;
-  /// OCCT's range of the face along this direction, and the model domain's ends
-  /// (see the file comment); NaN when not known. Outside the domain, only the part
-  /// of OCCT's range that overhangs it is taken onto the domain's ends.
-  double occt_lo = std::numeric_limits<double>::quiet_NaN();
-  double occt_hi = std::numeric_limits<double>::quiet_NaN();
-  double domain_lo = std::numeric_limits<double>::quiet_NaN();
-  double domain_hi = std::numeric_limits<double>::quiet_NaN();
-
-  bool identity() const { return breaks.empty(); }
-  /// OCCT parameter -> model parameter: exact at the knots (the domain's ends
-  /// included); OCCT's range overhanging the domain goes to the domain's ends; any
-  /// other parameter beyond the breaks is returned as it is, outside the domain.
-  double to_model(double occt) const;
-  /// Model parameter -> OCCT parameter: exact at the knots; beyond the breaks
-  /// returned as it is.
-  double to_occt(double model) const;
 };
 
 /// What the reader knows about one face beyond its ModelSurface.
