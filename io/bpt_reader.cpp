@@ -128,6 +128,7 @@ class BptParser {
                         NurbsSurface(p, q, bezier(p), bezier(q), std::move(pts)),
                         false,
                         {},
+                        {},
                         {}};
   }
 

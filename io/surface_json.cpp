@@ -285,7 +285,7 @@ class SchemaReader {
 
     try {
       return ModelSurface{
-          name, NurbsSurface(ku, kv, std::move(points), std::move(weights)), flip, {}, {}};
+          name, NurbsSurface(ku, kv, std::move(points), std::move(weights)), flip, {}, {}, {}};
     } catch (const NurbsError& e) {
       fail(path + " (" + dump(name) + ")", e.what());
     }

@@ -10,11 +10,14 @@ const char* to_string(Certificate c) {
       return "interval";
     case Certificate::Exact:
       return "exact";
+    case Certificate::Analytic:
+      return "analytic";
   }
   return "exact";
 }
 
 const char* contract_name(Certificate c) {
+  if (c == Certificate::Analytic) return "analytic";
   return c == Certificate::Exact ? "exact" : "interval";
 }
 
@@ -29,6 +32,9 @@ void SignStats::count(Certificate c) {
     case Certificate::Exact:
       ++exact;
       break;
+    case Certificate::Analytic:
+      ++analytic;
+      break;
   }
 }
 
@@ -36,6 +42,7 @@ SignStats& SignStats::operator+=(const SignStats& o) {
   static_filter += o.static_filter;
   interval += o.interval;
   exact += o.exact;
+  analytic += o.analytic;
   return *this;
 }
 

@@ -13,11 +13,13 @@ enum class Certificate {
   StaticFilter,  ///< double evaluation with a forward error bound (static_filter.h)
   Interval,      ///< interval arithmetic (CGAL::Interval_nt)
   Exact,         ///< exact rational arithmetic (GMP)
+  Analytic,      ///< the closed form of the face's analytic definition (analytic_form.h)
 };
-/// "static", "interval", "exact".
+/// "static", "interval", "exact", "analytic".
 const char* to_string(Certificate c);
 /// The file-contract class of a certificate: "interval" for both floating-point
-/// enclosures (static filter and interval arithmetic), "exact" otherwise.
+/// enclosures (static filter and interval arithmetic), "analytic" for Analytic, "exact"
+/// otherwise.
 const char* contract_name(Certificate c);
 
 struct CertifiedSign {
@@ -30,7 +32,8 @@ struct SignStats {
   std::uint64_t static_filter = 0;
   std::uint64_t interval = 0;
   std::uint64_t exact = 0;
-  std::uint64_t total() const { return static_filter + interval + exact; }
+  std::uint64_t analytic = 0;
+  std::uint64_t total() const { return static_filter + interval + exact + analytic; }
   void count(Certificate c);
   SignStats& operator+=(const SignStats& o);
 };

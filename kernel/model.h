@@ -1,8 +1,10 @@
 #pragma once
 // A model: the surfaces of one input file, in file order.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <regionmill/kernel/analytic_form.h>
 #include <regionmill/kernel/nurbs_surface.h>
 
 namespace regionmill {
@@ -25,6 +27,9 @@ struct ModelSurface {
   /// Where the surface came from, for messages and reports (e.g. "STEP #29
   /// B_SPLINE_SURFACE_WITH_KNOTS", "IGES entity 128 at DE 17"); empty for native formats.
   std::string origin;
+  /// The exact definition `surface` is a rational copy of (CAD faces on elementary
+  /// surfaces; set by the CAD reader only). Its closed form decides the face's labels.
+  std::optional<AnalyticForm> analytic;
 };
 
 struct Model {
