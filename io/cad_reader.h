@@ -46,6 +46,14 @@
 // every other parameter beyond OCCT's range maps outside the domain, so the domain
 // check (NurbsSurface::contains) refuses it.
 //
+// Analytic definitions. A face on a plane, cylinder, cone, sphere or torus (an offset
+// of one included) placed by a rigid motion also keeps that definition:
+// ModelSurface::analytic (kernel/analytic_form.h) with OCCT's frame (the face's
+// location applied), radii, semi-angle and the face's two ParameterMaps, checked on
+// the same grid against OCCT's face. The region map labels such a face from it.
+// Revolutions, extrusions and faces placed by a scaling (which changes what the
+// parameters measure) keep only their B-spline.
+//
 // Trims. Every wire of a face becomes a TrimLoop: the p-curves
 // (BRep_Tool::CurveOnSurface) of its edges in wire order, sampled into a polyline
 // whose segments stay within CadReadOptions::trim_tolerance * (part diagonal) of

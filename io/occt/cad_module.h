@@ -10,8 +10,8 @@
 
 namespace regionmill {
 
-/// Bumped whenever CadModel, CadReadOptions or this table change.
-constexpr int kCadModuleAbi = 2;
+/// Bumped whenever CadModel (ModelSurface among it), CadReadOptions or this table change.
+constexpr int kCadModuleAbi = 3;
 
 struct CadModuleApi {
   int abi;

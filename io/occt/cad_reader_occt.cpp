@@ -32,6 +32,7 @@
 #include <Geom_Circle.hxx>
 #include <Geom_ConicalSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <Geom_ElementarySurface.hxx>
 #include <Geom_Ellipse.hxx>
 #include <Geom_Line.hxx>
 #include <Geom_OffsetSurface.hxx>
@@ -66,6 +67,7 @@
 #include <TColStd_Array2OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
@@ -73,6 +75,8 @@
 #include <Transfer_TransientProcess.hxx>
 #include <XSControl_TransferReader.hxx>
 #include <XSControl_WorkSession.hxx>
+#include <gp_Ax3.hxx>
+#include <gp_Trsf.hxx>
 
 #include <algorithm>
 #include <cctype>
@@ -85,10 +89,13 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include <regionmill/io/input_error.h>
+#include <regionmill/kernel/analytic_form.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/nurbs_error.h>
 #include <regionmill/kernel/trim_loops.h>
 
@@ -908,6 +915,56 @@ void check_mapping(const BRepAdaptor_Surface& occt, const NurbsSurface& s, const
     }
 }
 
+/// The face's analytic definition (kernel/analytic_form.h): an elementary surface
+/// placed by a rigid motion (a scaling would change what its parameters measure, so
+/// such a face keeps only its B-spline), with the face's parameter maps. Checked like
+/// the B-spline: the closed form at OCCT's (u, v) must be OCCT's point.
+std::optional<AnalyticForm> analytic_form(const opencascade::handle<Geom_Surface>& s,
+                                          const TopLoc_Location& loc, const CadFace& info,
+                                          const BRepAdaptor_Surface& occt, const Range& fu,
+                                          const Range& fv, double tol) {
+  const auto e = Handle(Geom_ElementarySurface)::DownCast(s);
+  if (e.IsNull()) return std::nullopt;
+  gp_Ax3 ax = e->Position();
+  if (!loc.IsIdentity()) {
+    const gp_Trsf t = loc.Transformation();
+    if (std::fabs(std::fabs(t.ScaleFactor()) - 1) > 1e-12) return std::nullopt;
+    ax.Transform(t);
+  }
+  auto vec = [](const gp_XYZ& p) { return Vec3(p.X(), p.Y(), p.Z()); };
+  const Frame f{vec(ax.Location().XYZ()), vec(ax.XDirection().XYZ()), vec(ax.YDirection().XYZ()),
+                vec(ax.Direction().XYZ())};
+  std::optional<AnalyticForm> form;
+  try {
+    if (Handle(Geom_Plane)::DownCast(s))
+      form = AnalyticForm::plane(f, info.u, info.v);
+    else if (const auto c = Handle(Geom_CylindricalSurface)::DownCast(s))
+      form = AnalyticForm::cylinder(f, c->Radius(), info.u, info.v);
+    else if (const auto k = Handle(Geom_ConicalSurface)::DownCast(s))
+      form = AnalyticForm::cone(f, k->RefRadius(), k->SemiAngle(), info.u, info.v);
+    else if (const auto p = Handle(Geom_SphericalSurface)::DownCast(s))
+      form = AnalyticForm::sphere(f, p->Radius(), info.u, info.v);
+    else if (const auto t = Handle(Geom_ToroidalSurface)::DownCast(s))
+      form = AnalyticForm::torus(f, t->MajorRadius(), t->MinorRadius(), info.u, info.v);
+  } catch (const ArgumentError& err) {
+    face_error(std::string("its analytic definition is not valid: ") + err.what());
+  }
+  if (!form) return std::nullopt;
+  constexpr int n = 5;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = fu.lo + (fu.hi - fu.lo) * i / (n - 1);
+      const double v = fv.lo + (fv.hi - fv.lo) * j / (n - 1);
+      const gp_Pnt p = occt.Value(u, v);
+      const double d = (form->evaluate_source(u, v) - Vec3(p.X(), p.Y(), p.Z())).norm();
+      if (!(d <= tol))
+        face_error("its analytic definition does not reproduce OCCT's surface: off by " +
+                   number_text(d) + " at OCCT (u, v) = (" + number_text(u) + ", " + number_text(v) +
+                   ")");
+    }
+  return form;
+}
+
 ModelSurface convert_face(const TopoDS_Face& face, int k, double diagonal,
                           const CadReadOptions& options, CadFace& info) {
   const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
@@ -939,8 +996,14 @@ ModelSurface convert_face(const TopoDS_Face& face, int k, double diagonal,
   const FaceFrame frame{
       ns, occt, info, c.period_u, c.period_v, options.trim_tolerance * diagonal, diagonal};
   std::vector<TrimLoop> trims = trim_loops(fwd, frame, info);
-  return ModelSurface{"face " + std::to_string(k), std::move(ns),
-                      face.Orientation() == TopAbs_REVERSED, std::move(trims), ""};
+  std::optional<AnalyticForm> form =
+      analytic_form(s, loc, info, occt, fu, fv, kMappingTolerance * diagonal);
+  return ModelSurface{"face " + std::to_string(k),
+                      std::move(ns),
+                      face.Orientation() == TopAbs_REVERSED,
+                      std::move(trims),
+                      "",
+                      std::move(form)};
 }
 
 std::string origin_text(CadFormat format, int k, const CadFace& info) {
