@@ -101,12 +101,20 @@ std::string write_classification_json(const Model& model, const RegionMap& map,
                               {"nodes_skipped", s.nodes_skipped},
                               {"patches", s.patches},
                               {"developable_patches", s.developable_patches},
-                              {"flat_patches", s.flat_patches}};
+                              {"flat_patches", s.flat_patches},
+                              {"analytic_surfaces", s.analytic_surfaces},
+                              {"analytic_patches", s.analytic_patches}};
   ordered surfaces = ordered::array();
-  for (std::size_t i = 0; i < model.surfaces.size() && i < map.per_surface.size(); ++i)
-    surfaces.push_back(ordered{{"index", file_index(static_cast<long>(i))},
-                               {"name", model.surfaces[i].name},
-                               {"regions", regions(map.per_surface[i])}});
+  for (std::size_t i = 0; i < model.surfaces.size() && i < map.per_surface.size(); ++i) {
+    // What the labels rest on: the closed form of an analytic face, or the B-spline.
+    const bool analytic = i < map.basis.size() && map.basis[i].has_value();
+    surfaces.push_back(
+        ordered{{"index", file_index(static_cast<long>(i))},
+                {"name", model.surfaces[i].name},
+                {"regions", regions(map.per_surface[i])},
+                {"basis", analytic ? std::string("analytic ") + to_string(*map.basis[i])
+                                   : std::string("bspline")}});
+  }
   j["surfaces"] = std::move(surfaces);
   j["timing"] = ordered{{"seconds", s.seconds}};
   return j.dump(1) + "\n";

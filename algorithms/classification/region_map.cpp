@@ -75,6 +75,7 @@ RegionStats& RegionStats::operator+=(const RegionStats& o) {
   developable_patches += o.developable_patches, flat_patches += o.flat_patches;
   exact_edge_proofs += o.exact_edge_proofs, exact_skipped += o.exact_skipped;
   nodes_skipped += o.nodes_skipped;
+  analytic_surfaces += o.analytic_surfaces, analytic_patches += o.analytic_patches;
   undecided_area_param += o.undecided_area_param;
   largest_undecided = std::max(largest_undecided, o.largest_undecided);
   return *this;
@@ -729,6 +730,116 @@ void discontinuities(const Model& model, const std::vector<PatchEdges>& pe, doub
   }
 }
 
+/// Whether a face's labels come from its analytic definition: every kind but a torus
+/// whose tube reaches its axis (R <= r: K's denominator R + r cos b vanishes on it),
+/// which stays with its B-spline's sign map.
+bool analytic_basis(const ModelSurface& ms) {
+  if (!ms.analytic) return false;
+  const AnalyticForm& f = *ms.analytic;
+  return f.kind() != AnalyticKind::Torus || f.radius() > f.minor_radius();
+}
+
+/// One Bezier patch of a face with an analytic basis, labelled from the closed form
+/// of its definition instead of its rounded rational copy. K depends on v only
+/// (analytic_form.h), so the patch's box is cut at the rigorous enclosures of the
+/// lines where K or n vanishes (the torus's parabolic circles, the sphere's poles, the
+/// cone's apex): between them gauss_sign() is certain, the enclosures themselves
+/// (a few ulps wide) are undecided. Convex or concave, and a developable face's side,
+/// follow from n's side (AnalyticForm::outward) and `flip`. Areas are those of the
+/// B-spline copy's pieces, trims clipped, as on the other path.
+void classify_analytic_patch(const ModelSurface& ms, int si, int a, int b, bool flip,
+                             RegionMap& out, std::vector<Segment>& segs,
+                             std::vector<PatchEdges>& edges) {
+  const NurbsSurface& s = ms.surface;
+  const AnalyticForm& f = *ms.analytic;
+  const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
+  const double u0 = bu[static_cast<std::size_t>(a)], u1 = bu[static_cast<std::size_t>(a) + 1];
+  const double v0 = bv[static_cast<std::size_t>(b)], v1 = bv[static_cast<std::size_t>(b) + 1];
+  ++out.stats.analytic_patches;
+  // n bends away from the surface (a sphere seen from outside) when it points away
+  // from the axis, centre or core circle, unless flipped.
+  const bool away = f.outward() != flip;
+  auto label_of = [&](int k) {
+    switch (k) {
+      case 1:
+        return away ? RegionLabel::Convex : RegionLabel::Concave;
+      case -1:
+        return RegionLabel::Saddle;
+      case 0:
+        return f.kind() == AnalyticKind::Plane ? RegionLabel::Flat : RegionLabel::Developable;
+      default:
+        return RegionLabel::Undecided;
+    }
+  };
+  auto add_piece = [&](double va, double vb, RegionLabel label) {
+    if (!(vb > va)) return;
+    RegionPiece piece;
+    piece.surface = si;
+    piece.patch_u = a;
+    piece.patch_v = b;
+    piece.uv = {Vec2(u0, va), Vec2(u1, va), Vec2(u1, vb), Vec2(u0, vb)};
+    piece.label = label;
+    piece.certificate = Certificate::Analytic;
+    piece.bends_away = label == RegionLabel::Developable && away;
+    piece.area =
+        ms.trims.empty() ? polygon_area_3d(s, piece.uv) : trimmed_piece_area(s, piece.uv, ms.trims);
+    if (label == RegionLabel::Undecided) out.stats.undecided_area_param += (vb - va) / (v1 - v0);
+    if (!(piece.area > 0) && !ms.trims.empty()) return;  // wholly outside the face
+    RegionTotals& t = out.per_surface[static_cast<std::size_t>(si)];
+    t.add(label, piece.area);
+    if (piece.bends_away) t.developable_bends_away += piece.area;
+    out.pieces.push_back(std::move(piece));
+  };
+  // The cuts: parabolic and singular lines meeting the patch, in increasing order.
+  const std::vector<Enclosure> parabolic = f.parabolic_lines(v0, v1);
+  std::vector<Enclosure> cuts = parabolic;
+  const std::vector<Enclosure> singular = f.singular_lines(v0, v1);
+  cuts.insert(cuts.end(), singular.begin(), singular.end());
+  std::sort(cuts.begin(), cuts.end(),
+            [](const Enclosure& x, const Enclosure& y) { return x.lo < y.lo; });
+  double from = v0;
+  for (const Enclosure& c : cuts) {
+    const double lo = std::clamp(c.lo, v0, v1), hi = std::clamp(c.hi, v0, v1);
+    if (lo > from) add_piece(from, lo, label_of(f.gauss_sign(from, lo)));
+    add_piece(std::max(from, lo), hi, RegionLabel::Undecided);
+    from = std::max(from, hi);
+  }
+  if (v1 > from) add_piece(from, v1, label_of(f.gauss_sign(from, v1)));
+  // The lines themselves: parabolic curves (on a knot line or the face's edge:
+  // boundary curves) and singular points (a pole or apex: n = 0, the line one point).
+  auto on_line = [&](const Enclosure& c) { return std::clamp(0.5 * (c.lo + c.hi), v0, v1); };
+  for (const Enclosure& c : parabolic) {
+    const double v = on_line(c);
+    const bool boundary = c.contains(v0) || c.contains(v1);
+    segs.push_back({si, Vec2(u0, v), Vec2(u1, v),
+                    boundary ? CurveKind::Boundary : CurveKind::Interior,
+                    std::max(c.hi - v, v - c.lo)});
+  }
+  for (const Enclosure& c : singular) {
+    SingularPoint sp;
+    sp.surface = si;
+    sp.uv = Vec2(0.5 * (u0 + u1), on_line(c));
+    sp.xyz = s.evaluate(sp.uv.x(), sp.uv.y());
+    sp.kind = SingularKind::Degenerate;
+    sp.size = std::max(c.hi - c.lo, 0.0);
+    out.singular_points.push_back(sp);
+  }
+  // K on the patch's edges, for sign jumps across faces: a constant where the closed
+  // form decides the whole edge; where it does not, coefficients that may vanish (such
+  // an edge is never taken for a jump).
+  auto edge = [](int k) {
+    const Interval c = k == 2 ? Interval(-1, 1) : Interval(k);
+    return Bernstein<Interval>(std::vector<Interval>{c, c});
+  };
+  const Bernstein<Interval> along_v = edge(f.gauss_sign(v0, v1));
+  edges.push_back({si,
+                   u0,
+                   u1,
+                   v0,
+                   v1,
+                   {along_v, along_v, edge(f.gauss_sign(v0, v0)), edge(f.gauss_sign(v1, v1))}});
+}
+
 /// Joins segments that share end points (in 3-D, within eps) into polylines.
 void chain(const Model& model, std::vector<Segment> segs, double eps, double chord_tol,
            RegionMap& out) {
@@ -870,8 +981,13 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     std::shared_ptr<const NurbsSurface> s;
   };
   std::vector<Job> jobs;
+  out.basis.resize(model.surfaces.size());
   for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
     const ModelSurface& ms = model.surfaces[si];
+    if (analytic_basis(ms)) {
+      out.basis[si] = ms.analytic->kind();
+      ++out.stats.analytic_surfaces;
+    }
     const auto sp = std::make_shared<const NurbsSurface>(ms.surface);
     for (int a = 0; a < ms.surface.knots_u().span_count(); ++a)
       for (int b = 0; b < ms.surface.knots_v().span_count(); ++b)
@@ -888,6 +1004,9 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(j.si)];
     Part& p = parts[k];
     p.map.per_surface.resize(model.surfaces.size());
+    if (out.basis[static_cast<std::size_t>(j.si)])
+      return classify_analytic_patch(ms, j.si, j.a, j.b, ms.flip_normal != options.flip_normals,
+                                     p.map, p.segs, p.edges);
     PatchWork(j.s, j.si, j.a, j.b, ms.flip_normal != options.flip_normals, options, p.map, p.segs,
               p.edges, &ms.trims)
         .run();

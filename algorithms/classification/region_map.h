@@ -5,6 +5,7 @@
 // whose area shrinks linearly with the tolerance), and the parabolic curves
 // K = 0 are extracted as certified polylines. This is the reference solver that
 // the mesh path is checked against.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,9 @@ struct RegionStats {
   long exact_skipped = 0;
   /// Cells left undecided because a sign map's node or work budget was spent.
   long nodes_skipped = 0;
+  /// Surfaces labelled from their analytic definition (RegionMap::basis), and their
+  /// Bezier patches (not in `patches`).
+  long analytic_surfaces = 0, analytic_patches = 0;
   double undecided_area_param = 0;  ///< sum over patches, in patch-local units
   double largest_undecided = 0;     ///< largest undecided cell edge, patch-local units
   double seconds = 0;
@@ -132,6 +136,10 @@ struct RegionMap {
   std::vector<ParabolicCurve> curves;
   std::vector<SingularPoint> singular_points;
   std::vector<RegionTotals> per_surface;  ///< 3-D areas, one entry per model surface
+  /// Per model surface what its labels rest on: the kind of analytic definition whose
+  /// closed form decided them (certificate Analytic), or nothing: the certified sign
+  /// map of its rational B-spline.
+  std::vector<std::optional<AnalyticKind>> basis;
   RegionTotals totals;
   RegionStats stats;
 };
