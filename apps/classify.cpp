@@ -3,12 +3,15 @@
 // (the region map).
 #include <charconv>
 #include <memory>
+#include <optional>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include <cstdio>
 #include <filesystem>
 
+#include <regionmill/classification/analytic_label.h>
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/region_map.h>
 #include <regionmill/io/atomic_file.h>
@@ -163,6 +166,9 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
       << map.stats.exact << " exact, " << map.stats.undecided
       << " undecided), curve strips: " << map.stats.strips << ", " << fixed(map.stats.seconds, 3)
       << " s\n";
+  if (map.stats.analytic_surfaces > 0)
+    out << "  analytic faces: " << map.stats.analytic_surfaces << " of " << model.surfaces.size()
+        << " labelled from their closed form (" << map.stats.analytic_patches << " patches)\n";
   return 0;
 }
 
@@ -189,15 +195,24 @@ int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   std::vector<std::unique_ptr<PointClassifier>> classifiers(model.surfaces.size());
   std::vector<ClassifiedPoint> rows;
   rows.reserve(points.size());
-  std::size_t interval = 0, exact = 0;
+  std::size_t interval = 0, exact = 0, analytic = 0;
   for (const ParamPoint& p : points) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(p.surface)];
-    std::unique_ptr<PointClassifier>& c = classifiers[static_cast<std::size_t>(p.surface)];
-    if (!c) c = std::make_unique<PointClassifier>(ms.surface, ms.flip_normal != flip_all);
+    const bool flip = ms.flip_normal != flip_all;
     const Vec2 uv = model_uv(p, cad);
-    const PointLabel l = c->classify(uv.x(), uv.y());
+    // An analytic face's closed form decides its points, except within a few ulps of
+    // where K or n vanishes: those go to its B-spline's classifier.
+    std::optional<PointLabel> al;
+    if (ms.analytic && ms.surface.contains(uv.x(), uv.y()))
+      al = analytic_point_label(*ms.analytic, flip, uv.x(), uv.y());
+    if (!al) {
+      std::unique_ptr<PointClassifier>& c = classifiers[static_cast<std::size_t>(p.surface)];
+      if (!c) c = std::make_unique<PointClassifier>(ms.surface, flip);
+      al = c->classify(uv.x(), uv.y());
+    }
+    const PointLabel& l = *al;
     const std::string cert = contract_name(l.certificate);
-    (cert == "exact" ? exact : interval) += 1;
+    (cert == "exact" ? exact : cert == "analytic" ? analytic : interval) += 1;
     // The row echoes the (u, v) as given.
     rows.push_back(
         {p.surface, p.u, p.v, ms.surface.evaluate(uv.x(), uv.y()), l.K, to_string(l.label), cert});
@@ -205,7 +220,8 @@ int run_classify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   out << write_classified_csv(rows);
   if (!args.has("--quiet"))
     err << "regionmill: classified " << rows.size() << (rows.size() == 1 ? " point" : " points")
-        << " (certificates: " << interval << " interval, " << exact << " exact)\n";
+        << " (certificates: " << interval << " interval, " << exact << " exact"
+        << (analytic ? ", " + std::to_string(analytic) + " analytic" : std::string()) << ")\n";
   return 0;
 }
 
