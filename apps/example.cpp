@@ -48,7 +48,7 @@ int run_example(const ParsedArgs& args, std::ostream& out, std::ostream& /*err*/
     if (n != name) continue;
     Model m;
     m.units = "mm";
-    m.surfaces.push_back({n, make(), args.has("--flip-normals"), {}, {}});
+    m.surfaces.push_back({n, make(), args.has("--flip-normals"), {}, {}, {}});
     out << write_surface_json(m);
     return 0;
   }

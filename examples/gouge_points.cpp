@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       model = rm::read_model(surface);
     else
       model.surfaces.push_back(
-          rm::ModelSurface{"torus", rm::analytic::torus(2.0, 1.0), false, {}, ""});
+          rm::ModelSurface{"torus", rm::analytic::torus(2.0, 1.0), false, {}, "", {}});
 
     // The pipeline's CC points.
     std::vector<rm::Vec3> points;

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       model = rm::read_model(path);
     } else {
       model.surfaces.push_back(
-          rm::ModelSurface{"torus", rm::analytic::torus(2.0, 1.0), false, {}, ""});
+          rm::ModelSurface{"torus", rm::analytic::torus(2.0, 1.0), false, {}, "", {}});
     }
     std::printf("model: %s (%zu surface%s)\n",
                 path.empty() ? "analytic torus R = 2, r = 1" : path.c_str(), model.surfaces.size(),

@@ -18,7 +18,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include <regionmill/classification/analytic_label.h>
@@ -26,6 +28,7 @@
 #include <regionmill/classification/region_map.h>
 #include <regionmill/io/cad_reader.h>
 #include <regionmill/kernel/trim_loops.h>
+#include "apps/cli_runner.h"
 #include "cad_oracle.h"
 
 using namespace regionmill;
@@ -35,7 +38,7 @@ namespace {
 
 const double kPi = std::acos(-1.0);
 
-const std::filesystem::path& scratch() {
+const std::filesystem::path& analytic_scratch() {
   static const std::filesystem::path dir = [] {
     const auto d = std::filesystem::temp_directory_path() /
                    ("regionmill_cad_analytic_" + std::to_string(::getpid()));
@@ -47,7 +50,7 @@ const std::filesystem::path& scratch() {
 }
 
 CadModel read_shape(const TopoDS_Shape& shape, const std::string& name) {
-  const std::string path = (scratch() / name).string();
+  const std::string path = (analytic_scratch() / name).string();
   REQUIRE(BRepTools::Write(shape, path.c_str()));
   return read_cad_model(path, CadFormat::Brep);
 }
@@ -343,4 +346,61 @@ TEST_CASE("cad analytic: linkrods.step's toroidal faces are decided by their clo
     CHECK(a.compared > 20);
   }
   CHECK(curves >= 2);
+}
+
+TEST_CASE("cad analytic: classify --points and classification.json name the analytic basis",
+          "[cad][analytic][apps]") {
+  const double R = 10, r = 3;
+  const std::string path = (analytic_scratch() / "cli_torus.brep").string();
+  REQUIRE(BRepTools::Write(BRepPrimAPI_MakeTorus(R, r).Shape(), path.c_str()));
+  const CadModel cad = read_cad_model(path, CadFormat::Brep);
+  const AnalyticForm& form = *cad.model.surfaces[0].analytic;
+  // Rows in OCCT's (u, v): outer half, inner half, and OCCT's double next to the circle
+  // v = pi/2, whose model parameter may fall within the circle's enclosure (then the
+  // B-spline copy's classifier answers it).
+  const double near_circle = 1.5707963267948966;
+  const std::vector<double> vs = {0.3, kPi, 2.0, 2 * kPi - 1.0, near_circle};
+  std::string csv = "surface,u,v\n";
+  for (double v : vs) {
+    char line[96];
+    std::snprintf(line, sizeof line, "0,1.25,%.17g\n", v);
+    csv += line;
+  }
+  const std::string points = (analytic_scratch() / "torus_points.csv").string();
+  std::ofstream(points) << csv;
+  const CliResult res = run_cli({"classify", path, "--points", points});
+  INFO(res.err);
+  REQUIRE(res.status == 0);
+  const Csv out(res.out);
+  REQUIRE(out.size() == vs.size());
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    const double mv = cad.faces[0].v.to_model(vs[i]);
+    bool in_band = false;
+    for (const Enclosure& e : form.parabolic_lines(mv, mv)) in_band = in_band || e.contains(mv);
+    INFO("v " << vs[i]);
+    if (in_band) {
+      CHECK(out.at(i, "certificate") != "analytic");
+      continue;
+    }
+    CHECK(out.at(i, "certificate") == "analytic");
+    CHECK(out.at(i, "label") == (std::cos(vs[i]) > 0 ? "convex" : "saddle"));
+    const double K = std::cos(vs[i]) / (r * (R + r * std::cos(vs[i])));
+    CHECK(std::fabs(out.number(i, "K") - K) <= 1e-12);
+  }
+  CHECK_THAT(res.err, Catch::Contains("analytic)"));
+
+  const std::string dir = (analytic_scratch() / "torus_map").string();
+  REQUIRE(run_cli({"classify", path, "--out", dir, "--quiet"}).status == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/classification.json"));
+  CHECK(j["version"] == 1);
+  CHECK(j["surfaces"][0]["basis"] == "analytic torus");
+  CHECK(j["certificates"]["analytic_surfaces"] == 1);
+  CHECK(j["certificates"]["patches"] == 0);
+  // A B-spline face keeps the B-spline basis.
+  const std::string hdir = (analytic_scratch() / "hammer_map").string();
+  REQUIRE(
+      run_cli({"classify", occt_data("iges/hammer.iges"), "--faces", "5", "--out", hdir, "--quiet"})
+          .status == 0);
+  const nlohmann::json h = nlohmann::json::parse(slurp(hdir + "/classification.json"));
+  CHECK(h["surfaces"][0]["basis"] == "bspline");
 }
