@@ -50,9 +50,10 @@
 // of one included) placed by a rigid motion also keeps that definition:
 // ModelSurface::analytic (kernel/analytic_form.h) with OCCT's frame (the face's
 // location applied), radii, semi-angle and the face's two ParameterMaps, checked on
-// the same grid against OCCT's face. The region map labels such a face from it.
-// Revolutions, extrusions and faces placed by a scaling (which changes what the
-// parameters measure) keep only their B-spline.
+// the same grid against OCCT's face (a mismatch refuses the face). The region map
+// labels such a face from it. Revolutions, extrusions, faces placed by a scaling
+// (which changes what the parameters measure) and definitions AnalyticForm refuses
+// (a frame not orthonormal to 1e-9) keep only their B-spline.
 //
 // Trims. Every wire of a face becomes a TrimLoop: the p-curves
 // (BRep_Tool::CurveOnSurface) of its edges in wire order, sampled into a polyline

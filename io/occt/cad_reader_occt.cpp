@@ -918,7 +918,8 @@ void check_mapping(const BRepAdaptor_Surface& occt, const NurbsSurface& s, const
 /// The face's analytic definition (kernel/analytic_form.h): an elementary surface
 /// placed by a rigid motion (a scaling would change what its parameters measure, so
 /// such a face keeps only its B-spline), with the face's parameter maps. Checked like
-/// the B-spline: the closed form at OCCT's (u, v) must be OCCT's point.
+/// the B-spline: the closed form at OCCT's (u, v) must be OCCT's point, or the face is
+/// refused (our transcription of OCCT's surface would be wrong).
 std::optional<AnalyticForm> analytic_form(const opencascade::handle<Geom_Surface>& s,
                                           const TopLoc_Location& loc, const CadFace& info,
                                           const BRepAdaptor_Surface& occt, const Range& fu,
@@ -946,8 +947,10 @@ std::optional<AnalyticForm> analytic_form(const opencascade::handle<Geom_Surface
       form = AnalyticForm::sphere(f, p->Radius(), info.u, info.v);
     else if (const auto t = Handle(Geom_ToroidalSurface)::DownCast(s))
       form = AnalyticForm::torus(f, t->MajorRadius(), t->MinorRadius(), info.u, info.v);
-  } catch (const ArgumentError& err) {
-    face_error(std::string("its analytic definition is not valid: ") + err.what());
+  } catch (const ArgumentError&) {
+    // A definition our validation refuses (a frame orthonormal only to OCCT's own
+    // precision, say): the face keeps its B-spline, which is all it had before.
+    return std::nullopt;
   }
   if (!form) return std::nullopt;
   constexpr int n = 5;

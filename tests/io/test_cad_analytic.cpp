@@ -404,3 +404,35 @@ TEST_CASE("cad analytic: classify --points and classification.json name the anal
   const nlohmann::json h = nlohmann::json::parse(slurp(hdir + "/classification.json"));
   CHECK(h["surfaces"][0]["basis"] == "bspline");
 }
+
+TEST_CASE("cad analytic: where the B-spline path decides, it says what the closed form says",
+          "[cad][analytic]") {
+  // The same faces without their analytic definitions go through the copy's sign map:
+  // each label's area there is part of the same label's area from the closed form
+  // (the copy leaves some undecided, never decides otherwise), and a developable copy
+  // bends away where the closed form says it does. Not for a cone: its copy is no
+  // developable surface (see compare()). linkrods.step's tori are compared point by
+  // point above (their copies take 18 s here).
+  auto without_forms = [](Model m) {
+    for (ModelSurface& s : m.surfaces) s.analytic.reset();
+    return m;
+  };
+  auto check = [&](const Model& m, const char* what) {
+    INFO(what);
+    const RegionMap a = map_of(m), b = map_of(without_forms(m));
+    REQUIRE(b.stats.analytic_surfaces == 0);
+    const double eps = 1e-9 * a.totals.total();
+    CHECK(std::fabs(a.totals.total() - b.totals.total()) <= eps);
+    CHECK(b.totals.convex <= a.totals.convex + eps);
+    CHECK(b.totals.concave <= a.totals.concave + eps);
+    CHECK(b.totals.saddle <= a.totals.saddle + eps);
+    CHECK(b.totals.developable <= a.totals.developable + eps);
+    CHECK(b.totals.flat <= a.totals.flat + eps);
+    CHECK(b.totals.developable_bends_away <= a.totals.developable_bends_away + eps);
+    CHECK(a.totals.undecided <= b.totals.undecided + eps);
+  };
+  check(read_shape(BRepPrimAPI_MakeTorus(10, 3).Shape(), "c_torus.brep").model, "torus");
+  check(read_shape(BRepPrimAPI_MakeSphere(5).Shape(), "c_sphere.brep").model, "sphere");
+  check(read_shape(BRepPrimAPI_MakeCylinder(2, 5).Shape(), "c_cyl.brep").model, "cylinder");
+  check(read_shape(BRepPrimAPI_MakeBox(1, 2, 3).Shape(), "c_box.brep").model, "box");
+}
