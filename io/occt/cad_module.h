@@ -12,7 +12,7 @@ namespace regionmill {
 
 /// Bumped whenever CadModel (Model, ModelSurface, CadFace), CadReadOptions or this table
 /// change.
-constexpr int kCadModuleAbi = 4;
+constexpr int kCadModuleAbi = 5;
 
 struct CadModuleApi {
   int abi;
