@@ -782,7 +782,7 @@ inline MeshAgreement mesh_agreement(const std::vector<NurbsSurface>& surfaces,
   Model model;
   const int ns = std::min<int>(o.mesh_surfaces, static_cast<int>(surfaces.size()));
   for (int k = 0; k < ns; ++k)
-    model.surfaces.push_back({"s" + std::to_string(k), surfaces[k], false, {}, {}});
+    model.surfaces.push_back({"s" + std::to_string(k), surfaces[k], false, {}, {}, {}});
   RegionMapOptions ro;
   ro.tolerance = o.region_tolerance;
   const RegionMap map = compute_region_map(model, ro);
