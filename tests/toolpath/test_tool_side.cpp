@@ -33,8 +33,8 @@ ModelSurface plane_at(double z) {
   std::vector<Vec3> pts;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) pts.emplace_back(3.0 * i, 3.0 * j, z);
-  return ModelSurface{"plane", NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, pts, {}), false, {},
-                      ""};
+  return ModelSurface{
+      "plane", NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, pts, {}), false, {}, ""};
 }
 
 }  // namespace
