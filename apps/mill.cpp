@@ -186,13 +186,24 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << format_double(s.ball_length) << ", total " << format_double(total) << " " << m.model.units
       << "\n"
       << "ball-only length: " << format_double(s.ball_only_length) << "; ratio "
-      << format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0) << "\n"
+      << (s.mostly_unreachable()
+              ? std::string("not given (most planned passes are unreachable)")
+              : format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0))
+      << "\n"
       << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
       << format_double(s.ball_only_time) << " min)\n"
       << interference_line(r) << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / "
       << r.gouge.aabb.size() << " AABB intervals, max boundary difference "
       << format_double(r.cross_check.max_boundary_difference)
       << (r.cross_check.agree ? " (agree)" : " (DISAGREE)") << "\n";
+  if (s.many_unreachable())
+    err << "mill: warning: " << s.unreachable_passes << " of " << s.planned_passes()
+        << " planned passes are unreachable (not emitted): "
+        << (job.orientation == Orientation::Auto
+                ? "the tool cannot get at them along any axis within --max-tilt (neighbouring "
+                  "faces, the holder; --ball-axis z reaches only upward normals)"
+                : "if the part is milled from the wrong side, --orientation auto finds the side")
+        << "; report.json lists them under \"unreachable\"\n";
   if (!quiet) err << "mill: done in " << format_double(s.seconds) << " s\n";
   return 0;
 }

@@ -236,10 +236,19 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
        {{"flat", s.planned_flat_length},
         {"ball", s.planned_ball_length},
         {"total", s.planned_flat_length + s.planned_ball_length}}},
-      {"ratio_to_ball_only", s.ball_only_length > 0 ? total / s.ball_only_length : 0.0},
+      // null when most planned passes are unreachable: no result to compare.
+      {"ratio_to_ball_only",
+       s.mostly_unreachable() ? ordered(nullptr)
+                              : ordered(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0)},
       {"planned_ratio_to_ball_only",
-       s.ball_only_length > 0 ? (s.planned_flat_length + s.planned_ball_length) / s.ball_only_length
-                              : 0.0},
+       s.mostly_unreachable()
+           ? ordered(nullptr)
+           : ordered(s.ball_only_length > 0
+                         ? (s.planned_flat_length + s.planned_ball_length) / s.ball_only_length
+                         : 0.0)},
+      {"unreachable_share", s.planned_passes() > 0 ? static_cast<double>(s.unreachable_passes) /
+                                                         static_cast<double>(s.planned_passes())
+                                                   : 0.0},
       {"time",
        {{"flat", s.flat_time},
         {"ball", s.ball_time},

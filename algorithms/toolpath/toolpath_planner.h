@@ -132,6 +132,13 @@ struct CrossCheck {
 
 struct MillSummary {
   long flat_passes = 0, ball_passes = 0, unreachable_passes = 0;
+  /// More than a tenth of the planned passes (emitted + unreachable) are unreachable:
+  /// worth a warning (a wrong tool side, or faces the tool cannot get at).
+  bool many_unreachable() const { return 10 * unreachable_passes > planned_passes(); }
+  /// Most planned passes are unreachable: the emitted toolpath is no result to compare
+  /// (no ratio to ball-only is reported for it).
+  bool mostly_unreachable() const { return 2 * unreachable_passes > planned_passes(); }
+  long planned_passes() const { return flat_passes + ball_passes + unreachable_passes; }
   double flat_length = 0, ball_length = 0;
   double ball_only_length = 0;  ///< the ball-only strategy's length at the same h
   double flat_time = 0, ball_time = 0, ball_only_time = 0;  ///< minutes

@@ -340,3 +340,21 @@ TEST_CASE("cli: mill finds the teapot's tool side (auto = --flip-normals), verif
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--orientation"));
 }
+
+TEST_CASE("cli: a mostly unreachable plan warns and gives no ratio", "[apps][mill][orientation]") {
+  // The teapot as-is (its normals point into the pot) with a vertical ball axis: most
+  // passes point down, away from the tool.
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("unreachable");
+  const CliResult r = run_cli({"mill", teapot, "--tool-radius", "0.3", "--scallop", "0.02",
+                               "--orientation", "as-is", "--ball-axis", "z", "--strategy",
+                               "ball-only", "--interference", "off", "--out", dir, "--quiet"});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("ratio not given (most planned passes are unreachable)"));
+  CHECK_THAT(r.err, Catch::Contains("mill: warning:"));
+  CHECK_THAT(r.err, Catch::Contains("--orientation auto"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+  CHECK(j["summary"]["ratio_to_ball_only"].is_null());
+  CHECK(double(j["summary"]["unreachable_share"]) > 0.5);
+}

@@ -123,10 +123,18 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
        {{"flat", s.planned_flat_length},
         {"ball", s.planned_ball_length},
         {"total", s.planned_flat_length + s.planned_ball_length}}},
-      {"ratio_to_ball_only", s.ball_only_length > 0 ? total / s.ball_only_length : 0.0},
+      {"ratio_to_ball_only",
+       s.mostly_unreachable() ? ordered(nullptr)
+                              : ordered(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0)},
       {"planned_ratio_to_ball_only",
-       s.ball_only_length > 0 ? (s.planned_flat_length + s.planned_ball_length) / s.ball_only_length
-                              : 0.0},
+       s.mostly_unreachable()
+           ? ordered(nullptr)
+           : ordered(s.ball_only_length > 0
+                         ? (s.planned_flat_length + s.planned_ball_length) / s.ball_only_length
+                         : 0.0)},
+      {"unreachable_share", s.planned_passes() > 0 ? static_cast<double>(s.unreachable_passes) /
+                                                         static_cast<double>(s.planned_passes())
+                                                   : 0.0},
       {"time",
        {{"flat", s.flat_time},
         {"ball", s.ball_time},
@@ -299,4 +307,21 @@ TEST_CASE("toolpath json: no passes and no unreachable pieces", "[io][toolpath_j
   CHECK(text == dom_toolpath_json(r, info));
   CHECK(text.find("\n \"passes\": [],\n") != std::string::npos);
   CHECK(text.find("\n \"unreachable\": [],\n") != std::string::npos);
+}
+
+TEST_CASE("toolpath json: a mostly unreachable plan has no ratio to ball-only",
+          "[io][toolpath_json]") {
+  MillResult r;
+  r.summary.ball_passes = 3;
+  r.summary.unreachable_passes = 4;
+  r.summary.ball_length = 10;
+  r.summary.ball_only_length = 100;
+  const nlohmann::json j = nlohmann::json::parse(write_toolpath_json(r, sample_info()));
+  CHECK(j["summary"]["ratio_to_ball_only"].is_null());
+  CHECK(j["summary"]["planned_ratio_to_ball_only"].is_null());
+  CHECK(j["summary"]["unreachable_share"] == Approx(4.0 / 7));
+  r.summary.ball_passes = 5;  // 4 of 9: many, not most
+  CHECK(r.summary.many_unreachable());
+  const nlohmann::json k = nlohmann::json::parse(write_toolpath_json(r, sample_info()));
+  CHECK(k["summary"]["ratio_to_ball_only"] == Approx(0.1));
 }
