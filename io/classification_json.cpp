@@ -103,7 +103,9 @@ std::string write_classification_json(const Model& model, const RegionMap& map,
                               {"developable_patches", s.developable_patches},
                               {"flat_patches", s.flat_patches},
                               {"analytic_surfaces", s.analytic_surfaces},
-                              {"analytic_patches", s.analytic_patches}};
+                              {"analytic_patches", s.analytic_patches},
+                              {"patches_outside_trims", s.patches_outside},
+                              {"cells_outside_trims", s.cells_outside}};
   ordered surfaces = ordered::array();
   for (std::size_t i = 0; i < model.surfaces.size() && i < map.per_surface.size(); ++i) {
     // What the labels rest on: the closed form of an analytic face, or the B-spline.

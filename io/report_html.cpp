@@ -357,6 +357,8 @@ std::string certificate_section(const json& c) {
     << row("Bezier patches", c, doc, "certificates.patches")
     << row("developable patches", c, doc, "certificates.developable_patches")
     << row("flat patches", c, doc, "certificates.flat_patches")
+    << row("patches outside the trims (not mapped)", c, doc, "certificates.patches_outside_trims")
+    << row("cells outside the trims (not mapped)", c, doc, "certificates.cells_outside_trims")
     << row("tolerance (relative to each patch)", c, doc, "tolerance")
     << row("chord tolerance (relative to the box diagonal)", c, doc, "chord_tolerance")
     << row("time", c, doc, "timing.seconds", "s") << "</table>\n";

@@ -1,6 +1,8 @@
 #include <regionmill/kernel/bernstein.h>
 
+#include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include <regionmill/kernel/detail/bernstein_ops.h>
 #include <regionmill/kernel/error.h>
@@ -65,6 +67,54 @@ std::pair<std::vector<T>, std::vector<T>> casteljau_split(std::vector<T> c, cons
   return {std::move(left), std::move(right)};
 }
 
+namespace {
+bool is_half(double t) {
+  return t == 0.5;
+}
+bool is_half(const Interval& t) {
+  return t.inf() == 0.5 && t.sup() == 0.5;
+}
+}  // namespace
+
+template <class T>
+bool halving_applies(const T& t, const std::vector<T>& c, int degree) {
+  if constexpr (std::is_same_v<T, Exact>) {
+    return false;  // rationals: the general pass (no rounding to save)
+  } else {
+    if (!is_half(t) || degree > 1000) return false;
+    if constexpr (std::is_same_v<T, double>) {
+      // Intervals may overflow to an unbounded enclosure, which stays valid; doubles not.
+      const double bound = std::ldexp(1.0, 1000 - degree);
+      for (double x : c)
+        if (!(std::abs(x) < bound)) return false;
+    }
+    return true;
+  }
+}
+
+template <class T>
+const std::vector<T>& halving_scales() {
+  static const std::vector<T> scale = [] {
+    std::vector<T> s(1001);
+    for (int r = 0; r <= 1000; ++r) s[static_cast<std::size_t>(r)] = num<T>(std::ldexp(1.0, -r));
+    return s;
+  }();
+  return scale;
+}
+
+template <class T>
+void casteljau_halves(std::vector<T>& w, const std::vector<T>& scale, T* left, T* right,
+                      std::size_t stride) {
+  const std::size_t n = w.size() - 1;
+  left[0] = w[0];
+  right[n * stride] = w[n];
+  for (std::size_t r = 1; r <= n; ++r) {
+    for (std::size_t i = 0; i + r <= n; ++i) w[i] = w[i] + w[i + 1];
+    left[r * stride] = w[0] * scale[r];
+    right[(n - r) * stride] = w[n - r] * scale[r];
+  }
+}
+
 template <class T>
 T casteljau_value(std::vector<T> c, const T& t) {
   const int n = static_cast<int>(c.size()) - 1;
@@ -72,6 +122,43 @@ T casteljau_value(std::vector<T> c, const T& t) {
   for (int r = 1; r <= n; ++r)
     for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
   return c[0];
+}
+
+/// Interval values at a point t of [0, 1] by the nested (Horner) form of the Bernstein
+/// sum, n steps instead of de Casteljau's n (n + 1) / 2: with r = t / (1 - t) <= 1,
+/// f(t) = (1 - t)^n sum_i c_i C(n, i) r^i (mirrored for t > 1/2). Every step is an
+/// interval operation, so the value is enclosed; the enclosure is wider than de
+/// Casteljau's by about n ulps of max |c_i| (the terms c_i C(n, i) t^i (1 - t)^(n - i)
+/// sum to at most max |c_i|). The sign maps evaluate numerators of degree up to
+/// (44, 76) along every sample line of the parabolic strips this way.
+template <>
+Interval casteljau_value<Interval>(std::vector<Interval> c, const Interval& t) {
+  const int n = static_cast<int>(c.size()) - 1;
+  if (n < 2 || t.inf() != t.sup() || !(t.inf() >= 0 && t.inf() <= 1)) {
+    const Interval s = Interval(1.0) - t;
+    for (int r = 1; r <= n; ++r)
+      for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
+    return c[0];
+  }
+  thread_local std::vector<std::vector<Interval>> rows;
+  if (rows.size() <= static_cast<std::size_t>(n)) rows.resize(static_cast<std::size_t>(n) + 1);
+  std::vector<Interval>& binom = rows[static_cast<std::size_t>(n)];
+  if (binom.empty()) binom = binomial_row<Interval>(n);
+  const bool mirror = t.inf() > 0.5;
+  const Interval near = mirror ? Interval(1.0) - t : t;  // the end t is closer to
+  const Interval far = Interval(1.0) - near;
+  const Interval r = near / far;
+  Interval acc;
+  if (!mirror) {
+    acc = c[n] * binom[n];
+    for (int i = n - 1; i >= 0; --i) acc = acc * r + c[i] * binom[i];
+  } else {
+    acc = c[0] * binom[0];
+    for (int i = 1; i <= n; ++i) acc = acc * r + c[i] * binom[i];
+  }
+  Interval scale(1.0);
+  for (int k = 0; k < n; ++k) scale = scale * far;
+  return acc * scale;
 }
 
 /// Exact values by one homogeneous Horner pass in integers: with t = p / q and the
@@ -149,8 +236,16 @@ template std::pair<std::vector<Interval>, std::vector<Interval>> casteljau_split
     std::vector<Interval>, const Interval&);
 template std::pair<std::vector<Exact>, std::vector<Exact>> casteljau_split(std::vector<Exact>,
                                                                            const Exact&);
+template bool halving_applies(const double&, const std::vector<double>&, int);
+template bool halving_applies(const Interval&, const std::vector<Interval>&, int);
+template bool halving_applies(const Exact&, const std::vector<Exact>&, int);
+template const std::vector<double>& halving_scales<double>();
+template const std::vector<Interval>& halving_scales<Interval>();
+template void casteljau_halves(std::vector<double>&, const std::vector<double>&, double*, double*,
+                               std::size_t);
+template void casteljau_halves(std::vector<Interval>&, const std::vector<Interval>&, Interval*,
+                               Interval*, std::size_t);
 template double casteljau_value(std::vector<double>, const double&);
-template Interval casteljau_value(std::vector<Interval>, const Interval&);
 template CoefficientSign coefficient_sign_of(const std::vector<double>&);
 template CoefficientSign coefficient_sign_of(const std::vector<Interval>&);
 template CoefficientSign coefficient_sign_of(const std::vector<Exact>&);
@@ -197,6 +292,13 @@ Bernstein<T> Bernstein<T>::elevate(int m) const {
 template <class T>
 std::pair<Bernstein<T>, Bernstein<T>> Bernstein<T>::split(const T& t) const {
   [[maybe_unused]] RoundingGuard<T> guard;
+  if constexpr (!std::is_same_v<T, Exact>) {
+    if (detail::halving_applies(t, c_, degree())) {
+      std::vector<T> w = c_, left(c_.size()), right(c_.size());
+      detail::casteljau_halves(w, detail::halving_scales<T>(), left.data(), right.data(), 1);
+      return {Bernstein(std::move(left)), Bernstein(std::move(right))};
+    }
+  }
   auto lr = detail::casteljau_split(c_, t);
   return {Bernstein(std::move(lr.first)), Bernstein(std::move(lr.second))};
 }

@@ -1,6 +1,7 @@
 #include <regionmill/kernel/bernstein2.h>
 
 #include <stdexcept>
+#include <type_traits>
 
 #include <regionmill/kernel/detail/bernstein_ops.h>
 #include <regionmill/kernel/error.h>
@@ -84,6 +85,17 @@ std::pair<Bernstein2<T>, Bernstein2<T>> Bernstein2<T>::split_u(const T& s) const
   [[maybe_unused]] RoundingGuard<T> guard;
   Bernstein2 a(m_, n_), b(m_, n_);
   std::vector<T> col(static_cast<std::size_t>(m_ + 1));
+  if constexpr (!std::is_same_v<T, Exact>) {
+    if (detail::halving_applies(s, c_, m_)) {
+      const std::vector<T>& scale = detail::halving_scales<T>();
+      for (int j = 0; j <= n_; ++j) {
+        for (int i = 0; i <= m_; ++i) col[i] = c_[idx(i, j)];
+        detail::casteljau_halves(col, scale, &a.c_[idx(0, j)], &b.c_[idx(0, j)],
+                                 static_cast<std::size_t>(n_ + 1));
+      }
+      return {std::move(a), std::move(b)};
+    }
+  }
   for (int j = 0; j <= n_; ++j) {
     for (int i = 0; i <= m_; ++i) col[i] = c_[idx(i, j)];
     auto lr = detail::casteljau_split(col, s);
@@ -100,6 +112,16 @@ std::pair<Bernstein2<T>, Bernstein2<T>> Bernstein2<T>::split_v(const T& t) const
   [[maybe_unused]] RoundingGuard<T> guard;
   Bernstein2 a(m_, n_), b(m_, n_);
   std::vector<T> row(static_cast<std::size_t>(n_ + 1));
+  if constexpr (!std::is_same_v<T, Exact>) {
+    if (detail::halving_applies(t, c_, n_)) {
+      const std::vector<T>& scale = detail::halving_scales<T>();
+      for (int i = 0; i <= m_; ++i) {
+        for (int j = 0; j <= n_; ++j) row[j] = c_[idx(i, j)];
+        detail::casteljau_halves(row, scale, &a.c_[idx(i, 0)], &b.c_[idx(i, 0)], 1);
+      }
+      return {std::move(a), std::move(b)};
+    }
+  }
   for (int i = 0; i <= m_; ++i) {
     for (int j = 0; j <= n_; ++j) row[j] = c_[idx(i, j)];
     auto lr = detail::casteljau_split(row, t);

@@ -34,6 +34,7 @@ int certain_sign(const Interval& x) {
 // f on [a, b] of the original domain is `g` reparametrised to [0, 1].
 void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions& o,
              RootIsolation& out, int& budget) {
+  if (o.stop_when_incomplete && !out.complete) return;
   const int v = sign_variations(g.coefficients());
   if (v == 0) return;
   // Straddling coefficients rarely get decided by subdividing a small piece further
@@ -138,9 +139,11 @@ RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& opt
   const bool z0 = f0.inf() == 0 && f0.sup() == 0, z1 = f1.inf() == 0 && f1.sup() == 0;
   if ((!z0 && f0.inf() <= 0 && f0.sup() >= 0) || (!z1 && f1.inf() <= 0 && f1.sup() >= 0))
     out.complete = false;
+  if (!out.complete && options.stop_when_incomplete) return out;
   if (z0) out.roots.push_back({0.0, 0.0, 0});
   int budget = 4096;
   isolate(f, 0.0, 1.0, options, out, budget);
+  if (!out.complete && options.stop_when_incomplete) return out;
   if (z1) out.roots.push_back({1.0, 1.0, 0});
   for (RootBracket& r : out.roots) r = solve_root(f, r, options.width);
   return out;

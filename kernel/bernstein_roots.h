@@ -28,6 +28,9 @@ struct RootIsolation {
 struct RootOptions {
   double width = 1e-13;      ///< brackets are narrowed to this width (in [0,1] units)
   double min_piece = 1e-10;  ///< isolation gives up on pieces narrower than this
+  /// Return as soon as the isolation is known to be incomplete (for callers that
+  /// use only complete ones; the roots found so far are then not all there are).
+  bool stop_when_incomplete = false;
 };
 
 /// Roots of f in [0, 1].

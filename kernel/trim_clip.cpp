@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
@@ -110,15 +111,11 @@ TrimClipper::TrimClipper(const ModelSurface& surface) : loops_(surface.trims) {
   }
 }
 
-std::vector<int> TrimClipper::candidates(const UVTriangle& t) const {
+std::vector<int> TrimClipper::candidates(double ul, double uh, double vl, double vh) const {
   const auto cell = [&](double x, double t0, double t1) {
     if (!(t1 > t0)) return 0;
     return std::clamp(static_cast<int>(std::floor((x - t0) / (t1 - t0) * nb_)), 0, nb_ - 1);
   };
-  const double ul = std::min({t[0].x(), t[1].x(), t[2].x()});
-  const double uh = std::max({t[0].x(), t[1].x(), t[2].x()});
-  const double vl = std::min({t[0].y(), t[1].y(), t[2].y()});
-  const double vh = std::max({t[0].y(), t[1].y(), t[2].y()});
   // One cell of margin: an edge's cells come from rounding the same way, but an edge
   // exactly on a cell border may be filed on either side.
   const int i0 = std::max(0, cell(ul, u0_, u1_) - 1),
@@ -144,13 +141,29 @@ bool TrimClipper::inside(const Vec2& p) const {
 TrimClipper::Side TrimClipper::side(const UVTriangle& t) const {
   Polygon p{t[0], t[1], t[2]};
   if (twice_area(p) < 0) std::swap(p[1], p[2]);
-  const double diam = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+  return side_of(p, (t[0] + t[1] + t[2]) / 3, std::min({t[0].x(), t[1].x(), t[2].x()}),
+                 std::max({t[0].x(), t[1].x(), t[2].x()}), std::min({t[0].y(), t[1].y(), t[2].y()}),
+                 std::max({t[0].y(), t[1].y(), t[2].y()}));
+}
+
+TrimClipper::Side TrimClipper::side(const Vec2& lo, const Vec2& hi) const {
+  if (!(lo.x() < hi.x() && lo.y() < hi.y()))
+    throw ArgumentError("trim clipper: the rectangle's low corner must be below its high one");
+  const Polygon p{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  return side_of(p, (lo + hi) / 2, lo.x(), hi.x(), lo.y(), hi.y());
+}
+
+TrimClipper::Side TrimClipper::side_of(const Polygon& p, const Vec2& centre, double ul, double uh,
+                                       double vl, double vh) const {
+  double diam = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    diam = std::max(diam, (p[(k + 1) % p.size()] - p[k]).norm());
   std::vector<double> s;
-  for (int k : candidates(t)) {
+  for (int k : candidates(ul, uh, vl, vh)) {
     const Edge& e = edges_[static_cast<std::size_t>(k)];
     if (crosses(p, e.a, e.b, 1e-12 * diam * (e.b - e.a).norm(), s)) return Side::crossed;
   }
-  return inside((t[0] + t[1] + t[2]) / 3) ? Side::inside : Side::outside;
+  return inside(centre) ? Side::inside : Side::outside;
 }
 
 std::vector<UVTriangle> TrimClipper::clip(const UVTriangle& t) const {
@@ -164,7 +177,9 @@ std::vector<UVTriangle> TrimClipper::clip(const UVTriangle& t) const {
   std::vector<Polygon> pieces{p}, next;
   std::vector<double> s;
   Polygon plus, minus;
-  for (int k : candidates(t)) {
+  for (int k : candidates(
+           std::min({t[0].x(), t[1].x(), t[2].x()}), std::max({t[0].x(), t[1].x(), t[2].x()}),
+           std::min({t[0].y(), t[1].y(), t[2].y()}), std::max({t[0].y(), t[1].y(), t[2].y()}))) {
     const Edge& e = edges_[static_cast<std::size_t>(k)];
     const double eps = 1e-12 * diam * (e.b - e.a).norm();
     next.clear();

@@ -34,9 +34,15 @@ class TrimClipper {
   enum class Side { inside, outside, crossed };
 
   /// inside / outside when no loop edge or rectangle side crosses the triangle's
-  /// interior (decided at its centroid), crossed otherwise. Cheap: use it to skip
+  /// interior (decided at its centroid), crossed otherwise; an edge passing within
+  /// 1e-12 of the triangle's size of a vertex does not count as crossing. Cheap: use it to skip
   /// clip() for the many triangles away from the trims.
   Side side(const UVTriangle& t) const;
+
+  /// The same for the axis-parallel rectangle [lo.x, hi.x] x [lo.y, hi.y] (a parameter
+  /// box of a sign map or a Bezier patch). @throws ArgumentError unless lo < hi
+  /// componentwise.
+  Side side(const Vec2& lo, const Vec2& hi) const;
 
   /// The parts of `t` inside the trimmed face, as triangles (a fan of each convex piece,
   /// same orientation as `t`). {t} when t lies inside, {} when outside or degenerate.
@@ -54,7 +60,10 @@ class TrimClipper {
   // Bucket grid over the parameter rectangle: edges per cell.
   int nb_ = 1;
   std::vector<std::vector<int>> buckets_;
-  std::vector<int> candidates(const UVTriangle& t) const;
+  std::vector<int> candidates(double ul, double uh, double vl, double vh) const;
+  /// A convex counter-clockwise polygon, a point inside it, its bounding box.
+  Side side_of(const std::vector<Vec2>& convex_ccw, const Vec2& centre, double ul, double uh,
+               double vl, double vh) const;
   bool inside(const Vec2& p) const;
 };
 

@@ -15,6 +15,7 @@
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/parameter_interval.h>
+#include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
@@ -75,6 +76,7 @@ RegionStats& RegionStats::operator+=(const RegionStats& o) {
   developable_patches += o.developable_patches, flat_patches += o.flat_patches;
   exact_edge_proofs += o.exact_edge_proofs, exact_skipped += o.exact_skipped;
   nodes_skipped += o.nodes_skipped;
+  patches_outside += o.patches_outside, cells_outside += o.cells_outside;
   analytic_surfaces += o.analytic_surfaces, analytic_patches += o.analytic_patches;
   undecided_area_param += o.undecided_area_param;
   largest_undecided = std::max(largest_undecided, o.largest_undecided);
@@ -270,7 +272,8 @@ class PatchWork {
  public:
   PatchWork(const std::shared_ptr<const NurbsSurface>& s, int si, int a, int b, bool flip,
             const RegionMapOptions& o, RegionMap& out, std::vector<Segment>& segs,
-            std::vector<PatchEdges>& edges, const std::vector<TrimLoop>* trims = nullptr)
+            std::vector<PatchEdges>& edges, const std::vector<TrimLoop>* trims = nullptr,
+            const TrimClipper* clipper = nullptr)
       : s_(*s),
         si_(si),
         a_(a),
@@ -280,7 +283,8 @@ class PatchWork {
         out_(out),
         segs_(segs),
         pc_(s, a, b),
-        trims_(trims) {
+        trims_(trims),
+        clipper_(clipper) {
     du_ = pc_.u1() - pc_.u0();
     dv_ = pc_.v1() - pc_.v0();
     const Bernstein2<Interval>& k = pc_.enclosure().kappa;
@@ -412,9 +416,26 @@ class PatchWork {
   }
 
   SignMapOptions sign_map_options() const {
-    SignMapOptions smo{o_.tolerance};
+    SignMapOptions smo;
+    smo.tolerance = o_.tolerance;
     smo.exact_budget = o_.exact_budget;
     smo.max_nodes = o_.max_nodes;
+    if (clipper_) {
+      // A cell's (u, v) box, widened by a few ulps of the patch so that rounding in
+      // uv() cannot make a cell touching the face look outside it.
+      smo.region = [this](const Box2& b) {
+        const double eu = 1e-14 * du_, ev = 1e-14 * dv_;
+        const Vec2 lo = uv(b.s0, b.t0) - Vec2(eu, ev), hi = uv(b.s1, b.t1) + Vec2(eu, ev);
+        switch (clipper_->side(lo, hi)) {
+          case TrimClipper::Side::inside:
+            return BoxSide::Inside;
+          case TrimClipper::Side::outside:
+            return BoxSide::Outside;
+          default:
+            return BoxSide::Crossed;
+        }
+      };
+    }
     return smo;
   }
 
@@ -427,6 +448,7 @@ class PatchWork {
     out_.stats.exact_edge_proofs += sm.stats.exact_edge_proofs;
     out_.stats.exact_skipped += sm.stats.exact_skipped;
     out_.stats.nodes_skipped += sm.stats.nodes_skipped;
+    out_.stats.cells_outside += sm.stats.cells_outside;
     out_.stats.undecided_area_param += sm.area(SignClass::Undecided);
     for (const SignCell& c : sm.cells)
       if (c.sign == SignClass::Undecided)
@@ -655,6 +677,8 @@ class PatchWork {
   std::vector<Segment>& segs_;
   PatchCurvature pc_;
   const std::vector<TrimLoop>* trims_ = nullptr;
+  /// Set for a patch the trims cross: its sign maps skip the cells outside the face.
+  const TrimClipper* clipper_ = nullptr;
   double du_, dv_;
   std::vector<Box2> undecided_;
   int l_patch_ = 0;
@@ -982,8 +1006,17 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   };
   std::vector<Job> jobs;
   out.basis.resize(model.surfaces.size());
+  // Trimmed faces: a patch wholly outside the face is not mapped at all, one wholly
+  // inside is mapped without the trims, one the trims cross maps only its cells that
+  // meet the face (built once here, read by all threads).
+  std::vector<std::unique_ptr<TrimClipper>> clippers(model.surfaces.size());
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> breaks(model.surfaces.size());
   for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
     const ModelSurface& ms = model.surfaces[si];
+    if (!ms.trims.empty()) {
+      clippers[si] = std::make_unique<TrimClipper>(ms);
+      breaks[si] = {ms.surface.knots_u().breakpoints(), ms.surface.knots_v().breakpoints()};
+    }
     if (analytic_basis(ms)) {
       out.basis[si] = ms.analytic->kind();
       ++out.stats.analytic_surfaces;
@@ -1004,11 +1037,24 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(j.si)];
     Part& p = parts[k];
     p.map.per_surface.resize(model.surfaces.size());
+    const TrimClipper* clipper = clippers[static_cast<std::size_t>(j.si)].get();
+    TrimClipper::Side side = TrimClipper::Side::inside;
+    if (clipper) {
+      const std::vector<double>& bu = breaks[static_cast<std::size_t>(j.si)].first;
+      const std::vector<double>& bv = breaks[static_cast<std::size_t>(j.si)].second;
+      const std::size_t a = static_cast<std::size_t>(j.a), b = static_cast<std::size_t>(j.b);
+      side = clipper->side(Vec2(bu[a], bv[b]), Vec2(bu[a + 1], bv[b + 1]));
+      if (side == TrimClipper::Side::outside) {
+        ++p.map.stats.patches_outside;
+        return;
+      }
+    }
     if (out.basis[static_cast<std::size_t>(j.si)])
       return classify_analytic_patch(ms, j.si, j.a, j.b, ms.flip_normal != options.flip_normals,
                                      p.map, p.segs, p.edges);
+    const bool crossed = side == TrimClipper::Side::crossed;
     PatchWork(j.s, j.si, j.a, j.b, ms.flip_normal != options.flip_normals, options, p.map, p.segs,
-              p.edges, &ms.trims)
+              p.edges, crossed ? &ms.trims : nullptr, crossed ? clipper : nullptr)
         .run();
   });
   for (std::size_t k = 0; k < parts.size(); ++k) {

@@ -120,6 +120,10 @@ struct RegionStats {
   long exact_skipped = 0;
   /// Cells left undecided because a sign map's node or work budget was spent.
   long nodes_skipped = 0;
+  /// Trimmed faces: Bezier patches wholly outside the face (not mapped, not in
+  /// `patches`), and quadtree cells of the patches the trims cross that lie wholly
+  /// outside it (not mapped, not in `cells`).
+  long patches_outside = 0, cells_outside = 0;
   /// Surfaces labelled from their analytic definition (RegionMap::basis), and their
   /// Bezier patches (not in `patches`).
   long analytic_surfaces = 0, analytic_patches = 0;

@@ -100,6 +100,7 @@ struct Node {
   std::vector<Edge> factors;
   std::shared_ptr<Bernstein2<Exact>> exact;
   int open_children = 0;  ///< children not yet finished (a split node's exact is kept until 0)
+  bool inside = false;    ///< options.region called it, or an ancestor, Inside
 };
 
 class Builder {
@@ -113,6 +114,15 @@ class Builder {
     while (!stack.empty()) {
       const int k = stack.back();
       stack.pop_back();
+      if (o_.region && !nodes_[static_cast<std::size_t>(k)].inside) {
+        const BoxSide side = o_.region(nodes_[static_cast<std::size_t>(k)].box);
+        if (side == BoxSide::Outside) {
+          ++map_.stats.cells_outside;
+          finish(k);
+          continue;
+        }
+        nodes_[static_cast<std::size_t>(k)].inside = side == BoxSide::Inside;
+      }
       const Bernstein2<Interval>& fk = nodes_[static_cast<std::size_t>(k)].f;
       const double m = fk.degree_u() + 1.0, d = fk.degree_v() + 1.0;
       work_ += m * d * (m + d);
@@ -306,8 +316,15 @@ class Builder {
       const Bernstein2<Interval>& half = (q >> 1) ? su.second : su.first;
       auto sv = half.split_v(Interval(0.5));
       Box2 cb{(q >> 1) ? sm : b.s0, (q >> 1) ? b.s1 : sm, (q & 1) ? tm : b.t0, (q & 1) ? b.t1 : tm};
-      nodes_.push_back(Node{
-          cb, (q & 1) ? std::move(sv.second) : std::move(sv.first), depth, k, q, {}, nullptr, 0});
+      nodes_.push_back(Node{cb,
+                            (q & 1) ? std::move(sv.second) : std::move(sv.first),
+                            depth,
+                            k,
+                            q,
+                            {},
+                            nullptr,
+                            0,
+                            n.inside});
       stack.push_back(static_cast<int>(nodes_.size()) - 1);
     }
     nodes_[static_cast<std::size_t>(k)].open_children = 4;
@@ -349,8 +366,11 @@ class Builder {
     const double dx = box.s1 - box.s0, dy = box.t1 - box.t0;
     const Bernstein<Interval> bottom = f.edge_t0(), top = f.edge_t1();
     RootOptions ro;
-    const RootIsolation rb = isolate_roots(bottom, ro), rt = isolate_roots(top, ro);
-    if (!rb.complete || !rt.complete) return false;
+    ro.stop_when_incomplete = true;  // only complete isolations are used
+    const RootIsolation rb = isolate_roots(bottom, ro);
+    if (!rb.complete) return false;
+    const RootIsolation rt = isolate_roots(top, ro);
+    if (!rt.complete) return false;
     // Breakpoints: where the zero set meets the bottom or the top edge.
     struct Break {
       double x, err;  ///< position and bracket half-width

@@ -67,6 +67,9 @@ struct ZeroEdge {
   double s0, t0, s1, t1;
 };
 
+/// Where a box lies relative to the part of [0,1]^2 whose signs are wanted.
+enum class BoxSide { Inside, Outside, Crossed };
+
 struct SignMapOptions {
   /// Smallest cell edge and band thickness, in [0,1]^2 units. Must be in [1e-12, 0.5].
   double tolerance = 1e-4;
@@ -84,7 +87,13 @@ struct SignMapOptions {
   /// The same bound in interval work: a node of degree (m, n) costs (m+1)(n+1)(m+n+2)
   /// coefficient operations (its split and derivatives), so high-degree polynomials
   /// get fewer nodes.
-  double work_budget = 1e8;
+  double work_budget = 1e9;
+  /// The part of [0,1]^2 whose signs are wanted (a trimmed face's share of a patch);
+  /// empty: all of it. A cell it calls Outside is neither examined nor emitted and
+  /// costs no budget (counted in stats.cells_outside); the descendants of a cell it
+  /// calls Inside are not asked again. It must be conservative: Outside only for a
+  /// cell of which nothing that matters lies inside.
+  std::function<BoxSide(const Box2&)> region = {};
 };
 
 struct SignMapStats {
@@ -92,6 +101,7 @@ struct SignMapStats {
   long exact_edge_proofs = 0, nodes = 0;
   long exact_skipped = 0;  ///< exact decisions not tried because of options.exact_budget
   long nodes_skipped = 0;  ///< cells left undecided because of max_nodes / work_budget
+  long cells_outside = 0;  ///< cells options.region called Outside (not mapped)
   int max_depth = 0;
 };
 

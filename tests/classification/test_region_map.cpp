@@ -429,6 +429,46 @@ TEST_CASE("Trimmed faces: the parabolic line is clipped to the face, areas integ
   CHECK(c.length == Approx(len).epsilon(1e-4));
 }
 
+TEST_CASE("Trimmed faces: patches outside the trims are not mapped, the face's areas stay exact",
+          "[regions][trims]") {
+  // The Monge patch cut into 4 x 4 Bezier patches by knot insertion (same surface; the
+  // parabolic line u = 1/2 inside a span).
+  NurbsSurface s = monge();
+  for (double k : {0.2, 0.45, 0.7}) s = s.insert_knot_u(k).insert_knot_v(k);
+  Model m = model_of(s);
+  const int n = 256;
+  // |S_u x S_v| per (x, y) as in the test above, around (cx, cy) in (x, y).
+  auto exact_area = [&](double cx, double cy, double r) {
+    return polygon_integral(
+        [&](double x, double y) {
+          x += cx, y += cy;
+          return std::sqrt(1 + 9 * x * x * x * x + 4 * y * y);
+        },
+        r, n);
+  };
+  SECTION("a face inside one patch: the other 15 are skipped, the face is convex") {
+    m.surfaces[0].trims = {polygon_loop(Vec2(0.62, 0.62), 0.05, n, true)};
+    const RegionMap r = compute_region_map(m);
+    CHECK(r.stats.patches_outside == 15);
+    CHECK(r.stats.patches == 1);
+    CHECK(r.totals.convex == Approx(exact_area(0.24, 0.24, 0.1)).epsilon(1e-9));
+    CHECK(r.totals.saddle == 0);
+    CHECK(r.totals.undecided == 0);
+  }
+  SECTION("a face across the parabolic line and a knot line: the 2 patches it meets are mapped") {
+    m.surfaces[0].trims = {polygon_loop(Vec2(0.5, 0.32), 0.1, n, true)};
+    const RegionMap r = compute_region_map(m);
+    CHECK(r.stats.patches_outside == 14);
+    CHECK(r.stats.patches == 2);
+    const double total = r.totals.convex + r.totals.saddle + r.totals.undecided;
+    CHECK(total == Approx(exact_area(0, -0.36, 0.2)).epsilon(1e-9));
+    // x = 0 halves the disk; the integrand is even in x.
+    CHECK(r.totals.convex == Approx(r.totals.saddle).epsilon(1e-3));
+    REQUIRE(r.curves.size() == 1);
+    for (const Vec2& q : r.curves.front().uv) CHECK(std::abs(q.x() - 0.5) < 1e-9);
+  }
+}
+
 TEST_CASE("RegionTotals: add() by label and += field by field", "[classification][regions]") {
   RegionTotals t;
   t.add(RegionLabel::Convex, 1);

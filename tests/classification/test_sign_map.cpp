@@ -176,3 +176,40 @@ TEST_CASE("Sign map: random polynomials never contradict exact evaluation",
     CHECK(map.area(SignClass::Undecided) < 1e-2);
   }
 }
+
+TEST_CASE("Sign map: cells outside the region are not mapped, the inside is mapped as before",
+          "[algorithms][signmap]") {
+  // The circle (s - 1/2)^2 + (t - 1/2)^2 = 1/10; the region wanted: s < 0.3.
+  const E2 f = (S() - K(Exact(1, 2))) * (S() - K(Exact(1, 2))) +
+               (T() - K(Exact(1, 2))) * (T() - K(Exact(1, 2))) - K(Exact(1, 10));
+  SignMapOptions o{1e-3};
+  o.region = [](const Box2& b) {
+    return b.s1 <= 0.3 ? BoxSide::Inside : (b.s0 >= 0.3 ? BoxSide::Outside : BoxSide::Crossed);
+  };
+  const SignMap part = sign_map(
+      enclose(f), [&f]() -> const E2& { return f; }, o);
+  const SignMap whole = map_of(f, 1e-3);
+  CHECK(part.stats.cells_outside > 0);
+  CHECK(part.stats.nodes < whole.stats.nodes);
+  // Nothing is mapped in a quadtree node the region called Outside: the root's right
+  // half s > 1/2 is one (a traced crossed cell may reach past s = 0.3, not past 1/2).
+  for (const SignCell& c : part.cells) CHECK(c.box.s0 < 0.5);
+  for (const CurveStrip& st : part.strips)
+    CHECK((st.transposed ? std::min(st.lo, st.hi) : std::min(st.a0, st.a1)) < 0.5);
+  std::mt19937_64 rng(11);
+  CHECK(check_against_exact(part, f, rng) > 100);
+  // Every point of the region lies in a cell or a strip of the partial map.
+  auto covered = [&](double s, double t) {
+    for (const SignCell& c : part.cells)
+      if (s >= c.box.s0 && s <= c.box.s1 && t >= c.box.t0 && t <= c.box.t1) return true;
+    for (const CurveStrip& st : part.strips) {
+      const double a = st.transposed ? t : s, d = st.transposed ? s : t;
+      if (a >= st.a0 && a <= st.a1 && d >= st.lo && d <= st.hi) return true;
+    }
+    return false;
+  };
+  int missing = 0;
+  for (int k = 0; k < 2000; ++k)
+    if (!covered(test::uniform(rng, 0, 0.3), test::uniform(rng, 0, 1))) ++missing;
+  CHECK(missing == 0);
+}

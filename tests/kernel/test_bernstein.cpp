@@ -165,3 +165,84 @@ TEST_CASE("Exact evaluation equals the Bernstein sum at rational parameters",
     if (t > 0 && t < 1) CHECK(f.split(t).first.coefficients().back() == sum);
   }
 }
+
+TEST_CASE("Splits at 1/2 equal the general de Casteljau pass bit for bit",
+          "[kernel][bernstein][interval]") {
+  // split(1/2) takes sums scaled by powers of two; restrict() runs the general pass.
+  std::mt19937_64 rng(29);
+  auto random_interval = [&](double scale) {
+    const double a = scale * test::uniform(rng, -1, 1);
+    const double w = test::uniform(rng, 0, 1) < 0.3 ? 0.0 : scale * 1e-9 * test::uniform(rng, 0, 1);
+    return Interval(a, a + w);
+  };
+  for (int n : {1, 2, 5, 13, 44, 76, 120}) {
+    CAPTURE(n);
+    for (double scale : {1e-200, 1e-6, 1.0, 1e200}) {  // no subnormal sums
+      std::vector<Interval> c;
+      for (int k = 0; k <= n; ++k) c.push_back(random_interval(scale));
+      const Bernstein<Interval> f(c);
+      const auto halves = f.split(Interval(0.5));
+      const Bernstein<Interval> left = f.restrict(Interval(0), Interval(0.5));
+      const Bernstein<Interval> right = f.restrict(Interval(0.5), Interval(1));
+      for (int k = 0; k <= n; ++k) {
+        CHECK(halves.first[k].inf() == left[k].inf());
+        CHECK(halves.first[k].sup() == left[k].sup());
+        CHECK(halves.second[k].inf() == right[k].inf());
+        CHECK(halves.second[k].sup() == right[k].sup());
+      }
+      // Doubles: the same identity.
+      std::vector<double> d;
+      for (const Interval& x : c) d.push_back(x.inf());
+      const Bernstein<double> g(d);
+      const auto gh = g.split(0.5);
+      const Bernstein<double> gl = g.restrict(0, 0.5), gr = g.restrict(0.5, 1);
+      for (int k = 0; k <= n; ++k) {
+        CHECK(gh.first[k] == gl[k]);
+        CHECK(gh.second[k] == gr[k]);
+      }
+    }
+  }
+  // Bivariate splits (column and row passes) against the univariate general pass.
+  const Bernstein2<Interval> f = random_poly<Interval>(rng, 9, 30);
+  const auto su = f.split_u(Interval(0.5));
+  const auto sv = f.split_v(Interval(0.5));
+  for (int j = 0; j <= 30; ++j) {
+    std::vector<Interval> col;
+    for (int i = 0; i <= 9; ++i) col.push_back(f(i, j));
+    const Bernstein<Interval> l = Bernstein<Interval>(col).restrict(Interval(0), Interval(0.5));
+    for (int i = 0; i <= 9; ++i) CHECK(su.first(i, j).sup() == l[i].sup());
+  }
+  for (int i = 0; i <= 9; ++i) {
+    std::vector<Interval> row;
+    for (int j = 0; j <= 30; ++j) row.push_back(f(i, j));
+    const Bernstein<Interval> r = Bernstein<Interval>(row).restrict(Interval(0.5), Interval(1));
+    for (int j = 0; j <= 30; ++j) CHECK(sv.second(i, j).inf() == r[j].inf());
+  }
+}
+
+TEST_CASE("Interval values at a point enclose the exact value, within a few ulps per degree",
+          "[kernel][bernstein][interval][exact]") {
+  std::mt19937_64 rng(31);
+  for (int n : {1, 2, 3, 10, 44, 76}) {
+    CAPTURE(n);
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> d;
+      for (int k = 0; k <= n; ++k) d.push_back(test::uniform(rng, -1, 1));
+      const Bernstein<Interval> fi(std::vector<Interval>(d.begin(), d.end()));
+      const Bernstein<Exact> fe(std::vector<Exact>(d.begin(), d.end()));
+      double mag = 0;
+      for (double x : d) mag = std::max(mag, std::fabs(x));
+      for (double t : {0.0, 1.0, 0.5, test::uniform(rng, 0, 0.5), test::uniform(rng, 0.5, 1)}) {
+        CAPTURE(t);
+        const Interval v = fi.evaluate(Interval(t));
+        const Exact e = fe.evaluate(Exact(t));
+        CHECK(Exact(v.inf()) <= e);
+        CHECK(e <= Exact(v.sup()));
+        CHECK(v.sup() - v.inf() <= 8.0 * (n + 2) * mag * 0x1p-52);
+      }
+      // The ends are the end coefficients themselves.
+      CHECK(fi.evaluate(Interval(0)).inf() == d.front());
+      CHECK(fi.evaluate(Interval(1)).sup() == d.back());
+    }
+  }
+}

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
 
@@ -261,4 +262,42 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
     }
   }
   CHECK(band_shadow(g, Direction::U, 0.72, 0.79, 0.0, 1.0).size() >= 2);  // across two arms
+}
+
+TEST_CASE("trim clip: rectangles inside, outside or crossed by the loops", "[trim_clip]") {
+  for (const double s : {1e-6, 1.0, 1e6}) {
+    CAPTURE(s);
+    ModelSurface f = square_face(s);
+    const Vec2 c(0.5 * s, 0.5 * s);
+    f.trims = {star(c, 0.3 * s, 0.12 * s, 400), hole(c + Vec2(0.05 * s, 0), 0.08 * s, 64)};
+    const TrimClipper clip(f);
+    std::mt19937_64 rng(5);
+    auto test_uniform = [&](double a, double b) {
+      return std::uniform_real_distribution<double>(a, b)(rng);
+    };
+    int counts[3] = {0, 0, 0};
+    const int n = 29;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec2 lo(s * i / n, s * j / n), hi(s * (i + 1) / n, s * (j + 1) / n);
+        const TrimClipper::Side side = clip.side(lo, hi);
+        ++counts[static_cast<int>(side)];
+        if (side == TrimClipper::Side::crossed) continue;
+        for (int k = 0; k < 20; ++k) {
+          const Vec2 p(test_uniform(lo.x(), hi.x()), test_uniform(lo.y(), hi.y()));
+          CHECK(inside_trims(f, p) == (side == TrimClipper::Side::inside));
+        }
+      }
+    CHECK(counts[0] > 0);
+    CHECK(counts[1] > 0);
+    CHECK(counts[2] > 0);
+    // A rectangle holding the whole hole, but no edge of the star, is crossed: a loop
+    // wholly inside counts even though none of its edges meets the rectangle's sides.
+    CHECK(clip.side(c + Vec2(-0.04 * s, -0.09 * s), c + Vec2(0.14 * s, 0.09 * s)) ==
+          TrimClipper::Side::crossed);
+    CHECK(clip.side(Vec2(0, 0), Vec2(0.05 * s, 0.05 * s)) == TrimClipper::Side::outside);
+    CHECK(clip.side(c + Vec2(0.2 * s, -0.01 * s), c + Vec2(0.3 * s, 0.01 * s)) ==
+          TrimClipper::Side::inside);
+    CHECK_THROWS_AS(clip.side(Vec2(0.2 * s, 0.2 * s), Vec2(0.1 * s, 0.3 * s)), ArgumentError);
+  }
 }
