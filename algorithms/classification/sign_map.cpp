@@ -8,6 +8,7 @@
 
 #include <regionmill/kernel/bernstein_roots.h>
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/integer_bernstein2.h>
 
 namespace regionmill {
 
@@ -98,9 +99,17 @@ struct Node {
   int parent = -1;
   int quadrant = 0;  ///< 0: s low t low, 1: s low t high, 2: s high t low, 3: s high t high
   std::vector<Edge> factors;
-  std::shared_ptr<Bernstein2<Exact>> exact;
+  std::shared_ptr<IntegerBernstein2> exact;  ///< a positive multiple of the exact polynomial
   int open_children = 0;  ///< children not yet finished (a split node's exact is kept until 0)
   bool inside = false;    ///< options.region called it, or an ancestor, Inside
+  /// Interval work the node's subtree may still spend; a split node hands it out to
+  /// its children as they start (half of what is left while others wait, all of it to
+  /// the last) and gets back what a finished child did not spend. So a hard spot (a
+  /// singular corner) cannot spend the budget of the whole map, its share halving at
+  /// every level it descends, while a parabolic curve, whose work halves with the
+  /// cells along it, keeps enough at every depth.
+  double bank = 0;
+  int unstarted = 0;  ///< children not yet started
 };
 
 class Builder {
@@ -110,10 +119,12 @@ class Builder {
   SignMap run(const Bernstein2<Interval>& f) {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     nodes_.push_back(Node{Box2{}, f, 0, -1, 0, {}, nullptr});
+    nodes_.front().bank = o_.work_budget;
     std::vector<int> stack{0};
     while (!stack.empty()) {
       const int k = stack.back();
       stack.pop_back();
+      take_share(k);
       if (o_.region && !nodes_[static_cast<std::size_t>(k)].inside) {
         const BoxSide side = o_.region(nodes_[static_cast<std::size_t>(k)].box);
         if (side == BoxSide::Outside) {
@@ -123,10 +134,12 @@ class Builder {
         }
         nodes_[static_cast<std::size_t>(k)].inside = side == BoxSide::Inside;
       }
-      const Bernstein2<Interval>& fk = nodes_[static_cast<std::size_t>(k)].f;
-      const double m = fk.degree_u() + 1.0, d = fk.degree_v() + 1.0;
-      work_ += m * d * (m + d);
-      if (map_.stats.nodes >= o_.max_nodes || work_ > o_.work_budget) {
+      Node& nk = nodes_[static_cast<std::size_t>(k)];
+      const double m = nk.f.degree_u() + 1.0, d = nk.f.degree_v() + 1.0;
+      const double cost = m * d * (m + d);
+      const bool affordable = nk.bank >= cost;
+      if (affordable) nk.bank -= cost;
+      if (map_.stats.nodes >= o_.max_nodes || !affordable) {
         // Out of budget: the cells left are undecided (counted), not guessed.
         ++map_.stats.nodes_skipped;
         emit(nodes_[static_cast<std::size_t>(k)].box, SignClass::Undecided, Certificate::Interval);
@@ -147,6 +160,7 @@ class Builder {
  private:
   /// Frees a finished leaf's coefficients, and the exact coefficients of ancestors all
   /// of whose children are finished (nothing below them can ask for them any more).
+  /// What a finished node did not spend goes back to its parent's bank.
   void finish(int k) {
     while (k >= 0) {
       Node& n = nodes_[static_cast<std::size_t>(k)];
@@ -154,9 +168,26 @@ class Builder {
       n.f = Bernstein2<Interval>();
       n.exact.reset();
       const int p = n.parent;
-      if (p >= 0) --nodes_[static_cast<std::size_t>(p)].open_children;
+      if (p >= 0) {
+        Node& parent = nodes_[static_cast<std::size_t>(p)];
+        --parent.open_children;
+        parent.bank += n.bank;
+        n.bank = 0;
+      }
       k = p;
     }
+  }
+
+  /// A starting node's share of its parent's bank: half of what is left while other
+  /// children wait to start, all of it for the last.
+  void take_share(int k) {
+    Node& n = nodes_[static_cast<std::size_t>(k)];
+    if (n.parent < 0) return;
+    Node& parent = nodes_[static_cast<std::size_t>(n.parent)];
+    const double share = parent.unstarted > 1 ? parent.bank / 2 : parent.bank;
+    parent.bank -= share;
+    --parent.unstarted;
+    n.bank = share;
   }
 
   /// Exact work, in coefficient operations, still needed for exact_of(k): the de
@@ -189,21 +220,21 @@ class Builder {
     return true;
   }
 
-  const Bernstein2<Exact>& exact_of(int k) {
+  /// A positive multiple of node k's exact polynomial, in integers (only signs are asked).
+  const IntegerBernstein2& exact_of(int k) {
     Node& n = nodes_[static_cast<std::size_t>(k)];
     if (!n.exact) {
-      Bernstein2<Exact> e = n.parent < 0 ? exact_() : [&] {
-        const Bernstein2<Exact>& pe = exact_of(n.parent);
-        const auto su = pe.split_u(Exact(1, 2));
-        const Bernstein2<Exact>& half = (n.quadrant >> 1) ? su.second : su.first;
-        const auto sv = half.split_v(Exact(1, 2));
-        return (n.quadrant & 1) ? sv.second : sv.first;
-      }();
-      for (Edge ed : n.factors) e = divide_edge(e, ed);
+      IntegerBernstein2 e =
+          n.parent < 0 ? IntegerBernstein2(exact_()) : exact_of(n.parent).quadrant(n.quadrant);
+      for (Edge ed : n.factors) e = e.divide_edge(box_edge(ed));
       // nodes_ may have grown (deque: references stay valid).
-      nodes_[static_cast<std::size_t>(k)].exact = std::make_shared<Bernstein2<Exact>>(std::move(e));
+      nodes_[static_cast<std::size_t>(k)].exact = std::make_shared<IntegerBernstein2>(std::move(e));
     }
     return *nodes_[static_cast<std::size_t>(k)].exact;
+  }
+
+  static BoxEdge box_edge(Edge e) {
+    return e == kS0 ? BoxEdge::S0 : e == kS1 ? BoxEdge::S1 : e == kT0 ? BoxEdge::T0 : BoxEdge::T1;
   }
 
   void emit(const Box2& b, SignClass s, Certificate c) {
@@ -233,8 +264,8 @@ class Builder {
         if (deg == 0 || !may_vanish(edge_of(nn.f, e))) continue;
         if (!afford_exact(k)) continue;
         ++map_.stats.exact_edge_proofs;
-        const Bernstein2<Exact>& ex = exact_of(k);
-        if (edge_of(ex, e).coefficient_sign() != CoefficientSign::Zero) continue;
+        const IntegerBernstein2& ex = exact_of(k);
+        if (ex.edge_sign(box_edge(e)) != CoefficientSign::Zero) continue;
         Node& m = nodes_[static_cast<std::size_t>(k)];
         const Box2& b = m.box;
         switch (e) {
@@ -253,7 +284,7 @@ class Builder {
         }
         m.f = divide_edge(m.f, e);
         m.factors.push_back(e);
-        m.exact = std::make_shared<Bernstein2<Exact>>(divide_edge(ex, e));
+        m.exact = std::make_shared<IntegerBernstein2>(ex.divide_edge(box_edge(e)));
         changed = true;
       }
       (void)n;
@@ -279,12 +310,18 @@ class Builder {
     }
     if (one_sided(n->f) && exact_attempts_ < kExactAttempts && afford_exact(k)) {
       ++exact_attempts_;
-      const CoefficientSign es = exact_of(k).coefficient_sign();
+      const IntegerBernstein2& ex = exact_of(k);
+      const CoefficientSign es = ex.coefficient_sign();
       n = &nodes_[static_cast<std::size_t>(k)];
       if (es != CoefficientSign::Mixed) {
         emit(n->box, from(es), Certificate::Exact);
         return;
       }
+      // Not decided: the cell's own exact coefficients, rounded, are an enclosure whose
+      // widths are relative to this cell's values, not to the patch's largest ones (the
+      // inherited intervals cannot resolve a polynomial much smaller here than
+      // elsewhere: nearly developable faces). The descendants split that.
+      n->f = ex.enclosure();
     }
     if (monotone(k)) return;
     n = &nodes_[static_cast<std::size_t>(k)];
@@ -328,6 +365,7 @@ class Builder {
       stack.push_back(static_cast<int>(nodes_.size()) - 1);
     }
     nodes_[static_cast<std::size_t>(k)].open_children = 4;
+    nodes_[static_cast<std::size_t>(k)].unstarted = 4;
   }
 
   /// Zero-set tracing in a cell where f_t (or f_s) has one sign. Returns false when
@@ -477,7 +515,6 @@ class Builder {
   SignMap map_;
   int exact_attempts_ = 0;
   double exact_spent_ = 0;
-  double work_ = 0;  ///< interval coefficient operations so far
 };
 
 }  // namespace

@@ -79,7 +79,7 @@ struct SignMapOptions {
   /// splits (a cell of degree (m, n) costs (m+1)(n+1)(m+n+2)). Cells whose exact
   /// coefficients would exceed it are not decided exactly: they are split further by
   /// intervals or end undecided (counted in stats.exact_skipped), never guessed.
-  double exact_budget = 5e5;
+  double exact_budget = 2e7;
   /// At most this many quadtree nodes are examined; the cells still pending then are
   /// undecided (counted in stats.nodes_skipped). Bounds time and memory where the
   /// polynomial cannot be resolved (an enclosure too loose for its values).
