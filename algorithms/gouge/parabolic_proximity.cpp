@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 
 namespace regionmill {
@@ -91,10 +92,8 @@ struct Solver {
     std::vector<int> keep;
     for (int k : cand) {
       const auto& seg = (*segments)[static_cast<std::size_t>(k)];
-      const Vec3 d = seg[1] - seg[0];
-      const double l2 = d.squaredNorm();
-      const double t = l2 > 0 ? std::clamp((m - seg[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
-      const double dm = (m - (seg[0] + t * d)).norm();
+      const double t = nearest_segment_parameter(m, seg[0], seg[1]);
+      const double dm = (m - (seg[0] + t * (seg[1] - seg[0]))).norm();
       if (dm - e - pad >= r) continue;  // clear on the whole piece
       if (dm + e + pad < r) {           // the whole piece within r of one segment point
         add_near(lo, hi);

@@ -26,6 +26,7 @@
 #include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/mesh/chord_sizing.h>
 
 namespace regionmill {
 namespace {
@@ -440,11 +441,8 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
 
 // ---------------------------------------------------------------- per surface
 
-// Segments per span from sampled second derivatives: a triangle with legs hu, hv
-// deviates from the surface by about (hu^2 Suu + 2 hu hv Suv + hv^2 Svv) / 8; bounding
-// hu^2 (Suu + Suv) / 8 and hv^2 (Svv + Suv) / 8 by tol / 3 each keeps the sum below tol
-// (AM-GM on the cross term). The factor 1.5 covers what a 5 x 5 sample misses.
-// The grid lines of a surface (every breakpoint among them) in u and v.
+// The grid lines of a surface (every breakpoint among them) in u and v, spaced for the
+// chord error (chord_sizing.h).
 std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurface& s, double tol,
                                                                  const TessellationOptions& o) {
   const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
@@ -453,26 +451,12 @@ std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurf
   std::vector<int> nv(static_cast<std::size_t>(pv), o.min_segments_per_span);
   for (int a = 0; a < pu; ++a) {
     for (int c = 0; c < pv; ++c) {
-      double muu = 0, muv = 0, mvv = 0;
-      for (int i = 0; i <= 4; ++i) {
-        for (int j = 0; j <= 4; ++j) {
-          // a + (b - a) can round past b: keep the samples in the span (in the domain).
-          const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / 4.0, bu[a + 1]);
-          const double v = std::min(bv[c] + (bv[c + 1] - bv[c]) * j / 4.0, bv[c + 1]);
-          const SurfaceDerivatives d = s.derivatives(u, v);
-          muu = std::max(muu, d.suu.norm());
-          muv = std::max(muv, d.suv.norm());
-          mvv = std::max(mvv, d.svv.norm());
-        }
-      }
-      auto count = [&](double width, double m) {
-        const double h = std::sqrt(8.0 * tol / (3.0 * 1.5 * std::max(m, 1e-300)));
-        const double n = std::ceil(width / h);
-        return static_cast<int>(std::clamp(n, static_cast<double>(o.min_segments_per_span),
-                                           static_cast<double>(o.max_segments_per_span)));
-      };
-      nu[a] = std::max(nu[a], count(bu[a + 1] - bu[a], muu + muv));
-      nv[c] = std::max(nv[c], count(bv[c + 1] - bv[c], mvv + muv));
+      const SpanSecondDerivatives m =
+          span_second_derivatives(s, bu[a], bu[a + 1], bv[c], bv[c + 1]);
+      nu[a] = std::max(nu[a], chord_segments(bu[a + 1] - bu[a], m.suu + m.suv, tol,
+                                             o.min_segments_per_span, o.max_segments_per_span));
+      nv[c] = std::max(nv[c], chord_segments(bv[c + 1] - bv[c], m.svv + m.suv, tol,
+                                             o.min_segments_per_span, o.max_segments_per_span));
     }
   }
   return {grid_values(bu, nu), grid_values(bv, nv)};

@@ -3,6 +3,7 @@
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/mesh/chord_sizing.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -18,6 +19,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <unordered_map>
 
@@ -241,6 +243,7 @@ struct PatchGrid {
   int surface;
   double u0, u1, v0, v1;
   int nu, nv;
+  SpanSecondDerivatives d2;
 };
 
 /// One patch grid's part of the hierarchy: its nodes depth first (child and triangle
@@ -523,53 +526,41 @@ struct InterferenceChecker::Impl {
   Bvh tree;
   Vec3 lo, hi;
 
-  /// Mesh sizes per knot-span patch from sampled second derivatives: the chord error
-  /// of a grid cell is about (du^2 |S_uu| + 2 du dv |S_uv| + dv^2 |S_vv|) / 8.
-  static std::vector<PatchGrid> grids(const Model& m, double c) {
+  /// The knot-span patches of the model with their sampled second derivatives.
+  static std::vector<PatchGrid> patches(const Model& m) {
     std::vector<PatchGrid> g;
     for (std::size_t si = 0; si < m.surfaces.size(); ++si) {
       const NurbsSurface& s = m.surfaces[si].surface;
       const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
       for (std::size_t a = 0; a + 1 < bu.size(); ++a)
-        for (std::size_t b = 0; b + 1 < bv.size(); ++b) {
-          double muu = 0, muv = 0, mvv = 0;
-          constexpr int kS = 5;
-          for (int i = 0; i <= kS; ++i)
-            for (int j = 0; j <= kS; ++j) {
-              const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / kS, bu[a + 1]);
-              const double v = std::min(bv[b] + (bv[b + 1] - bv[b]) * j / kS, bv[b + 1]);
-              const SurfaceDerivatives d = s.derivatives(u, v);
-              muu = std::max(muu, d.suu.norm());
-              muv = std::max(muv, d.suv.norm());
-              mvv = std::max(mvv, d.svv.norm());
-            }
-          // Sampled maxima can miss the peak: a factor 1.5 of margin.
-          const double du = bu[a + 1] - bu[a], dv = bv[b + 1] - bv[b];
-          const double eu = 1.5 * muu * du * du / 8, ev = 1.5 * mvv * dv * dv / 8,
-                       ex = 1.5 * muv * du * dv / 4;
-          // n_u, n_v with eu / nu^2 + ex / (nu nv) + ev / nv^2 <= c, split evenly.
-          int nu = std::max(1, static_cast<int>(std::ceil(std::sqrt((eu + ex / 2) * 2 / c))));
-          int nv = std::max(1, static_cast<int>(std::ceil(std::sqrt((ev + ex / 2) * 2 / c))));
-          nu = std::min(nu, 4096);
-          nv = std::min(nv, 4096);
-          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], nu, nv});
-        }
+        for (std::size_t b = 0; b + 1 < bv.size(); ++b)
+          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], 0, 0,
+                       span_second_derivatives(s, bu[a], bu[a + 1], bv[b], bv[b + 1])});
     }
     return g;
   }
 
+  /// Grid sizes for the chordal error c (the tessellation's sizing, chord_sizing.h);
+  /// the number of triangles.
+  static double size(std::vector<PatchGrid>& g, double c) {
+    double n = 0;
+    for (PatchGrid& x : g) {
+      x.nu = chord_segments(x.u1 - x.u0, x.d2.suu + x.d2.suv, c, 1, 4096);
+      x.nv = chord_segments(x.v1 - x.v0, x.d2.svv + x.d2.suv, c, 1, 4096);
+      n += 2.0 * x.nu * x.nv;
+    }
+    return n;
+  }
+
   Impl(const Model& m, const InterferenceOptions& opt) : o(opt) {
     chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 2;
-    std::vector<PatchGrid> g = grids(m, chordal);
-    auto count = [](const std::vector<PatchGrid>& gs) {
-      double n = 0;
-      for (const PatchGrid& x : gs) n += 2.0 * x.nu * x.nv;
-      return n;
-    };
-    while (count(g) > static_cast<double>(o.max_triangles)) {
-      chordal *= 1.25;
-      g = grids(m, chordal);
-    }
+    std::vector<PatchGrid> g = patches(m);
+    // Two triangles per patch at least: past that, a coarser chordal error cannot help.
+    if (2.0 * static_cast<double>(g.size()) > static_cast<double>(o.max_triangles))
+      throw LimitError("interference check: the model's " + std::to_string(g.size()) +
+                       " knot-span patches need at least " + std::to_string(2 * g.size()) +
+                       " triangles, more than max_triangles " + std::to_string(o.max_triangles));
+    while (size(g, chordal) > static_cast<double>(o.max_triangles)) chordal *= 1.25;
     // Trim clippers first (read only afterwards), then the patches on all cores, each
     // meshed straight into its subtree of the hierarchy (GridTree).
     for (const PatchGrid& x : g) {

@@ -63,7 +63,8 @@ struct InterferenceOptions {
 /// answers are those of testing every triangle (InterferenceOptions::exhaustive).
 class InterferenceChecker {
  public:
-  /// @throws ArgumentError when the model is empty or an option is out of range.
+  /// @throws ArgumentError when the model is empty or an option is out of range;
+  ///         LimitError when max_triangles is below two per knot-span patch.
   InterferenceChecker(const Model& model, const InterferenceOptions& options);
   ~InterferenceChecker();
   InterferenceChecker(InterferenceChecker&&) noexcept;

@@ -17,6 +17,7 @@
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/iso_curve.h>
 #include <regionmill/kernel/parallel_for.h>
@@ -919,13 +920,8 @@ Pass Planner::sample(SurfaceContext& c, Direction d, double iso, const ToolPiece
     const Sample& a = pts.back();
     auto [b, depth] = stack.back();
     const Sample m = at(0.5 * (a.t + b.t));
-    const Vec3 chord = b.cl.tip - a.cl.tip;
-    const double l2 = chord.squaredNorm();
-    const double s = l2 > 0 ? std::clamp((m.cl.tip - a.cl.tip).dot(chord) / l2, 0.0, 1.0) : 0.0;
-    const double dev = (m.cl.tip - (a.cl.tip + s * chord)).norm();
-    const Vec3 cc_chord = b.cc - a.cc;
+    const double dev = point_segment_distance(m.cl.tip, a.cl.tip, b.cl.tip);
     const double dev_cc = (m.cc - 0.5 * (a.cc + b.cc)).norm();
-    (void)cc_chord;
     const double angle = std::acos(std::clamp(a.cl.axis.dot(b.cl.axis), -1.0, 1.0));
     const bool fine =
         depth >= min_depth && dev <= chordal_ && dev_cc <= chordal_ && angle <= o_.max_axis_step;

@@ -1,3 +1,7 @@
+// The independent toolpath check (toolpath_check.h). It repeats on purpose what the
+// planner's stages also do (a mesh of the surfaces with its own chord sizing, a tree over
+// it, point-segment distances, winding numbers, a thread pool): sharing them would let
+// one mistake pass both. Only the kernel's surface evaluation and trim clipping are shared.
 #include <regionmill/verify/toolpath_check.h>
 
 #include <CGAL/AABB_traits.h>

@@ -1,8 +1,11 @@
 #pragma once
-// The independent check of a milling toolpath (`regionmill verify`): it shares
-// no code with the planner beyond surface evaluation. It samples the surfaces densely,
-// measures the scallop left at every sample against the swept tool solids, and the
-// gouge of every tool position against a triangle mesh of the surfaces.
+// The independent check of a milling toolpath (`regionmill verify`): it shares no code
+// with the planner beyond the kernel's surface evaluation and trim clipping (which define
+// the part), and its build target links neither the planner nor the mesh stage, so that a
+// mistake in those cannot hide itself. Its mesh, tree and distances are its own. It
+// samples the surfaces densely, measures the scallop left at every sample against the
+// swept tool solids, and the gouge of every tool position against a triangle mesh of the
+// surfaces.
 //
 // Tool solids (docs/toolpath-report.md), tip T, unit axis a (tip -> holder):
 //  * flat end, radius r: the solid cylinder { T + s a + q : s >= 0, q . a = 0, |q| <= r };

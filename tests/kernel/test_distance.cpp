@@ -1,4 +1,5 @@
-// point_segment_distance against the closed form and dense sampling; lerp_in at the ends.
+// nearest_segment_parameter and point_segment_distance against the closed form and dense
+// sampling; lerp_in at the ends.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -17,6 +18,16 @@ TEST_CASE("point_segment_distance: interior projection, clamped ends, a point se
   CHECK(point_segment_distance(Vec3(5, 0, 4), a, b) == 5.0);   // past b: |p - b|
   CHECK(point_segment_distance(Vec3(3, 4, 0), a, a) == 5.0);   // a == b
   CHECK(point_segment_distance(Vec2(1, -2), Vec2(0, 0), Vec2(2, 0)) == 2.0);
+}
+
+TEST_CASE("nearest_segment_parameter: the foot point's parameter, clamped to [0, 1]",
+          "[kernel][distance]") {
+  const Vec3 a(0, 0, 0), b(2, 0, 0);
+  CHECK(nearest_segment_parameter(Vec3(0.5, 3, 4), a, b) == 0.25);
+  CHECK(nearest_segment_parameter(Vec3(-3, 4, 0), a, b) == 0.0);
+  CHECK(nearest_segment_parameter(Vec3(5, 0, 4), a, b) == 1.0);
+  CHECK(nearest_segment_parameter(Vec3(3, 4, 0), a, a) == 0.0);
+  CHECK(nearest_segment_parameter(Vec2(1.5, -2), Vec2(0, 0), Vec2(2, 0)) == 0.75);
 }
 
 TEST_CASE("point_segment_distance: never above, and within sampling of, the sampled minimum",
