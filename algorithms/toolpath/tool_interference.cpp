@@ -1,3 +1,14 @@
+// The interference checker (tool_interference.h). Its bounding-volume hierarchy (Bvh,
+// GridTree) is its own, not CGAL's AABB_tree as in the gouge stage, because CGAL's is
+// slower here. Measured with CGAL's tree over the same triangles (AABB_triangle_primitive,
+// a traversal traits class making the same node and triangle tests; the same toolpaths),
+// interleaved runs of `mill`, interference phase, own -> CGAL: teapot (R 0.16, h 0.008;
+// 241288 triangles, 69584 positions) 0.55 -> 0.82 s; Ventilator.stp face 23 (R 0.4,
+// h 0.02; 908169 triangles) 1.77 -> 2.18 s; hammer.iges (R 80, h 10; 103315 triangles,
+// 1.87 million positions, so mostly queries) 3.28 -> 4.96 s. CGAL's tree is built on one
+// core from a copy of all the triangles (here each patch is meshed straight into its
+// subtree, on all cores), and its nodes keep no half diagonal for the round test that
+// starts every node visit.
 #include <regionmill/toolpath/tool_interference.h>
 
 #include <regionmill/kernel/parallel_for.h>
