@@ -1,7 +1,6 @@
 // `regionmill classify SURFACE --points CSV` (certified point labels) and
 // `regionmill classify SURFACE [--tolerance T] [--faces LIST] [--out DIR [--report]]`
 // (the region map).
-#include <charconv>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -31,13 +30,6 @@ namespace regionmill::cli {
 
 namespace {
 
-/// Shortest text that reads back to x: messages should show what the user wrote.
-std::string shortest(double x) {
-  char buf[64];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
 /// The domain in the parameters the rows are given in: OCCT's for a CAD face (the face's
 /// map is exact at the domain's ends), the model's otherwise.
 std::string domain_text(const NurbsSurface& s, const CadFace* f) {
@@ -47,8 +39,8 @@ std::string domain_text(const NurbsSurface& s, const CadFace* f) {
     u0 = f->u.to_occt(u0), u1 = f->u.to_occt(u1);
     v0 = f->v.to_occt(v0), v1 = f->v.to_occt(v1);
   }
-  return "[" + shortest(u0) + ", " + shortest(u1) + "] x [" + shortest(v0) + ", " + shortest(v1) +
-         "]";
+  return "[" + format_double(u0) + ", " + format_double(u1) + "] x [" + format_double(v0) + ", " +
+         format_double(v1) + "]";
 }
 
 /// A row's (u, v) in the model's parameters: a CAD face's rows are OCCT's (u, v) of the
@@ -79,7 +71,8 @@ void check_points(const std::vector<ParamPoint>& points, const Model& model,
     if (!ms.surface.contains(uv.x(), uv.y()))
       throw InputError(
           csv_path, place,
-          "(u, v) = (" + shortest(p.u) + ", " + shortest(p.v) + ") is outside the domain " +
+          "(u, v) = (" + format_double(p.u) + ", " + format_double(p.v) +
+              ") is outside the domain " +
               domain_text(ms.surface,
                           cad.empty() ? nullptr : &cad[static_cast<std::size_t>(p.surface)]) +
               " of surface " + std::to_string(p.surface) + " (\"" + ms.name + "\")");

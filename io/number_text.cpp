@@ -37,27 +37,6 @@ ParsedInteger parse_integer(std::string_view token) {
   return {NumberStatus::Ok, x};
 }
 
-std::string format_double(double x) {
-  std::string s;
-  append_double(s, x);
-  return s;
-}
-
-void append_double(std::string& out, double x) {
-  if (std::isnan(x)) {
-    out += "nan";  // never "-nan": the sign of a NaN carries no meaning here
-    return;
-  }
-  if (std::isinf(x)) {
-    out += x > 0 ? "inf" : "-inf";
-    return;
-  }
-  char buf[64];
-  // Shortest text that reads back to the same double.
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x);
-  out.append(buf, r.ptr);
-}
-
 std::string_view trim(std::string_view s) {
   const char* ws = " \t\r\n";
   const std::size_t b = s.find_first_not_of(ws);

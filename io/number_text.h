@@ -1,8 +1,11 @@
 #pragma once
 // Strict, locale-independent conversion between numbers and text for the text
-// formats (.bpt, CSV): a token is a number only if all of it is.
+// formats (.bpt, CSV): a token is a number only if all of it is. Writing a number
+// (format_double, append_double) is the kernel's, included here for io's callers.
 #include <string>
 #include <string_view>
+
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -27,12 +30,6 @@ struct ParsedInteger {
 ParsedDouble parse_double(std::string_view token);
 /// Decimal integer ("12", "-3", "+4"); no surrounding blanks, no fraction or exponent.
 ParsedInteger parse_integer(std::string_view token);
-
-/// The shortest decimal text that reads back to exactly `x` (std::to_chars),
-/// independent of the locale. "nan", "inf", "-inf" for the non-finite values.
-std::string format_double(double x);
-/// Appends format_double(x) to `out` (no temporary string: for writers of large files).
-void append_double(std::string& out, double x);
 
 /// `s` without leading and trailing spaces, tabs, carriage returns and newlines.
 std::string_view trim(std::string_view s);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +19,7 @@
 #include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/iso_curve.h>
+#include <regionmill/kernel/number_text.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/parameter_interval.h>
 #include <regionmill/kernel/trim_loops.h>
@@ -91,13 +91,6 @@ bool curve_piece_far(const HomogeneousCurve& c, const GougeClassifier& tree, dou
 }
 
 namespace {
-
-// Shortest text that reads back as the same double, for messages.
-std::string format_number(double x) {
-  char text[32];
-  const std::to_chars_result r = std::to_chars(text, text + sizeof text, x);
-  return std::string(text, r.ptr);
-}
 
 using Segments = std::vector<std::array<Vec3, 2>>;
 using Clock = std::chrono::steady_clock;
@@ -1608,14 +1601,14 @@ void Planner::summarise(MillResult& res, std::vector<Pass> flat_passes,
 
 void check_mill_options(const MillOptions& o) {
   auto refuse = [](const std::string& what, double value) {
-    throw ArgumentError("mill options: " + what + " (it is " + format_number(value) + ")");
+    throw ArgumentError("mill options: " + what + " (it is " + format_double(value) + ")");
   };
   if (!(o.tool_radius > 0) || !std::isfinite(o.tool_radius))
     refuse("the tool radius must be a finite number > 0", o.tool_radius);
   const double rho = o.ball_radius > 0 ? o.ball_radius : o.tool_radius;
   if (!std::isfinite(rho)) refuse("the ball radius must be finite", rho);
   if (!(o.scallop > 0) || !(o.scallop < rho))
-    refuse("the scallop height must be > 0 and smaller than the ball radius " + format_number(rho),
+    refuse("the scallop height must be > 0 and smaller than the ball radius " + format_double(rho),
            o.scallop);
   if (o.direction != DirectionChoice::U && o.direction != DirectionChoice::V &&
       o.direction != DirectionChoice::Auto)
@@ -1633,7 +1626,7 @@ void check_mill_options(const MillOptions& o) {
   const double chordal = o.chordal > 0 ? o.chordal : 0.1 * o.scallop;
   if (!(chordal < o.scallop))
     refuse(
-        "the chordal tolerance must be smaller than the scallop height " + format_number(o.scallop),
+        "the chordal tolerance must be smaller than the scallop height " + format_double(o.scallop),
         chordal);
 }
 

@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
-#include <limits>
 
 using namespace regionmill;
 
@@ -32,20 +31,14 @@ TEST_CASE("parse_integer: decimal integers only", "[io][number]") {
   CHECK(parse_integer("99999999999999999999").status == NumberStatus::NotFinite);
 }
 
-TEST_CASE("format_double: shortest round-trip text", "[io][number]") {
+TEST_CASE("format_double (the kernel's, through io's header) reads back with parse_double",
+          "[io][number]") {
   for (double x : {0.1, 1.0 / 3.0, -2.5e-300, 1e300, 5e-324, -0.0, 123456789.0}) {
     const std::string s = format_double(x);
     const ParsedDouble back = parse_double(s);
     REQUIRE(back.status == NumberStatus::Ok);
     CHECK(std::memcmp(&back.value, &x, sizeof x) == 0);
   }
-  CHECK(format_double(0.1) == "0.1");
-  CHECK(format_double(1.0 / 3.0) == "0.3333333333333333");
-  CHECK(format_double(1.0) == "1");
-  CHECK(format_double(std::numeric_limits<double>::quiet_NaN()) == "nan");
-  CHECK(format_double(-std::numeric_limits<double>::quiet_NaN()) == "nan");
-  CHECK(format_double(std::numeric_limits<double>::infinity()) == "inf");
-  CHECK(format_double(-std::numeric_limits<double>::infinity()) == "-inf");
 }
 
 TEST_CASE("trim", "[io][number]") {
