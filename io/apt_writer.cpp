@@ -1,6 +1,8 @@
 #include <regionmill/io/apt_writer.h>
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <regionmill/io/number_text.h>
 #include <regionmill/kernel/error.h>
@@ -44,7 +46,8 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
   bool loaded = false;
   double feed = -1;  // the FEDRAT in force; none yet
   int pass = -1;
-  for (const Move& m : moves) {
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const Move& m = moves[k];
     if (m.kind == MoveKind::ToolChange) {
       const Tool& t = m.tool_kind == ToolKind::Flat ? tp.flat : tp.ball;
       const double corner = t.kind == ToolKind::Ball ? t.radius : 0.0;
@@ -60,6 +63,9 @@ std::string write_apt(const Toolpath& tp, const std::vector<Move>& moves, const 
       continue;
     }
     if (!loaded) throw ArgumentError("write_apt: a move comes before the first tool change");
+    if (!m.tip.allFinite() || !m.axis.allFinite() || !std::isfinite(m.feed))
+      throw ArgumentError("write_apt: move " + std::to_string(k) +
+                          " has a number that is not finite (tip, axis or feed)");
     if (m.pass >= 0 && m.pass != pass) {
       if (static_cast<std::size_t>(m.pass) >= tp.passes.size())
         throw ArgumentError("write_apt: move refers to pass " + std::to_string(m.pass) + " of " +

@@ -21,10 +21,11 @@ struct AptOptions {
 /// round-trip precision (so lines may be longer than the 72 columns of card images:
 /// no `$` continuation is used). CUTTER/d,r: diameter and corner radius (0 for the flat
 /// end, the radius for the ball end). Units: "mm" -> UNITS/MM, "inch" or "in" -> UNITS/INCHES.
-/// @pre `moves` come from link_toolpath(toolpath, ...).
+/// `moves` as link_toolpath(toolpath, ...) makes them; other moves are written as they
+/// are, once they pass these checks.
 /// @throws ArgumentError for other units, a move whose pass index is out of
-///         range, a partno with non-printable characters, or a move before the first
-///         tool change.
+///         range, a partno with non-printable characters, a move before the first
+///         tool change, or a move with a non-finite number.
 std::string write_apt(const Toolpath& toolpath, const std::vector<Move>& moves,
                       const AptOptions& options = {});
 

@@ -37,8 +37,9 @@ const char* file_extension(MeshFormat f);
 const char* mesh_format_names();
 
 /// The file's content in format `f` (binary bytes for ply-binary).
-/// @pre the mesh carries the property maps tessellate() creates
-/// @throws ArgumentError when they are missing; MeshExportError when CGAL's writer fails
+/// @throws ArgumentError when the mesh lacks a property map of tessellate()'s that the
+///         format writes (PLY: "v:normal", "v:K", "f:region"; OFF: "f:region"; OBJ: none);
+///         MeshExportError when CGAL's writer fails
 std::string write_mesh(const TaggedMesh& mesh, MeshFormat f);
 
 /// write_mesh, then write_file_atomically(path, ...): a reader never sees half a file.

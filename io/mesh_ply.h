@@ -16,12 +16,12 @@ namespace regionmill {
 
 /// The ASCII PLY text (write it with write_file_atomically). Numbers are written as the
 /// shortest decimal text that reads back to the same double.
-/// @pre the mesh carries the property maps tessellate() creates ("v:normal", "v:K",
-///      "f:region"); @throws ArgumentError otherwise
+/// @throws ArgumentError when the mesh lacks the property maps tessellate() creates
+///         ("v:normal", "v:K", "f:region")
 std::string write_mesh_ply(const TaggedMesh& mesh);
 
 /// The same file as binary_little_endian 1.0 (bytes in a string; little-endian on any host).
-/// @pre and @throws as write_mesh_ply
+/// @throws as write_mesh_ply
 std::string write_mesh_ply_binary(const TaggedMesh& mesh);
 
 }  // namespace regionmill

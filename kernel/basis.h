@@ -102,7 +102,9 @@ void derivative_from_lower(int p, int s, int r, const SpanInverses<T>& iv, const
 /// Basis values and derivatives up to order `order` (0..2) at u on span `span`.
 /// P >= 0 fixes the degree at compile time (then P == kv.degree()), which lets the
 /// compiler unroll the hot low-degree cases; P = -1 is the general code.
-/// @pre kv.contains(u), span == kv.find_span(u) (or a span whose closure holds u)
+/// Callers guarantee kv.contains(u) and span == kv.find_span(u) (or a span whose closure
+/// holds u): NurbsSurface and NurbsCurve check their parameters before they get here;
+/// unchecked in this innermost loop.
 template <class T, int P = -1>
 BasisValues<T> basis_derivatives(const KnotVector& kv, int span, double u, int order = 2) {
   const int p = P >= 0 ? P : kv.degree();
@@ -176,7 +178,7 @@ constexpr int basis_capacity() {
 /// The same recursion as basis_derivatives<Bounded>, with the depths bounded in
 /// closed form: inv = 1/(t - t') has depth 2, each level adds at most 6, each
 /// derivative step at most 5 (so order 0: 6p, 1: 6p - 1, 2: 6p - 2).
-/// @pre as basis_derivatives
+/// Callers guarantee what basis_derivatives' do (homogeneous_derivatives' callers check).
 template <int P = -1>
 FilteredBasis<basis_capacity<P>()> filtered_basis(const KnotVector& kv, int span, double u) {
   constexpr int N = basis_capacity<P>();

@@ -43,7 +43,9 @@ class Bernstein {
   Bernstein elevate(int m) const;
   /// Pieces on [0, t] and [t, 1], each reparametrised to [0, 1].
   std::pair<Bernstein, Bernstein> split(const T& t) const;
-  /// The piece on [a, b] reparametrised to [0, 1]. @pre 0 <= a < b <= 1
+  /// The piece on [a, b] reparametrised to [0, 1]. Callers keep 0 <= a < b <= 1 (they
+  /// restrict to pieces of [0, 1]; near_intervals checks its range): unchecked here, a
+  /// hot step, and for intervals the order may not be decidable.
   Bernstein restrict(const T& a, const T& b) const;
   CoefficientSign coefficient_sign() const;
   /// (min, max) of the coefficients: by the convex hull property the polynomial's

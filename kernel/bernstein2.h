@@ -33,7 +33,8 @@ class Bernstein2 {
   Bernstein2 elevate(int m, int n) const;
   std::pair<Bernstein2, Bernstein2> split_u(const T& s) const;
   std::pair<Bernstein2, Bernstein2> split_v(const T& t) const;
-  /// Piece on [s0,s1] x [t0,t1], reparametrised to [0,1]^2. @pre 0 <= s0 < s1 <= 1, same for t
+  /// Piece on [s0,s1] x [t0,t1], reparametrised to [0,1]^2. Callers keep 0 <= s0 < s1 <= 1,
+  /// the same for t (SurfaceBernstein::box_bounds checks its box): unchecked, as restrict.
   Bernstein2 restrict(const T& s0, const T& s1, const T& t0, const T& t1) const;
   /// Univariate polynomial t -> f(s, t).
   Bernstein<T> at_u(const T& s) const;

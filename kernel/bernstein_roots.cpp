@@ -1,6 +1,10 @@
 #include <regionmill/kernel/bernstein_roots.h>
 
 #include <cmath>
+#include <string>
+
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -24,6 +28,15 @@ int sign_variations(const std::vector<Interval>& c) {
 }
 
 namespace {
+
+void check_bracket(const char* who, const RootBracket& b, double width) {
+  if (!(0 <= b.lo && b.lo <= b.hi && b.hi <= 1))
+    throw ArgumentError(std::string(who) + ": the bracket [" + format_double(b.lo) + ", " +
+                        format_double(b.hi) + "] is not an interval of [0, 1]");
+  if (!(width > 0))
+    throw ArgumentError(std::string(who) + ": width must be > 0 (it is " + format_double(width) +
+                        ")");
+}
 
 int certain_sign(const Interval& x) {
   if (x.inf() > 0) return 1;
@@ -74,6 +87,7 @@ void isolate(const Bernstein<Interval>& g, double a, double b, const RootOptions
 }  // namespace
 
 RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double width) {
+  check_bracket("refine_root", b, width);
   [[maybe_unused]] RoundingGuard<Interval> guard;
   if (b.lo == b.hi || b.sign_lo == 0) return b;
   // Split points to try: the midpoint, and off-centre ones when the enclosure cannot
@@ -99,6 +113,7 @@ RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double widt
 }
 
 RootBracket solve_root(const Bernstein<Interval>& f, RootBracket b, double width) {
+  check_bracket("solve_root", b, width);
   [[maybe_unused]] RoundingGuard<Interval> guard;
   if (b.lo == b.hi || b.sign_lo == 0) return b;
   const int n = f.degree();
@@ -130,6 +145,10 @@ RootBracket solve_root(const Bernstein<Interval>& f, RootBracket b, double width
 }
 
 RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& options) {
+  if (!(options.width > 0) || !(options.min_piece > 0))
+    throw ArgumentError("isolate_roots: width and min_piece must be > 0 (they are " +
+                        format_double(options.width) + " and " + format_double(options.min_piece) +
+                        ")");
   [[maybe_unused]] RoundingGuard<Interval> guard;
   RootIsolation out;
   const int n = f.degree();

@@ -30,23 +30,25 @@ struct RootOptions {
   double min_piece = 1e-10;  ///< isolation gives up on pieces narrower than this
 };
 
-/// Roots of f in [0, 1].
-/// @pre f's coefficients enclose the exact polynomial's coefficients
+/// Roots of f in [0, 1]: certified for every polynomial whose coefficients lie in f's
+/// intervals (so for the exact one when f encloses it, as the callers build f).
+/// @throws ArgumentError unless options.width > 0 and options.min_piece > 0
 RootIsolation isolate_roots(const Bernstein<Interval>& f, const RootOptions& options = {});
 
 /// Sign variations of the coefficient sequence, or -1 when a coefficient's sign
 /// is not certain (an interval straddles 0). Zero coefficients are skipped.
 int sign_variations(const std::vector<Interval>& c);
 
-/// Narrows a bracket with certified opposite end signs (b.sign_lo at b.lo) to
-/// `width`, by bisection on interval evaluations; stops early where the
-/// evaluation cannot decide (the bracket stays valid).
+/// Narrows a bracket to `width`, by bisection on interval evaluations; stops early where
+/// the evaluation cannot decide. A bracket with certified opposite end signs (b.sign_lo
+/// at b.lo, as isolate_roots makes them) stays one.
+/// @throws ArgumentError unless 0 <= b.lo <= b.hi <= 1 and width > 0
 RootBracket refine_root(const Bernstein<Interval>& f, RootBracket b, double width);
 
 /// The root of f in a bracket: Newton steps on the midpoints of the coefficients, then
 /// a certified bracket of `width` around the estimate (two interval evaluations with
 /// opposite signs); falls back to refine_root when that cannot be certified.
-/// @pre as refine_root
+/// @throws ArgumentError as refine_root
 RootBracket solve_root(const Bernstein<Interval>& f, RootBracket b, double width);
 
 }  // namespace regionmill

@@ -1,5 +1,9 @@
 #include <regionmill/kernel/certified_sign.h>
 
+#include <string>
+
+#include <regionmill/kernel/error.h>
+
 namespace regionmill {
 
 const char* to_string(Certificate c) {
@@ -93,6 +97,11 @@ CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, Si
 
 CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact,
                              double s, double t) {
+  if (enclosure.degree_u() != exact.degree_u() || enclosure.degree_v() != exact.degree_v())
+    throw ArgumentError(
+        "certified_sign: the enclosure has degrees (" + std::to_string(enclosure.degree_u()) +
+        ", " + std::to_string(enclosure.degree_v()) + "), the exact polynomial (" +
+        std::to_string(exact.degree_u()) + ", " + std::to_string(exact.degree_v()) + ")");
   {
     [[maybe_unused]] RoundingGuard<Interval> guard;
     const Interval x = enclosure.evaluate(Interval(s), Interval(t));

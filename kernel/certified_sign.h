@@ -47,8 +47,10 @@ CertifiedSign certified_sign(const Bernstein<double>& f, double t, SignStats& st
 CertifiedSign certified_sign(const Bernstein2<double>& f, double s, double t, SignStats& stats);
 
 /// Sign of f(s, t) for a polynomial known by an interval enclosure of its
-/// coefficients and (only if that does not decide) its exact coefficients.
-/// @pre every exact coefficient lies in the matching interval
+/// coefficients and (only if that does not decide) its exact coefficients. The sign is
+/// certified for the exact polynomial when the intervals enclose its coefficients, as
+/// the callers build them (both from the same patch).
+/// @throws ArgumentError when the two have different degrees
 CertifiedSign certified_sign(const Bernstein2<Interval>& enclosure, const Bernstein2<Exact>& exact,
                              double s, double t);
 

@@ -20,7 +20,7 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A precondition of a call (its `@pre`) does not hold: a value out of its documented
+/// A documented precondition of a call does not hold: a value out of its documented
 /// range, sizes that do not match, a non-finite number.
 class ArgumentError : public Error {
  public:

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <regionmill/kernel/bezier_patch.h>
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 namespace {
@@ -67,6 +70,13 @@ const std::array<Bernstein2<Interval>, 4>& SurfaceBernstein::patch(int a, int b)
 
 HomogeneousCurve SurfaceBernstein::iso_span(Direction direction, double iso, int span) const {
   const Direction other = opposite(direction);
+  const std::vector<double>& ob = breaks(other);
+  if (!(iso >= ob.front() && iso <= ob.back()))
+    throw ArgumentError("iso_span: iso " + format_double(iso) + " is not in [" +
+                        format_double(ob.front()) + ", " + format_double(ob.back()) + "]");
+  if (span < 0 || span >= spans(direction))
+    throw ArgumentError("iso_span: span " + std::to_string(span) + " is not in [0, " +
+                        std::to_string(spans(direction)) + ")");
   const int k = span_of(other, iso);
   const std::vector<double>& b = breaks(other);
   const Interval t =
@@ -80,6 +90,13 @@ HomogeneousCurve SurfaceBernstein::iso_span(Direction direction, double iso, int
 
 BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, double t0, double t1,
                                        bool flip_normal) const {
+  if (a < 0 || a >= spans(Direction::U) || b < 0 || b >= spans(Direction::V))
+    throw ArgumentError("box_bounds: no patch (" + std::to_string(a) + ", " + std::to_string(b) +
+                        ")");
+  if (!(0 <= s0 && s0 < s1 && s1 <= 1 && 0 <= t0 && t0 < t1 && t1 <= 1))
+    throw ArgumentError("box_bounds: [" + format_double(s0) + ", " + format_double(s1) + "] x [" +
+                        format_double(t0) + ", " + format_double(t1) +
+                        "] is not a box of [0, 1]^2");
   [[maybe_unused]] RoundingGuard<Interval> guard;
   const auto& comps = patch(a, b);
   std::array<Bernstein2<Interval>, 4> f;

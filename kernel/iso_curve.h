@@ -54,10 +54,12 @@ class SurfaceBernstein {
 
   /// The iso curve that runs along `direction` (U: along u at v = iso; V: along v at
   /// u = iso) on span `span` of the running parameter, in that span's local parameter.
-  /// @pre iso lies in the surface's domain of the other parameter
+  /// @throws ArgumentError unless iso lies in the domain of the other parameter and span
+  ///         is a span of `direction`
   HomogeneousCurve iso_span(Direction direction, double iso, int span) const;
 
   /// Bounds over the box [s0,s1] x [t0,t1] (local) of patch (a, b).
+  /// @throws ArgumentError unless (a, b) is a patch, 0 <= s0 < s1 <= 1 and 0 <= t0 < t1 <= 1
   BoxBounds box_bounds(int a, int b, double s0, double s1, double t0, double t1,
                        bool flip_normal) const;
 

@@ -28,8 +28,9 @@ class KnotVector {
   double back() const { return t_[static_cast<std::size_t>(count())]; }
   bool contains(double u) const { return u >= front() && u <= back(); }
 
-  /// Span index s with t_s <= u < t_{s+1} (the last non-empty span for u = back()).
-  /// @pre contains(u)
+  /// Span index s with t_s <= u < t_{s+1} (the last non-empty span for u = back()); for u
+  /// outside the domain the first or last non-empty span. Callers keep u finite (the
+  /// evaluations check their parameters; this, on their hot path, does not).
   int find_span(double u) const;
   /// Multiplicity of the value u among the knots (0 if not a knot).
   int multiplicity(double u) const;

@@ -39,7 +39,8 @@ struct Model {
   /// orientation of a B-rep (STEP, BREP). false: the normals are as the surfaces happen
   /// to be parametrised (IGES surfaces, .bpt, surface JSON).
   bool oriented = false;
-  /// Box of all control points. @pre !surfaces.empty()
+  /// Box of all control points.
+  /// @throws ArgumentError when there are no surfaces
   Box3 control_box() const;
 };
 

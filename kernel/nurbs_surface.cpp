@@ -16,15 +16,6 @@ std::string where(int i, int j) {
   return "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
 }
 
-void check_parameter(const NurbsSurface& s, double u, double v) {
-  if (std::isfinite(u) && std::isfinite(v) && s.contains(u, v)) return;
-  std::ostringstream m;
-  m.precision(17);
-  m << "(u, v) = (" << u << ", " << v << ") not in [" << s.knots_u().front() << ", "
-    << s.knots_u().back() << "] x [" << s.knots_v().front() << ", " << s.knots_v().back() << "]";
-  throw NurbsError(NurbsRule::Parameter, m.str());
-}
-
 void check_insertion(const KnotVector& k, double t, int times, const char* dir) {
   std::ostringstream m;
   m.precision(17);
@@ -47,6 +38,14 @@ KnotVector with_knot(const KnotVector& k, double t, int times) {
 }
 
 }  // namespace
+
+void NurbsSurface::parameter_error(double u, double v) const {
+  std::ostringstream m;
+  m.precision(17);
+  m << "(u, v) = (" << u << ", " << v << ") not in [" << ku_.front() << ", " << ku_.back()
+    << "] x [" << kv_.front() << ", " << kv_.back() << "]";
+  throw NurbsError(NurbsRule::Parameter, m.str());
+}
 
 NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<Vec3> points,
                            std::vector<double> weights)
@@ -96,7 +95,7 @@ NurbsSurface::NurbsSurface(int degree_u, int degree_v, std::vector<double> knots
                    std::move(weights)) {}
 
 SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
-  check_parameter(*this, u, v);
+  check_parameter(u, v);
   const HomogeneousDerivatives<double> hd = homogeneous_derivatives<double>(*this, u, v);
   auto a = [&](int k) { return Vec3(hd.h[k][0], hd.h[k][1], hd.h[k][2]); };
   auto w = [&](int k) { return hd.h[k][3]; };
@@ -205,7 +204,7 @@ std::vector<NurbsSurface> NurbsSurface::bezier_patches() const {
 }
 
 NurbsCurve NurbsSurface::iso_curve_at_u(double u) const {
-  check_parameter(*this, u, kv_.front());
+  check_parameter(u, kv_.front());
   const int p = degree_u();
   const int s = ku_.find_span(u);
   const BasisValues<double> b = basis_derivatives<double>(ku_, s, u, 0);
@@ -225,7 +224,7 @@ NurbsCurve NurbsSurface::iso_curve_at_u(double u) const {
 }
 
 NurbsCurve NurbsSurface::iso_curve_at_v(double v) const {
-  check_parameter(*this, ku_.front(), v);
+  check_parameter(ku_.front(), v);
   const int q = degree_v();
   const int s = kv_.find_span(v);
   const BasisValues<double> b = basis_derivatives<double>(kv_, s, v, 0);

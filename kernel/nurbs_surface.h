@@ -1,6 +1,7 @@
 #pragma once
 // Tensor-product NURBS surface of any degrees, rational or not; validated on
 // construction, immutable afterwards.
+#include <cmath>
 #include <vector>
 
 #include <regionmill/kernel/knot_vector.h>
@@ -51,6 +52,11 @@ class NurbsSurface {
   /// True when some weight differs from 1.
   bool rational() const { return rational_; }
   bool contains(double u, double v) const { return ku_.contains(u) && kv_.contains(v); }
+  /// @throws NurbsError (Parameter) unless (u, v) is finite and in the domain (cheap:
+  ///         inline comparisons, for the evaluations that check their parameters).
+  void check_parameter(double u, double v) const {
+    if (!(std::isfinite(u) && std::isfinite(v) && contains(u, v))) parameter_error(u, v);
+  }
 
   /// @throws NurbsError (Parameter) outside the domain.
   Vec3 evaluate(double u, double v) const;
@@ -82,6 +88,7 @@ class NurbsSurface {
   NurbsSurface reversed_u() const;
 
  private:
+  [[noreturn]] void parameter_error(double u, double v) const;
   KnotVector ku_, kv_;
   std::vector<Vec3> points_;
   std::vector<double> weights_;

@@ -6,10 +6,13 @@
 #include <cmath>
 #include <utility>
 
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
+
 namespace regionmill {
 namespace {
 
-/// Span [a, b] of the sorted breaks with a <= x < b. @pre front < x < back
+/// Span [a, b] of the sorted breaks with a <= x < b; its callers test front < x < back first.
 std::pair<double, double> span_of(const std::vector<double>& breaks, double x) {
   const auto it = std::upper_bound(breaks.begin(), breaks.end(), x);
   return {*(it - 1), *it};
@@ -94,6 +97,9 @@ Enclosure ParameterMap::to_model_enclosure(double occt) const {
 }
 
 Enclosure ParameterMap::to_model_enclosure(double lo, double hi) const {
+  if (!(lo <= hi))
+    throw ArgumentError("ParameterMap::to_model_enclosure: [" + format_double(lo) + ", " +
+                        format_double(hi) + "] is not an interval");
   // to_model is non-decreasing: increasing inside each span, continuous at the breaks,
   // constant on the overhangs, the identity beyond.
   return {to_model_enclosure(lo).lo, to_model_enclosure(hi).hi};

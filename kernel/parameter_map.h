@@ -42,7 +42,8 @@ struct ParameterMap {
   /// A rigorous enclosure of the exact value of to_model at `occt` (the tangents
   /// evaluated in 256-bit arithmetic, rounded outwards): to_model rounds, this does not.
   Enclosure to_model_enclosure(double occt) const;
-  /// The same for every point of [lo, hi] (to_model is non-decreasing). @pre lo <= hi
+  /// The same for every point of [lo, hi] (to_model is non-decreasing).
+  /// @throws ArgumentError unless lo <= hi
   Enclosure to_model_enclosure(double lo, double hi) const;
 };
 

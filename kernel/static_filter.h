@@ -95,7 +95,7 @@ class Bounded {
     r.k_ = a.k_ + b.k_ + 1;
     return r;
   }
-  /// @pre b.relative() (a programming error otherwise, not a data error).
+  /// Throws std::logic_error unless b.relative(): a programming error, not a data error.
   friend Bounded operator/(const Bounded& a, const Bounded& b) {
     if (!b.relative()) throw std::logic_error("Bounded: division by a computed quantity");
     Bounded r;

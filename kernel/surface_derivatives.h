@@ -135,7 +135,8 @@ HomogeneousDerivatives<T> homogeneous_derivatives_fast(const NurbsSurface& surfa
 }
 }  // namespace detail
 
-/// @pre surface.contains(u, v) (callers check; this is the hot path)
+/// Callers guarantee surface.contains(u, v): NurbsSurface::derivatives and
+/// point_numerators check it; this, the hot path, does not.
 template <class T>
 HomogeneousDerivatives<T> homogeneous_derivatives(const NurbsSurface& surface, double u, double v) {
   const int p = surface.degree_u(), q = surface.degree_v();

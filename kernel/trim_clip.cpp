@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 #include <regionmill/kernel/trim_loops.h>
 
 namespace regionmill {
@@ -87,9 +90,16 @@ TrimClipper::TrimClipper(const ModelSurface& surface) : loops_(surface.trims) {
   v1_ = s.knots_v().back();
   const Vec2 c00(u0_, v0_), c10(u1_, v0_), c11(u1_, v1_), c01(u0_, v1_);
   edges_ = {{c00, c10}, {c10, c11}, {c11, c01}, {c01, c00}};
-  for (const TrimLoop& loop : loops_)
-    for (std::size_t k = 0; k < loop.uv.size(); ++k)
+  for (std::size_t l = 0; l < loops_.size(); ++l) {
+    const TrimLoop& loop = loops_[l];
+    for (std::size_t k = 0; k < loop.uv.size(); ++k) {
+      if (!loop.uv[k].allFinite())
+        throw ArgumentError("TrimClipper: point " + std::to_string(k) + " of trim loop " +
+                            std::to_string(l) + " is (" + format_double(loop.uv[k].x()) + ", " +
+                            format_double(loop.uv[k].y()) + "), not finite");
       edges_.push_back({loop.uv[k], loop.uv[(k + 1) % loop.uv.size()]});
+    }
+  }
   // Buckets over the parameter rectangle; edges outside it are clamped to the border
   // cells (a triangle is always looked up by its own box, clamped the same way).
   nb_ = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(edges_.size()))), 1, 256);

@@ -25,9 +25,10 @@ using UVTriangle = std::array<Vec2, 3>;
 /// The loops are copied; the clipper does not refer to the surface after construction.
 class TrimClipper {
  public:
-  /// @pre the surface's loops are closed polygons (first vertex not repeated), as the
-  /// readers make them. A surface without trims gives a clipper that keeps the parts of
-  /// triangles inside the parameter rectangle.
+  /// Each loop is read as a closed polygon (its last point joins its first; a repeated
+  /// first point only adds an empty edge). A surface without trims gives a clipper that
+  /// keeps the parts of triangles inside the parameter rectangle.
+  /// @throws ArgumentError when a loop point is not finite
   explicit TrimClipper(const ModelSurface& surface);
 
   /// Where a triangle lies relative to the trimmed face.

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <tuple>
 
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
+
 namespace regionmill {
 
 double signed_area(const std::vector<Vec2>& polygon) {
@@ -94,6 +97,9 @@ std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface
 
 std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, Direction direction,
                                                    double w0, double w1, double lo, double hi) {
+  if (!(w0 <= w1))
+    throw ArgumentError("band_shadow: the band [" + format_double(w0) + ", " + format_double(w1) +
+                        "] is not an interval");
   if (surface.trims.empty() || !(lo < hi)) return {{lo, hi}};
   // A point (t, w) of the face in the band: the segment from it to the band's edge at
   // the same t either stays in the face (t is in the edge line's clip) or meets a loop

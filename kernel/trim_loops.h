@@ -42,7 +42,8 @@ std::vector<std::pair<double, double>> clip_iso_line(const ModelSurface& surface
 /// between it and its neighbours w0 and w1 at the same t, which is what the planner's
 /// step-over bound is about; one clipped to the face itself would leave the corners
 /// between its end, its neighbour's and a slanted trim edge uncovered.
-/// Without trims: {[lo, hi]}. @pre w0 <= w1
+/// Without trims: {[lo, hi]}.
+/// @throws ArgumentError unless w0 <= w1
 std::vector<std::pair<double, double>> band_shadow(const ModelSurface& surface, Direction direction,
                                                    double w0, double w1, double lo, double hi);
 

@@ -1,12 +1,19 @@
 #include <regionmill/classification/analytic_label.h>
 
 #include <cmath>
+#include <string>
+
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
 std::optional<PointLabel> analytic_point_label(const AnalyticForm& form, bool flip_normal, double u,
                                                double v) {
-  (void)u;  // K and n's side do not depend on u
+  if (!std::isfinite(u) || !std::isfinite(v))
+    throw ArgumentError("analytic_point_label: (u, v) = (" + format_double(u) + ", " +
+                        format_double(v) + ") is not finite");
+  // K and n's side do not depend on u.
   const int k = form.gauss_sign(v, v);
   const double b = form.map_v().to_occt(v);
   double K = 0;

@@ -15,8 +15,9 @@ namespace regionmill {
 /// ulps wide), and on a torus with R <= r. Plane: flat; cylinder, cone: developable;
 /// sphere: convex or concave; torus: convex or concave where cos b > 0, saddle where
 /// cos b < 0. Convex (and a cylinder or cone bending away from n) where n points away
-/// from the axis, centre or core circle (AnalyticForm::outward), unless flipped.
-/// @pre (u, v) lies in the face's model domain
+/// from the axis, centre or core circle (AnalyticForm::outward), unless flipped. Beyond
+/// the face's domain the label is that of the elementary surface the face lies on.
+/// @throws ArgumentError when u or v is not finite
 std::optional<PointLabel> analytic_point_label(const AnalyticForm& form, bool flip_normal, double u,
                                                double v);
 

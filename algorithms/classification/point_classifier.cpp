@@ -61,15 +61,6 @@ std::optional<Decision> decide(const PointNumerators<T>& pn) {
   return Decision{false, *k, *l};
 }
 
-void check_parameter(const NurbsSurface& s, double u, double v) {
-  if (std::isfinite(u) && std::isfinite(v) && s.contains(u, v)) return;
-  std::ostringstream m;
-  m.precision(17);
-  m << "(u, v) = (" << u << ", " << v << ") not in [" << s.knots_u().front() << ", "
-    << s.knots_u().back() << "] x [" << s.knots_v().front() << ", " << s.knots_v().back() << "]";
-  throw NurbsError(NurbsRule::Parameter, m.str());
-}
-
 std::vector<int> span_map(const KnotVector& kv) {
   std::vector<int> m(static_cast<std::size_t>(kv.size()), -1);
   int k = 0;
@@ -586,7 +577,7 @@ bool PointClassifier::prepare_exact(const Located& loc) {
 }
 
 CertifiedSign PointClassifier::kappa_sign(double u, double v) {
-  check_parameter(*surface_, u, v);
+  surface_->check_parameter(u, v);
   for (bool retried = false;; retried = true) {
     const Located loc = locate(u, v);
     switch (loc.kind) {
@@ -632,7 +623,7 @@ CertifiedLabel PointClassifier::label(double u, double v) {
 }
 
 PointLabel PointClassifier::answer(double u, double v, bool with_k) {
-  check_parameter(*surface_, u, v);
+  surface_->check_parameter(u, v);
   Located loc = locate(u, v);
   std::optional<Staged> filtered;
   bool filter_failed = false;  // the filtered stages ran and left a sign open

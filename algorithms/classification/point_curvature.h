@@ -16,9 +16,10 @@ struct PointNumerators {
   T w;        ///< the weight function at the point
 };
 
-/// @pre surface.contains(u, v)
+/// @throws NurbsError (Parameter) unless (u, v) is finite and in the surface's domain
 template <class T>
 PointNumerators<T> point_numerators(const NurbsSurface& surface, double u, double v) {
+  surface.check_parameter(u, v);
   const HomogeneousDerivatives<T> hd = homogeneous_derivatives<T>(surface, u, v);
   const auto& h = hd.h;
   PointNumerators<T> out;

@@ -336,8 +336,8 @@ class Builder {
       m = std::max(m, std::max(std::fabs(c.inf()), std::fabs(c.sup())));
     return m;
   }
-  static double min_abs(
-      const Bernstein2<Interval>& g) {  // @pre all coefficients of one certain sign
+  // Called where coefficient_sign() found every coefficient of one certain sign.
+  static double min_abs(const Bernstein2<Interval>& g) {
     double m = INFINITY;
     for (const Interval& c : g.coefficients()) m = std::min(m, c.inf() > 0 ? c.inf() : -c.sup());
     return m;

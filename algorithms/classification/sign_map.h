@@ -108,8 +108,8 @@ struct SignMap {
 /// or of a positive multiple of it: only their signs are used.
 using ExactPolynomial = std::function<const Bernstein2<Exact>&()>;
 
-/// @pre the exact polynomial is c g with c > 0 and every coefficient of g in the
-///      matching interval of `f`
+/// The map is certified for `exact` when it is c g with c > 0 and every coefficient of g
+/// lies in the matching interval of `f`, as the callers build both (from one patch).
 /// @throws ArgumentError when options.tolerance is outside [1e-12, 0.5]
 SignMap sign_map(const Bernstein2<Interval>& f, const ExactPolynomial& exact,
                  const SignMapOptions& options = {});

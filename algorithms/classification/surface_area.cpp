@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -60,6 +62,13 @@ double clampv(const NurbsSurface& s, double v) {
 }  // namespace
 
 double quad_area(const NurbsSurface& s, const std::array<Vec2, 4>& q, int n, int split) {
+  if (n < 1 || n > 8 || split < 1)
+    throw ArgumentError("quad_area: n must be in 1..8 and split >= 1 (they are " +
+                        std::to_string(n) + " and " + std::to_string(split) + ")");
+  for (const Vec2& c : q)
+    if (!c.allFinite())
+      throw ArgumentError("quad_area: corner (" + format_double(c.x()) + ", " +
+                          format_double(c.y()) + ") is not finite");
   const Rule r = gauss(n);
   double total = 0;
   for (int a = 0; a < split; ++a)

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <regionmill/gouge/gouge_classifier.h>
 #include <regionmill/gouge/parabolic_proximity.h>
 #include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 namespace {
@@ -99,7 +101,9 @@ ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& 
 
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r) {
-  if (!(r > 0) || !std::isfinite(r)) throw ArgumentError("cross_check_gouge: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r))
+    throw ArgumentError("cross_check_gouge: r must be a finite number > 0 (it is " +
+                        format_double(r) + ")");
   GougeCrossCheck out;
   out.radius = r;
   const Segments ms = parabolic_segments(mesh), ss = symbolic_segments(map);

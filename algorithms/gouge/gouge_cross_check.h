@@ -47,7 +47,7 @@ struct ParabolicHausdorff {
 ParabolicHausdorff parabolic_hausdorff(const TaggedMesh& mesh, const RegionMap& map,
                                        int samples = 4);
 
-/// @pre r > 0
+/// @throws ArgumentError unless r > 0 (finite)
 GougeCrossCheck cross_check_gouge(const TaggedMesh& mesh, const RegionMap& map,
                                   const std::vector<Vec3>& points, double r);
 

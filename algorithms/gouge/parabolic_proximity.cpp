@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 namespace {
@@ -138,9 +140,13 @@ struct Solver {
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
                                double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
                                const ProximityOptions& options) {
-  if (!(r > 0) || !std::isfinite(r)) throw ArgumentError("near_intervals: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r))
+    throw ArgumentError("near_intervals: r must be a finite number > 0 (it is " + format_double(r) +
+                        ")");
   if (!(t_lo <= a && a < b && b <= t_hi))
-    throw ArgumentError("near_intervals: [a, b] must lie in [t_lo, t_hi]");
+    throw ArgumentError("near_intervals: [a, b] = [" + format_double(a) + ", " + format_double(b) +
+                        "] must be an interval of [t_lo, t_hi] = [" + format_double(t_lo) + ", " +
+                        format_double(t_hi) + "]");
   Solver s{t_lo, t_hi, r, &segments, options, {}};
   HomogeneousCurve piece;
   {

@@ -32,7 +32,7 @@ struct ProximityResult {
 
 /// Where the curve piece `curve` (homogeneous, local parameter s in [0,1] mapping to
 /// [t_lo, t_hi]) comes closer than r to some segment, restricted to [a, b].
-/// @pre t_lo <= a < b <= t_hi, r > 0
+/// @throws ArgumentError unless t_lo <= a < b <= t_hi and r > 0 (finite)
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
                                double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
                                const ProximityOptions& options = {});

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -26,7 +27,9 @@ SpanSecondDerivatives span_second_derivatives(const NurbsSurface& s, double u0, 
 }
 
 int chord_segments(double width, double bound, double tol, int min_segments, int max_segments) {
-  if (!(tol > 0)) throw ArgumentError("chord_segments: the tolerance must be > 0");
+  if (!(tol > 0))
+    throw ArgumentError("chord_segments: the tolerance must be > 0 (it is " + format_double(tol) +
+                        ")");
   if (min_segments > max_segments)
     throw ArgumentError("chord_segments: min_segments " + std::to_string(min_segments) +
                         " > max_segments " + std::to_string(max_segments));

@@ -35,6 +35,7 @@
 #include <unordered_map>
 
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -1242,9 +1243,41 @@ struct Resolver {
 
 }  // namespace
 
+namespace {
+
+void check_passes(const std::vector<Pass>& passes, const Tool& flat, const Tool& ball,
+                  double ball_stepover) {
+  for (const Tool* t : {&flat, &ball})
+    if (!(t->radius > 0) || !std::isfinite(t->radius))
+      throw ArgumentError(
+          "resolve_interference: a tool radius must be a finite number > 0 (it is " +
+          format_double(t->radius) + ")");
+  if (!(ball_stepover >= 0) || !std::isfinite(ball_stepover))
+    throw ArgumentError("resolve_interference: ball_stepover must be a finite number >= 0 (it is " +
+                        format_double(ball_stepover) + ")");
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    const Pass& p = passes[i];
+    if (p.cc.size() != p.cl.size() || p.uv.size() != p.cl.size())
+      throw ArgumentError("resolve_interference: pass " + std::to_string(i) + " has " +
+                          std::to_string(p.uv.size()) + " uv, " + std::to_string(p.cc.size()) +
+                          " CC and " + std::to_string(p.cl.size()) + " CL points");
+    for (std::size_t k = 0; k < p.cl.size(); ++k)
+      if (!p.cl[k].tip.allFinite() || !p.cl[k].axis.allFinite() ||
+          !(std::abs(p.cl[k].axis.norm() - 1) <= 1e-9))
+        throw ArgumentError("resolve_interference: pass " + std::to_string(i) + ", CL point " +
+                            std::to_string(k) +
+                            ": tip and axis must be finite and the axis a unit vector (its "
+                            "length is " +
+                            format_double(p.cl[k].axis.norm()) + ")");
+  }
+}
+
+}  // namespace
+
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
                                         const SurfacePointFn& evaluate, double ball_stepover) {
+  check_passes(passes, flat, ball, ball_stepover);
   const auto start = std::chrono::steady_clock::now();
   const double t = checker.tolerance();
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));

@@ -122,9 +122,11 @@ struct InterferenceResult {
 /// pieces are tilted or cut out. Moves are checked at sub-positions spaced
 /// sqrt(8 t R) apart (R the tool radius; tip, axis and CC point interpolated linearly,
 /// as the machine moves), and every change between clear and colliding is bisected to
-/// a hundredth of that spacing.
-/// @pre every pass has cc.size() == cl.size() == uv.size() and unit axes; a flat pass's
-///      axes are the surface normals (so a ball there has its tip at the CC point).
+/// a hundredth of that spacing. A flat pass's axes are taken for the surface normals, as
+/// the planner makes them (a ball put there has its tip at the CC point).
+/// @throws ArgumentError when a pass's uv, cc and cl differ in size, a CL point is not
+///         finite or its axis not a unit vector (beyond 1e-9), a tool radius is not a
+///         finite number > 0, or ball_stepover is negative or not finite.
 /// The surface point and unit normal (tool side) at (u, v) of the surface Pass::surface
 /// names; nullopt outside its domain or where the normal vanishes.
 using SurfacePointFn = std::function<std::optional<std::pair<Vec3, Vec3>>(int, const Vec2&)>;

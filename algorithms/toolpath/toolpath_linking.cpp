@@ -5,6 +5,7 @@
 #include <string>
 
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -179,13 +180,19 @@ class Linker {
 void check_options(const Toolpath& tp, const LinkOptions& o) {
   auto positive = [](double x) { return std::isfinite(x) && x > 0; };
   if (!positive(o.feed_flat) || !positive(o.feed_ball))
-    throw ArgumentError("link_toolpath: feeds must be positive and finite");
+    throw ArgumentError("link_toolpath: feeds must be positive and finite (they are " +
+                        format_double(o.feed_flat) + " and " + format_double(o.feed_ball) + ")");
   if (!(o.plunge_ratio > 0 && o.plunge_ratio <= 1))
-    throw ArgumentError("link_toolpath: plunge_ratio must lie in (0, 1]");
+    throw ArgumentError("link_toolpath: plunge_ratio must lie in (0, 1] (it is " +
+                        format_double(o.plunge_ratio) + ")");
   if (!(o.rapid_step > 0 && o.rapid_step <= kPi / 2))
-    throw ArgumentError("link_toolpath: rapid_step must lie in (0, pi/2]");
+    throw ArgumentError("link_toolpath: rapid_step must lie in (0, pi/2] (it is " +
+                        format_double(o.rapid_step) + ")");
   if (!positive(tp.safe_radius) || !finite(tp.safe_centre))
-    throw ArgumentError("link_toolpath: the safety sphere needs a finite centre and a radius > 0");
+    throw ArgumentError(
+        "link_toolpath: the safety sphere needs a finite centre and a radius > 0 "
+        "(it is " +
+        format_double(tp.safe_radius) + ")");
   bool flat = false, ball = false;
   for (std::size_t i = 0; i < tp.passes.size(); ++i) {
     const Pass& p = tp.passes[i];
@@ -196,7 +203,9 @@ void check_options(const Toolpath& tp, const LinkOptions& o) {
       if (!finite(p.cl[k].tip) || !finite(p.cl[k].axis) || std::abs(p.cl[k].axis.norm() - 1) > 1e-9)
         throw ArgumentError("link_toolpath: pass " + std::to_string(i) + ", CL point " +
                             std::to_string(k) +
-                            ": tip and axis must be finite and the axis a unit vector");
+                            ": tip and axis must be finite and the axis a unit vector (its "
+                            "length is " +
+                            format_double(p.cl[k].axis.norm()) + ")");
   }
   if (flat && ball && tp.flat.number == tp.ball.number)
     throw ArgumentError("link_toolpath: the flat and the ball end have the same tool number " +

@@ -60,9 +60,9 @@ struct LinkOptions {
 /// the first CL point, Cut to each further CL point, Retract along the last axis until
 /// outside the sphere. With park_on_top, rapids also lead from and back to the top.
 /// Every CL point of every pass is the target of exactly one Plunge or Cut, in order.
-/// @pre every pass has at least one CL point, every axis is a unit vector, all finite.
 /// @throws ArgumentError for bad options, safe_radius <= 0, a pass without CL
-///         points, a non-unit or non-finite CL point, or flat and ball with one number.
+///         points, a non-unit (beyond 1e-9) or non-finite CL point, or flat and ball with
+///         one number.
 std::vector<Move> link_toolpath(const Toolpath& toolpath, const LinkOptions& options = {});
 
 }  // namespace regionmill

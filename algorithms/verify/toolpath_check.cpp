@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -763,6 +764,16 @@ struct ToolpathCheck {
       if ((p.tool == ToolKind::Flat && !tp.has_flat) || (p.tool == ToolKind::Ball && !tp.has_ball))
         throw ArgumentError("check_toolpath: pass " + std::to_string(i) +
                             " uses a tool the toolpath lacks");
+      for (std::size_t k = 0; k < p.cl.size(); ++k)
+        if (!p.cl[k].tip.allFinite() || !p.cl[k].axis.allFinite() ||
+            !(std::abs(p.cl[k].axis.norm() - 1) <= 1e-9)) {
+          std::ostringstream m;
+          m.precision(17);
+          m << "check_toolpath: pass " << i << ", CL point " << k
+            << ": tip and axis must be finite and the axis a unit vector (its length is "
+            << p.cl[k].axis.norm() << ")";
+          throw ArgumentError(m.str());
+        }
     }
     faces = tp.faces;
     if (faces.empty())

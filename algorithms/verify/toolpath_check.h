@@ -215,10 +215,10 @@ struct ToolpathCheckResult {
 };
 
 /// Checks `toolpath` against `model`.
-/// @pre pass surfaces and faces index model.surfaces; CL axes have unit length.
 /// @throws ArgumentError when the model is empty, h is not > 0, a pass or face
 ///         names a surface the model does not have, a pass uses a tool the description
-///         lacks, a tool radius is not > 0, or an option is out of range.
+///         lacks, a CL point is not finite or its axis not a unit vector (beyond 1e-9),
+///         a tool radius is not > 0, or an option is out of range.
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& toolpath,
                                    const ToolpathCheckOptions& options = {});
 

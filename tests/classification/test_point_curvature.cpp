@@ -1,8 +1,12 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <random>
 
+#include <regionmill/classification/analytic_label.h>
 #include <regionmill/classification/point_curvature.h>
+#include <regionmill/classification/surface_area.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/nurbs_error.h>
 #include "test_support.h"
 
 using namespace regionmill;
@@ -59,4 +63,25 @@ TEST_CASE("Static filter numerators: every error bound holds against exact arith
     }
   }
   CHECK(checked > 30000);
+}
+
+TEST_CASE("point_numerators, quad_area and analytic_point_label check their arguments",
+          "[classification][arguments]") {
+  const NurbsSurface s = analytic::torus(2.0, 1.0);
+  const double u1 = s.knots_u().back();
+  CHECK_NOTHROW(point_numerators<double>(s, u1, 0.5));
+  CHECK_THROWS_AS(point_numerators<double>(s, u1 + 1e-9, 0.5), NurbsError);
+  CHECK_THROWS_AS(point_numerators<Interval>(s, 0.5, std::nan("")), NurbsError);
+  const std::array<Vec2, 4> q = {Vec2(0, 0), Vec2(0.5, 0), Vec2(0.5, 0.5), Vec2(0, 0.5)};
+  CHECK(quad_area(s, q) > 0);
+  CHECK_THROWS_AS(quad_area(s, q, 0), ArgumentError);
+  CHECK_THROWS_AS(quad_area(s, q, 9), ArgumentError);
+  CHECK_THROWS_AS(quad_area(s, q, 4, 0), ArgumentError);
+  std::array<Vec2, 4> bad = q;
+  bad[2].x() = INFINITY;
+  CHECK_THROWS_AS(quad_area(s, bad), ArgumentError);
+  ParameterMap id;
+  const AnalyticForm plane = AnalyticForm::plane(Frame{}, id, id);
+  CHECK(analytic_point_label(plane, false, 0.5, 0.5).has_value());
+  CHECK_THROWS_AS(analytic_point_label(plane, false, std::nan(""), 0.5), ArgumentError);
 }

@@ -7,8 +7,10 @@
 #include <random>
 
 #include <regionmill/gouge/gouge_cross_check.h>
+#include <regionmill/gouge/parabolic_proximity.h>
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/error.h>
 
 using namespace regionmill;
 
@@ -101,4 +103,23 @@ TEST_CASE("Mesh labels against the region map: torus agrees, a relabelled mesh i
   CHECK(bad.checked == ok.checked);
   CHECK(bad.contradictions > 0.8 * static_cast<double>(convex));
   CHECK(bad.contradictions <= convex);
+}
+
+TEST_CASE("cross_check_gouge and near_intervals refuse a radius <= 0 and a bad range",
+          "[gouge][arguments]") {
+  const TaggedMesh mesh;
+  const RegionMap map;
+  CHECK_NOTHROW(cross_check_gouge(mesh, map, {}, 0.1));
+  CHECK_THROWS_AS(cross_check_gouge(mesh, map, {}, 0.0), ArgumentError);
+  CHECK_THROWS_AS(cross_check_gouge(mesh, map, {}, std::nan("")), ArgumentError);
+  // A straight line x = t, w = 1: homogeneous (t, 0, 0, 1) on [0, 1].
+  HomogeneousCurve line;
+  line[0] = Bernstein<Interval>(std::vector<Interval>{Interval(0), Interval(1)});
+  line[1] = line[2] = Bernstein<Interval>(std::vector<Interval>{Interval(0), Interval(0)});
+  line[3] = Bernstein<Interval>(std::vector<Interval>{Interval(1), Interval(1)});
+  const std::vector<std::array<Vec3, 2>> segs = {{Vec3(0.5, 0.05, 0), Vec3(0.5, 1, 0)}};
+  CHECK_FALSE(near_intervals(line, 0, 1, 0, 1, segs, 0.1).near.empty());
+  CHECK_THROWS_AS(near_intervals(line, 0, 1, 0, 1, segs, -0.1), ArgumentError);
+  CHECK_THROWS_AS(near_intervals(line, 0, 1, 0.5, 0.5, segs, 0.1), ArgumentError);
+  CHECK_THROWS_AS(near_intervals(line, 0, 1, 0.5, 1.5, segs, 0.1), ArgumentError);
 }

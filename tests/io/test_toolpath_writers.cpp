@@ -173,6 +173,9 @@ TEST_CASE("APT: options and refusals", "[apt]") {
   CHECK_THROWS_AS(write_apt(tp, moves, o), regionmill::ArgumentError);
   std::vector<Move> headless(moves.begin() + 1, moves.end());
   CHECK_THROWS_AS(write_apt(tp, headless), regionmill::ArgumentError);
+  std::vector<Move> nan_move = moves;
+  nan_move.back().tip.y() = std::nan("");
+  CHECK_THROWS_AS(write_apt(tp, nan_move), regionmill::ArgumentError);
 }
 
 TEST_CASE("ac-table kinematics: both directions, continuity, travel", "[gcode]") {

@@ -181,3 +181,11 @@ TEST_CASE("analytic form: sphere poles and cone apex are singular lines", "[kern
   CHECK(c.gauss_sign(0, 3.999) == 0);
   CHECK(c.gauss_sign(4, 4) == 2);
 }
+
+TEST_CASE("analytic form: to_model_enclosure of a range refuses lo > hi and NaN",
+          "[kernel][analytic]") {
+  const ParameterMap m = angle_map(0, 2 * kPi, 4);
+  CHECK_NOTHROW(m.to_model_enclosure(1.0, 1.0));
+  CHECK_THROWS_AS(m.to_model_enclosure(2.0, 1.0), ArgumentError);
+  CHECK_THROWS_AS(m.to_model_enclosure(std::nan(""), 1.0), ArgumentError);
+}

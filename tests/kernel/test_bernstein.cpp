@@ -2,6 +2,8 @@
 #include <random>
 
 #include <regionmill/kernel/bernstein2.h>
+#include <regionmill/kernel/bernstein_roots.h>
+#include <regionmill/kernel/error.h>
 #include "test_support.h"
 
 using namespace regionmill;
@@ -164,4 +166,21 @@ TEST_CASE("Exact evaluation equals the Bernstein sum at rational parameters",
     // The value is the common end coefficient of the two de Casteljau pieces.
     if (t > 0 && t < 1) CHECK(f.split(t).first.coefficients().back() == sum);
   }
+}
+
+TEST_CASE("root isolation: brackets and widths are checked", "[kernel][roots]") {
+  // 1 - 2t: one root at 1/2.
+  const Bernstein<Interval> f(std::vector<Interval>{Interval(1), Interval(-1)});
+  const RootIsolation r = isolate_roots(f);
+  REQUIRE(r.roots.size() == 1);
+  CHECK(r.roots[0].lo <= 0.5);
+  CHECK(r.roots[0].hi >= 0.5);
+  RootOptions o;
+  o.width = 0;
+  CHECK_THROWS_AS(isolate_roots(f, o), ArgumentError);
+  const RootBracket b{0.0, 1.0, 1};
+  CHECK_NOTHROW(refine_root(f, b, 1e-6));
+  CHECK_THROWS_AS(refine_root(f, b, 0.0), ArgumentError);
+  CHECK_THROWS_AS(solve_root(f, RootBracket{0.6, 0.4, 1}, 1e-6), ArgumentError);
+  CHECK_THROWS_AS(solve_root(f, RootBracket{-0.1, 0.4, 1}, 1e-6), ArgumentError);
 }

@@ -4,6 +4,10 @@
 #include <random>
 
 #include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/error.h>
+#include <regionmill/kernel/iso_curve.h>
+#include <regionmill/kernel/knot_insertion.h>
+#include <regionmill/kernel/model.h>
 #include <regionmill/kernel/nurbs_error.h>
 #include <regionmill/kernel/nurbs_surface.h>
 #include "test_support.h"
@@ -218,4 +222,48 @@ TEST_CASE("NurbsCurve: circle, validation, insertion, Bezier segments", "[kernel
                   NurbsError);
   CHECK_THROWS_AS(c.evaluate(4.5), NurbsError);
   CHECK_THROWS_AS(c.insert_knot(1.0, 1), NurbsError);  // multiplicity 2 + 1 > degree 2
+}
+
+TEST_CASE("NurbsSurface::check_parameter: the domain, finite values only", "[kernel][nurbs]") {
+  const NurbsSurface s = analytic::torus(2.0, 1.0);
+  CHECK_NOTHROW(s.check_parameter(s.knots_u().front(), s.knots_v().back()));
+  CHECK_THROWS_AS(s.check_parameter(s.knots_u().back() + 1e-9, 0.5), NurbsError);
+  CHECK_THROWS_AS(s.check_parameter(0.5, std::nan("")), NurbsError);
+}
+
+TEST_CASE("knot insertion and Bezier extraction refuse what they cannot do", "[kernel][nurbs]") {
+  const KnotVector kv(2, {0, 0, 0, 0.5, 1, 1, 1});  // 4 basis functions, spans 2 and 3
+  const std::vector<Arr4<double>> pts(4, Arr4<double>{1, 2, 3, 1});
+  CHECK(insert_knot_once(kv, pts, 0.25).size() == 5);
+  CHECK_THROWS_AS(insert_knot_once(kv, pts, 0.0), ArgumentError);  // not inside
+  CHECK_THROWS_AS(insert_knot_once(kv, pts, 1.5), ArgumentError);
+  const KnotVector twice(2, {0, 0, 0, 0.5, 0.5, 1, 1, 1});
+  const std::vector<Arr4<double>> five(5, Arr4<double>{1, 2, 3, 1});
+  CHECK_THROWS_AS(insert_knot_once(twice, five, 0.5), ArgumentError);  // multiplicity 2
+  CHECK_THROWS_AS(insert_knot_once(kv, five, 0.25), ArgumentError);    // 5 points for 4
+  const std::vector<Arr4<double>> three(3, Arr4<double>{1, 2, 3, 1});
+  CHECK(bezier_span_points(kv, 2, three).size() == 3);
+  CHECK_THROWS_AS(bezier_span_points(kv, 1, three), ArgumentError);  // an empty span
+  CHECK_THROWS_AS(bezier_span_points(kv, 4, three), ArgumentError);  // past the last
+  CHECK_THROWS_AS(bezier_span_points(kv, 2, pts), ArgumentError);    // 4 points, degree 2
+}
+
+TEST_CASE("Model::control_box of an empty model is an ArgumentError", "[kernel][model]") {
+  Model m;
+  CHECK_THROWS_AS(m.control_box(), ArgumentError);
+  m.surfaces.push_back(ModelSurface{"s", analytic::plane(), false, {}, ""});
+  CHECK_NOTHROW(m.control_box());
+}
+
+TEST_CASE("SurfaceBernstein: iso_span and box_bounds check their parameters", "[kernel][iso]") {
+  const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(analytic::torus(2.0, 1.0)));
+  const double v0 = sb.breaks(Direction::V).front(), v1 = sb.breaks(Direction::V).back();
+  CHECK_NOTHROW(sb.iso_span(Direction::U, v1, 0));
+  CHECK_THROWS_AS(sb.iso_span(Direction::U, v1 + 1e-9, 0), ArgumentError);
+  CHECK_THROWS_AS(sb.iso_span(Direction::U, std::nan(""), 0), ArgumentError);
+  CHECK_THROWS_AS(sb.iso_span(Direction::U, v0, sb.spans(Direction::U)), ArgumentError);
+  CHECK_NOTHROW(sb.box_bounds(0, 0, 0, 1, 0, 0.5, false));
+  CHECK_THROWS_AS(sb.box_bounds(0, 0, 0.5, 0.5, 0, 1, false), ArgumentError);
+  CHECK_THROWS_AS(sb.box_bounds(0, 0, 0, 1.5, 0, 1, false), ArgumentError);
+  CHECK_THROWS_AS(sb.box_bounds(sb.spans(Direction::U), 0, 0, 1, 0, 1, false), ArgumentError);
 }

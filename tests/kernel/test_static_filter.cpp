@@ -3,6 +3,7 @@
 #include <random>
 
 #include <regionmill/kernel/certified_sign.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/number_types.h>
 #include "test_support.h"
 
@@ -120,4 +121,13 @@ TEST_CASE("certified_sign of Bernstein polynomials at points", "[kernel][certifi
   CHECK(stats.interval + stats.exact == 3);
   CHECK(stats.exact >= 1);
   CHECK(stats.total() == 3);
+}
+
+TEST_CASE("certified_sign: an enclosure of other degrees than the exact polynomial is refused",
+          "[kernel][sign]") {
+  const Bernstein2<Interval> f(1, 1, std::vector<Interval>(4, Interval(1)));
+  const Bernstein2<Exact> e1(1, 1, std::vector<Exact>(4, Exact(1)));
+  const Bernstein2<Exact> e2(2, 1, std::vector<Exact>(6, Exact(1)));
+  CHECK(certified_sign(f, e1, 0.5, 0.5).sign == Sign::Positive);
+  CHECK_THROWS_AS(certified_sign(f, e2, 0.5, 0.5), ArgumentError);
 }

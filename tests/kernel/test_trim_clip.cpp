@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include <regionmill/kernel/analytic_surfaces.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
 
@@ -261,4 +263,15 @@ TEST_CASE("band shadow: the running parameters where the face meets a band", "[t
     }
   }
   CHECK(band_shadow(g, Direction::U, 0.72, 0.79, 0.0, 1.0).size() >= 2);  // across two arms
+}
+
+TEST_CASE("TrimClipper and band_shadow refuse non-finite loops and reversed bands",
+          "[kernel][trim]") {
+  ModelSurface face{"s", analytic::plane(), false, {}, ""};
+  face.trims.push_back(TrimLoop{{Vec2(0.1, 0.1), Vec2(0.9, 0.1), Vec2(0.5, 0.9)}, true});
+  CHECK_NOTHROW(TrimClipper(face));
+  CHECK(band_shadow(face, Direction::U, 0.4, 0.4, 0, 1).size() == 1);
+  CHECK_THROWS_AS(band_shadow(face, Direction::U, 0.5, 0.4, 0, 1), ArgumentError);
+  face.trims[0].uv[1].y() = std::nan("");
+  CHECK_THROWS_AS(TrimClipper(face), ArgumentError);
 }

@@ -433,3 +433,30 @@ TEST_CASE("Interference: resolved passes are the same with the hierarchy and wit
   }
   CHECK(a.inaccessible.size() == b.inaccessible.size());
 }
+
+TEST_CASE("Interference: resolve_interference refuses passes it cannot read",
+          "[toolpath][interference]") {
+  InterferenceOptions o;
+  o.tolerance = 1e-3;
+  const InterferenceChecker ck(slot(1.5, 0.5), o);
+  Pass p;
+  p.surface = 0;
+  p.tool = ToolKind::Ball;
+  for (int k = 0; k <= 4; ++k) {
+    const double x = -1.9 + 0.1 * k;
+    p.uv.push_back(Vec2((x + 2) / 4, 0.5));
+    p.cc.push_back(Vec3(x, 0, 0));
+    p.cl.push_back({Vec3(x, 0, 0), Vec3::UnitZ()});
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, 0.1, 2};
+  CHECK_NOTHROW(resolve_interference({p}, ft, bt, ck));
+  Pass short_uv = p;
+  short_uv.uv.pop_back();
+  CHECK_THROWS_AS(resolve_interference({short_uv}, ft, bt, ck), ArgumentError);
+  Pass long_axis = p;
+  long_axis.cl[2].axis = Vec3(0, 0, 1.001);
+  CHECK_THROWS_AS(resolve_interference({long_axis}, ft, bt, ck), ArgumentError);
+  const Tool no_ball{ToolKind::Ball, 0, 2};
+  CHECK_THROWS_AS(resolve_interference({p}, ft, no_ball, ck), ArgumentError);
+  CHECK_THROWS_AS(resolve_interference({p}, ft, bt, ck, {}, -1), ArgumentError);
+}

@@ -228,6 +228,12 @@ TEST_CASE("verify: bad arguments are rejected", "[verify]") {
   bad = tp;
   bad.passes[0].tool = ToolKind::Flat;
   CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
+  bad = tp;
+  bad.passes[0].cl[3].axis = Vec3(0, 0, 2);
+  CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
+  bad = tp;
+  bad.passes[1].cl[0].tip.x() = std::nan("");
+  CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
 }
 
 TEST_CASE("verify: the holder gouges a face above the part unless the tool ends below it",
