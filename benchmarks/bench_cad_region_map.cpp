@@ -143,13 +143,11 @@ class TableReporter : public benchmark::ConsoleReporter {
       const Outcome& o = outcomes[p.name];
       std::printf(
           "| %s | %d | %.3f s | %.3f s | %.3f s (%ld points) | %.2f | %.2f | %.1e | %s |\n",
-          p.name.c_str(), o.faces, all, one, occt, o.samples, all / occt, one / occt,
-          o.undecided,
-          o.exact_skipped + o.nodes_skipped == 0
-              ? "none"
-              : (std::to_string(o.exact_skipped) + " exact, " + std::to_string(o.nodes_skipped) +
-                 " nodes")
-                    .c_str());
+          p.name.c_str(), o.faces, all, one, occt, o.samples, all / occt, one / occt, o.undecided,
+          o.exact_skipped + o.nodes_skipped == 0 ? "none"
+                                                 : (std::to_string(o.exact_skipped) + " exact, " +
+                                                    std::to_string(o.nodes_skipped) + " nodes")
+                                                       .c_str());
     }
   }
 
@@ -163,8 +161,8 @@ int main(int argc, char** argv) {
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   static const std::vector<Part> ps = parts();
   for (const Part& p : ps) {
-    benchmark::RegisterBenchmark(("RegionMap/" + p.name + "/threads:all").c_str(), BM_RegionMap,
-                                 p, 0u)
+    benchmark::RegisterBenchmark(("RegionMap/" + p.name + "/threads:all").c_str(), BM_RegionMap, p,
+                                 0u)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("RegionMap/" + p.name + "/threads:1").c_str(), BM_RegionMap, p,

@@ -42,7 +42,8 @@ void half(std::vector<mpz_class>& w, bool upper, mpz_class* out, std::size_t str
 
 mpz_class lcm_upto(int m) {
   mpz_class l = 1;
-  for (int k = 2; k <= m; ++k) mpz_lcm_ui(l.get_mpz_t(), l.get_mpz_t(), static_cast<unsigned long>(k));
+  for (int k = 2; k <= m; ++k)
+    mpz_lcm_ui(l.get_mpz_t(), l.get_mpz_t(), static_cast<unsigned long>(k));
   return l;
 }
 
@@ -51,7 +52,8 @@ mpz_class lcm_upto(int m) {
 IntegerBernstein2::IntegerBernstein2(const Bernstein2<Exact>& f)
     : IntegerBernstein2(f.degree_u(), f.degree_v()) {
   mpz_class l = 1;
-  for (const Exact& x : f.coefficients()) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), mpq_denref(x.mpq()));
+  for (const Exact& x : f.coefficients())
+    mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), mpq_denref(x.mpq()));
   for (std::size_t k = 0; k < c_.size(); ++k) {
     const Exact& x = f.coefficients()[k];
     mpz_divexact(c_[k].get_mpz_t(), l.get_mpz_t(), mpq_denref(x.mpq()));
@@ -148,7 +150,8 @@ Bernstein2<Interval> IntegerBernstein2::enclosure() const {
       continue;
     }
     const double lo = d > 0 ? d : d - 0x1p-53, hi = d > 0 ? d + 0x1p-53 : d;
-    out[k] = Interval(std::ldexp(lo, static_cast<int>(shift)), std::ldexp(hi, static_cast<int>(shift)));
+    out[k] =
+        Interval(std::ldexp(lo, static_cast<int>(shift)), std::ldexp(hi, static_cast<int>(shift)));
   }
   return Bernstein2<Interval>(m_, n_, std::move(out));
 }

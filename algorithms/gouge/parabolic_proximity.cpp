@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
+#include <regionmill/kernel/distance.h>
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 namespace {
@@ -91,10 +94,8 @@ struct Solver {
     std::vector<int> keep;
     for (int k : cand) {
       const auto& seg = (*segments)[static_cast<std::size_t>(k)];
-      const Vec3 d = seg[1] - seg[0];
-      const double l2 = d.squaredNorm();
-      const double t = l2 > 0 ? std::clamp((m - seg[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
-      const double dm = (m - (seg[0] + t * d)).norm();
+      const double t = nearest_segment_parameter(m, seg[0], seg[1]);
+      const double dm = (m - (seg[0] + t * (seg[1] - seg[0]))).norm();
       if (dm - e - pad >= r) continue;  // clear on the whole piece
       if (dm + e + pad < r) {           // the whole piece within r of one segment point
         add_near(lo, hi);
@@ -139,9 +140,13 @@ struct Solver {
 ProximityResult near_intervals(const HomogeneousCurve& curve, double t_lo, double t_hi, double a,
                                double b, const std::vector<std::array<Vec3, 2>>& segments, double r,
                                const ProximityOptions& options) {
-  if (!(r > 0) || !std::isfinite(r)) throw ArgumentError("near_intervals: r must be > 0");
+  if (!(r > 0) || !std::isfinite(r))
+    throw ArgumentError("near_intervals: r must be a finite number > 0 (it is " + format_double(r) +
+                        ")");
   if (!(t_lo <= a && a < b && b <= t_hi))
-    throw ArgumentError("near_intervals: [a, b] must lie in [t_lo, t_hi]");
+    throw ArgumentError("near_intervals: [a, b] = [" + format_double(a) + ", " + format_double(b) +
+                        "] must be an interval of [t_lo, t_hi] = [" + format_double(t_lo) + ", " +
+                        format_double(t_hi) + "]");
   Solver s{t_lo, t_hi, r, &segments, options, {}};
   HomogeneousCurve piece;
   {

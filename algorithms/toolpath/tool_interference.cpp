@@ -1,8 +1,20 @@
+// The interference checker (tool_interference.h). Its bounding-volume hierarchy (Bvh,
+// GridTree) is its own, not CGAL's AABB_tree as in the gouge stage, because CGAL's is
+// slower here. Measured with CGAL's tree over the same triangles (AABB_triangle_primitive,
+// a traversal traits class making the same node and triangle tests; the same toolpaths),
+// interleaved runs of `mill`, interference phase, own -> CGAL: teapot (R 0.16, h 0.008;
+// 241288 triangles, 69584 positions) 0.55 -> 0.82 s; Ventilator.stp face 23 (R 0.4,
+// h 0.02; 908169 triangles) 1.77 -> 2.18 s; hammer.iges (R 80, h 10; 103315 triangles,
+// 1.87 million positions, so mostly queries) 3.28 -> 4.96 s. CGAL's tree is built on one
+// core from a copy of all the triangles (here each patch is meshed straight into its
+// subtree, on all cores), and its nodes keep no half diagonal for the round test that
+// starts every node visit.
 #include <regionmill/toolpath/tool_interference.h>
 
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/mesh/chord_sizing.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -18,10 +30,12 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <unordered_map>
 
 #include <regionmill/kernel/error.h>
+#include <regionmill/kernel/number_text.h>
 
 namespace regionmill {
 
@@ -241,6 +255,7 @@ struct PatchGrid {
   int surface;
   double u0, u1, v0, v1;
   int nu, nv;
+  SpanSecondDerivatives d2;
 };
 
 /// One patch grid's part of the hierarchy: its nodes depth first (child and triangle
@@ -523,53 +538,41 @@ struct InterferenceChecker::Impl {
   Bvh tree;
   Vec3 lo, hi;
 
-  /// Mesh sizes per knot-span patch from sampled second derivatives: the chord error
-  /// of a grid cell is about (du^2 |S_uu| + 2 du dv |S_uv| + dv^2 |S_vv|) / 8.
-  static std::vector<PatchGrid> grids(const Model& m, double c) {
+  /// The knot-span patches of the model with their sampled second derivatives.
+  static std::vector<PatchGrid> patches(const Model& m) {
     std::vector<PatchGrid> g;
     for (std::size_t si = 0; si < m.surfaces.size(); ++si) {
       const NurbsSurface& s = m.surfaces[si].surface;
       const std::vector<double> bu = s.knots_u().breakpoints(), bv = s.knots_v().breakpoints();
       for (std::size_t a = 0; a + 1 < bu.size(); ++a)
-        for (std::size_t b = 0; b + 1 < bv.size(); ++b) {
-          double muu = 0, muv = 0, mvv = 0;
-          constexpr int kS = 5;
-          for (int i = 0; i <= kS; ++i)
-            for (int j = 0; j <= kS; ++j) {
-              const double u = std::min(bu[a] + (bu[a + 1] - bu[a]) * i / kS, bu[a + 1]);
-              const double v = std::min(bv[b] + (bv[b + 1] - bv[b]) * j / kS, bv[b + 1]);
-              const SurfaceDerivatives d = s.derivatives(u, v);
-              muu = std::max(muu, d.suu.norm());
-              muv = std::max(muv, d.suv.norm());
-              mvv = std::max(mvv, d.svv.norm());
-            }
-          // Sampled maxima can miss the peak: a factor 1.5 of margin.
-          const double du = bu[a + 1] - bu[a], dv = bv[b + 1] - bv[b];
-          const double eu = 1.5 * muu * du * du / 8, ev = 1.5 * mvv * dv * dv / 8,
-                       ex = 1.5 * muv * du * dv / 4;
-          // n_u, n_v with eu / nu^2 + ex / (nu nv) + ev / nv^2 <= c, split evenly.
-          int nu = std::max(1, static_cast<int>(std::ceil(std::sqrt((eu + ex / 2) * 2 / c))));
-          int nv = std::max(1, static_cast<int>(std::ceil(std::sqrt((ev + ex / 2) * 2 / c))));
-          nu = std::min(nu, 4096);
-          nv = std::min(nv, 4096);
-          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], nu, nv});
-        }
+        for (std::size_t b = 0; b + 1 < bv.size(); ++b)
+          g.push_back({static_cast<int>(si), bu[a], bu[a + 1], bv[b], bv[b + 1], 0, 0,
+                       span_second_derivatives(s, bu[a], bu[a + 1], bv[b], bv[b + 1])});
     }
     return g;
   }
 
+  /// Grid sizes for the chordal error c (the tessellation's sizing, chord_sizing.h);
+  /// the number of triangles.
+  static double size(std::vector<PatchGrid>& g, double c) {
+    double n = 0;
+    for (PatchGrid& x : g) {
+      x.nu = chord_segments(x.u1 - x.u0, x.d2.suu + x.d2.suv, c, 1, 4096);
+      x.nv = chord_segments(x.v1 - x.v0, x.d2.svv + x.d2.suv, c, 1, 4096);
+      n += 2.0 * x.nu * x.nv;
+    }
+    return n;
+  }
+
   Impl(const Model& m, const InterferenceOptions& opt) : o(opt) {
     chordal = o.mesh_chordal > 0 ? o.mesh_chordal : o.tolerance / 2;
-    std::vector<PatchGrid> g = grids(m, chordal);
-    auto count = [](const std::vector<PatchGrid>& gs) {
-      double n = 0;
-      for (const PatchGrid& x : gs) n += 2.0 * x.nu * x.nv;
-      return n;
-    };
-    while (count(g) > static_cast<double>(o.max_triangles)) {
-      chordal *= 1.25;
-      g = grids(m, chordal);
-    }
+    std::vector<PatchGrid> g = patches(m);
+    // Two triangles per patch at least: past that, a coarser chordal error cannot help.
+    if (2.0 * static_cast<double>(g.size()) > static_cast<double>(o.max_triangles))
+      throw LimitError("interference check: the model's " + std::to_string(g.size()) +
+                       " knot-span patches need at least " + std::to_string(2 * g.size()) +
+                       " triangles, more than max_triangles " + std::to_string(o.max_triangles));
+    while (size(g, chordal) > static_cast<double>(o.max_triangles)) chordal *= 1.25;
     // Trim clippers first (read only afterwards), then the patches on all cores, each
     // meshed straight into its subtree of the hierarchy (GridTree).
     for (const PatchGrid& x : g) {
@@ -1240,9 +1243,41 @@ struct Resolver {
 
 }  // namespace
 
+namespace {
+
+void check_passes(const std::vector<Pass>& passes, const Tool& flat, const Tool& ball,
+                  double ball_stepover) {
+  for (const Tool* t : {&flat, &ball})
+    if (!(t->radius > 0) || !std::isfinite(t->radius))
+      throw ArgumentError(
+          "resolve_interference: a tool radius must be a finite number > 0 (it is " +
+          format_double(t->radius) + ")");
+  if (!(ball_stepover >= 0) || !std::isfinite(ball_stepover))
+    throw ArgumentError("resolve_interference: ball_stepover must be a finite number >= 0 (it is " +
+                        format_double(ball_stepover) + ")");
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    const Pass& p = passes[i];
+    if (p.cc.size() != p.cl.size() || p.uv.size() != p.cl.size())
+      throw ArgumentError("resolve_interference: pass " + std::to_string(i) + " has " +
+                          std::to_string(p.uv.size()) + " uv, " + std::to_string(p.cc.size()) +
+                          " CC and " + std::to_string(p.cl.size()) + " CL points");
+    for (std::size_t k = 0; k < p.cl.size(); ++k)
+      if (!p.cl[k].tip.allFinite() || !p.cl[k].axis.allFinite() ||
+          !(std::abs(p.cl[k].axis.norm() - 1) <= 1e-9))
+        throw ArgumentError("resolve_interference: pass " + std::to_string(i) + ", CL point " +
+                            std::to_string(k) +
+                            ": tip and axis must be finite and the axis a unit vector (its "
+                            "length is " +
+                            format_double(p.cl[k].axis.norm()) + ")");
+  }
+}
+
+}  // namespace
+
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
                                         const SurfacePointFn& evaluate, double ball_stepover) {
+  check_passes(passes, flat, ball, ball_stepover);
   const auto start = std::chrono::steady_clock::now();
   const double t = checker.tolerance();
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));

@@ -1,3 +1,7 @@
+// The independent toolpath check (toolpath_check.h). It repeats on purpose what the
+// planner's stages also do (a mesh of the surfaces with its own chord sizing, a tree over
+// it, point-segment distances, winding numbers, a thread pool): sharing them would let
+// one mistake pass both. Only the kernel's surface evaluation and trim clipping are shared.
 #include <regionmill/verify/toolpath_check.h>
 
 #include <CGAL/AABB_traits.h>
@@ -11,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -759,6 +764,16 @@ struct ToolpathCheck {
       if ((p.tool == ToolKind::Flat && !tp.has_flat) || (p.tool == ToolKind::Ball && !tp.has_ball))
         throw ArgumentError("check_toolpath: pass " + std::to_string(i) +
                             " uses a tool the toolpath lacks");
+      for (std::size_t k = 0; k < p.cl.size(); ++k)
+        if (!p.cl[k].tip.allFinite() || !p.cl[k].axis.allFinite() ||
+            !(std::abs(p.cl[k].axis.norm() - 1) <= 1e-9)) {
+          std::ostringstream m;
+          m.precision(17);
+          m << "check_toolpath: pass " << i << ", CL point " << k
+            << ": tip and axis must be finite and the axis a unit vector (its length is "
+            << p.cl[k].axis.norm() << ")";
+          throw ArgumentError(m.str());
+        }
     }
     faces = tp.faces;
     if (faces.empty())

@@ -1,8 +1,11 @@
 #pragma once
-// The independent check of a milling toolpath (`regionmill verify`): it shares
-// no code with the planner beyond surface evaluation. It samples the surfaces densely,
-// measures the scallop left at every sample against the swept tool solids, and the
-// gouge of every tool position against a triangle mesh of the surfaces.
+// The independent check of a milling toolpath (`regionmill verify`): it shares no code
+// with the planner beyond the kernel's surface evaluation and trim clipping (which define
+// the part), and its build target links neither the planner nor the mesh stage, so that a
+// mistake in those cannot hide itself. Its mesh, tree and distances are its own. It
+// samples the surfaces densely, measures the scallop left at every sample against the
+// swept tool solids, and the gouge of every tool position against a triangle mesh of the
+// surfaces.
 //
 // Tool solids (docs/toolpath-report.md), tip T, unit axis a (tip -> holder):
 //  * flat end, radius r: the solid cylinder { T + s a + q : s >= 0, q . a = 0, |q| <= r };
@@ -212,10 +215,10 @@ struct ToolpathCheckResult {
 };
 
 /// Checks `toolpath` against `model`.
-/// @pre pass surfaces and faces index model.surfaces; CL axes have unit length.
 /// @throws ArgumentError when the model is empty, h is not > 0, a pass or face
 ///         names a surface the model does not have, a pass uses a tool the description
-///         lacks, a tool radius is not > 0, or an option is out of range.
+///         lacks, a CL point is not finite or its axis not a unit vector (beyond 1e-9),
+///         a tool radius is not > 0, or an option is out of range.
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& toolpath,
                                    const ToolpathCheckOptions& options = {});
 

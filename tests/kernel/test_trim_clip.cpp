@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_clip.h>
 #include <regionmill/kernel/trim_loops.h>
@@ -300,4 +301,15 @@ TEST_CASE("trim clip: rectangles inside, outside or crossed by the loops", "[tri
           TrimClipper::Side::inside);
     CHECK_THROWS_AS(clip.side(Vec2(0.2 * s, 0.2 * s), Vec2(0.1 * s, 0.3 * s)), ArgumentError);
   }
+}
+
+TEST_CASE("TrimClipper and band_shadow refuse non-finite loops and reversed bands",
+          "[kernel][trim]") {
+  ModelSurface face{"s", analytic::plane(), false, {}, ""};
+  face.trims.push_back(TrimLoop{{Vec2(0.1, 0.1), Vec2(0.9, 0.1), Vec2(0.5, 0.9)}, true});
+  CHECK_NOTHROW(TrimClipper(face));
+  CHECK(band_shadow(face, Direction::U, 0.4, 0.4, 0, 1).size() == 1);
+  CHECK_THROWS_AS(band_shadow(face, Direction::U, 0.5, 0.4, 0, 1), ArgumentError);
+  face.trims[0].uv[1].y() = std::nan("");
+  CHECK_THROWS_AS(TrimClipper(face), ArgumentError);
 }
