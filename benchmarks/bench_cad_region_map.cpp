@@ -127,7 +127,14 @@ class TableReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) seconds_[r.benchmark_name()] = r.GetAdjustedRealTime() / 1e3;
+    for (const Run& r : runs) {
+      std::string name = r.benchmark_name();
+      const std::string suffix = "/real_time";
+      if (name.size() > suffix.size() &&
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        name.resize(name.size() - suffix.size());
+      seconds_[name] = r.GetAdjustedRealTime() / 1e3;
+    }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
