@@ -213,3 +213,28 @@ TEST_CASE("Sign map: cells outside the region are not mapped, the inside is mapp
     if (!covered(test::uniform(rng, 0, 0.3), test::uniform(rng, 0, 1))) ++missing;
   CHECK(missing == 0);
 }
+
+TEST_CASE("Sign map: a budget spent where nothing can be decided leaves only that place undecided",
+          "[algorithms][signmap]") {
+  // (s - t)^2 > 0 but on the diagonal, a double root no cell on it can ever decide: the
+  // quadtree follows it to the tolerance until the work budget (a few hundred nodes) is
+  // spent. The cells off the diagonal must still be decided, not left as whole quadrants.
+  const E2 d = S() - T();
+  const E2 f = d * d;
+  SignMapOptions o{1e-9};
+  o.work_budget = 2e4;
+  const SignMap m = sign_map(
+      enclose(f), [&f]() -> const E2& { return f; }, o);
+  CHECK(m.stats.nodes_skipped > 0);  // the budget was hit ...
+  double largest = 0;
+  for (const SignCell& c : m.cells) {
+    CHECK(c.sign != SignClass::Negative);
+    if (c.sign == SignClass::Undecided) largest = std::max(largest, c.box.s1 - c.box.s0);
+  }
+  // ... but only along the diagonal: the rest is decided positive.
+  CHECK(largest <= 1.0 / 16);
+  CHECK(m.area(SignClass::Undecided) < 0.1);
+  CHECK(m.area(SignClass::Positive) > 0.9);
+  std::mt19937_64 rng(3);
+  CHECK(check_against_exact(m, f, rng) > 10);
+}
