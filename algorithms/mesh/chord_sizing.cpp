@@ -26,6 +26,19 @@ SpanSecondDerivatives span_second_derivatives(const NurbsSurface& s, double u0, 
   return m;
 }
 
+namespace {
+double cross_split(const SpanSecondDerivatives& m) {
+  return m.suu > 0 && m.svv > 0 ? std::sqrt(m.suu / m.svv) : 1.0;
+}
+}  // namespace
+
+double SpanSecondDerivatives::bound_u() const {
+  return suu + cross_split(*this) * suv;
+}
+double SpanSecondDerivatives::bound_v() const {
+  return svv + suv / cross_split(*this);
+}
+
 int chord_segments(double width, double bound, double tol, int min_segments, int max_segments) {
   if (!(tol > 0))
     throw ArgumentError("chord_segments: the tolerance must be > 0 (it is " + format_double(tol) +

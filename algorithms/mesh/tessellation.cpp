@@ -453,9 +453,9 @@ std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurf
     for (int c = 0; c < pv; ++c) {
       const SpanSecondDerivatives m =
           span_second_derivatives(s, bu[a], bu[a + 1], bv[c], bv[c + 1]);
-      nu[a] = std::max(nu[a], chord_segments(bu[a + 1] - bu[a], m.suu + m.suv, tol,
+      nu[a] = std::max(nu[a], chord_segments(bu[a + 1] - bu[a], m.bound_u(), tol,
                                              o.min_segments_per_span, o.max_segments_per_span));
-      nv[c] = std::max(nv[c], chord_segments(bv[c + 1] - bv[c], m.svv + m.suv, tol,
+      nv[c] = std::max(nv[c], chord_segments(bv[c + 1] - bv[c], m.bound_v(), tol,
                                              o.min_segments_per_span, o.max_segments_per_span));
     }
   }

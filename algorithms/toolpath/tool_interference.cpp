@@ -557,8 +557,8 @@ struct InterferenceChecker::Impl {
   static double size(std::vector<PatchGrid>& g, double c) {
     double n = 0;
     for (PatchGrid& x : g) {
-      x.nu = chord_segments(x.u1 - x.u0, x.d2.suu + x.d2.suv, c, 1, 4096);
-      x.nv = chord_segments(x.v1 - x.v0, x.d2.svv + x.d2.suv, c, 1, 4096);
+      x.nu = chord_segments(x.u1 - x.u0, x.d2.bound_u(), c, 1, 4096);
+      x.nv = chord_segments(x.v1 - x.v0, x.d2.bound_v(), c, 1, 4096);
       n += 2.0 * x.nu * x.nv;
     }
     return n;

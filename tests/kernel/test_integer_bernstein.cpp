@@ -98,8 +98,8 @@ TEST_CASE("Integer Bernstein: dividing out a vanishing edge, enclosures, signs",
   CHECK(r_lo <= r_hi);
   CHECK(r_hi > 0);
   // Tiny coefficients beside large ones keep their sign in the enclosure.
-  const Bernstein2<Exact> wide(1, 1, {Exact(1), Exact(1, 1) / Exact(CGAL::Gmpz(1) << 1200),
-                                      Exact(-3), Exact(0)});
+  const Bernstein2<Exact> wide(
+      1, 1, {Exact(1), Exact(1, 1) / Exact(CGAL::Gmpz(1) << 1200), Exact(-3), Exact(0)});
   const Bernstein2<Interval> we = IntegerBernstein2(wide).enclosure();
   CHECK(we.coefficients()[1].inf() >= 0);
   CHECK(we.coefficients()[1].sup() > 0);

@@ -29,8 +29,8 @@ std::pair<std::vector<int>, std::vector<int>> span_sizes(const NurbsSurface& s, 
     for (std::size_t c = 0; c + 1 < bv.size(); ++c) {
       const SpanSecondDerivatives d =
           span_second_derivatives(s, bu[a], bu[a + 1], bv[c], bv[c + 1]);
-      nu[a] = std::max(nu[a], chord_segments(bu[a + 1] - bu[a], d.suu + d.suv, tol, lo, hi));
-      nv[c] = std::max(nv[c], chord_segments(bv[c + 1] - bv[c], d.svv + d.suv, tol, lo, hi));
+      nu[a] = std::max(nu[a], chord_segments(bu[a + 1] - bu[a], d.bound_u(), tol, lo, hi));
+      nv[c] = std::max(nv[c], chord_segments(bv[c + 1] - bv[c], d.bound_v(), tol, lo, hi));
     }
   return {nu, nv};
 }
@@ -55,6 +55,20 @@ TEST_CASE("chord_segments: the grid's triangles stay within the tolerance of a t
     }
   CHECK(worst <= tol);
   CHECK(worst > tol / 20);  // and not far finer than needed
+}
+
+TEST_CASE("chord sizing: the grid does not depend on how a parameter is scaled", "[mesh][chord]") {
+  // The same torus with its v knots stretched (and shifted): the same surface, the same
+  // grid (the cross term is split by the ratio of the second derivatives, not 1 : 1).
+  const NurbsSurface s = analytic::torus(2.0, 1.0);
+  for (double scale : {1e-3, 0.25, 4.0, 1e3}) {
+    CAPTURE(scale);
+    std::vector<double> kv = s.knots_v().knots();
+    for (double& k : kv) k = 7.0 + scale * k;
+    const NurbsSurface t(s.knots_u(), KnotVector(s.degree_v(), kv), s.points(), s.weights());
+    const double tol = 1e-3;
+    CHECK(span_sizes(t, tol, 1, 100000) == span_sizes(s, tol, 1, 100000));
+  }
 }
 
 TEST_CASE("chord_segments: clamped, monotone in the tolerance, refuses a bad tolerance",
@@ -97,8 +111,8 @@ TEST_CASE("chord sizing: the tessellation and the interference checker size thei
       const SpanSecondDerivatives d =
           span_second_derivatives(s, bu[a], bu[a + 1], bv[c], bv[c + 1]);
       patch_cells +=
-          static_cast<long>(chord_segments(bu[a + 1] - bu[a], d.suu + d.suv, tol, 1, 4096)) *
-          chord_segments(bv[c + 1] - bv[c], d.svv + d.suv, tol, 1, 4096);
+          static_cast<long>(chord_segments(bu[a + 1] - bu[a], d.bound_u(), tol, 1, 4096)) *
+          chord_segments(bv[c + 1] - bv[c], d.bound_v(), tol, 1, 4096);
     }
   CHECK(checker.triangles() == 2 * patch_cells);
 }
