@@ -372,16 +372,24 @@ class Builder {
   /// the cell must be split instead.
   bool monotone(int k) {
     const Node& n = nodes_[static_cast<std::size_t>(k)];
-    const Bernstein2<Interval> ft = n.f.derivative_v();
-    if (ft.coefficient_sign() == CoefficientSign::Positive ||
-        ft.coefficient_sign() == CoefficientSign::Negative)
-      return trace(n.f, n.box, false);
-    const Bernstein2<Interval> fs = n.f.derivative_u();
-    if (fs.coefficient_sign() == CoefficientSign::Positive ||
-        fs.coefficient_sign() == CoefficientSign::Negative) {
-      const Box2 tb{n.box.t0, n.box.t1, n.box.s0, n.box.s1};
-      return trace(n.f.transposed(), tb, true);
+    auto definite = [](const Bernstein2<Interval>& g) {
+      const CoefficientSign c = g.coefficient_sign();
+      return c == CoefficientSign::Positive || c == CoefficientSign::Negative;
+    };
+    const Bernstein2<Interval> ft = n.f.derivative_v(), fs = n.f.derivative_u();
+    const bool by_t = definite(ft), by_s = definite(fs);
+    const Box2 tb{n.box.t0, n.box.t1, n.box.s0, n.box.s1};
+    if (by_t && by_s) {
+      // Either way the zero set is a graph: take the way its slope bound is smaller
+      // (max |f_x| / min |f_y| in cell units), whose bands are thinner.
+      const double slope_t =
+                       max_abs(fs) / min_abs(ft) * (n.box.t1 - n.box.t0) / (n.box.s1 - n.box.s0),
+                   slope_s =
+                       max_abs(ft) / min_abs(fs) * (n.box.s1 - n.box.s0) / (n.box.t1 - n.box.t0);
+      return slope_t <= slope_s ? trace(n.f, n.box, false) : trace(n.f.transposed(), tb, true);
     }
+    if (by_t) return trace(n.f, n.box, false);
+    if (by_s) return trace(n.f.transposed(), tb, true);
     return false;
   }
 

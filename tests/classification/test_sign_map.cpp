@@ -238,3 +238,18 @@ TEST_CASE("Sign map: a budget spent where nothing can be decided leaves only tha
   std::mt19937_64 rng(3);
   CHECK(check_against_exact(m, f, rng) > 10);
 }
+
+TEST_CASE("Sign map: a zero curve that is a graph both ways is traced the way its slope is small",
+          "[algorithms][signmap]") {
+  // s = 1/2 - t/100 - 3 t^2 / 10: f = s - 1/2 + t/100 + 3 t^2 / 10 has f_s = 1 and
+  // f_t = 1/100 + 3 t / 5, both of one sign, but only as s = g(t) is the curve flat.
+  const E2 f = S() - K(Exact(1, 2)) + K(Exact(1, 100)) * T() + K(Exact(3, 10)) * T() * T();
+  const double tol = 1e-4;
+  const SignMap m = map_of(f, tol);
+  CHECK(m.stats.nodes <= 5);
+  CHECK(m.stats.cells_undecided == 0);
+  // One band along a curve of length < 1.2, half as thick as the tolerance at most.
+  CHECK(m.area(SignClass::Undecided) <= 1.2 * tol);
+  std::mt19937_64 rng(8);
+  CHECK(check_against_exact(m, f, rng) > 10);
+}
