@@ -71,3 +71,22 @@ TEST_CASE("cad region map: the whole hammer.iges in bounded time", "[cad][region
   check_totals(map);
   CHECK(sec < 60);
 }
+
+TEST_CASE("cad region map: linkrods.step and bearing.iges are decided face by face",
+          "[cad][region_map]") {
+  // linkrods' face 33 is a degree (6, 10) rational surface of which the face uses 3 of 30
+  // patches; bearing's face 41 has a parabolic curve that is steep as a graph over u.
+  for (const char* part : {"step/linkrods.step", "iges/bearing.iges"}) {
+    CAPTURE(part);
+    const Model m = read_model(occt_data(part));
+    const RegionMap map = compute_region_map(m);
+    check_totals(map);
+    CHECK(map.totals.undecided <= 1e-4 * map.totals.total());
+    for (std::size_t i = 0; i < map.per_surface.size(); ++i) {
+      CAPTURE(i);
+      const RegionTotals& t = map.per_surface[i];
+      if (t.total() > 0) CHECK(t.undecided <= 1e-2 * t.total());
+    }
+    CHECK(map.stats.exact_skipped == 0);
+  }
+}
