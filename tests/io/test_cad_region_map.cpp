@@ -90,3 +90,24 @@ TEST_CASE("cad region map: linkrods.step and bearing.iges are decided face by fa
     CHECK(map.stats.exact_skipped == 0);
   }
 }
+
+TEST_CASE("cad region map: the undecided area shrinks about tenfold per decade of tolerance",
+          "[cad][region_map]") {
+  // Measured: bearing 8.1e-5, 8.8e-6, 9.6e-7; linkrods 4.3e-5, 4.5e-6, 5.5e-7 of the part.
+  for (const char* part : {"step/linkrods.step", "iges/bearing.iges"}) {
+    CAPTURE(part);
+    const Model m = read_model(occt_data(part));
+    double previous = 0;
+    for (double tol : {1e-3, 1e-4, 1e-5}) {
+      CAPTURE(tol);
+      RegionMapOptions o;
+      o.tolerance = tol;
+      const RegionMap map = compute_region_map(m, o);
+      check_totals(map);
+      const double fraction = map.totals.undecided / map.totals.total();
+      CHECK(fraction <= 0.1 * tol);
+      if (previous > 0) CHECK(fraction <= previous / 5);
+      previous = fraction;
+    }
+  }
+}
