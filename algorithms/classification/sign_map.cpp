@@ -458,10 +458,11 @@ class Builder {
         continue;
       }
       const double len = xb - xa;
-      int segs = 1;
-      if (C > 0) segs = static_cast<int>(std::ceil(len / std::sqrt(8.0 * delta_target / C)));
-      segs = std::max(segs, 1);
-      if (segs > o_.max_samples_per_cell) return false;
+      // In double first: a huge curvature bound C would overflow the int (and a NaN
+      // compare false), giving one sample and a band wider than the cell.
+      const double need = C > 0 ? std::ceil(len / std::sqrt(8.0 * delta_target / C)) : 1.0;
+      if (!(need <= o_.max_samples_per_cell)) return false;
+      const int segs = std::max(static_cast<int>(need), 1);
       // Samples of the graph: y = 0 / 1 where the curve meets the bottom / top edge.
       std::vector<double> xs(static_cast<std::size_t>(segs + 1)), ys(xs.size()), es(xs.size());
       for (int i = 0; i <= segs; ++i) {

@@ -253,3 +253,18 @@ TEST_CASE("Sign map: a zero curve that is a graph both ways is traced the way it
   std::mt19937_64 rng(8);
   CHECK(check_against_exact(m, f, rng) > 10);
 }
+
+TEST_CASE("Sign map: a curvature bound too large for any sample count splits the cell",
+          "[algorithms][signmap]") {
+  // f = (t - 1/2)(1e-30 + s^2): f_t > 0 but barely at s = 0, so the slope and curvature
+  // bounds of the graph t = g(s) are ~1e30 and ~1e60 there (the graph is flat: t = 1/2).
+  // The samples that would need overflow an int; the cell must be split, not traced with
+  // one sample and a band wider than the cell.
+  const E2 f = (T() - K(Exact(1, 2))) * (K(Exact(1e-30)) + S() * S());
+  const double tol = 1e-4;
+  const SignMap m = map_of(f, tol);
+  for (const CurveStrip& st : m.strips) CHECK(st.delta <= tol);
+  CHECK(m.area(SignClass::Undecided) < 1e-3);
+  std::mt19937_64 rng(9);
+  CHECK(check_against_exact(m, f, rng) > 10);
+}
