@@ -115,13 +115,19 @@ void casteljau_halves(std::vector<T>& w, const std::vector<T>& scale, T* left, T
   }
 }
 
+/// The value by the full de Casteljau pass (convex combinations).
 template <class T>
-T casteljau_value(std::vector<T> c, const T& t) {
+T casteljau_pass(std::vector<T> c, const T& t) {
   const int n = static_cast<int>(c.size()) - 1;
   const T s = num<T>(1.0) - t;
   for (int r = 1; r <= n; ++r)
     for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
   return c[0];
+}
+
+template <class T>
+T casteljau_value(std::vector<T> c, const T& t) {
+  return casteljau_pass(std::move(c), t);
 }
 
 /// Interval values at a point t of [0, 1] by the nested (Horner) form of the Bernstein
@@ -134,12 +140,8 @@ T casteljau_value(std::vector<T> c, const T& t) {
 template <>
 Interval casteljau_value<Interval>(std::vector<Interval> c, const Interval& t) {
   const int n = static_cast<int>(c.size()) - 1;
-  if (n < 2 || t.inf() != t.sup() || !(t.inf() >= 0 && t.inf() <= 1)) {
-    const Interval s = Interval(1.0) - t;
-    for (int r = 1; r <= n; ++r)
-      for (int i = 0; i <= n - r; ++i) c[i] = s * c[i] + t * c[i + 1];
-    return c[0];
-  }
+  if (n < 2 || t.inf() != t.sup() || !(t.inf() >= 0 && t.inf() <= 1))
+    return casteljau_pass(std::move(c), t);
   thread_local std::vector<std::vector<Interval>> rows;
   if (rows.size() <= static_cast<std::size_t>(n)) rows.resize(static_cast<std::size_t>(n) + 1);
   std::vector<Interval>& binom = rows[static_cast<std::size_t>(n)];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/number_text.h>
@@ -80,6 +81,11 @@ void split(const Polygon& p, const std::vector<double>& s, double eps, Polygon& 
   }
 }
 
+/// The bounding box of a triangle: low and high corners.
+std::pair<Vec2, Vec2> bounds(const UVTriangle& t) {
+  return {t[0].cwiseMin(t[1]).cwiseMin(t[2]), t[0].cwiseMax(t[1]).cwiseMax(t[2])};
+}
+
 }  // namespace
 
 TrimClipper::TrimClipper(const ModelSurface& surface) : loops_(surface.trims) {
@@ -120,7 +126,8 @@ TrimClipper::TrimClipper(const ModelSurface& surface) : loops_(surface.trims) {
   }
 }
 
-std::vector<int> TrimClipper::candidates(double ul, double uh, double vl, double vh) const {
+std::vector<int> TrimClipper::candidates(const Vec2& lo, const Vec2& hi) const {
+  const double ul = lo.x(), uh = hi.x(), vl = lo.y(), vh = hi.y();
   const auto cell = [&](double x, double t0, double t1) {
     if (!(t1 > t0)) return 0;
     return std::clamp(static_cast<int>(std::floor((x - t0) / (t1 - t0) * nb_)), 0, nb_ - 1);
@@ -150,25 +157,24 @@ bool TrimClipper::inside(const Vec2& p) const {
 TrimClipper::Side TrimClipper::side(const UVTriangle& t) const {
   Polygon p{t[0], t[1], t[2]};
   if (twice_area(p) < 0) std::swap(p[1], p[2]);
-  return side_of(p, (t[0] + t[1] + t[2]) / 3, std::min({t[0].x(), t[1].x(), t[2].x()}),
-                 std::max({t[0].x(), t[1].x(), t[2].x()}), std::min({t[0].y(), t[1].y(), t[2].y()}),
-                 std::max({t[0].y(), t[1].y(), t[2].y()}));
+  const auto [lo, hi] = bounds(t);
+  return side_of(p, (t[0] + t[1] + t[2]) / 3, lo, hi);
 }
 
 TrimClipper::Side TrimClipper::side(const Vec2& lo, const Vec2& hi) const {
   if (!(lo.x() < hi.x() && lo.y() < hi.y()))
     throw ArgumentError("trim clipper: the rectangle's low corner must be below its high one");
   const Polygon p{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
-  return side_of(p, (lo + hi) / 2, lo.x(), hi.x(), lo.y(), hi.y());
+  return side_of(p, (lo + hi) / 2, lo, hi);
 }
 
-TrimClipper::Side TrimClipper::side_of(const Polygon& p, const Vec2& centre, double ul, double uh,
-                                       double vl, double vh) const {
+TrimClipper::Side TrimClipper::side_of(const Polygon& p, const Vec2& centre, const Vec2& lo,
+                                       const Vec2& hi) const {
   double diam = 0;
   for (std::size_t k = 0; k < p.size(); ++k)
     diam = std::max(diam, (p[(k + 1) % p.size()] - p[k]).norm());
   std::vector<double> s;
-  for (int k : candidates(ul, uh, vl, vh)) {
+  for (int k : candidates(lo, hi)) {
     const Edge& e = edges_[static_cast<std::size_t>(k)];
     if (crosses(p, e.a, e.b, 1e-12 * diam * (e.b - e.a).norm(), s)) return Side::crossed;
   }
@@ -186,9 +192,8 @@ std::vector<UVTriangle> TrimClipper::clip(const UVTriangle& t) const {
   std::vector<Polygon> pieces{p}, next;
   std::vector<double> s;
   Polygon plus, minus;
-  for (int k : candidates(
-           std::min({t[0].x(), t[1].x(), t[2].x()}), std::max({t[0].x(), t[1].x(), t[2].x()}),
-           std::min({t[0].y(), t[1].y(), t[2].y()}), std::max({t[0].y(), t[1].y(), t[2].y()}))) {
+  const auto [lo, hi] = bounds(t);
+  for (int k : candidates(lo, hi)) {
     const Edge& e = edges_[static_cast<std::size_t>(k)];
     const double eps = 1e-12 * diam * (e.b - e.a).norm();
     next.clear();

@@ -61,10 +61,11 @@ class TrimClipper {
   // Bucket grid over the parameter rectangle: edges per cell.
   int nb_ = 1;
   std::vector<std::vector<int>> buckets_;
-  std::vector<int> candidates(double ul, double uh, double vl, double vh) const;
-  /// A convex counter-clockwise polygon, a point inside it, its bounding box.
-  Side side_of(const std::vector<Vec2>& convex_ccw, const Vec2& centre, double ul, double uh,
-               double vl, double vh) const;
+  /// Loop edges filed in the buckets the box [lo, hi] meets.
+  std::vector<int> candidates(const Vec2& lo, const Vec2& hi) const;
+  /// A convex counter-clockwise polygon, a point inside it, its bounding box [lo, hi].
+  Side side_of(const std::vector<Vec2>& convex_ccw, const Vec2& centre, const Vec2& lo,
+               const Vec2& hi) const;
   bool inside(const Vec2& p) const;
 };
 
