@@ -1141,14 +1141,24 @@ struct Resolver {
         const double iso = p.iso + (other - p.iso) * k / parts;
         Pass q = piece_of(p);
         q.iso = iso;
+        // A sample off the face (a hole or a trim between the two curves) ends the piece:
+        // joining the samples on either side would move the tool straight across.
         std::vector<Sample> run;
+        auto finish = [&] {
+          if (run.empty()) return;
+          ++rep.intermediate_passes;
+          resolve_ball(q, run, true, true);
+          run.clear();
+        };
         for (const Sample& x : s) {
           const auto [uv, sn] = at(x, iso);
-          if (!sn) continue;
+          if (!sn) {
+            finish();
+            continue;
+          }
           run.push_back({uv, sn->first, {sn->first, sn->second}});
         }
-        ++rep.intermediate_passes;
-        resolve_ball(q, run, true, true);
+        finish();
       }
     }
   }

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -614,6 +615,33 @@ struct SurfaceStats {
   int spans_u = 1, spans_v = 1;
 };
 
+/// The unit normal S_u x S_v / |S_u x S_v| at a sample, or nothing where it is not
+/// defined. On a collapsed domain edge (a pole: S_u or S_v is zero up to rounding, and
+/// S_u x S_v is rounding noise pointing anywhere) it is the limit from inside the face:
+/// near an edge v = v0 where S_u vanishes, S_u ~ (v - v0) S_uv.
+std::optional<Vec3> sample_normal(const SurfaceDerivatives& der, const SurfaceStats& st, double u,
+                                  double v) {
+  // A partial below 1e-10 of the face's mean speed in that direction is rounding noise.
+  const bool no_u = !(der.su.norm() > 1e-10 * st.lu / (st.u1 - st.u0));
+  const bool no_v = !(der.sv.norm() > 1e-10 * st.lv / (st.v1 - st.v0));
+  Vec3 n, a, b;
+  if (!no_u && !no_v) {
+    a = der.su, b = der.sv;
+    n = a.cross(b);
+  } else if (no_u && !no_v && (v == st.v0 || v == st.v1)) {
+    a = der.suv, b = der.sv;
+    n = (v == st.v0 ? 1.0 : -1.0) * a.cross(b);
+  } else if (no_v && !no_u && (u == st.u0 || u == st.u1)) {
+    a = der.su, b = der.suv;
+    n = (u == st.u0 ? 1.0 : -1.0) * a.cross(b);
+  } else {
+    return std::nullopt;
+  }
+  const double nn = n.norm();
+  if (!(nn > 1e-14 * a.norm() * b.norm()) || !std::isfinite(nn)) return std::nullopt;
+  return Vec3(n / nn);
+}
+
 SurfaceStats surface_stats(const NurbsSurface& s) {
   SurfaceStats st;
   st.u0 = s.knots_u().front();
@@ -879,13 +907,12 @@ struct ToolpathCheck {
           continue;
         }
         const SurfaceDerivatives der = ms.surface.derivatives(u, v);
-        Vec3 n = der.normal();
-        const double nn = n.norm();
-        if (!(nn > 1e-14 * der.su.norm() * der.sv.norm()) || nn == 0) {
+        std::optional<Vec3> normal = sample_normal(der, st, u, v);
+        if (!normal) {
           ++a.degenerate;
           continue;
         }
-        n /= flip ? -nn : nn;
+        const Vec3 n = flip ? Vec3(-*normal) : *normal;
         const bool boundary = row.i == 0 || row.i == row.nu || j == 0 || j == row.nv;
         ++a.samples;
         a.boundary += boundary;

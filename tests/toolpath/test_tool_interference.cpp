@@ -434,6 +434,63 @@ TEST_CASE("Interference: resolved passes are the same with the hierarchy and wit
   CHECK(a.inaccessible.size() == b.inaccessible.size());
 }
 
+TEST_CASE("Interference: ball passes added across a strip end at a hole in the face",
+          "[toolpath][interference]") {
+  // Flat passes at y = -0.6, 0 and 0.6 on the floor; a small plate over the origin hands
+  // the middle one to the ball end, which adds passes across both strips (step-over 0.1).
+  // The face has a hole (a disc of radius 0.08 at (0, 0.25)) between the middle pass and
+  // the one above: the added passes that meet it must stop at its edge, not run across.
+  const double H = 0.5, rho = 0.1, t = 1e-3, hole = 0.08;
+  const Vec2 hole_at(0, 0.25);
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(0.2, H), o);
+  auto in_hole = [&](double x, double y) { return (Vec2(x, y) - hole_at).norm() < hole; };
+  const SurfacePointFn floor_point =
+      [&](int surface, const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+    const double x = 4 * uv.x() - 2, y = 4 * uv.y() - 2;
+    if (surface != 0 || in_hole(x, y)) return std::nullopt;
+    return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
+  };
+  std::vector<Pass> passes;
+  for (double y : {-0.6, 0.0, 0.6}) {
+    Pass p;
+    p.surface = 0;
+    p.direction = Direction::U;
+    p.iso = (y + 2) / 4;
+    p.tool = ToolKind::Flat;
+    p.reason = PassReason::Convex;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+      p.cc.push_back(Vec3(x, y, 0));
+      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+    }
+    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+    passes.push_back(std::move(p));
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
+  REQUIRE(r.report.flat_to_ball > 0);
+  REQUIRE(r.report.intermediate_passes > 0);
+  // Some added pass runs at a height through the hole, on both sides of it.
+  long beside_hole = 0;
+  for (const Pass& p : r.passes) {
+    REQUIRE(p.cc.size() == p.cl.size());
+    for (std::size_t k = 0; k + 1 < p.cc.size(); ++k) {
+      const Vec3 a = p.cc[k], b = p.cc[k + 1];
+      // The move from one CC point to the next stays on the face.
+      for (int j = 0; j <= 20; ++j) {
+        const Vec3 m = a + (b - a) * (j / 20.0);
+        CHECK_FALSE(in_hole(m.x(), m.y()));
+      }
+    }
+    for (const Vec3& c : p.cc)
+      beside_hole += std::abs(c.y() - hole_at.y()) < hole && std::abs(c.x()) < 2 * hole;
+  }
+  CHECK(beside_hole > 0);
+}
+
 TEST_CASE("Interference: resolve_interference refuses passes it cannot read",
           "[toolpath][interference]") {
   InterferenceOptions o;

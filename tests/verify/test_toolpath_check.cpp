@@ -118,11 +118,44 @@ TEST_CASE("verify: flat end along the normal on a sphere leaves about s^2 / (8 R
   CHECK(r0.max_scallop <= exact + r0.move_error + 1e-9);
   CHECK(r0.max_scallop >= exact - slack - r0.move_error);
   CHECK(r0.uncovered == 0);
-  CHECK(r0.skipped_degenerate > 0);  // the pole
+  // The pole takes the limit normal and is covered by the one-point pass there.
+  CHECK(r0.skipped_degenerate == 0);
   // Convex: the disk stays above the surface; the tips on the chords between CL points
   // dip by at most R (1 - cos(dtheta / 2)) (here ~ 1.2e-4).
   CHECK(r0.max_gouge < 2e-4);
   CHECK(r0.passed());
+}
+
+TEST_CASE("verify: samples on a collapsed edge take the normal from inside the face",
+          "[verify]") {
+  // The triangle (0, 0), (0, 3), (3, 3) on z = 0 as a bilinear patch whose edge v = 0 is
+  // collapsed to the apex (0, 0, 0). A copy of the apex that is off by 1e-18 (rounding of
+  // a converted model) makes S_u there a speck pointing backwards and S_u x S_v = -z:
+  // the rays of that row must still go up (+z, the limit from inside), into the tools.
+  const std::vector<Vec3> pts{Vec3(0, 0, 0), Vec3(0, 3, 0), Vec3(-1e-18, 0, 0), Vec3(3, 3, 0)};
+  const Model m = one_surface(NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, pts));
+  const SurfaceDerivatives at_apex = m.surfaces[0].surface.derivatives(0.5, 0);
+  REQUIRE(at_apex.normal().z() < 0);  // the premise: the raw normal points down
+  REQUIRE(m.surfaces[0].surface.derivatives(0.5, 0.5).normal().z() > 0);
+  ToolpathDescription tp;
+  tp.has_flat = true;
+  tp.flat = {ToolKind::Flat, 0.5, 1};
+  tp.scallop = 0.01;
+  for (int k = 0; k <= 15; ++k) {
+    CheckPass p;
+    p.surface = 0;
+    p.tool = ToolKind::Flat;
+    // 1e-3 above the face (within h): a ray cast down from the face misses them.
+    for (int i = 0; i <= 40; ++i)
+      p.cl.push_back({Vec3(-0.5 + 0.1 * i, 0.2 * k, 1e-3), Vec3::UnitZ()});
+    tp.passes.push_back(std::move(p));
+  }
+  const ToolpathCheckResult r = check_toolpath(m, tp, {});
+  INFO("uncovered " << r.uncovered << " degenerate " << r.skipped_degenerate);
+  CHECK(r.uncovered == 0);
+  CHECK(r.skipped_degenerate == 0);
+  CHECK(r.max_scallop == Approx(1e-3).epsilon(1e-9));
+  CHECK(r.passed());
 }
 
 TEST_CASE("verify: a flat end on a concave surface gouges by about the sagitta", "[verify]") {
