@@ -446,8 +446,8 @@ TEST_CASE("Interference: ball passes added across a strip end at a hole in the f
   o.tolerance = t;
   const InterferenceChecker ck(slot(0.2, H), o);
   auto in_hole = [&](double x, double y) { return (Vec2(x, y) - hole_at).norm() < hole; };
-  const SurfacePointFn floor_point =
-      [&](int surface, const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+  const SurfacePointFn floor_point = [&](int surface,
+                                         const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
     const double x = 4 * uv.x() - 2, y = 4 * uv.y() - 2;
     if (surface != 0 || in_hole(x, y)) return std::nullopt;
     return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());

@@ -126,8 +126,7 @@ TEST_CASE("verify: flat end along the normal on a sphere leaves about s^2 / (8 R
   CHECK(r0.passed());
 }
 
-TEST_CASE("verify: samples on a collapsed edge take the normal from inside the face",
-          "[verify]") {
+TEST_CASE("verify: samples on a collapsed edge take the normal from inside the face", "[verify]") {
   // The triangle (0, 0), (0, 3), (3, 3) on z = 0 as a bilinear patch whose edge v = 0 is
   // collapsed to the apex (0, 0, 0). A copy of the apex that is off by 1e-18 (rounding of
   // a converted model) makes S_u there a speck pointing backwards and S_u x S_v = -z:
