@@ -653,9 +653,12 @@ struct InterferenceChecker::Impl {
     tree.assemble(std::move(parts));
   }
 
-  /// The top of the holder axis starting at p along a.
-  double reach(const Vec3& p, const Vec3& a, double below) const {
-    double r = exit_distance(p, a, lo.array() - 1.0, hi.array() + 1.0);
+  /// The top of the holder axis starting at p along a, for a holder of radius `rad`:
+  /// where the axis leaves the mesh's box grown by rad (the holder's side still sweeps
+  /// the box after its axis has left the box itself).
+  double reach(const Vec3& p, const Vec3& a, double below, double rad) const {
+    const double grow = rad + 1.0;
+    double r = exit_distance(p, a, lo.array() - grow, hi.array() + grow);
     if (o.tool_length > 0) r = std::min(r, std::max(0.0, o.tool_length - below));
     return r;
   }
@@ -727,7 +730,7 @@ bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, doubl
   h.e1 = axis.unitOrthogonal();
   h.e2 = axis.cross(h.e1);
   h.s0 = t;
-  h.s1 = m.reach(tip, axis, 0);
+  h.s1 = m.reach(tip, axis, 0, radius);
   if (!(h.s1 > h.s0)) return false;
   h.rad = radius - t;
   h.p = tip + t * axis, h.q = tip + h.s1 * axis;
@@ -737,14 +740,14 @@ bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, doubl
 
 bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, double radius) const {
   const Impl& m = *impl_;
-  const double top = m.reach(centre, axis, 2 * radius);
+  const double top = m.reach(centre, axis, 2 * radius, radius);
   return m.capsule(centre, centre + top * axis, radius - m.o.tolerance);
 }
 
 bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis,
                                           double radius) const {
   const Impl& m = *impl_;
-  const double top = m.reach(centre, axis, 2 * radius);
+  const double top = m.reach(centre, axis, 2 * radius, radius);
   return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true);
 }
 

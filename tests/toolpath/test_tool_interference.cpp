@@ -107,6 +107,40 @@ TEST_CASE("Interference: a ball end under a plate tilts its axis past the plate'
   }
 }
 
+TEST_CASE("Interference: the holder's side meets a face after its axis has left the model's box",
+          "[toolpath][interference]") {
+  // Floor [-200, 200]^2 at z = 0, a plate over y in [100, 200] at z = 60 (the box's top).
+  // A ball of radius 10 on the floor at the origin, axis tilted 60 degrees towards +y:
+  // the axis leaves the box (z = 60) at y = 86.6, but the plate's edge (y = 100, z = 60)
+  // lies (100 - 50 tan 60) cos 60 = 6.7 from the axis line, at axis length 111.6 (z = 65.8).
+  const double rho = 10, t = 1e-3, tilt = 3.14159265358979323846 / 3;
+  Model m;
+  m.surfaces.push_back(square(-200, -200, 200, 200, 0, false, "floor"));
+  m.surfaces.push_back(square(-200, 100, 200, 200, 60, true, "plate"));
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(m, o);
+  const Vec3 centre(0, 0, rho), axis(0, std::sin(tilt), std::cos(tilt));
+  const double s = 100 * std::sin(tilt) + 50 * std::cos(tilt);
+  const Vec3 foot = centre + s * axis;
+  REQUIRE(foot.z() > 60 + rho / 2);  // the nearest axis point is well outside the box
+  REQUIRE((foot - Vec3(0, 100, 60)).norm() < rho - 3);
+  CHECK_FALSE(ck.sphere_collides(centre, rho));
+  CHECK(ck.ball_collides(centre, axis, rho));
+  CHECK(ck.holder_collides(centre, axis, rho));
+  // Tilted the other way, nothing is near the holder.
+  CHECK_FALSE(ck.ball_collides(centre, Vec3(0, -std::sin(tilt), std::cos(tilt)), rho));
+  // A flat end of radius 10 with the same axis, its tip at (0, -1.7, 9) (its disc clears
+  // the floor by 0.34): the plate's edge lies 6.7 from its axis at axis length 113.6,
+  // past the box again (z = 65.8).
+  const Vec3 tip(0, -1.7, 9);
+  const double sf = 101.7 * std::sin(tilt) + 51 * std::cos(tilt);
+  REQUIRE((tip + sf * axis).z() > 60 + rho / 2);
+  REQUIRE((tip + sf * axis - Vec3(0, 100, 60)).norm() < rho - 3);
+  CHECK(ck.flat_collides(tip, axis, rho));
+  CHECK_FALSE(ck.flat_collides(tip, Vec3(0, -std::sin(tilt), std::cos(tilt)), rho));
+}
+
 TEST_CASE("Interference: passes under a plate split, tilt and report what they cannot reach",
           "[toolpath][interference]") {
   const double H = 0.5, rho = 0.1, t = 1e-3;
