@@ -102,6 +102,20 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   std::array<Bernstein2<Interval>, 4> f;
   for (std::size_t c = 0; c < 4; ++c)
     f[c] = comps[c].restrict(Interval(s0), Interval(s1), Interval(t0), Interval(t1));
+  const bool rational = surface_->rational();
+  // Curvature does not change under translation, but the quotient rule's intervals do:
+  // their widths grow with |S| (the terms w_s S), and a box far from the origin compared
+  // with its size (a part placed 2e4 away, boxes 60 wide) gets bounds too wide to use.
+  // The box is moved to its corner S(0, 0) first (A - p w, in intervals: exact enclosure).
+  std::array<double, 3> p{0, 0, 0};
+  if (rational) {
+    const double w00 = f[3](0, 0).inf();
+    for (std::size_t c = 0; c < 3; ++c) {
+      p[c] = w00 > 0 ? f[c](0, 0).inf() / w00 : 0.0;
+      if (!std::isfinite(p[c])) p[c] = 0;
+      f[c] = f[c] - Interval(p[c]) * f[3];
+    }
+  }
   // Homogeneous values and derivatives over the box (local parameters of the sub-box:
   // curvature is geometric, so the parametrisation's scale does not matter).
   I3 A, As, At, Ass, Ast, Att;
@@ -117,10 +131,9 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
     }
   }
   BoxBounds out;
-  const bool rational = surface_->rational();
   // A = w S differentiated: S_s = (A_s - w_s S) / w, S_ss = (A_ss - 2 w_s S_s - w_ss S) / w, ...
   const I3 S = rational ? divide(A, w) : A;
-  out.position = S;
+  for (std::size_t c = 0; c < 3; ++c) out.position[c] = S[c] + Interval(p[c]);
   I3 Ss = As, St = At, Sss = Ass, Sst = Ast, Stt = Att;
   if (rational) {
     Ss = divide(sub(As, scale(S, ws)), w);

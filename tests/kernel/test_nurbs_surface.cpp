@@ -267,3 +267,46 @@ TEST_CASE("SurfaceBernstein: iso_span and box_bounds check their parameters", "[
   CHECK_THROWS_AS(sb.box_bounds(0, 0, 0, 1.5, 0, 1, false), ArgumentError);
   CHECK_THROWS_AS(sb.box_bounds(sb.spans(Direction::U), 0, 0, 1, 0, 1, false), ArgumentError);
 }
+
+TEST_CASE(
+    "SurfaceBernstein: box_bounds of a rational patch do not widen with its distance from the "
+    "origin",
+    "[kernel][iso]") {
+  // A torus (R = 2, r = 1: |k| <= 1 everywhere) at the origin and moved 3e4 away: the
+  // curvature bounds over 16 x 16 boxes of every patch stay finite and as tight (before
+  // the boxes were moved to a corner, the far copy's bounds were infinite), and the
+  // position bounds hold the surface's points.
+  const NurbsSurface at_origin = analytic::torus(2.0, 1.0);
+  const Vec3 shift(3e4, -2e4, 1e4);
+  std::vector<Vec3> moved = at_origin.points();
+  for (Vec3& q : moved) q += shift;
+  const NurbsSurface far(at_origin.knots_u(), at_origin.knots_v(), moved, at_origin.weights());
+  const SurfaceBernstein a(std::make_shared<const NurbsSurface>(at_origin));
+  const SurfaceBernstein b(std::make_shared<const NurbsSurface>(far));
+  const std::vector<double>&bu = a.breaks(Direction::U), &bv = a.breaks(Direction::V);
+  double worst_a = 0, worst_b = 0;
+  for (int i = 0; i < a.spans(Direction::U); ++i)
+    for (int j = 0; j < a.spans(Direction::V); ++j)
+      for (int p = 0; p < 16; ++p)
+        for (int q = 0; q < 16; ++q)
+          for (bool flip : {false, true}) {
+            const BoxBounds x =
+                a.box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0, (q + 1) / 16.0, flip);
+            const BoxBounds y =
+                b.box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0, (q + 1) / 16.0, flip);
+            REQUIRE(std::isfinite(y.bend_away_max));
+            worst_a = std::max(worst_a, x.bend_away_max);
+            worst_b = std::max(worst_b, y.bend_away_max);
+            CHECK(y.bend_away_max <= 1.25 * x.bend_away_max + 1e-9);
+            const double u = bu[i] + (bu[i + 1] - bu[i]) * (p + 0.5) / 16;
+            const double v = bv[j] + (bv[j + 1] - bv[j]) * (q + 0.5) / 16;
+            const Vec3 s = far.evaluate(u, v);
+            for (int c = 0; c < 3; ++c) {
+              CHECK(y.position[c].inf() <= s[c]);
+              CHECK(y.position[c].sup() >= s[c]);
+            }
+          }
+  INFO("worst bound at the origin " << worst_a << ", moved " << worst_b);
+  CHECK(worst_a >= 1.0);  // bounds, so at least the tube's curvature
+  CHECK(worst_b <= 1.25 * worst_a);
+}
