@@ -1062,26 +1062,32 @@ struct ToolpathCheck {
   /// The gouge depth per tool position, per pass and overall.
   void measure_gouge() {
     if (!triangles.empty() && !positions.empty()) {
-      // Per position, the deepest point above the tolerance (so that every pass's
-      // figures are exact, not just the overall maximum).
+      // Per position, the deepest point inside the tool (so that every pass's figures
+      // are exact, and the overall maximum is the one measured even when it is within
+      // the tolerance).
       std::vector<double> depth(positions.size(), -1);
       std::vector<std::size_t> deepest(positions.size(), 0);
       const double tol = res.gouge_tolerance;
       parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
         std::size_t tri = 0;
-        const double dk = solid_depth(positions[k], kInf, tol, &tri);
-        if (dk <= tol) return;
+        const double dk = solid_depth(positions[k], kInf, 0.0, &tri);
+        if (!(dk > 0)) return;
         depth[k] = dk;
         deepest[k] = tri;
       });
-      double gmax = -1;
+      double gmax = 0;
       for (std::size_t k = 0; k < positions.size(); ++k) {
-        if (depth[k] <= tol) continue;
+        if (!(depth[k] > 0)) continue;
         const ToolPosition& p = positions[k];
         const Triangle3& tri = triangles[deepest[k]];
         const Point3 c = CGAL::centroid(tri);
         const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[deepest[k]],
                           Vec3(c.x(), c.y(), c.z())};
+        if (depth[k] > gmax) {
+          gmax = depth[k];
+          res.max_gouge_at = at;
+        }
+        if (depth[k] <= tol) continue;
         ++res.gouging_positions;
         if (res.gouging_passes.empty() || res.gouging_passes.back().pass != p.pass) {
           PassGouge g;
@@ -1096,12 +1102,8 @@ struct ToolpathCheck {
           g.max_depth = depth[k];
           g.max_at = at;
         }
-        if (depth[k] > gmax) {
-          gmax = depth[k];
-          res.max_gouge_at = at;
-        }
       }
-      res.max_gouge = std::max(gmax, 0.0);
+      res.max_gouge = gmax;
     }
   }
 

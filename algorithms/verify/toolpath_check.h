@@ -199,8 +199,10 @@ struct ToolpathCheckResult {
   long primitives = 0;      ///< swept-solid pieces indexed for the scallop rays
   long mesh_triangles = 0;
   long gouging_positions = 0;  ///< positions deeper than gouge_tolerance
+  /// The deepest the mesh enters any tool solid, as measured, also when within the
+  /// tolerance (0: no tool position enters it).
   double max_gouge = 0;
-  ToolSpot max_gouge_at;
+  ToolSpot max_gouge_at;  ///< where max_gouge was measured (pass -1 when it is 0)
   std::vector<PassGouge> gouging_passes;  ///< passes with a gouge, in pass order
 
   double seconds = 0;                                               ///< in all

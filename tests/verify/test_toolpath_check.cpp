@@ -218,6 +218,24 @@ TEST_CASE("verify: a ball moved 0.1 toward the surface gouges by 0.1", "[verify]
   CHECK(all.gouging_positions == all.tool_positions);
 }
 
+TEST_CASE("verify: a gouge within the tolerance is measured, not reported as 0", "[verify]") {
+  const double rho = 0.5, s = 0.2, h = 0.012;
+  const Model m = one_surface(analytic::plane());
+  ToolpathDescription tp = plane_ball_passes(rho, s, h);
+  // Pass 5, points 20..22: 0.002 down, below the tolerance h / 2 = 0.006.
+  for (int i = 20; i <= 22; ++i) tp.passes[5].cl[static_cast<std::size_t>(i)].tip.z() -= 0.002;
+  const ToolpathCheckResult r = check_toolpath(m, tp, {});
+  CHECK(r.gouge_tolerance == Approx(0.006));
+  CHECK(r.max_gouge == Approx(0.002).margin(1e-9));
+  CHECK(r.max_gouge_at.pass == 5);
+  CHECK(r.max_gouge_at.point >= 19);
+  CHECK(r.max_gouge_at.point <= 22);
+  // Within the tolerance: no position counts as a gouge and the check passes.
+  CHECK(r.gouging_positions == 0);
+  CHECK(r.gouging_passes.empty());
+  CHECK(r.gouge_ok());
+}
+
 TEST_CASE("verify: a missing pass leaves samples uncovered or above h", "[verify]") {
   const double rho = 0.5, s = 0.2, h = 0.012;
   const Model m = one_surface(analytic::plane());
