@@ -192,8 +192,12 @@ const std::vector<Command>& commands() {
       {{"verify",
         {"SURFACE"},
         {{"--toolpath", "FILE", "the report.json of 'regionmill mill' to check (required)"},
-         {"--scallop", "H", "allowed scallop height (default: the report's parameters.scallop)"},
-         {"--gouge-tolerance", "T", "allowed gouge depth (default h / 2)"},
+         {"--scallop", "H",
+          "allowed scallop height (default: the report's parameters.scallop;\n"
+          "a report planned for a larger one fails)"},
+         {"--gouge-tolerance", "T",
+          "allowed gouge depth (default h / 2; a report whose h / 2 is larger\n"
+          "fails)"},
          {"--samples", "N", "about N surface samples in all (default: --density)"},
          {"--density", "D", "samples across each strip between passes (default 6)"},
          {"--tool-length", "L",
@@ -212,8 +216,10 @@ const std::vector<Command>& commands() {
         "tool within 10 h being uncovered; and for every tool position the depth to which\n"
         "the surface (a fine mesh of every face, AABB tree) enters the tool solid. Prints\n"
         "max/p99 scallop, uncovered fraction and max gouge depth with where they are.\n"
+        "Prints the limits used and where each came from (given, or from the report).\n"
         "Exit status: 0 when scallop <= h, no sample is uncovered and gouge <= tolerance;\n"
-        "3 when the check fails; 2 on bad input."},
+        "3 when the check fails or the report was planned for looser limits than\n"
+        "--scallop / --gouge-tolerance give; 2 on bad input."},
        run_verify},
       {{"report",
         {"SURFACE"},

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
@@ -69,6 +71,47 @@ nlohmann::json spot(const SurfaceSpot& s) {
           {"xyz", {s.point.x(), s.point.y(), s.point.z()}}};
 }
 
+/// A limit of the check and where it came from.
+struct Limit {
+  double value = 0;
+  std::string source;
+};
+
+/// The check's limits: the user's where given, else the report's. A report planned for
+/// looser limits than the given ones fails whatever is measured: its toolpath was not
+/// planned to meet them (and a report whose parameters.scallop was raised must not
+/// pass as planned to the user's).
+struct Limits {
+  Limit scallop, gouge;
+  double report_scallop = 0, report_gouge = 0;
+  std::vector<std::string> looser;  ///< one sentence per given limit the report exceeds
+};
+
+Limits limits_of(const ParsedArgs& args, const ToolpathReport& report,
+                 const ToolpathCheckOptions& o) {
+  Limits l;
+  // The tolerance the report implies is the one the check derives by default.
+  l.report_scallop = report.toolpath.scallop;
+  l.report_gouge = o.gouge_relative * l.report_scallop;
+  const bool scallop_given = args.value("--scallop") != nullptr;
+  l.scallop =
+      scallop_given ? Limit{o.scallop, "given"} : Limit{l.report_scallop, "from the report"};
+  if (args.value("--gouge-tolerance"))
+    l.gouge = {o.gouge_tolerance, "given"};
+  else
+    l.gouge = {o.gouge_relative * l.scallop.value,
+               scallop_given ? "from --scallop: h / 2" : "from the report: h / 2"};
+  if (scallop_given && l.report_scallop > l.scallop.value)
+    l.looser.push_back("the report's parameters.scallop " + format_double(l.report_scallop) +
+                       " is looser than --scallop " + format_double(l.scallop.value) +
+                       ": the toolpath was planned for a larger scallop");
+  if (args.value("--gouge-tolerance") && l.report_gouge > l.gouge.value)
+    l.looser.push_back("the report's gouge tolerance " + format_double(l.report_gouge) +
+                       " (h / 2 of its parameters.scallop) is looser than --gouge-tolerance " +
+                       format_double(l.gouge.value));
+  return l;
+}
+
 }  // namespace
 
 int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
@@ -101,6 +144,10 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                      "report): re-plan with 'mill --flip-normals' or drop the flag");
   if (!args.value("--tool-length")) o.tool_length = report.toolpath.tool_length;
   o.exempt_inaccessible = !args.has("--no-exemption");
+  const Limits limits = limits_of(args, report, o);
+  // The check uses exactly the limits printed.
+  o.scallop = limits.scallop.value;
+  o.gouge_tolerance = limits.gouge.value;
   const LoadedModel m = load_model(args);
   const int count = static_cast<int>(m.model.surfaces.size());
   for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
@@ -123,10 +170,17 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";
   const ToolpathCheckResult r = check_toolpath(m.model, report.toolpath, o);
-  const bool pass = r.passed();
+  const bool pass = r.passed() && limits.looser.empty();
   if (args.has("--json")) {
     const nlohmann::json j = {
         {"passed", pass},
+        {"limits",
+         {{"scallop", {{"value", limits.scallop.value}, {"source", limits.scallop.source}}},
+          {"gouge_tolerance", {{"value", limits.gouge.value}, {"source", limits.gouge.source}}},
+          {"report",
+           {{"scallop", limits.report_scallop}, {"gouge_tolerance", limits.report_gouge}}},
+          {"report_looser", limits.looser},
+          {"ok", limits.looser.empty()}}},
         {"scallop",
          {{"limit", r.scallop_limit},
           {"max", r.max_scallop},
@@ -181,6 +235,9 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     std::ostringstream s;
     s << (pass ? "PASS" : "FAIL") << ": " << args.positionals.at(0) << " with " << *report_path
       << "\n";
+    s << "  limits: scallop h " << limits.scallop.value << " (" << limits.scallop.source
+      << "), gouge tolerance " << limits.gouge.value << " (" << limits.gouge.source << ")\n";
+    for (const std::string& l : limits.looser) s << "  limits: " << l << "\n";
     s << "  scallop: max " << r.max_scallop << ", p99 " << r.p99_scallop << " (limit h "
       << r.scallop_limit << "; " << r.over_limit << " samples above)";
     if (r.max_scallop_at.surface >= 0)

@@ -14,12 +14,15 @@ constexpr int kExitCheckFailed = 3;
 
 /// Reads SURFACE (all faces: the report names the milled ones) and the report given by
 /// --toolpath, runs check_toolpath (algorithms/verify/toolpath_check.h) and prints a short
-/// summary, or with --json a JSON object, on `out`. Options: --scallop H (default: the
-/// report's), --gouge-tolerance T (default h / 2), --samples N (about N samples in all)
+/// summary, or with --json a JSON object, on `out`, with the limits used and where each
+/// came from. Options: --scallop H (default: the report's), --gouge-tolerance T (default
+/// h / 2 of the H used), --samples N (about N samples in all)
 /// or --density D (samples per step-over, default 6), --tool-length L (the tool solid
-/// ends L above its tip; default unbounded). --flip-normals reverses the
-/// normals once more (the report's flip_normals is applied already).
-/// @returns 0 when the check passes, kExitCheckFailed when it does not.
+/// ends L above its tip; default the report's). --flip-normals may only restate the
+/// report's flip_normals.
+/// @returns 0 when the check passes, kExitCheckFailed when it does not or when the report
+///          was planned for a larger scallop (or h / 2) than the --scallop
+///          (--gouge-tolerance) given.
 /// @throws UsageError for a missing --toolpath or a bad option value; InputError from
 ///         the readers, or when the report names a surface the file does not have.
 int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err);

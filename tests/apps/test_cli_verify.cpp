@@ -118,6 +118,130 @@ TEST_CASE("cli: verify passes a complete toolpath and fails one with a pass miss
   CHECK(nlohmann::json::parse(up.out)["coverage"]["uncovered_fraction"].get<double>() == 1.0);
 }
 
+TEST_CASE("cli: verify prints its limits and where they came from", "[apps][verify][limits]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_limits_plane.json", ex.out);
+  // Planned for h = 0.012; its crest is 0.0101.
+  const std::string good = scratch().write("verify_limits.json", plane_report(0.5, 15, 0.012));
+  auto json_of = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {"verify", surface, "--toolpath", good, "--json", "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(a);
+    INFO(r.err);
+    REQUIRE((r.status == 0 || r.status == 3));
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    j["status"] = r.status;
+    return j;
+  };
+
+  // Neither given: the report's h and h / 2.
+  const CliResult text = run_cli({"verify", surface, "--toolpath", good, "--quiet"});
+  CHECK(text.status == 0);
+  CHECK_THAT(text.out, Catch::Contains("limits: scallop h 0.012 (from the report), gouge "
+                                       "tolerance 0.006 (from the report: h / 2)\n"));
+  nlohmann::json j = json_of({});
+  CHECK(j["limits"]["scallop"]["value"].get<double>() == 0.012);
+  CHECK(j["limits"]["scallop"]["source"] == "from the report");
+  CHECK(j["limits"]["gouge_tolerance"]["value"].get<double>() == Approx(0.006));
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "from the report: h / 2");
+  CHECK(j["limits"]["report_looser"].empty());
+  CHECK(j["limits"]["ok"].get<bool>());
+
+  // A larger --scallop than the report's: used, and the tolerance derives from it.
+  j = json_of({"--scallop", "0.02"});
+  CHECK(j["status"] == 0);
+  CHECK(j["limits"]["scallop"]["source"] == "given");
+  CHECK(j["scallop"]["limit"].get<double>() == 0.02);
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "from --scallop: h / 2");
+  CHECK(j["gouge"]["tolerance"].get<double>() == Approx(0.01));
+  CHECK(j["limits"]["report"]["scallop"].get<double>() == 0.012);
+
+  // Between the crest and the report's h: the samples pass, the report's limit does not.
+  const CliResult tight = run_cli({"verify", surface, "--toolpath", good, "--scallop", "0.0115"});
+  CHECK(tight.status == 3);
+  CHECK(tight.out.rfind("FAIL", 0) == 0);
+  CHECK_THAT(tight.out, Catch::Contains("limits: scallop h 0.0115 (given), gouge tolerance "
+                                        "0.00575 (from --scallop: h / 2)"));
+  CHECK_THAT(tight.out, Catch::Contains("limits: the report's parameters.scallop 0.012 is looser "
+                                        "than --scallop 0.0115"));
+  j = json_of({"--scallop", "0.0115"});
+  CHECK(j["status"] == 3);
+  CHECK_FALSE(j["passed"].get<bool>());
+  CHECK(j["scallop"]["ok"].get<bool>());
+  CHECK(j["gouge"]["ok"].get<bool>());
+  CHECK_FALSE(j["limits"]["ok"].get<bool>());
+  CHECK(j["limits"]["report_looser"].size() == 1);
+
+  // --gouge-tolerance: the report's h / 2 = 0.006 may equal it, not exceed it.
+  j = json_of({"--gouge-tolerance", "0.006"});
+  CHECK(j["status"] == 0);
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "given");
+  CHECK(j["limits"]["scallop"]["source"] == "from the report");
+  const CliResult tol =
+      run_cli({"verify", surface, "--toolpath", good, "--gouge-tolerance", "0.005", "--quiet"});
+  CHECK(tol.status == 3);
+  CHECK_THAT(tol.out, Catch::Contains("limits: the report's gouge tolerance 0.006 (h / 2 of its "
+                                      "parameters.scallop) is looser than --gouge-tolerance "
+                                      "0.005"));
+}
+
+TEST_CASE("cli: a report with a raised parameters.scallop hides no gouge from a stated limit",
+          "[apps][verify][limits]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_tamper_plane.json", ex.out);
+  // Planned for h = 0.012 (gouge tolerance 0.006), but pass 7 dips 0.008 into the plane.
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  for (int i = 10; i <= 12; ++i) j["passes"][7]["cl"][i][2] = -0.008;
+  const std::string honest = scratch().write("verify_dip.json", j.dump());
+  CHECK(run_cli({"verify", surface, "--toolpath", honest, "--quiet"}).status == 3);
+  // The same toolpath with parameters.scallop raised to 0.02: h / 2 = 0.01 hides it.
+  j["parameters"]["scallop"] = 0.02;
+  const std::string tampered = scratch().write("verify_tampered.json", j.dump());
+  CHECK(run_cli({"verify", surface, "--toolpath", tampered, "--quiet"}).status == 0);
+
+  // The user's limit: the tolerance derives from it and the gouge is found.
+  const CliResult a = run_cli(
+      {"verify", surface, "--toolpath", tampered, "--scallop", "0.012", "--json", "--quiet"});
+  CHECK(a.status == 3);
+  nlohmann::json r = nlohmann::json::parse(a.out);
+  CHECK(r["gouge"]["tolerance"].get<double>() == Approx(0.006));
+  CHECK(r["gouge"]["max_depth"].get<double>() == Approx(0.008).margin(1e-9));
+  CHECK_FALSE(r["gouge"]["ok"].get<bool>());
+  CHECK(r["gouge"]["passes"][0]["pass"] == 7);
+  CHECK_FALSE(r["limits"]["ok"].get<bool>());
+  // Or the user's tolerance alone.
+  const CliResult b =
+      run_cli({"verify", surface, "--toolpath", tampered, "--gouge-tolerance", "0.006", "--quiet"});
+  CHECK(b.status == 3);
+  CHECK_THAT(b.out, Catch::Contains("gouge tolerance 0.006 (given)"));
+  CHECK_THAT(b.out, Catch::Contains("the report's gouge tolerance 0.01"));
+  CHECK_THAT(b.out, Catch::Contains("gouge: max depth 0.008 (tolerance 0.006"));
+}
+
+TEST_CASE("cli: verify prints the gouge depth it measured, also within the tolerance",
+          "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_shallow_plane.json", ex.out);
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  for (int i = 10; i <= 12; ++i) j["passes"][7]["cl"][i][2] = -0.002;  // tolerance 0.006
+  const std::string shallow = scratch().write("verify_shallow.json", j.dump());
+  const CliResult t = run_cli({"verify", surface, "--toolpath", shallow, "--quiet"});
+  INFO(t.out << t.err);
+  CHECK(t.status == 0);
+  CHECK_THAT(t.out, Catch::Contains("gouge: max depth 0.002 (tolerance 0.006") &&
+                        Catch::Contains("0 of ") && Catch::Contains("deepest at pass 7 point"));
+  const CliResult js = run_cli({"verify", surface, "--toolpath", shallow, "--json", "--quiet"});
+  REQUIRE(js.status == 0);
+  const nlohmann::json r = nlohmann::json::parse(js.out);
+  CHECK(r["gouge"]["max_depth"].get<double>() == Approx(0.002).margin(1e-9));
+  CHECK(r["gouge"]["max_at"]["pass"] == 7);
+  CHECK(r["gouge"]["gouging_positions"] == 0);
+  CHECK(r["gouge"]["ok"].get<bool>());
+}
+
 TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps][verify]") {
   const CliResult ex = run_cli({"example", "plane"});
   REQUIRE(ex.status == 0);
