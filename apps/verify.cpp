@@ -112,6 +112,33 @@ Limits limits_of(const ParsedArgs& args, const ToolpathReport& report,
   return l;
 }
 
+/// Refuses CL tips and CC points farther from the model's control box than ten times its
+/// diagonal: no tool position of a toolpath for this model lies there (a tool tip is
+/// within a tool diameter of the surface), and the check's trees and grids span them.
+void check_near_model(const ToolpathReport& report, const Model& model, const std::string& file,
+                      const std::string& surface_file) {
+  const Box3 box = model.control_box();
+  const double reach = 10 * box.diagonal();
+  auto check = [&](const Vec3& p, const std::string& place, const char* what) {
+    const double d = (box.lo - p).cwiseMax(p - box.hi).cwiseMax(0.0).norm();
+    if (!(d <= reach))
+      throw InputError(file, place,
+                       std::string(what) + " (" + format_double(p.x()) + ", " +
+                           format_double(p.y()) + ", " + format_double(p.z()) + ") is " +
+                           format_double(d) + " from the box of " + surface_file +
+                           ", more than 10 times its diagonal " + format_double(box.diagonal()));
+  };
+  for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i) {
+    const std::string path = "passes[" + std::to_string(i) + "]";
+    const std::vector<ClPoint>& cl = report.toolpath.passes[i].cl;
+    for (std::size_t k = 0; k < cl.size(); ++k)
+      check(cl[k].tip, path + ".cl[" + std::to_string(k) + "]", "the tool tip");
+    const std::vector<Vec3>& cc = report.cc[i];
+    for (std::size_t k = 0; k < cc.size(); ++k)
+      check(cc[k], path + ".cc[" + std::to_string(k) + "]", "the contact point");
+  }
+}
+
 }  // namespace
 
 int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
@@ -166,6 +193,7 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       throw InputError(*report_path, "tool_sides",
                        "surface " + std::to_string(f) + " is not in " + args.positionals.at(0) +
                            " (" + std::to_string(count) + " surfaces)");
+  check_near_model(report, m.model, *report_path, args.positionals.at(0));
   if (!args.has("--quiet"))
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
@@ -59,6 +60,27 @@ class ReportReader {
     const long long x = j.get<long long>();
     if (x < 0 || x > 1'000'000'000) fail(path, "index out of range: " + j.dump());
     return x;
+  }
+  /// An array of `count` rows of N finite numbers (the points of a pass), as 3-D points
+  /// (N = 3) or not kept (N = 2).
+  template <std::size_t N>
+  std::vector<Vec3> rows(const json& j, const std::string& path, std::size_t count) const {
+    array(j, path);
+    if (j.size() != count)
+      fail(path,
+           "has " + std::to_string(j.size()) + " points, \"cl\" has " + std::to_string(count));
+    std::vector<Vec3> out;
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      const std::string rowpath = at_index(path, k);
+      const json& row = array(j[k], rowpath);
+      if (row.size() != N)
+        fail(rowpath,
+             "expected " + std::to_string(N) + " numbers, not " + std::to_string(row.size()));
+      double x[N];
+      for (std::size_t c = 0; c < N; ++c) x[c] = number(row[c], at_index(rowpath, c));
+      if constexpr (N == 3) out.emplace_back(x[0], x[1], x[2]);
+    }
+    return out;
   }
   std::string text(const json& j, const std::string& path) const {
     if (!j.is_string()) fail(path, "expected a string");
@@ -177,13 +199,13 @@ class ReportReader {
         q.axis = a / n;
         pass.cl.push_back(q);
       }
+      // One point is a collapsed iso curve (a pole, an apex): mill cuts it so.
       if (cl.empty()) fail(clpath, "expected at least one CL point");
-      if (const auto it = p.find("cc"); it != p.end()) {
-        const json& cc = array(*it, at_key(path, "cc"));
-        if (cc.size() != cl.size())
-          fail(at_key(path, "cc"), "has " + std::to_string(cc.size()) + " points, \"cl\" has " +
-                                       std::to_string(cl.size()));
-      }
+      std::vector<Vec3> cc_points;
+      if (const auto it = p.find("cc"); it != p.end())
+        cc_points = rows<3>(*it, at_key(path, "cc"), cl.size());
+      if (const auto it = p.find("uv"); it != p.end()) rows<2>(*it, at_key(path, "uv"), cl.size());
+      r.cc.push_back(std::move(cc_points));
       tp.passes.push_back(std::move(pass));
     }
     if (const auto it = root.find("unreachable"); it != root.end())
@@ -195,6 +217,42 @@ class ReportReader {
   std::string file_;
 };
 
+/// "line L, column C" of the byte at index `at` of `text`.
+std::string place_of(const std::string& text, std::size_t at) {
+  at = std::min(at, text.size());
+  const long line =
+      1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  const std::size_t nl = text.rfind('\n', at == 0 ? 0 : at - 1);
+  const long column = static_cast<long>(nl == std::string::npos || at == 0 ? at + 1 : at - nl);
+  return line_column_place(line, column);
+}
+
+/// Where the first number too large for a double (1e999) starts: json::parse reports it
+/// without a position, the SAX interface hands it over.
+class OverflowFinder : public nlohmann::json_sax<json> {
+ public:
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception&) override {
+    at = position >= last_token.size() ? position - last_token.size() : 0;
+    token = last_token;
+    return false;
+  }
+  std::size_t at = 0;
+  std::string token;
+};
+
 }  // namespace
 
 ToolpathReport parse_toolpath_report(const std::string& text, const std::string& file) {
@@ -203,16 +261,17 @@ ToolpathReport parse_toolpath_report(const std::string& text, const std::string&
     root = json::parse(text);
   } catch (const json::parse_error& e) {
     // Position of the byte where parsing stopped, as line and column.
-    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const long line =
-        1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
-    const std::size_t nl = text.rfind('\n', at == 0 ? 0 : at - 1);
-    const long column = static_cast<long>(nl == std::string::npos || at == 0 ? at + 1 : at - nl);
     std::string what = e.what();
     const std::size_t colon = what.find(": ", what.find("column "));
     throw InputError(
-        file, line_column_place(line, column),
+        file, place_of(text, e.byte > 0 ? e.byte - 1 : 0),
         "not valid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  } catch (const json::out_of_range& e) {
+    OverflowFinder f;
+    if (e.id == 406 && !json::sax_parse(text, &f))
+      throw InputError(file, place_of(text, f.at),
+                       "number is out of the range of a double: '" + f.token + "'");
+    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
   } catch (const json::exception& e) {
     throw InputError(file, "", std::string("not valid JSON: ") + e.what());
   }

@@ -313,6 +313,50 @@ TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps
   CHECK(help.out.find("3 when the check fails") != std::string::npos);
 }
 
+TEST_CASE("cli: verify refuses points far outside the model and numbers beyond a double",
+          "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_far_plane.json", ex.out);
+  // The plane's box is [0, 3]^2 x {0}: diagonal sqrt(18) = 4.24, so 42.4 is the reach.
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  j["passes"][3]["cl"][4][0] = 3 + 45.0;
+  const CliResult far =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_far.json", j.dump())});
+  CHECK(far.status == 2);
+  CHECK(far.out.empty());
+  CHECK_THAT(far.err, Catch::Contains("verify_far.json: passes[3].cl[4]: the tool tip (48, 0.6, 0) "
+                                      "is 45 from the box of " +
+                                      surface + ", more than 10 times its diagonal"));
+  // Within the reach the check runs (the move out along the plane and back cuts nothing).
+  j["passes"][3]["cl"][4][0] = 3 + 40.0;
+  const CliResult near = run_cli(
+      {"verify", surface, "--toolpath", scratch().write("verify_near.json", j.dump()), "--quiet"});
+  CHECK(near.status == 0);
+  CHECK(near.out.rfind("PASS", 0) == 0);
+  // Contact points too.
+  j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  nlohmann::json cc = nlohmann::json::array();
+  for (const auto& c : j["passes"][5]["cl"]) cc.push_back({c[0], c[1], c[2]});
+  cc[6][2] = -1e6;
+  j["passes"][5]["cc"] = cc;
+  const CliResult farcc =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_farcc.json", j.dump())});
+  CHECK(farcc.status == 2);
+  CHECK_THAT(farcc.err, Catch::Contains("passes[5].cc[6]: the contact point"));
+
+  // 1e999 is out of the range of a double: refused at its line and column.
+  std::string text = plane_report(0.5, 15, 0.012);
+  const std::size_t at = text.find("0.1", text.find("\"cl\""));
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 3, "1e999");
+  const CliResult inf =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_inf.json", text)});
+  CHECK(inf.status == 2);
+  CHECK_THAT(inf.err, Catch::Contains("verify_inf.json: line ") &&
+                          Catch::Contains("number is out of the range of a double: '1e999'"));
+}
+
 TEST_CASE("cli: verify takes the normals from the report; --flip-normals may only agree",
           "[apps][verify][flip]") {
   const std::string surface = scratch().write("verify_monge.json", monge_json());
