@@ -200,6 +200,9 @@ const std::vector<Command>& commands() {
           "fails)"},
          {"--samples", "N", "about N surface samples in all (default: --density)"},
          {"--density", "D", "samples across each strip between passes (default 6)"},
+         {"--max-positions", "N",
+          "refuse (exit 2) a toolpath whose moves would be split into more than\n"
+          "N tool positions and swept pieces (default 20000000)"},
          {"--tool-length", "L",
           "gouge check: the tool solid ends L above its tip\n"
           "(default: the report's parameters.tool_length; 0 = unbounded)"},

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -12,6 +13,7 @@
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/toolpath_report_reader.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/verify/toolpath_check.h>
 #include "commands.h"
 
@@ -69,6 +71,13 @@ nlohmann::json spot(const SurfaceSpot& s) {
           {"u", s.u},
           {"v", s.v},
           {"xyz", {s.point.x(), s.point.y(), s.point.z()}}};
+}
+
+/// A count to three significant digits ("1.53e+09").
+std::string approx(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
 }
 
 /// A limit of the check and where it came from.
@@ -158,6 +167,13 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.max_samples = std::max(o.max_samples, o.target_samples);
   }
   if (args.value("--density")) o.samples_per_stepover = positive_option(args, "--density", 0, 1000);
+  if (const std::string* t = args.value("--max-positions")) {
+    const ParsedInteger n = parse_integer(*t);
+    if (n.status != NumberStatus::Ok || n.value < 1 || n.value > 1'000'000'000'000)
+      throw UsageError("--max-positions must be an integer in [1, 1e12], not '" + *t + "'",
+                       "verify");
+    o.max_positions = static_cast<long>(n.value);
+  }
   // The tool length defaults to the one the planner checked interference with.
   if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
   // The report is read first: a bad report is cheaper to find than a large model.
@@ -175,6 +191,16 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   // The check uses exactly the limits printed.
   o.scallop = limits.scallop.value;
   o.gouge_tolerance = limits.gouge.value;
+  // Counted before the model is read: a tiny h or tool radius in a report would make the
+  // check allocate without bound.
+  const ToolpathCheckWork work = estimate_check_work(report.toolpath, o);
+  if (!(work.total() <= static_cast<double>(o.max_positions)))
+    throw LimitError("verify would split the moves into about " + approx(work.total()) +
+                     " tool positions and swept pieces, more than the limit " +
+                     std::to_string(o.max_positions) +
+                     " (--max-positions N raises it): their spacing shrinks like sqrt(h r), "
+                     "here with h " +
+                     format_double(limits.scallop.value) + " (" + limits.scallop.source + ")");
   const LoadedModel m = load_model(args);
   const int count = static_cast<int>(m.model.surfaces.size());
   for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -324,6 +325,31 @@ double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+/// How a move A -> B is split (see the header for the spacing): m sub-positions (flat:
+/// tool positions and cylinders; ball: holder cylinders) and, for the ball, mc capsules
+/// (each a tool position). Doubles: for a tiny h or radius they exceed any integer type,
+/// and estimate_check_work() must see that before anything is allocated.
+struct MoveSplit {
+  double m = 1, mc = 0;
+};
+
+MoveSplit split_move(const ClPoint& A, const ClPoint& B, bool flat, double r, double e) {
+  const double len = (B.tip - A.tip).norm(), theta = angle_between(A.axis, B.axis);
+  MoveSplit s;
+  if (flat) {
+    const double kappa = len > 0 ? theta / len : 0.0;
+    const double delta = std::sqrt(8 * e / std::max(1 / r, kappa));
+    s.m = std::ceil(std::max({1.0, len / delta, r * theta / std::sqrt(8 * e * r)}));
+  } else {
+    const double delta = std::sqrt(8 * e * r);
+    s.m = std::ceil(std::max({1.0, len / delta, r * theta / delta}));
+    // The centre path bends away from the chord by <= r theta^2 / 8 per capsule.
+    s.mc = std::ceil(std::max(1.0, theta / std::sqrt(8 * e / r)));
+  }
+  s.m = std::min(s.m, 100000.0);  // a pathological move must not exhaust memory
+  return s;
+}
+
 /// Sub-positions of every move and the swept pieces; see the header for the spacing.
 void build_moves(const ToolpathDescription& tp, double e, std::vector<ToolPosition>& positions,
                  std::vector<Piece>& pieces) {
@@ -344,18 +370,10 @@ void build_moves(const ToolpathDescription& tp, double e, std::vector<ToolPositi
     for (std::size_t k = 0; k + 1 < cl.size(); ++k) {
       const ClPoint &A = cl[k], &B = cl[k + 1];
       const int point = static_cast<int>(k);
-      const double len = (B.tip - A.tip).norm(), theta = angle_between(A.axis, B.axis);
-      long m;
-      if (flat) {
-        const double kappa = len > 0 ? theta / len : 0.0;
-        const double delta = std::sqrt(8 * e / std::max(1 / r, kappa));
-        m = static_cast<long>(
-            std::ceil(std::max({1.0, len / delta, r * theta / std::sqrt(8 * e * r)})));
-      } else {
-        const double delta = std::sqrt(8 * e * r);
-        m = static_cast<long>(std::ceil(std::max({1.0, len / delta, r * theta / delta})));
-        // The centre path bends away from the chord by <= r theta^2 / 8 per capsule.
-        const long mc = static_cast<long>(std::ceil(std::max(1.0, theta / std::sqrt(8 * e / r))));
+      const MoveSplit split = split_move(A, B, flat, r, e);
+      const long m = static_cast<long>(split.m);
+      if (!flat) {
+        const long mc = static_cast<long>(split.mc);
         Vec3 c0 = A.tip + r * A.axis, a0 = A.axis;
         for (long j = 1; j <= mc; ++j) {
           const double f = static_cast<double>(j) / static_cast<double>(mc);
@@ -368,7 +386,6 @@ void build_moves(const ToolpathDescription& tp, double e, std::vector<ToolPositi
           a0 = a1;
         }
       }
-      m = std::min<long>(m, 100000);  // a pathological move must not exhaust memory
       for (long j = 0; j < m; ++j) {
         const double f = static_cast<double>(j) / static_cast<double>(m);
         position((1 - f) * A.tip + f * B.tip, lerp_axis(A, B, f), point, f);
@@ -383,6 +400,25 @@ void build_moves(const ToolpathDescription& tp, double e, std::vector<ToolPositi
           {last.tip, last.axis, false, r, pid, static_cast<int>(cl.size() - 1), 0, c});
     }
   }
+}
+
+/// The tool positions and swept pieces build_moves() makes, counted without making them.
+ToolpathCheckWork count_moves(const ToolpathDescription& tp, double e) {
+  ToolpathCheckWork w;
+  for (const CheckPass& pass : tp.passes) {
+    if (pass.cl.empty()) continue;
+    const bool flat = pass.tool == ToolKind::Flat;
+    const double r = flat ? tp.flat.radius : tp.ball.radius;
+    for (std::size_t k = 0; k + 1 < pass.cl.size(); ++k) {
+      const MoveSplit s = split_move(pass.cl[k], pass.cl[k + 1], flat, r, e);
+      w.swept_pieces += s.m + s.mc;
+      w.tool_positions += flat ? s.m : s.mc;
+    }
+    // The last CL point: a cylinder and a position (ball: a capsule too when alone).
+    w.swept_pieces += !flat && pass.cl.size() == 1 ? 2 : 1;
+    w.tool_positions += 1;
+  }
+  return w;
 }
 
 // ---- gouge depth of a triangle ----
@@ -745,6 +781,7 @@ struct ToolpathCheck {
     const auto started = std::chrono::steady_clock::now();
     check_inputs();
     start_result();
+    check_work();
     build_tool_moves();
     choose_sample_spacing();
     sample_scallop();
@@ -777,7 +814,7 @@ struct ToolpathCheck {
     if (!(o.samples_per_stepover > 0) || o.max_samples < 1 || o.target_samples < 0 ||
         !(o.subsample_error > 0) || !(o.gouge_relative > 0) || o.gouge_tolerance < 0 ||
         o.search_radius < 0 || o.tool_length < 0 || o.mesh_chordal < 0 ||
-        o.max_mesh_triangles < 2 || o.max_uncovered_fraction < 0)
+        o.max_mesh_triangles < 2 || o.max_uncovered_fraction < 0 || o.max_positions < 1)
       throw ArgumentError("check_toolpath: an option is out of range");
     nsurf = static_cast<int>(model.surfaces.size());
     if (tp.has_flat && !(tp.flat.radius > 0))
@@ -823,6 +860,21 @@ struct ToolpathCheck {
     res.move_error = o.subsample_error * h;
     res.allowed_uncovered = o.max_uncovered_fraction;
     threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  }
+
+  /// @throws LimitError when the moves would make more than max_positions tool positions
+  ///         and swept pieces (they grow like 1 / sqrt(h r) per unit of path length)
+  void check_work() {
+    const ToolpathCheckWork w = count_moves(tp, res.move_error);
+    if (!(w.total() <= static_cast<double>(o.max_positions))) {
+      char msg[300];
+      std::snprintf(msg, sizeof msg,
+                    "check_toolpath: the moves would make about %.3g tool positions and swept "
+                    "pieces (limit %ld, ToolpathCheckOptions::max_positions): a larger scallop "
+                    "height or tool radius makes fewer",
+                    w.total(), o.max_positions);
+      throw LimitError(msg);
+    }
   }
 
   /// The swept pieces and tool positions of every move, and the tree over the pieces.
@@ -1205,6 +1257,16 @@ struct ToolpathCheck {
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& tp,
                                    const ToolpathCheckOptions& o) {
   return ToolpathCheck(model, tp, o).run();
+}
+
+ToolpathCheckWork estimate_check_work(const ToolpathDescription& tp,
+                                      const ToolpathCheckOptions& o) {
+  const double h = o.scallop > 0 ? o.scallop : tp.scallop;
+  if (!(h > 0) || !std::isfinite(h) || !(o.subsample_error > 0))
+    throw ArgumentError("estimate_check_work: the scallop height and subsample_error must be > 0");
+  if ((tp.has_flat && !(tp.flat.radius > 0)) || (tp.has_ball && !(tp.ball.radius > 0)))
+    throw ArgumentError("estimate_check_work: tool radii must be > 0");
+  return count_moves(tp, o.subsample_error * h);
 }
 
 }  // namespace regionmill

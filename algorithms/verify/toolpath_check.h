@@ -108,6 +108,10 @@ struct ToolpathCheckOptions {
   /// error stays well below the tolerance). The grid is capped at max_mesh_triangles.
   double mesh_chordal = 0;
   long max_mesh_triangles = 3'000'000;
+  /// Upper bound on the tool positions plus swept pieces the moves are split into
+  /// (estimate_check_work); check_toolpath throws LimitError above it. Their spacing
+  /// shrinks like sqrt(h r): on the teapot a report claiming h = 1e-12 would need 2e9.
+  long max_positions = 20'000'000;
   /// Length of the tool solid above its tip, for the gouge check (a real cutter and
   /// holder end somewhere); 0 means unbounded, as docs/toolpath-report.md models it (the
   /// check then runs the holder up to the model's box).
@@ -202,7 +206,7 @@ struct ToolpathCheckResult {
   /// The deepest the mesh enters any tool solid, as measured, also when within the
   /// tolerance (0: no tool position enters it).
   double max_gouge = 0;
-  ToolSpot max_gouge_at;  ///< where max_gouge was measured (pass -1 when it is 0)
+  ToolSpot max_gouge_at;                  ///< where max_gouge was measured (pass -1 when it is 0)
   std::vector<PassGouge> gouging_passes;  ///< passes with a gouge, in pass order
 
   double seconds = 0;                                               ///< in all
@@ -220,8 +224,26 @@ struct ToolpathCheckResult {
 /// @throws ArgumentError when the model is empty, h is not > 0, a pass or face
 ///         names a surface the model does not have, a pass uses a tool the description
 ///         lacks, a CL point is not finite or its axis not a unit vector (beyond 1e-9),
-///         a tool radius is not > 0, or an option is out of range.
+///         a tool radius is not > 0, or an option is out of range; LimitError when the
+///         moves would make more than options.max_positions tool positions and pieces.
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& toolpath,
                                    const ToolpathCheckOptions& options = {});
+
+/// What check_toolpath splits the moves into before it measures anything: the tool
+/// positions of the gouge check and the swept pieces of the scallop rays (exact counts,
+/// as doubles since they can exceed any integer type). The samples and the gouge mesh
+/// are bounded by max_samples and max_mesh_triangles already.
+struct ToolpathCheckWork {
+  double tool_positions = 0;  ///< ToolpathCheckResult::tool_positions
+  double swept_pieces = 0;    ///< ToolpathCheckResult::primitives
+  double total() const { return tool_positions + swept_pieces; }
+};
+
+/// The counts for a toolpath check_toolpath accepts, with its h (options.scallop, else
+/// toolpath.scallop) and options.subsample_error; no model needed, linear in the CL
+/// points, nothing allocated.
+/// @throws ArgumentError when h or subsample_error is not > 0, or a tool radius not > 0.
+ToolpathCheckWork estimate_check_work(const ToolpathDescription& toolpath,
+                                      const ToolpathCheckOptions& options = {});
 
 }  // namespace regionmill

@@ -1,6 +1,7 @@
 // `regionmill verify` through the program: exit 0 / 3 / 2, the summary and --json.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -355,6 +356,45 @@ TEST_CASE("cli: verify refuses points far outside the model and numbers beyond a
   CHECK(inf.status == 2);
   CHECK_THAT(inf.err, Catch::Contains("verify_inf.json: line ") &&
                           Catch::Contains("number is out of the range of a double: '1e999'"));
+}
+
+TEST_CASE("cli: verify refuses at once a report whose scallop would need unbounded work",
+          "[apps][verify][teapot]") {
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("verify-teapot-work");
+  const CliResult m = run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16",
+                               "--scallop", "0.008", "--out", dir, "--quiet"});
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  const std::string planned = dir + "/report.json";
+  nlohmann::json j = nlohmann::json::parse(slurp(planned));
+  j["parameters"]["scallop"] = 1e-12;
+  const std::string tampered = scratch().write("verify_teapot_tiny_h.json", j.dump());
+  // The moves would be split into ~2e9 pieces (hundreds of gigabytes): refused before the
+  // model is read (about 0.2 s; the bound leaves room for a busy machine).
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli({"verify", teapot, "--toolpath", tampered});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(r.out << r.err);
+  CHECK(r.status == 2);
+  CHECK(r.out.empty());
+  CHECK(seconds < 5);
+  CHECK_THAT(r.err, Catch::Contains("verify would split the moves into about 2.") &&
+                        Catch::Contains("e+09 tool positions and swept pieces, more than the "
+                                        "limit 20000000 (--max-positions N raises it)") &&
+                        Catch::Contains("h 1e-12 (from the report)"));
+  // The same for a tiny --scallop given.
+  const CliResult given =
+      run_cli({"verify", teapot, "--toolpath", planned, "--scallop", "1e-12", "--quiet"});
+  CHECK(given.status == 2);
+  CHECK_THAT(given.err, Catch::Contains("h 1e-12 (given)"));
+  // The bound is --max-positions: the planned report needs about 9e4.
+  const CliResult low =
+      run_cli({"verify", teapot, "--toolpath", planned, "--max-positions", "50000", "--quiet"});
+  CHECK(low.status == 2);
+  CHECK_THAT(low.err, Catch::Contains("more than the limit 50000"));
+  CHECK(run_cli({"verify", teapot, "--toolpath", planned, "--max-positions", "0"}).status == 2);
 }
 
 TEST_CASE("cli: verify takes the normals from the report; --flip-normals may only agree",

@@ -286,6 +286,55 @@ TEST_CASE("verify: bad arguments are rejected", "[verify]") {
   CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
 }
 
+TEST_CASE("verify: the work is counted before it is done and bounded by max_positions",
+          "[verify]") {
+  const Model m = one_surface(analytic::plane());
+  ToolpathDescription tp = plane_ball_passes(0.5, 0.2, 0.012);
+  // A flat end and a turning ball axis too (capsules split by the bend), and one-point
+  // passes of both tools.
+  tp.has_flat = true;
+  tp.flat = {ToolKind::Flat, 0.25, 1};
+  CheckPass flat, turning, dot_ball, dot_flat;
+  flat.tool = ToolKind::Flat;
+  turning.tool = dot_ball.tool = ToolKind::Ball;
+  dot_flat.tool = ToolKind::Flat;
+  for (int i = 0; i <= 20; ++i) {
+    flat.cl.push_back({Vec3(0.15 * i, 1.5, 0.3), Vec3::UnitZ()});
+    const double a = 2.0 * i / 20;  // 0.1 per move: two capsules each
+    turning.cl.push_back({Vec3(0.15 * i, 2.5, 0.3), Vec3(std::sin(a), 0, std::cos(a))});
+  }
+  dot_ball.cl.push_back({Vec3(1, 1, 0.3), Vec3::UnitZ()});
+  dot_flat.cl.push_back({Vec3(2, 1, 0.3), Vec3::UnitZ()});
+  for (CheckPass* p : {&flat, &turning, &dot_ball, &dot_flat}) tp.passes.push_back(*p);
+
+  const ToolpathCheckWork w = estimate_check_work(tp);
+  const ToolpathCheckResult r = check_toolpath(m, tp, {});
+  CHECK(w.tool_positions == static_cast<double>(r.tool_positions));
+  CHECK(w.swept_pieces == static_cast<double>(r.primitives));
+  CHECK(w.total() > 1000);
+
+  ToolpathCheckOptions o;
+  o.max_positions = static_cast<long>(w.total());
+  CHECK_NOTHROW(check_toolpath(m, tp, o));
+  o.max_positions -= 1;
+  CHECK_THROWS_AS(check_toolpath(m, tp, o), regionmill::LimitError);
+  o.max_positions = 0;
+  CHECK_THROWS_AS(check_toolpath(m, tp, o), regionmill::ArgumentError);
+
+  // h = 1e-12: far beyond the default bound, counted (as doubles) and refused before
+  // anything is built.
+  tp.scallop = 1e-12;
+  const ToolpathCheckWork tiny = estimate_check_work(tp);
+  CHECK(tiny.total() > 1e8);
+  CHECK_THROWS_WITH(check_toolpath(m, tp, {}), Catch::Contains("max_positions"));
+  // The caller's h wins over the toolpath's.
+  ToolpathCheckOptions given;
+  given.scallop = 0.012;
+  CHECK(estimate_check_work(tp, given).total() == w.total());
+  tp.scallop = 0;
+  CHECK_THROWS_AS(estimate_check_work(tp), regionmill::ArgumentError);
+}
+
 TEST_CASE("verify: the holder gouges a face above the part unless the tool ends below it",
           "[verify]") {
   // Plane z = 0 milled; a second face z = 1 above it (not milled) crosses every holder.
