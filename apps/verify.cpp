@@ -4,12 +4,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/toolpath_report_reader.h>
+#include <regionmill/kernel/error.h>
 #include <regionmill/verify/toolpath_check.h>
 #include "commands.h"
 
@@ -69,6 +73,81 @@ nlohmann::json spot(const SurfaceSpot& s) {
           {"xyz", {s.point.x(), s.point.y(), s.point.z()}}};
 }
 
+/// A count to three significant digits ("1.53e+09").
+std::string approx(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+/// A limit of the check and where it came from.
+struct Limit {
+  double value = 0;
+  std::string source;
+};
+
+/// The check's limits: the user's where given, else the report's. A report planned for
+/// looser limits than the given ones fails whatever is measured: its toolpath was not
+/// planned to meet them (and a report whose parameters.scallop was raised must not
+/// pass as planned to the user's).
+struct Limits {
+  Limit scallop, gouge;
+  double report_scallop = 0, report_gouge = 0;
+  std::vector<std::string> looser;  ///< one sentence per given limit the report exceeds
+};
+
+Limits limits_of(const ParsedArgs& args, const ToolpathReport& report,
+                 const ToolpathCheckOptions& o) {
+  Limits l;
+  // The tolerance the report implies is the one the check derives by default.
+  l.report_scallop = report.toolpath.scallop;
+  l.report_gouge = o.gouge_relative * l.report_scallop;
+  const bool scallop_given = args.value("--scallop") != nullptr;
+  l.scallop =
+      scallop_given ? Limit{o.scallop, "given"} : Limit{l.report_scallop, "from the report"};
+  if (args.value("--gouge-tolerance"))
+    l.gouge = {o.gouge_tolerance, "given"};
+  else
+    l.gouge = {o.gouge_relative * l.scallop.value,
+               scallop_given ? "from --scallop: h / 2" : "from the report: h / 2"};
+  if (scallop_given && l.report_scallop > l.scallop.value)
+    l.looser.push_back("the report's parameters.scallop " + format_double(l.report_scallop) +
+                       " is looser than --scallop " + format_double(l.scallop.value) +
+                       ": the toolpath was planned for a larger scallop");
+  if (args.value("--gouge-tolerance") && l.report_gouge > l.gouge.value)
+    l.looser.push_back("the report's gouge tolerance " + format_double(l.report_gouge) +
+                       " (h / 2 of its parameters.scallop) is looser than --gouge-tolerance " +
+                       format_double(l.gouge.value));
+  return l;
+}
+
+/// Refuses CL tips and CC points farther from the model's control box than ten times its
+/// diagonal: no tool position of a toolpath for this model lies there (a tool tip is
+/// within a tool diameter of the surface), and the check's trees and grids span them.
+void check_near_model(const ToolpathReport& report, const Model& model, const std::string& file,
+                      const std::string& surface_file) {
+  const Box3 box = model.control_box();
+  const double reach = 10 * box.diagonal();
+  auto check = [&](const Vec3& p, const std::string& place, const char* what) {
+    const double d = (box.lo - p).cwiseMax(p - box.hi).cwiseMax(0.0).norm();
+    if (!(d <= reach))
+      throw InputError(file, place,
+                       std::string(what) + " (" + format_double(p.x()) + ", " +
+                           format_double(p.y()) + ", " + format_double(p.z()) + ") is " +
+                           format_double(d) + " from the box of " + surface_file +
+                           ", more than 10 times its diagonal " + format_double(box.diagonal()));
+  };
+  for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i) {
+    const std::string path = "passes[" + std::to_string(i) + "]";
+    const std::vector<ClPoint>& cl = report.toolpath.passes[i].cl;
+    for (std::size_t k = 0; k < cl.size(); ++k)
+      check(cl[k].tip, path + ".cl[" + std::to_string(k) + "]", "the tool tip");
+    const std::vector<Vec3>& cc = report.cc[i];
+    for (std::size_t k = 0; k < cc.size(); ++k)
+      check(cc[k], path + ".cc[" + std::to_string(k) + "]", "the contact point");
+  }
+}
+
 }  // namespace
 
 int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
@@ -88,6 +167,13 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     o.max_samples = std::max(o.max_samples, o.target_samples);
   }
   if (args.value("--density")) o.samples_per_stepover = positive_option(args, "--density", 0, 1000);
+  if (const std::string* t = args.value("--max-positions")) {
+    const ParsedInteger n = parse_integer(*t);
+    if (n.status != NumberStatus::Ok || n.value < 1 || n.value > 1'000'000'000'000)
+      throw UsageError("--max-positions must be an integer in [1, 1e12], not '" + *t + "'",
+                       "verify");
+    o.max_positions = static_cast<long>(n.value);
+  }
   // The tool length defaults to the one the planner checked interference with.
   if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
   // The report is read first: a bad report is cheaper to find than a large model.
@@ -101,6 +187,20 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                      "report): re-plan with 'mill --flip-normals' or drop the flag");
   if (!args.value("--tool-length")) o.tool_length = report.toolpath.tool_length;
   o.exempt_inaccessible = !args.has("--no-exemption");
+  const Limits limits = limits_of(args, report, o);
+  // The check uses exactly the limits printed.
+  o.scallop = limits.scallop.value;
+  o.gouge_tolerance = limits.gouge.value;
+  // Counted before the model is read: a tiny h or tool radius in a report would make the
+  // check allocate without bound.
+  const ToolpathCheckWork work = estimate_check_work(report.toolpath, o);
+  if (!(work.total() <= static_cast<double>(o.max_positions)))
+    throw LimitError("verify would split the moves into about " + approx(work.total()) +
+                     " tool positions and swept pieces, more than the limit " +
+                     std::to_string(o.max_positions) +
+                     " (--max-positions N raises it): their spacing shrinks like sqrt(h r), "
+                     "here with h " +
+                     format_double(limits.scallop.value) + " (" + limits.scallop.source + ")");
   const LoadedModel m = load_model(args);
   const int count = static_cast<int>(m.model.surfaces.size());
   for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
@@ -119,14 +219,22 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       throw InputError(*report_path, "tool_sides",
                        "surface " + std::to_string(f) + " is not in " + args.positionals.at(0) +
                            " (" + std::to_string(count) + " surfaces)");
+  check_near_model(report, m.model, *report_path, args.positionals.at(0));
   if (!args.has("--quiet"))
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";
   const ToolpathCheckResult r = check_toolpath(m.model, report.toolpath, o);
-  const bool pass = r.passed();
+  const bool pass = r.passed() && limits.looser.empty();
   if (args.has("--json")) {
     const nlohmann::json j = {
         {"passed", pass},
+        {"limits",
+         {{"scallop", {{"value", limits.scallop.value}, {"source", limits.scallop.source}}},
+          {"gouge_tolerance", {{"value", limits.gouge.value}, {"source", limits.gouge.source}}},
+          {"report",
+           {{"scallop", limits.report_scallop}, {"gouge_tolerance", limits.report_gouge}}},
+          {"report_looser", limits.looser},
+          {"ok", limits.looser.empty()}}},
         {"scallop",
          {{"limit", r.scallop_limit},
           {"max", r.max_scallop},
@@ -181,6 +289,9 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     std::ostringstream s;
     s << (pass ? "PASS" : "FAIL") << ": " << args.positionals.at(0) << " with " << *report_path
       << "\n";
+    s << "  limits: scallop h " << limits.scallop.value << " (" << limits.scallop.source
+      << "), gouge tolerance " << limits.gouge.value << " (" << limits.gouge.source << ")\n";
+    for (const std::string& l : limits.looser) s << "  limits: " << l << "\n";
     s << "  scallop: max " << r.max_scallop << ", p99 " << r.p99_scallop << " (limit h "
       << r.scallop_limit << "; " << r.over_limit << " samples above)";
     if (r.max_scallop_at.surface >= 0)

@@ -1,6 +1,7 @@
 // `regionmill verify` through the program: exit 0 / 3 / 2, the summary and --json.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -118,6 +119,130 @@ TEST_CASE("cli: verify passes a complete toolpath and fails one with a pass miss
   CHECK(nlohmann::json::parse(up.out)["coverage"]["uncovered_fraction"].get<double>() == 1.0);
 }
 
+TEST_CASE("cli: verify prints its limits and where they came from", "[apps][verify][limits]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_limits_plane.json", ex.out);
+  // Planned for h = 0.012; its crest is 0.0101.
+  const std::string good = scratch().write("verify_limits.json", plane_report(0.5, 15, 0.012));
+  auto json_of = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {"verify", surface, "--toolpath", good, "--json", "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const CliResult r = run_cli(a);
+    INFO(r.err);
+    REQUIRE((r.status == 0 || r.status == 3));
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    j["status"] = r.status;
+    return j;
+  };
+
+  // Neither given: the report's h and h / 2.
+  const CliResult text = run_cli({"verify", surface, "--toolpath", good, "--quiet"});
+  CHECK(text.status == 0);
+  CHECK_THAT(text.out, Catch::Contains("limits: scallop h 0.012 (from the report), gouge "
+                                       "tolerance 0.006 (from the report: h / 2)\n"));
+  nlohmann::json j = json_of({});
+  CHECK(j["limits"]["scallop"]["value"].get<double>() == 0.012);
+  CHECK(j["limits"]["scallop"]["source"] == "from the report");
+  CHECK(j["limits"]["gouge_tolerance"]["value"].get<double>() == Approx(0.006));
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "from the report: h / 2");
+  CHECK(j["limits"]["report_looser"].empty());
+  CHECK(j["limits"]["ok"].get<bool>());
+
+  // A larger --scallop than the report's: used, and the tolerance derives from it.
+  j = json_of({"--scallop", "0.02"});
+  CHECK(j["status"] == 0);
+  CHECK(j["limits"]["scallop"]["source"] == "given");
+  CHECK(j["scallop"]["limit"].get<double>() == 0.02);
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "from --scallop: h / 2");
+  CHECK(j["gouge"]["tolerance"].get<double>() == Approx(0.01));
+  CHECK(j["limits"]["report"]["scallop"].get<double>() == 0.012);
+
+  // Between the crest and the report's h: the samples pass, the report's limit does not.
+  const CliResult tight = run_cli({"verify", surface, "--toolpath", good, "--scallop", "0.0115"});
+  CHECK(tight.status == 3);
+  CHECK(tight.out.rfind("FAIL", 0) == 0);
+  CHECK_THAT(tight.out, Catch::Contains("limits: scallop h 0.0115 (given), gouge tolerance "
+                                        "0.00575 (from --scallop: h / 2)"));
+  CHECK_THAT(tight.out, Catch::Contains("limits: the report's parameters.scallop 0.012 is looser "
+                                        "than --scallop 0.0115"));
+  j = json_of({"--scallop", "0.0115"});
+  CHECK(j["status"] == 3);
+  CHECK_FALSE(j["passed"].get<bool>());
+  CHECK(j["scallop"]["ok"].get<bool>());
+  CHECK(j["gouge"]["ok"].get<bool>());
+  CHECK_FALSE(j["limits"]["ok"].get<bool>());
+  CHECK(j["limits"]["report_looser"].size() == 1);
+
+  // --gouge-tolerance: the report's h / 2 = 0.006 may equal it, not exceed it.
+  j = json_of({"--gouge-tolerance", "0.006"});
+  CHECK(j["status"] == 0);
+  CHECK(j["limits"]["gouge_tolerance"]["source"] == "given");
+  CHECK(j["limits"]["scallop"]["source"] == "from the report");
+  const CliResult tol =
+      run_cli({"verify", surface, "--toolpath", good, "--gouge-tolerance", "0.005", "--quiet"});
+  CHECK(tol.status == 3);
+  CHECK_THAT(tol.out, Catch::Contains("limits: the report's gouge tolerance 0.006 (h / 2 of its "
+                                      "parameters.scallop) is looser than --gouge-tolerance "
+                                      "0.005"));
+}
+
+TEST_CASE("cli: a report with a raised parameters.scallop hides no gouge from a stated limit",
+          "[apps][verify][limits]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_tamper_plane.json", ex.out);
+  // Planned for h = 0.012 (gouge tolerance 0.006), but pass 7 dips 0.008 into the plane.
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  for (int i = 10; i <= 12; ++i) j["passes"][7]["cl"][i][2] = -0.008;
+  const std::string honest = scratch().write("verify_dip.json", j.dump());
+  CHECK(run_cli({"verify", surface, "--toolpath", honest, "--quiet"}).status == 3);
+  // The same toolpath with parameters.scallop raised to 0.02: h / 2 = 0.01 hides it.
+  j["parameters"]["scallop"] = 0.02;
+  const std::string tampered = scratch().write("verify_tampered.json", j.dump());
+  CHECK(run_cli({"verify", surface, "--toolpath", tampered, "--quiet"}).status == 0);
+
+  // The user's limit: the tolerance derives from it and the gouge is found.
+  const CliResult a = run_cli(
+      {"verify", surface, "--toolpath", tampered, "--scallop", "0.012", "--json", "--quiet"});
+  CHECK(a.status == 3);
+  nlohmann::json r = nlohmann::json::parse(a.out);
+  CHECK(r["gouge"]["tolerance"].get<double>() == Approx(0.006));
+  CHECK(r["gouge"]["max_depth"].get<double>() == Approx(0.008).margin(1e-9));
+  CHECK_FALSE(r["gouge"]["ok"].get<bool>());
+  CHECK(r["gouge"]["passes"][0]["pass"] == 7);
+  CHECK_FALSE(r["limits"]["ok"].get<bool>());
+  // Or the user's tolerance alone.
+  const CliResult b =
+      run_cli({"verify", surface, "--toolpath", tampered, "--gouge-tolerance", "0.006", "--quiet"});
+  CHECK(b.status == 3);
+  CHECK_THAT(b.out, Catch::Contains("gouge tolerance 0.006 (given)"));
+  CHECK_THAT(b.out, Catch::Contains("the report's gouge tolerance 0.01"));
+  CHECK_THAT(b.out, Catch::Contains("gouge: max depth 0.008 (tolerance 0.006"));
+}
+
+TEST_CASE("cli: verify prints the gouge depth it measured, also within the tolerance",
+          "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_shallow_plane.json", ex.out);
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  for (int i = 10; i <= 12; ++i) j["passes"][7]["cl"][i][2] = -0.002;  // tolerance 0.006
+  const std::string shallow = scratch().write("verify_shallow.json", j.dump());
+  const CliResult t = run_cli({"verify", surface, "--toolpath", shallow, "--quiet"});
+  INFO(t.out << t.err);
+  CHECK(t.status == 0);
+  CHECK_THAT(t.out, Catch::Contains("gouge: max depth 0.002 (tolerance 0.006") &&
+                        Catch::Contains("0 of ") && Catch::Contains("deepest at pass 7 point"));
+  const CliResult js = run_cli({"verify", surface, "--toolpath", shallow, "--json", "--quiet"});
+  REQUIRE(js.status == 0);
+  const nlohmann::json r = nlohmann::json::parse(js.out);
+  CHECK(r["gouge"]["max_depth"].get<double>() == Approx(0.002).margin(1e-9));
+  CHECK(r["gouge"]["max_at"]["pass"] == 7);
+  CHECK(r["gouge"]["gouging_positions"] == 0);
+  CHECK(r["gouge"]["ok"].get<bool>());
+}
+
 TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps][verify]") {
   const CliResult ex = run_cli({"example", "plane"});
   REQUIRE(ex.status == 0);
@@ -187,6 +312,89 @@ TEST_CASE("cli: verify reports bad input with exit 2 and the file named", "[apps
   const CliResult help = run_cli({"verify", "--help"});
   CHECK(help.status == 0);
   CHECK(help.out.find("3 when the check fails") != std::string::npos);
+}
+
+TEST_CASE("cli: verify refuses points far outside the model and numbers beyond a double",
+          "[apps][verify]") {
+  const CliResult ex = run_cli({"example", "plane"});
+  REQUIRE(ex.status == 0);
+  const std::string surface = scratch().write("verify_far_plane.json", ex.out);
+  // The plane's box is [0, 3]^2 x {0}: diagonal sqrt(18) = 4.24, so 42.4 is the reach.
+  nlohmann::json j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  j["passes"][3]["cl"][4][0] = 3 + 45.0;
+  const CliResult far =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_far.json", j.dump())});
+  CHECK(far.status == 2);
+  CHECK(far.out.empty());
+  CHECK_THAT(far.err, Catch::Contains("verify_far.json: passes[3].cl[4]: the tool tip (48, 0.6, 0) "
+                                      "is 45 from the box of " +
+                                      surface + ", more than 10 times its diagonal"));
+  // Within the reach the check runs (the move out along the plane and back cuts nothing).
+  j["passes"][3]["cl"][4][0] = 3 + 40.0;
+  const CliResult near = run_cli(
+      {"verify", surface, "--toolpath", scratch().write("verify_near.json", j.dump()), "--quiet"});
+  CHECK(near.status == 0);
+  CHECK(near.out.rfind("PASS", 0) == 0);
+  // Contact points too.
+  j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  nlohmann::json cc = nlohmann::json::array();
+  for (const auto& c : j["passes"][5]["cl"]) cc.push_back({c[0], c[1], c[2]});
+  cc[6][2] = -1e6;
+  j["passes"][5]["cc"] = cc;
+  const CliResult farcc =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_farcc.json", j.dump())});
+  CHECK(farcc.status == 2);
+  CHECK_THAT(farcc.err, Catch::Contains("passes[5].cc[6]: the contact point"));
+
+  // 1e999 is out of the range of a double: refused at its line and column.
+  std::string text = plane_report(0.5, 15, 0.012);
+  const std::size_t at = text.find("0.1", text.find("\"cl\""));
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 3, "1e999");
+  const CliResult inf =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_inf.json", text)});
+  CHECK(inf.status == 2);
+  CHECK_THAT(inf.err, Catch::Contains("verify_inf.json: line ") &&
+                          Catch::Contains("number is out of the range of a double: '1e999'"));
+}
+
+TEST_CASE("cli: verify refuses at once a report whose scallop would need unbounded work",
+          "[apps][verify][teapot]") {
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("verify-teapot-work");
+  const CliResult m = run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16",
+                               "--scallop", "0.008", "--out", dir, "--quiet"});
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  const std::string planned = dir + "/report.json";
+  nlohmann::json j = nlohmann::json::parse(slurp(planned));
+  j["parameters"]["scallop"] = 1e-12;
+  const std::string tampered = scratch().write("verify_teapot_tiny_h.json", j.dump());
+  // The moves would be split into ~2e9 pieces (hundreds of gigabytes): refused before the
+  // model is read (about 0.2 s; the bound leaves room for a busy machine).
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli({"verify", teapot, "--toolpath", tampered});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(r.out << r.err);
+  CHECK(r.status == 2);
+  CHECK(r.out.empty());
+  CHECK(seconds < 5);
+  CHECK_THAT(r.err, Catch::Contains("verify would split the moves into about 2.") &&
+                        Catch::Contains("e+09 tool positions and swept pieces, more than the "
+                                        "limit 20000000 (--max-positions N raises it)") &&
+                        Catch::Contains("h 1e-12 (from the report)"));
+  // The same for a tiny --scallop given.
+  const CliResult given =
+      run_cli({"verify", teapot, "--toolpath", planned, "--scallop", "1e-12", "--quiet"});
+  CHECK(given.status == 2);
+  CHECK_THAT(given.err, Catch::Contains("h 1e-12 (given)"));
+  // The bound is --max-positions: the planned report needs about 9e4.
+  const CliResult low =
+      run_cli({"verify", teapot, "--toolpath", planned, "--max-positions", "50000", "--quiet"});
+  CHECK(low.status == 2);
+  CHECK_THAT(low.err, Catch::Contains("more than the limit 50000"));
+  CHECK(run_cli({"verify", teapot, "--toolpath", planned, "--max-positions", "0"}).status == 2);
 }
 
 TEST_CASE("cli: verify takes the normals from the report; --flip-normals may only agree",

@@ -218,6 +218,24 @@ TEST_CASE("verify: a ball moved 0.1 toward the surface gouges by 0.1", "[verify]
   CHECK(all.gouging_positions == all.tool_positions);
 }
 
+TEST_CASE("verify: a gouge within the tolerance is measured, not reported as 0", "[verify]") {
+  const double rho = 0.5, s = 0.2, h = 0.012;
+  const Model m = one_surface(analytic::plane());
+  ToolpathDescription tp = plane_ball_passes(rho, s, h);
+  // Pass 5, points 20..22: 0.002 down, below the tolerance h / 2 = 0.006.
+  for (int i = 20; i <= 22; ++i) tp.passes[5].cl[static_cast<std::size_t>(i)].tip.z() -= 0.002;
+  const ToolpathCheckResult r = check_toolpath(m, tp, {});
+  CHECK(r.gouge_tolerance == Approx(0.006));
+  CHECK(r.max_gouge == Approx(0.002).margin(1e-9));
+  CHECK(r.max_gouge_at.pass == 5);
+  CHECK(r.max_gouge_at.point >= 19);
+  CHECK(r.max_gouge_at.point <= 22);
+  // Within the tolerance: no position counts as a gouge and the check passes.
+  CHECK(r.gouging_positions == 0);
+  CHECK(r.gouging_passes.empty());
+  CHECK(r.gouge_ok());
+}
+
 TEST_CASE("verify: a missing pass leaves samples uncovered or above h", "[verify]") {
   const double rho = 0.5, s = 0.2, h = 0.012;
   const Model m = one_surface(analytic::plane());
@@ -266,6 +284,55 @@ TEST_CASE("verify: bad arguments are rejected", "[verify]") {
   bad = tp;
   bad.passes[1].cl[0].tip.x() = std::nan("");
   CHECK_THROWS_AS(check_toolpath(m, bad, {}), regionmill::ArgumentError);
+}
+
+TEST_CASE("verify: the work is counted before it is done and bounded by max_positions",
+          "[verify]") {
+  const Model m = one_surface(analytic::plane());
+  ToolpathDescription tp = plane_ball_passes(0.5, 0.2, 0.012);
+  // A flat end and a turning ball axis too (capsules split by the bend), and one-point
+  // passes of both tools.
+  tp.has_flat = true;
+  tp.flat = {ToolKind::Flat, 0.25, 1};
+  CheckPass flat, turning, dot_ball, dot_flat;
+  flat.tool = ToolKind::Flat;
+  turning.tool = dot_ball.tool = ToolKind::Ball;
+  dot_flat.tool = ToolKind::Flat;
+  for (int i = 0; i <= 20; ++i) {
+    flat.cl.push_back({Vec3(0.15 * i, 1.5, 0.3), Vec3::UnitZ()});
+    const double a = 2.0 * i / 20;  // 0.1 per move: two capsules each
+    turning.cl.push_back({Vec3(0.15 * i, 2.5, 0.3), Vec3(std::sin(a), 0, std::cos(a))});
+  }
+  dot_ball.cl.push_back({Vec3(1, 1, 0.3), Vec3::UnitZ()});
+  dot_flat.cl.push_back({Vec3(2, 1, 0.3), Vec3::UnitZ()});
+  for (CheckPass* p : {&flat, &turning, &dot_ball, &dot_flat}) tp.passes.push_back(*p);
+
+  const ToolpathCheckWork w = estimate_check_work(tp);
+  const ToolpathCheckResult r = check_toolpath(m, tp, {});
+  CHECK(w.tool_positions == static_cast<double>(r.tool_positions));
+  CHECK(w.swept_pieces == static_cast<double>(r.primitives));
+  CHECK(w.total() > 1000);
+
+  ToolpathCheckOptions o;
+  o.max_positions = static_cast<long>(w.total());
+  CHECK_NOTHROW(check_toolpath(m, tp, o));
+  o.max_positions -= 1;
+  CHECK_THROWS_AS(check_toolpath(m, tp, o), regionmill::LimitError);
+  o.max_positions = 0;
+  CHECK_THROWS_AS(check_toolpath(m, tp, o), regionmill::ArgumentError);
+
+  // h = 1e-12: far beyond the default bound, counted (as doubles) and refused before
+  // anything is built.
+  tp.scallop = 1e-12;
+  const ToolpathCheckWork tiny = estimate_check_work(tp);
+  CHECK(tiny.total() > 1e8);
+  CHECK_THROWS_WITH(check_toolpath(m, tp, {}), Catch::Contains("max_positions"));
+  // The caller's h wins over the toolpath's.
+  ToolpathCheckOptions given;
+  given.scallop = 0.012;
+  CHECK(estimate_check_work(tp, given).total() == w.total());
+  tp.scallop = 0;
+  CHECK_THROWS_AS(estimate_check_work(tp), regionmill::ArgumentError);
 }
 
 TEST_CASE("verify: the holder gouges a face above the part unless the tool ends below it",
