@@ -124,7 +124,7 @@ TEST_CASE("cli --faces: bad lists and missing faces exit 2", "[apps][cad][malfor
   CHECK(run_cli({"example", "torus", "--faces", "0"}).status == 2);  // no model there
 }
 
-TEST_CASE("cli classify: CAD faces by index; --faces restricts the rows", "[apps][classify][cad]") {
+TEST_CASE("cli classify: CAD faces by index, --faces restricts the rows", "[apps][classify][cad]") {
   const Model m = read_model(kHammer);
   // Three points per face at the middle of the face's trimmed domain's box.
   std::string csv = "surface,u,v\n";
@@ -179,7 +179,7 @@ TEST_CASE("cli: --help names the CAD formats and --faces", "[apps][cad]") {
 }
 
 TEST_CASE(
-    "cli: mill a freeform face of Ventilator.stp; verify finds no gouge and no scallop over h",
+    "cli: mill a freeform face of Ventilator.stp, verify finds no gouge and no scallop over h",
     "[apps][mill][cad][shared]") {
   const std::string part = REGIONMILL_SHARED_DATA "/Ventilator.stp";
   if (!std::ifstream(part)) {
@@ -209,7 +209,7 @@ TEST_CASE(
   CHECK(long(j["coverage"]["samples"]) > 5000);
 }
 
-TEST_CASE("cli: OpenCASCADE is loaded only to read a CAD file; without its module, exit 2",
+TEST_CASE("cli: OpenCASCADE is loaded only to read a CAD file, without its module, exit 2",
           "[apps][cad]") {
   // The loader's own trace (LD_DEBUG=libs, on the program's stderr) names every shared
   // library it loads: none of OCCT's for a .bpt, OCCT's TKernel for a STEP file.

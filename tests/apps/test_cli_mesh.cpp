@@ -35,7 +35,7 @@ TEST_CASE("cli: mesh writes a tagged mesh that agrees with the region map", "[ap
   CHECK(run_cli({"mesh", REGIONMILL_SOURCE_DIR "/data/torus.json", "--chordal", "x"}).status == 2);
 }
 
-TEST_CASE("cli: mesh --faces meshes the selected CAD faces; indices are the file's",
+TEST_CASE("cli: mesh --faces meshes the selected CAD faces, indices are the file's",
           "[apps][mesh][cad][trims]") {
   const std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
                           "/regionmill_cli_mesh_faces";

@@ -34,7 +34,7 @@ nlohmann::json mill(const std::string& surface, const std::string& dir,
 
 }  // namespace
 
-TEST_CASE("cli: mill + verify on a convex/saddle Monge patch; adaptive < paper = ball-only",
+TEST_CASE("cli: mill + verify on a convex/saddle Monge patch, adaptive < paper = ball-only",
           "[apps][mill]") {
   const std::string surface = scratch().write("monge.json", monge_json());
   const nlohmann::json paper = mill(surface, scratch().file("mill-paper"), "paper");

@@ -397,7 +397,7 @@ TEST_CASE("cli: verify refuses at once a report whose scallop would need unbound
   CHECK(run_cli({"verify", teapot, "--toolpath", planned, "--max-positions", "0"}).status == 2);
 }
 
-TEST_CASE("cli: verify takes the normals from the report; --flip-normals may only agree",
+TEST_CASE("cli: verify takes the normals from the report, --flip-normals may only agree",
           "[apps][verify][flip]") {
   const std::string surface = scratch().write("verify_monge.json", monge_json());
   // Planned with --flip-normals (the tool on the other side of the patch): the flag is

@@ -220,7 +220,7 @@ TEST_CASE("Monge patch z = x^3 + y^2: one parabolic line x = 0", "[algorithms][r
         1 - 1e-6);
 }
 
-TEST_CASE("Teapot: every piece agrees with exact evaluation; parabolic points are zeros of K",
+TEST_CASE("Teapot: every piece agrees with exact evaluation, parabolic points are zeros of K",
           "[algorithms][regions][exact]") {
   const Model teapot = read_model(REGIONMILL_SOURCE_DIR "/data/teapot.bpt");
   RegionMapOptions o;

@@ -40,7 +40,7 @@ Vec3 at_distance(const std::array<Vec3, 2>& s, double r) {
 
 }  // namespace
 
-TEST_CASE("Gouge: a point at distance exactly r is not closer; one ulp nearer is",
+TEST_CASE("Gouge: a point at distance exactly r is not closer, one ulp nearer is",
           "[algorithms][mesh][gouge]") {
   const std::array<Vec3, 2> s = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
   const GougeClassifier g({s});
@@ -100,7 +100,7 @@ TEST_CASE("Gouge: AABB exact queries agree with a brute-force exact scan on 1e5 
   CHECK(d2 == 0);
 }
 
-TEST_CASE("Gouge: clearance is consistent with the exact answer; triangles in strict mode",
+TEST_CASE("Gouge: clearance is consistent with the exact answer, triangles in strict mode",
           "[algorithms][mesh][gouge]") {
   std::mt19937_64 rng(7);
   const auto segs = random_segments(rng, 100);

@@ -118,7 +118,7 @@ Rs274Run run_rs274(const std::string& exe, const std::string& program) {
 
 }  // namespace
 
-TEST_CASE("rs274 runs the ac-table program; canonical moves match poses and CL points",
+TEST_CASE("rs274 runs the ac-table program, canonical moves match poses and CL points",
           "[gcode][rs274]") {
   const std::string exe = rs274_or_skip();
   if (exe.empty()) return;

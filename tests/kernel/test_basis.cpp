@@ -46,7 +46,7 @@ TEST_CASE("B-spline basis: partition of unity, derivatives sum to zero, finite d
   }
 }
 
-TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0; intervals enclose",
+TEST_CASE("B-spline basis in exact arithmetic: sums are exactly 1 and 0, intervals enclose",
           "[kernel][basis][exact]") {
   std::mt19937_64 rng(2);
   for (int p = 1; p <= 6; ++p) {

@@ -114,7 +114,7 @@ double distance_to_circle(const Vec3& p, double R, double z) {
 
 }  // namespace
 
-TEST_CASE("Torus mesh: closed, manifold, genus 1, no degenerate faces; every face one region",
+TEST_CASE("Torus mesh: closed, manifold, genus 1, no degenerate faces, every face one region",
           "[algorithms][mesh]") {
   const TaggedMesh tm = tessellate(torus_model());
   const Mesh& m = tm.mesh;

@@ -249,7 +249,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "Trimmed Monge patch: area within the chordal bound of the analytic trimmed area; "
+    "Trimmed Monge patch: area within the chordal bound of the analytic trimmed area, "
     "regions and the clipped parabolic line",
     "[algorithms][mesh][trims]") {
   Model model;

@@ -156,7 +156,7 @@ TEST_CASE("Torus: flat end only on the convex side, at least r from the paraboli
   CHECK(res.cross_check.agree);
 }
 
-TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times follow",
+TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only, times follow",
           "[toolpath]") {
   const Model m = model_of(analytic::torus(2, 1), "torus");
   MillOptions o = options(0.3, 0.01, MillStrategy::Paper);
@@ -184,7 +184,7 @@ TEST_CASE("Torus: adaptive is shorter than paper, which equals ball-only; times 
   CHECK(tp < ball.summary.ball_time);
 }
 
-TEST_CASE("Sphere: all flat; saddle z = x^2 - y^2: all ball", "[toolpath]") {
+TEST_CASE("Sphere: all flat, saddle z = x^2 - y^2: all ball", "[toolpath]") {
   const MillResult sphere =
       plan_toolpath(model_of(analytic::sphere_octant(5), "sphere"), options(0.5, 0.01));
   CHECK(sphere.summary.ball_passes == 0);
@@ -398,7 +398,7 @@ TEST_CASE("Far-from-R test on curve pieces never admits a piece within r (brute 
   CHECK(refused_far < refused);
 }
 
-TEST_CASE("Auto direction: fewer passes; the ball-only comparison is its own", "[toolpath]") {
+TEST_CASE("Auto direction: fewer passes, the ball-only comparison is its own", "[toolpath]") {
   // On the torus u and v give different pass counts and lengths.
   const Model m = model_of(analytic::torus(2, 1), "torus");
   MillOptions o = options(0.3, 0.01);
