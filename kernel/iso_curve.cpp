@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <regionmill/kernel/bezier_patch.h>
@@ -18,14 +19,39 @@ Interval hull(const Bernstein2<Interval>& f) {
 }
 
 using I3 = std::array<Interval, 3>;
-I3 sub(const I3& a, const I3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-I3 scale(const I3& a, const Interval& s) {
-  return {a[0] * s, a[1] * s, a[2] * s};
-}
 I3 divide(const I3& a, const Interval& s) {
   return {a[0] / s, a[1] / s, a[2] / s};
+}
+
+/// The bend-away curvatures of box_bounds() at one point, in doubles: the largest
+/// principal one and the normal ones across curves along s and along t. Nothing where
+/// the normal vanishes.
+std::optional<std::array<double, 3>> point_bend_away(const SurfaceDerivatives& d, bool flip) {
+  const Vec3 n = d.su.cross(d.sv);
+  const double n2 = n.squaredNorm(), nn = std::sqrt(n2);
+  const double E = d.su.squaredNorm(), F = d.su.dot(d.sv), G = d.sv.squaredNorm();
+  if (!(n2 > 0) || !(E > 0) || !(G > 0) || !std::isfinite(n2)) return std::nullopt;
+  const double sign = flip ? -1.0 : 1.0;
+  const double L = sign * d.suu.dot(n), M = sign * d.suv.dot(n), N = sign * d.svv.dot(n);
+  const double K = (L * N - M * M) / (n2 * n2);
+  const double H = (L * G - 2 * M * F + N * E) / (2 * n2 * nn);
+  return std::array<double, 3>{-H + std::sqrt(std::max(0.0, H * H - K)),
+                               -(L * F * F - 2 * M * F * E + N * E * E) / (nn * E * n2),
+                               -(L * G * G - 2 * M * F * G + N * F * F) / (nn * G * n2)};
+}
+
+/// a and b over the union of their boxes.
+BoxBounds join(const BoxBounds& a, const BoxBounds& b) {
+  BoxBounds out;
+  out.bend_away_max = std::max(a.bend_away_max, b.bend_away_max);
+  for (std::size_t q = 0; q < 2; ++q)
+    out.bend_away_across[q] = std::max(a.bend_away_across[q], b.bend_away_across[q]);
+  out.certainly_convex = a.certainly_convex && b.certainly_convex;
+  out.possibly_convex = a.possibly_convex || b.possibly_convex;
+  for (std::size_t q = 0; q < 3; ++q)
+    out.position[q] = Interval(std::min(a.position[q].inf(), b.position[q].inf()),
+                               std::max(a.position[q].sup(), b.position[q].sup()));
+  return out;
 }
 
 }  // namespace
@@ -131,16 +157,31 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
     }
   }
   BoxBounds out;
-  // A = w S differentiated: S_s = (A_s - w_s S) / w, S_ss = (A_ss - 2 w_s S_s - w_ss S) / w, ...
   const I3 S = rational ? divide(A, w) : A;
   for (std::size_t c = 0; c < 3; ++c) out.position[c] = S[c] + Interval(p[c]);
   I3 Ss = As, St = At, Sss = Ass, Sst = Ast, Stt = Att;
+  // The curvatures below come out divided by w (K by w^2) when the rational derivatives
+  // are replaced by their numerators: S_s = N_s / w^2 with N_s = A_s w - A w_s, S_ss =
+  // N_ss / w^3 with N_ss = N_s,s w - 2 w_s N_s, and so on (n = N_s x N_t / w^4, L = N_ss .
+  // (N_s x N_t) / w^7, ...). The numerators are polynomials: their Bernstein hulls are
+  // tight, where the quotient rule's A_s - w_s S cancels and its intervals do not (a thin
+  // tube's bounds were 100 times its curvature, or infinite).
+  Interval unscale(1);
   if (rational) {
-    Ss = divide(sub(As, scale(S, ws)), w);
-    St = divide(sub(At, scale(S, wt)), w);
-    Sss = divide(sub(sub(Ass, scale(Ss, Interval(2) * ws)), scale(S, wss)), w);
-    Sst = divide(sub(sub(sub(Ast, scale(Ss, wt)), scale(St, ws)), scale(S, wst)), w);
-    Stt = divide(sub(sub(Att, scale(St, Interval(2) * wt)), scale(S, wtt)), w);
+    const Bernstein2<Interval>& W = f[3];
+    const Bernstein2<Interval> Ws = W.derivative_u(), Wt = W.derivative_v();
+    for (std::size_t c = 0; c < 3; ++c) {
+      const Bernstein2<Interval>& X = f[c];
+      const Bernstein2<Interval> Ns = X.derivative_u() * W - X * Ws;
+      const Bernstein2<Interval> Nt = X.derivative_v() * W - X * Wt;
+      const Bernstein2<Interval> two_ws = Interval(2) * Ws, two_wt = Interval(2) * Wt;
+      Ss[c] = hull(Ns);
+      St[c] = hull(Nt);
+      Sss[c] = hull(Ns.derivative_u() * W - two_ws * Ns);
+      Sst[c] = hull(Ns.derivative_v() * W - two_wt * Ns);
+      Stt[c] = hull(Nt.derivative_v() * W - two_wt * Nt);
+    }
+    unscale = w;
   }
   const I3 n = cross(Ss, St);
   const Interval sign = Interval(flip_normal ? -1.0 : 1.0);
@@ -160,18 +201,63 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   if (disc.sup() < 0) disc = Interval(0);
   disc = Interval(std::max(0.0, disc.inf()), disc.sup());
   // Bend-away curvatures are -k1, -k2; the larger is -H + sqrt(H^2 - K).
-  const Interval kmax = -H + CGAL::sqrt(disc);
+  const Interval kmax = unscale * (-H + CGAL::sqrt(disc));
   out.bend_away_max = kmax.sup();
   // Across curves running along s: the direction w = -F S_s + E S_t (perpendicular to
   // S_s), I(w) = E n2, II(w) = (L F^2 - 2 M F E + N E^2) / |n| (L, M, N against the
   // unnormalised n); along t symmetrically with w = G S_s - F S_t. Bend-away is -II / I.
-  const Interval across_s = -(L * F * F - Interval(2) * M * F * E + N * E * E) / (nn * E * n2);
-  const Interval across_t = -(L * G * G - Interval(2) * M * F * G + N * F * F) / (nn * G * n2);
+  const Interval across_s =
+      -unscale * (L * F * F - Interval(2) * M * F * E + N * E * E) / (nn * E * n2);
+  const Interval across_t =
+      -unscale * (L * G * G - Interval(2) * M * F * G + N * F * F) / (nn * G * n2);
   out.bend_away_across = {
       E.inf() > 0 ? std::min(across_s.sup(), out.bend_away_max) : out.bend_away_max,
       G.inf() > 0 ? std::min(across_t.sup(), out.bend_away_max) : out.bend_away_max};
   out.certainly_convex = K.inf() > 0 && L.sup() < 0;
   out.possibly_convex = K.sup() > 0 && L.inf() < 0;
+  return out;
+}
+
+BoxBounds SurfaceBernstein::refined_box_bounds(int a, int b, double s0, double s1, double t0,
+                                               double t1, bool flip_normal, double slack,
+                                               int depth) const {
+  if (!(slack >= 0) || depth < 0 || depth > 8)
+    throw ArgumentError("refined_box_bounds: slack must be >= 0 and depth in [0, 8] (they are " +
+                        format_double(slack) + ", " + std::to_string(depth) + ")");
+  const BoxBounds whole = box_bounds(a, b, s0, s1, t0, t1, flip_normal);
+  if (depth == 0) return whole;
+  // The curvatures at the box's centre (global parameters of the local centre).
+  const double u =
+      bu_[static_cast<std::size_t>(a)] +
+      0.5 * (s0 + s1) * (bu_[static_cast<std::size_t>(a + 1)] - bu_[static_cast<std::size_t>(a)]);
+  const double v =
+      bv_[static_cast<std::size_t>(b)] +
+      0.5 * (t0 + t1) * (bv_[static_cast<std::size_t>(b + 1)] - bv_[static_cast<std::size_t>(b)]);
+  const std::optional<std::array<double, 3>> at =
+      point_bend_away(surface_->derivatives(std::clamp(u, bu_.front(), bu_.back()),
+                                            std::clamp(v, bv_.front(), bv_.back())),
+                      flip_normal);
+  const std::array<double, 3> bound{whole.bend_away_max, whole.bend_away_across[0],
+                                    whole.bend_away_across[1]};
+  bool loose = !at;
+  for (std::size_t q = 0; q < 3 && !loose; ++q)
+    loose = !(bound[q] <= (*at)[q] + 0.5 * std::abs((*at)[q]) + slack);
+  if (!loose) return whole;
+  const double sm = 0.5 * (s0 + s1), tm = 0.5 * (t0 + t1);
+  if (!(s0 < sm && sm < s1 && t0 < tm && tm < t1)) return whole;
+  BoxBounds out = refined_box_bounds(a, b, s0, sm, t0, tm, flip_normal, slack, depth - 1);
+  out = join(out, refined_box_bounds(a, b, sm, s1, t0, tm, flip_normal, slack, depth - 1));
+  out = join(out, refined_box_bounds(a, b, s0, sm, tm, t1, flip_normal, slack, depth - 1));
+  out = join(out, refined_box_bounds(a, b, sm, s1, tm, t1, flip_normal, slack, depth - 1));
+  // The pieces bound the box, and so does the whole: each bound is the tighter of the two.
+  out.bend_away_max = std::min(out.bend_away_max, whole.bend_away_max);
+  for (std::size_t q = 0; q < 2; ++q)
+    out.bend_away_across[q] = std::min(out.bend_away_across[q], whole.bend_away_across[q]);
+  out.certainly_convex = out.certainly_convex || whole.certainly_convex;
+  out.possibly_convex = out.possibly_convex && whole.possibly_convex;
+  for (std::size_t q = 0; q < 3; ++q)
+    out.position[q] = Interval(std::max(out.position[q].inf(), whole.position[q].inf()),
+                               std::min(out.position[q].sup(), whole.position[q].sup()));
   return out;
 }
 

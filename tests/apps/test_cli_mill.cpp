@@ -5,10 +5,13 @@
 // x = 0, and LinuxCNC's rs274 runs the G-code.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include <regionmill/io/loaded_model.h>
 #include <regionmill/io/mill_job.h>
@@ -357,4 +360,97 @@ TEST_CASE("cli: a mostly unreachable plan warns and gives no ratio", "[apps][mil
   const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
   CHECK(j["summary"]["ratio_to_ball_only"].is_null());
   CHECK(double(j["summary"]["unreachable_share"]) > 0.5);
+}
+
+namespace {
+
+/// One rational biquadratic surface in the JSON format: control_points[i][j], i along u.
+nlohmann::json json_surface(const std::string& name, const std::vector<double>& ku,
+                            const std::vector<double>& kv,
+                            const std::vector<std::vector<std::array<double, 3>>>& points,
+                            const std::vector<std::vector<double>>& weights) {
+  return {{"name", name},        {"degree", {2, 2}},         {"knots_u", ku},
+          {"knots_v", kv},       {"control_points", points}, {"weights", weights},
+          {"flip_normal", false}};
+}
+
+nlohmann::json json_model(const nlohmann::json& surfaces) {
+  return {
+      {"format", "regionmill-surfaces"}, {"version", 1}, {"units", "mm"}, {"surfaces", surfaces}};
+}
+
+/// mill (r = 0.1, h = 0.005, orientation auto) + verify of a closed convex body: both
+/// pass, no step-over floor is hit, the flat end cuts at least 90 % of the length and the
+/// plan is at most half the ball-only one.
+void mill_convex_body(const std::string& model, const std::string& tag) {
+  const std::string dir = scratch().file(tag);
+  const CliResult m = run_cli(
+      {"mill", model, "--tool-radius", "0.1", "--scallop", "0.005", "--out", dir, "--quiet"});
+  INFO(m.out << m.err);
+  REQUIRE(m.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+  const nlohmann::json& s = j["summary"];
+  const double flat = s["length"]["flat"].get<double>(), total = s["length"]["total"].get<double>();
+  INFO("flat " << flat << " of " << total << ", ratio " << s["ratio_to_ball_only"]);
+  CHECK(s["passes"]["unreachable"] == 0);
+  CHECK(s["iso_gap_floor_hits"] == 0);
+  CHECK(flat >= 0.9 * total);
+  CHECK(s["ratio_to_ball_only"].get<double>() <= 0.5);
+  // The tool side is outward on every surface, found from the enclosed volume.
+  for (const auto& side : j["tool_sides"]) CHECK(side["basis"] == "enclosed");
+  const CliResult v = run_cli({"verify", model, "--toolpath", dir + "/report.json", "--quiet"});
+  INFO(v.out << v.err);
+  CHECK(v.status == 0);
+}
+
+}  // namespace
+
+TEST_CASE("cli: a B-spline sphere of eight octants: mill + verify pass, all flat end",
+          "[apps][mill][bodies]") {
+  // The octant of data/sphere_octant.json mirrored into all eight: half of them come with
+  // inward normals, and each has a collapsed edge at its pole.
+  const nlohmann::json octant =
+      nlohmann::json::parse(slurp(REGIONMILL_SOURCE_DIR "/data/sphere_octant.json"))["surfaces"][0];
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (int sx : {1, -1})
+    for (int sy : {1, -1})
+      for (int sz : {1, -1}) {
+        nlohmann::json s = octant;
+        for (auto& row : s["control_points"])
+          for (auto& p : row)
+            p = {sx * p[0].get<double>(), sy * p[1].get<double>(), sz * p[2].get<double>()};
+        surfaces.push_back(s);
+      }
+  mill_convex_body(scratch().write("sphere8.json", json_model(surfaces).dump()), "sphere8");
+}
+
+TEST_CASE(
+    "cli: an egg, one surface periodic in u with collapsed poles: mill + verify pass, flat end",
+    "[apps][mill][bodies]") {
+  // A surface of revolution (a full circle in u, a profile from pole to pole in v), its
+  // upper half stretched 1.35 in z and its middle rows perturbed by up to 3 %: not a
+  // revolution any more, still convex.
+  const double w = std::sqrt(0.5);
+  const std::vector<std::array<double, 3>> circle = {{1, 0, 1},  {1, 1, w},  {0, 1, 1},
+                                                     {-1, 1, w}, {-1, 0, 1}, {-1, -1, w},
+                                                     {0, -1, 1}, {1, -1, w}, {1, 0, 1}};
+  const std::vector<std::array<double, 3>> profile = {
+      {0, -1, 1}, {1, -1, w}, {1, 0, 1}, {1, 1.35, w}, {0, 1.35, 1}};
+  std::vector<std::vector<std::array<double, 3>>> points;
+  std::vector<std::vector<double>> weights;
+  for (std::size_t i = 0; i < circle.size(); ++i) {
+    points.emplace_back();
+    weights.emplace_back();
+    for (std::size_t k = 0; k < profile.size(); ++k) {
+      const bool inner = k >= 1 && k <= 3 && i != 0 && i + 1 != circle.size();
+      const double f = inner ? 1 + 0.03 * std::sin(1.7 * static_cast<double>(i) + k) : 1.0;
+      const double r = profile[k][0] * f;
+      points.back().push_back({r * circle[i][0], r * circle[i][1], profile[k][1]});
+      weights.back().push_back(circle[i][2] * profile[k][2]);
+    }
+  }
+  const nlohmann::json egg = json_surface("egg", {0, 0, 0, .25, .25, .5, .5, .75, .75, 1, 1, 1},
+                                          {0, 0, 0, .5, .5, 1, 1, 1}, points, weights);
+  mill_convex_body(scratch().write("egg.json", json_model(nlohmann::json::array({egg})).dump()),
+                   "egg");
 }

@@ -297,7 +297,7 @@ TEST_CASE(
             REQUIRE(std::isfinite(y.bend_away_max));
             worst_a = std::max(worst_a, x.bend_away_max);
             worst_b = std::max(worst_b, y.bend_away_max);
-            CHECK(y.bend_away_max <= 1.25 * x.bend_away_max + 1e-9);
+            CHECK(y.bend_away_max <= x.bend_away_max + 0.25 * std::abs(x.bend_away_max) + 1e-9);
             const double u = bu[i] + (bu[i + 1] - bu[i]) * (p + 0.5) / 16;
             const double v = bv[j] + (bv[j + 1] - bv[j]) * (q + 0.5) / 16;
             const Vec3 s = far.evaluate(u, v);
@@ -309,4 +309,49 @@ TEST_CASE(
   INFO("worst bound at the origin " << worst_a << ", moved " << worst_b);
   CHECK(worst_a >= 1.0);  // bounds, so at least the tube's curvature
   CHECK(worst_b <= 1.25 * worst_a);
+  CHECK(worst_a <= 5.0);  // the quotient rule's bounds here reached 23.6
+}
+
+TEST_CASE("SurfaceBernstein: refined_box_bounds split loose boxes and still bound the curvature",
+          "[kernel][iso]") {
+  // A thin torus tube (R = 50, r = 0.4: |k| <= 2.5): over 1/32 boxes (the planner's
+  // cells) the bounds are finite and near 2.5 (the quotient rule's were infinite or up
+  // to 1800 near the ends of a quarter-circle span); split where loose they only get
+  // tighter, and they still bound the curvatures sampled in the box.
+  const NurbsSurface torus = analytic::torus(50.0, 0.4);
+  const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(torus));
+  const std::vector<double>&bu = sb.breaks(Direction::U), &bv = sb.breaks(Direction::V);
+  double worst_plain = 0, worst_refined = 0;
+  for (int i = 0; i < sb.spans(Direction::U); ++i)
+    for (int j = 0; j < sb.spans(Direction::V); ++j)
+      for (int p = 0; p < 32; ++p)
+        for (int q = 0; q < 32; ++q) {
+          const double s0 = p / 32.0, s1 = (p + 1) / 32.0, t0 = q / 32.0, t1 = (q + 1) / 32.0;
+          const BoxBounds plain = sb.box_bounds(i, j, s0, s1, t0, t1, false);
+          const BoxBounds fine = sb.refined_box_bounds(i, j, s0, s1, t0, t1, false, 0.1, 3);
+          REQUIRE(std::isfinite(fine.bend_away_max));
+          CHECK(fine.bend_away_max <= plain.bend_away_max);
+          worst_plain = std::max(worst_plain, plain.bend_away_max);
+          worst_refined = std::max(worst_refined, fine.bend_away_max);
+          // Rigour: every sampled principal curvature in the box is below the bound.
+          for (int x = 0; x <= 2; ++x)
+            for (int y = 0; y <= 2; ++y) {
+              const double u = bu[i] + (bu[i + 1] - bu[i]) * (s0 + (s1 - s0) * x / 2);
+              const double v = bv[j] + (bv[j + 1] - bv[j]) * (t0 + (t1 - t0) * y / 2);
+              const SurfaceDerivatives d = torus.derivatives(u, v);
+              const Vec3 n = d.su.cross(d.sv).normalized();
+              const double E = d.su.squaredNorm(), F = d.su.dot(d.sv), G = d.sv.squaredNorm();
+              const double L = d.suu.dot(n), M = d.suv.dot(n), N = d.svv.dot(n);
+              const double K = (L * N - M * M) / (E * G - F * F);
+              const double H = (L * G - 2 * M * F + N * E) / (2 * (E * G - F * F));
+              const double k = -H + std::sqrt(std::max(0.0, H * H - K));
+              CHECK(k <= fine.bend_away_max + 1e-9);
+            }
+        }
+  INFO("worst plain " << worst_plain << ", refined " << worst_refined);
+  CHECK(worst_plain <= 3 * 2.5);
+  CHECK(worst_refined <= worst_plain);
+  CHECK(worst_refined <= 2 * 2.5);
+  CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, -1, 3), ArgumentError);
+  CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, 0.1, 9), ArgumentError);
 }
