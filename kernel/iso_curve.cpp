@@ -19,6 +19,12 @@ Interval hull(const Bernstein2<Interval>& f) {
 }
 
 using I3 = std::array<Interval, 3>;
+I3 sub(const I3& a, const I3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+I3 scale(const I3& a, const Interval& s) {
+  return {a[0] * s, a[1] * s, a[2] * s};
+}
 I3 divide(const I3& a, const Interval& s) {
   return {a[0] / s, a[1] / s, a[2] / s};
 }
@@ -52,6 +58,19 @@ BoxBounds join(const BoxBounds& a, const BoxBounds& b) {
     out.position[q] = Interval(std::min(a.position[q].inf(), b.position[q].inf()),
                                std::max(a.position[q].sup(), b.position[q].sup()));
   return out;
+}
+
+/// Two bounds of the same box: each figure the tighter of the two.
+BoxBounds tighter(BoxBounds a, const BoxBounds& b) {
+  a.bend_away_max = std::min(a.bend_away_max, b.bend_away_max);
+  for (std::size_t q = 0; q < 2; ++q)
+    a.bend_away_across[q] = std::min(a.bend_away_across[q], b.bend_away_across[q]);
+  a.certainly_convex = a.certainly_convex || b.certainly_convex;
+  a.possibly_convex = a.possibly_convex && b.possibly_convex;
+  for (std::size_t q = 0; q < 3; ++q)
+    a.position[q] = Interval(std::max(a.position[q].inf(), b.position[q].inf()),
+                             std::min(a.position[q].sup(), b.position[q].sup()));
+  return a;
 }
 
 }  // namespace
@@ -116,6 +135,11 @@ HomogeneousCurve SurfaceBernstein::iso_span(Direction direction, double iso, int
 
 BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, double t0, double t1,
                                        bool flip_normal) const {
+  return bounds(a, b, s0, s1, t0, t1, flip_normal, false);
+}
+
+BoxBounds SurfaceBernstein::bounds(int a, int b, double s0, double s1, double t0, double t1,
+                                   bool flip_normal, bool numerators) const {
   if (a < 0 || a >= spans(Direction::U) || b < 0 || b >= spans(Direction::V))
     throw ArgumentError("box_bounds: no patch (" + std::to_string(a) + ", " + std::to_string(b) +
                         ")");
@@ -160,21 +184,29 @@ BoxBounds SurfaceBernstein::box_bounds(int a, int b, double s0, double s1, doubl
   const I3 S = rational ? divide(A, w) : A;
   for (std::size_t c = 0; c < 3; ++c) out.position[c] = S[c] + Interval(p[c]);
   I3 Ss = As, St = At, Sss = Ass, Sst = Ast, Stt = Att;
-  // The curvatures below come out divided by w (K by w^2) when the rational derivatives
-  // are replaced by their numerators: S_s = N_s / w^2 with N_s = A_s w - A w_s, S_ss =
-  // N_ss / w^3 with N_ss = N_s,s w - 2 w_s N_s, and so on (n = N_s x N_t / w^4, L = N_ss .
-  // (N_s x N_t) / w^7, ...). The numerators are polynomials: their Bernstein hulls are
-  // tight, where the quotient rule's A_s - w_s S cancels and its intervals do not (a thin
-  // tube's bounds were 100 times its curvature, or infinite).
   Interval unscale(1);
-  if (rational) {
+  if (rational && !numerators) {
+    // A = w S differentiated: S_s = (A_s - w_s S) / w, S_ss = (A_ss - 2 w_s S_s - w_ss S) / w.
+    Ss = divide(sub(As, scale(S, ws)), w);
+    St = divide(sub(At, scale(S, wt)), w);
+    Sss = divide(sub(sub(Ass, scale(Ss, Interval(2) * ws)), scale(S, wss)), w);
+    Sst = divide(sub(sub(sub(Ast, scale(Ss, wt)), scale(St, ws)), scale(S, wst)), w);
+    Stt = divide(sub(sub(Att, scale(St, Interval(2) * wt)), scale(S, wtt)), w);
+  } else if (rational) {
+    // The curvatures below come out divided by w (K by w^2) when the rational derivatives
+    // are replaced by their numerators: S_s = N_s / w^2 with N_s = A_s w - A w_s, S_ss =
+    // N_ss / w^3 with N_ss = N_s,s w - 2 w_s N_s, and so on (n = N_s x N_t / w^4, L =
+    // N_ss . (N_s x N_t) / w^7, ...). The numerators are polynomials: their Bernstein
+    // hulls are tight, where the quotient rule's A_s - w_s S cancels and its intervals do
+    // not (a thin tube's bounds were 100 times its curvature, or infinite). Several times
+    // dearer: refined_box_bounds() asks for them where the quotient rule is loose.
     const Bernstein2<Interval>& W = f[3];
     const Bernstein2<Interval> Ws = W.derivative_u(), Wt = W.derivative_v();
+    const Bernstein2<Interval> two_ws = Interval(2) * Ws, two_wt = Interval(2) * Wt;
     for (std::size_t c = 0; c < 3; ++c) {
       const Bernstein2<Interval>& X = f[c];
       const Bernstein2<Interval> Ns = X.derivative_u() * W - X * Ws;
       const Bernstein2<Interval> Nt = X.derivative_v() * W - X * Wt;
-      const Bernstein2<Interval> two_ws = Interval(2) * Ws, two_wt = Interval(2) * Wt;
       Ss[c] = hull(Ns);
       St[c] = hull(Nt);
       Sss[c] = hull(Ns.derivative_u() * W - two_ws * Ns);
@@ -224,8 +256,7 @@ BoxBounds SurfaceBernstein::refined_box_bounds(int a, int b, double s0, double s
   if (!(slack >= 0) || depth < 0 || depth > 8)
     throw ArgumentError("refined_box_bounds: slack must be >= 0 and depth in [0, 8] (they are " +
                         format_double(slack) + ", " + std::to_string(depth) + ")");
-  const BoxBounds whole = box_bounds(a, b, s0, s1, t0, t1, flip_normal);
-  if (depth == 0) return whole;
+  BoxBounds whole = box_bounds(a, b, s0, s1, t0, t1, flip_normal);
   // The curvatures at the box's centre (global parameters of the local centre).
   const double u =
       bu_[static_cast<std::size_t>(a)] +
@@ -237,28 +268,36 @@ BoxBounds SurfaceBernstein::refined_box_bounds(int a, int b, double s0, double s
       point_bend_away(surface_->derivatives(std::clamp(u, bu_.front(), bu_.back()),
                                             std::clamp(v, bv_.front(), bv_.back())),
                       flip_normal);
-  const std::array<double, 3> bound{whole.bend_away_max, whole.bend_away_across[0],
-                                    whole.bend_away_across[1]};
-  bool loose = !at;
-  for (std::size_t q = 0; q < 3 && !loose; ++q)
-    loose = !(bound[q] <= (*at)[q] + 0.5 * std::abs((*at)[q]) + slack);
-  if (!loose) return whole;
+  auto loose = [&](const BoxBounds& x) {
+    const std::array<double, 3> bound{x.bend_away_max, x.bend_away_across[0],
+                                      x.bend_away_across[1]};
+    // Below 0 (the surface bends towards that side) every bound is as good: a tool's
+    // step-over only grows with the curvature bending away.
+    bool l = !at;
+    for (std::size_t q = 0; q < 3 && !l; ++q)
+      l = !(std::max(bound[q], 0.0) <= 1.5 * std::max((*at)[q], 0.0) + slack);
+    return l;
+  };
+  if (!loose(whole)) return whole;
+  // The numerators' products cost (m + 1)^2 (n + 1)^2 per box: worth it up to bicubic
+  // patches; above, splitting is cheaper.
+  const int m = surface_->degree_u(), n = surface_->degree_v();
+  if (surface_->rational() && (m + 1) * (n + 1) <= 16) {
+    whole = tighter(whole, bounds(a, b, s0, s1, t0, t1, flip_normal, true));
+    if (!loose(whole)) return whole;
+  }
+  // Still no bound at all: n may vanish in the box (a pole, a collapsed edge). One split
+  // tells the box beside it from the box at it; splitting that one again cannot help.
+  if (!std::isfinite(whole.bend_away_max)) depth = std::min(depth, 1);
+  if (depth == 0) return whole;
   const double sm = 0.5 * (s0 + s1), tm = 0.5 * (t0 + t1);
   if (!(s0 < sm && sm < s1 && t0 < tm && tm < t1)) return whole;
   BoxBounds out = refined_box_bounds(a, b, s0, sm, t0, tm, flip_normal, slack, depth - 1);
   out = join(out, refined_box_bounds(a, b, sm, s1, t0, tm, flip_normal, slack, depth - 1));
   out = join(out, refined_box_bounds(a, b, s0, sm, tm, t1, flip_normal, slack, depth - 1));
   out = join(out, refined_box_bounds(a, b, sm, s1, tm, t1, flip_normal, slack, depth - 1));
-  // The pieces bound the box, and so does the whole: each bound is the tighter of the two.
-  out.bend_away_max = std::min(out.bend_away_max, whole.bend_away_max);
-  for (std::size_t q = 0; q < 2; ++q)
-    out.bend_away_across[q] = std::min(out.bend_away_across[q], whole.bend_away_across[q]);
-  out.certainly_convex = out.certainly_convex || whole.certainly_convex;
-  out.possibly_convex = out.possibly_convex && whole.possibly_convex;
-  for (std::size_t q = 0; q < 3; ++q)
-    out.position[q] = Interval(std::max(out.position[q].inf(), whole.position[q].inf()),
-                               std::min(out.position[q].sup(), whole.position[q].sup()));
-  return out;
+  // The pieces bound the box, and so does the whole.
+  return tighter(out, whole);
 }
 
 }  // namespace regionmill

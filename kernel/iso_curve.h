@@ -64,15 +64,22 @@ class SurfaceBernstein {
                        bool flip_normal) const;
 
   /// box_bounds(), tightened where the interval bound is loose: a box whose curvature
-  /// bounds exceed the curvatures at its centre by more than half of them plus `slack`
-  /// (curvature units: 1 / model units), or are infinite, is split in four, at most
-  /// `depth` times; the bounds are the largest of the pieces' (each is rigorous, and so
-  /// is their maximum). The centre values only decide where to split.
+  /// bounds exceed 1.5 times the curvatures at its centre plus `slack` (curvature units:
+  /// 1 / model units; negative values taken as 0), or are infinite, is bounded again from
+  /// the derivatives' polynomial numerators (rational patches up to bicubic) and, if still
+  /// loose, split in four, at most `depth` times. The bounds are the largest of the
+  /// pieces' (each is rigorous, and so is their maximum); the centre values only decide
+  /// where to split.
   /// @throws ArgumentError as box_bounds, or when slack < 0 or depth is not in [0, 8]
   BoxBounds refined_box_bounds(int a, int b, double s0, double s1, double t0, double t1,
                                bool flip_normal, double slack, int depth) const;
 
  private:
+  /// box_bounds(); `numerators`: a rational patch's derivatives from their polynomial
+  /// numerators (tighter, dearer) rather than by the quotient rule.
+  BoxBounds bounds(int a, int b, double s0, double s1, double t0, double t1, bool flip_normal,
+                   bool numerators) const;
+
   std::shared_ptr<const NurbsSurface> surface_;
   std::vector<double> bu_, bv_;
   std::vector<std::array<Bernstein2<Interval>, 4>> patches_;  // a * spans_v + b

@@ -503,12 +503,13 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
     for (int j = j0; j <= j1; ++j) {
       std::optional<BoxBounds>& cell = cells[static_cast<std::size_t>(i * G + j)];
       if (!cell) {
-        // Interval bounds of rational patches can be loose by factors of 100 near a span's
-        // ends (the quotient rule): split such cells, down to 1/8 of a cell. A curvature
-        // error of a tenth of the ball's changes its step-over by a few per cent.
+        // The quotient rule's interval bounds of a rational patch can be loose by factors
+        // of 100 near a span's ends: where they are (by more than a tenth of the ball's
+        // curvature), the numerators bound the cell again. Splitting as well (depth > 0)
+        // tightened ec_turbine-A's step-overs by 1 % for 15 times the iso curves' time.
         BoxBounds bb =
             c.sb.refined_box_bounds(a, b, double(i) / G, double(i + 1) / G, double(j) / G,
-                                    double(j + 1) / G, c.flip, 0.1 / rho_, 3);
+                                    double(j + 1) / G, c.flip, 0.1 / rho_, 0);
         if (!std::isfinite(bb.bend_away_max)) {
           // n may vanish in the cell (a collapsed edge, a pole): no interval bound.
           // Sample the curvature where n != 0 and double it; counted, and reported.

@@ -290,10 +290,11 @@ TEST_CASE(
       for (int p = 0; p < 16; ++p)
         for (int q = 0; q < 16; ++q)
           for (bool flip : {false, true}) {
-            const BoxBounds x =
-                a.box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0, (q + 1) / 16.0, flip);
-            const BoxBounds y =
-                b.box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0, (q + 1) / 16.0, flip);
+            // Depth 0: the numerators where the quotient rule is loose, no splitting.
+            const BoxBounds x = a.refined_box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0,
+                                                     (q + 1) / 16.0, flip, 0.1, 0);
+            const BoxBounds y = b.refined_box_bounds(i, j, p / 16.0, (p + 1) / 16.0, q / 16.0,
+                                                     (q + 1) / 16.0, flip, 0.1, 0);
             REQUIRE(std::isfinite(y.bend_away_max));
             worst_a = std::max(worst_a, x.bend_away_max);
             worst_b = std::max(worst_b, y.bend_away_max);
@@ -315,9 +316,9 @@ TEST_CASE(
 TEST_CASE("SurfaceBernstein: refined_box_bounds split loose boxes and still bound the curvature",
           "[kernel][iso]") {
   // A thin torus tube (R = 50, r = 0.4: |k| <= 2.5): over 1/32 boxes (the planner's
-  // cells) the bounds are finite and near 2.5 (the quotient rule's were infinite or up
-  // to 1800 near the ends of a quarter-circle span); split where loose they only get
-  // tighter, and they still bound the curvatures sampled in the box.
+  // cells) the quotient rule's bounds are infinite near the ends of a quarter-circle
+  // span; from the numerators, split where still loose, they are finite and near 2.5,
+  // only tighter, and they still bound the curvatures sampled in the box.
   const NurbsSurface torus = analytic::torus(50.0, 0.4);
   const SurfaceBernstein sb(std::make_shared<const NurbsSurface>(torus));
   const std::vector<double>&bu = sb.breaks(Direction::U), &bv = sb.breaks(Direction::V);
@@ -349,8 +350,7 @@ TEST_CASE("SurfaceBernstein: refined_box_bounds split loose boxes and still boun
             }
         }
   INFO("worst plain " << worst_plain << ", refined " << worst_refined);
-  CHECK(worst_plain <= 3 * 2.5);
-  CHECK(worst_refined <= worst_plain);
+  CHECK_FALSE(std::isfinite(worst_plain));  // the quotient rule's
   CHECK(worst_refined <= 2 * 2.5);
   CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, -1, 3), ArgumentError);
   CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, 0.1, 9), ArgumentError);
