@@ -1,12 +1,13 @@
 #pragma once
-// Writing output files so that nothing is ever left half-written:
-// readers see either the old file or the complete new one, and an interrupted run
-// (SIGINT, SIGTERM, SIGHUP) leaves no temporary file behind.
+// Writing output files so that nothing is ever left half-written: readers see either the
+// old file or the complete new one, and an interrupted run (io/interrupt_cleanup.h)
+// leaves no temporary file behind.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include <regionmill/io/interrupt_cleanup.h>
 #include <regionmill/kernel/error.h>
 
 namespace regionmill {
@@ -35,22 +36,30 @@ class OutputLimitError : public LimitError {
 std::uint64_t max_output_bytes() noexcept;
 void set_max_output_bytes(std::uint64_t bytes) noexcept;
 
-/// Writes `content` to `path.tmp.<pid>` in the same directory (so the rename
-/// stays within one file system), flushes it to disk, then renames it over `path`.
-/// While it exists, the temporary is registered for install_interrupt_cleanup().
+/// `path.tmp.<pid>`: the temporary that stands for `path` while it is written, in the same
+/// folder (so that the rename stays within one file system).
+std::string temporary_name(const std::string& path);
+
+/// The EnvironmentError for a failed step (`step`: "create temporary file", "write",
+/// "flush", "rename", ...) of writing `path`, naming it: "no space left writing PATH"
+/// (ENOSPC), "disk quota exceeded writing PATH" (EDQUOT), "file size limit exceeded
+/// writing PATH" (EFBIG), else "cannot write PATH: STEP: REASON".
+EnvironmentError write_error(const std::string& path, const char* step, int err);
+
+/// Creates the file `tmp` (never through one someone else put there), writes `content`
+/// and flushes it to disk (fsync), registered for removal on an interrupt
+/// (io/interrupt_cleanup.h) before it exists; it stays registered: whoever renames or
+/// removes it forgets it in the same CleanupScope.
+/// @throws EnvironmentError from write_error(path, ...) when a step fails; `tmp` is
+///         removed and forgotten first.
+void write_temporary(const std::string& tmp, const std::string& path, std::string_view content);
+
+/// Writes `content` to temporary_name(path) (write_temporary), then renames it over
+/// `path`. One file; io/document_set.h writes several all or none.
 /// @throws OutputLimitError when content.size() > max_output_bytes(); nothing is
 ///         created and `path` is untouched.
 /// @throws EnvironmentError naming `path` and the system's reason when any step
 ///         fails; the temporary file is removed first and `path` is untouched.
 void write_file_atomically(const std::string& path, std::string_view content);
-
-/// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporaries of
-/// write_file_atomically calls in progress, then let the signal take its default
-/// action (the process ends by that signal: a shell reports 130 for SIGINT). A signal
-/// the process ignores (nohup, background jobs) stays ignored. Programs call this
-/// once at start; a library never installs handlers by itself. Async-signal-safe
-/// by construction: the handler only reads a fixed array of path buffers (at most
-/// 16 writes in progress at once are covered) and calls unlink() and raise().
-void install_interrupt_cleanup();
 
 }  // namespace regionmill
