@@ -8,14 +8,13 @@
 #include <vector>
 
 #include <cstdio>
-#include <filesystem>
 
 #include <regionmill/classification/analytic_label.h>
 #include <regionmill/classification/point_classifier.h>
 #include <regionmill/classification/region_map.h>
-#include <regionmill/io/atomic_file.h>
 #include <regionmill/io/cad_reader.h>
 #include <regionmill/io/classification_json.h>
+#include <regionmill/io/document_set.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/points_csv.h>
@@ -24,6 +23,7 @@
 #include <regionmill/io/report_html.h>
 #include <regionmill/io/surface_reader.h>
 #include "commands.h"
+#include "phase.h"
 #include "report.h"
 
 namespace regionmill::cli {
@@ -103,17 +103,29 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   o.flip_normals = args.has("--flip-normals");
   const bool quiet = args.has("--quiet");
   const bool report = report_requested(args, "classify");
-  const LoadedModel m = load_model(args);
+  // The output folder is checked and locked before any work.
+  std::optional<DocumentSet> documents;
+  if (const std::string* dir = args.value("--out"))
+    documents.emplace(*dir, std::vector<std::string>{"classification.json", "regions.svg",
+                                                     "parabolic.obj", "report.html"});
+  const LoadedModel m = [&] {
+    const Phase phase("reading the surface file");
+    return load_model(args);
+  }();
   const Model& model = m.model;
   long patches = 0;
   for (const ModelSurface& s : model.surfaces) patches += s.surface.patch_count();
   if (!quiet)
     err << "regionmill: classifying " << model.surfaces.size() << " surfaces (" << patches
         << " Bezier patches) at tolerance " << o.tolerance << "\n";
-  const RegionMap map = compute_region_map(model, o);
-  if (const std::string* dir = args.value("--out")) {
-    // Everything is generated before anything is written; each file is written under a
-    // temporary name and renamed when complete.
+  const RegionMap map = [&] {
+    const Phase phase("the region map");
+    return compute_region_map(model, o);
+  }();
+  if (documents) {
+    // Everything is generated before anything is written; the documents replace the old
+    // ones all at once (io/document_set.h).
+    const Phase phase("the documents");
     const std::string classification =
         write_classification_json(model, map, classification_info(m, surface_path, o));
     const std::string svg = write_regions_svg(model, map, regions_svg_options(m, surface_path));
@@ -123,16 +135,15 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
         report ? write_report_html(report_documents(m, surface_path, o.flip_normals, classification,
                                                     svg, "regionmill classify --report"))
                : std::string();
-    std::error_code ec;
-    std::filesystem::create_directories(*dir, ec);
-    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
-    write_file_atomically(*dir + "/classification.json", classification);
-    write_file_atomically(*dir + "/regions.svg", svg);
-    write_file_atomically(*dir + "/parabolic.obj", obj);
-    if (report) write_file_atomically(*dir + "/report.html", html);
+    documents->write("classification.json", classification);
+    documents->write("regions.svg", svg);
+    documents->write("parabolic.obj", obj);
+    if (report) documents->write("report.html", html);
+    documents->commit();
     if (!quiet)
-      err << "regionmill: wrote " << *dir << "/classification.json, regions.svg, parabolic.obj"
-          << (report ? ", report.html" : "") << " (" << fixed(map.stats.seconds, 3) << " s)\n";
+      err << "regionmill: wrote " << documents->dir()
+          << "/classification.json, regions.svg, parabolic.obj" << (report ? ", report.html" : "")
+          << " (" << fixed(map.stats.seconds, 3) << " s)\n";
     return 0;
   }
   const RegionTotals& t = map.totals;

@@ -106,7 +106,7 @@ const std::vector<Command>& commands() {
         "Without --points, computes the region map of SURFACE (with --faces: of the selected\n"
         "faces only; every surface index written is the face's index in the file) and prints\n"
         "a summary, or with --out DIR writes classification.json, regions.svg and\n"
-        "parabolic.obj (and with --report report.html), each file atomically."},
+        "parabolic.obj (and with --report report.html), all or none."},
        run_classify_selected},
       {{"example",
         {"NAME"},
@@ -134,7 +134,7 @@ const std::vector<Command>& commands() {
         "cross-checks it against the symbolic region map. Prints a summary, or with\n"
         "--out DIR writes mesh.ply (per-face region colour and index, per-vertex K;\n"
         "binary with --format ply-binary; mesh.off or mesh.obj with --format off|obj),\n"
-        "parabolic.obj and mesh.json, each file atomically."},
+        "parabolic.obj and mesh.json, all or none."},
        run_mesh},
       {{"mill",
         {"SURFACE"},

@@ -1,21 +1,28 @@
 // regionmill: the command-line program. It parses the arguments, runs one
 // command and maps the outcome to an exit status:
-//   0 success, 2 bad input or usage (message names file, place and problem),
-//   3 verify: the check failed, 4 the environment failed (a write), 1 internal failure.
+//   0 success, 2 bad input or usage (message names file, place and problem; also an
+//   output folder another run holds), 3 verify: the check failed, 4 the environment
+//   failed (a write, no space, out of memory), 1 internal failure.
 #include <malloc.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 #include <regionmill/io/atomic_file.h>
+#include <regionmill/io/folder_lock.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
 #include "cli_args.h"
 #include "commands.h"
+#include "phase.h"
 
 #ifndef REGIONMILL_VERSION
 #error "REGIONMILL_VERSION must be defined by the build"
@@ -59,7 +66,9 @@ std::string general_help() {
        "OpenCASCADE .step/.stp, .iges/.igs, .brep (surface k = face k in OCCT's order;\n"
        "--faces LIST picks faces).\n"
        "Run 'regionmill COMMAND --help' for a command's arguments and options.\n"
-       "Exit status: 0 success, 2 bad input or usage, 1 internal failure.\n";
+       "Exit status: 0 success, 2 bad input or usage (or the output folder is in use by\n"
+       "another run), 3 verify failed, 4 the environment failed (cannot write, no space,\n"
+       "out of memory), 1 internal failure.\n";
   return o.str();
 }
 
@@ -100,6 +109,12 @@ void apply_output_limit() {
   set_max_output_bytes(static_cast<std::uint64_t>(mb.value) << 20);
 }
 
+/// " in the region map", or nothing outside the commands' phases.
+std::string in_phase() {
+  const char* phase = Phase::current();
+  return phase ? std::string(" in ") + phase : std::string();
+}
+
 int run(int argc, const char* const* argv) {
   const std::vector<CommandSpec> all = specs();
   try {
@@ -128,11 +143,25 @@ int run(int argc, const char* const* argv) {
   } catch (const EnvironmentError& e) {
     std::cerr << "regionmill: " << e.what() << '\n';
     return kExitEnvironment;
+  } catch (const FolderBusyError& e) {
+    // Two runs on one --out: the user's to sort out, like a usage error.
+    std::cerr << "regionmill: " << e.what() << '\n';
+    return kExitBadInput;
   } catch (const Error& e) {
     // InputError, and the library's own refusals of what the user gave (ArgumentError:
     // values out of range; LimitError: a bound on the work the options would exceed).
     std::cerr << "regionmill: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "regionmill: out of memory" << in_phase() << '\n';
+    return kExitEnvironment;
+  } catch (const std::system_error& e) {
+    // Threads that cannot be started (a process or memory limit): the machine, not a bug.
+    if (e.code() != std::errc::resource_unavailable_try_again &&
+        e.code() != std::errc::not_enough_memory)
+      throw;
+    std::cerr << "regionmill: out of resources" << in_phase() << ": " << e.what() << '\n';
+    return kExitEnvironment;
   }
 }
 
@@ -148,17 +177,24 @@ int main(int argc, char** argv) {
   // tune glibc's unused heap.) A process-wide policy: set here, not by a library.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  // Ctrl-C or a kill during a write must not leave DIR/file.tmp.PID behind.
+  // Ctrl-C or a kill during a write must not leave DIR/file.tmp.PID behind, nor half of a
+  // set of documents (io/interrupt_cleanup.h).
   regionmill::install_interrupt_cleanup();
   int status = 1;
   try {
     status = regionmill::cli::run(argc, argv);
     // Output goes to a pipe or file as often as to a terminal: a failed write
     // (disk full, closed pipe) must not look like success.
+    errno = 0;
     std::cout.flush();
     if (!std::cout) {
-      std::cerr << "regionmill: error writing standard output\n";
-      return 1;
+      const int err = errno;
+      std::cerr << "regionmill: cannot write standard output"
+                << (err == ENOSPC ? std::string(": no space left")
+                    : err != 0    ? std::string(": ") + std::strerror(err)
+                                  : std::string())
+                << '\n';
+      return regionmill::cli::kExitEnvironment;
     }
   } catch (const std::exception& e) {
     std::cerr << "regionmill: internal error: " << e.what() << '\n';

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -12,13 +11,14 @@
 
 #include <regionmill/classification/region_map.h>
 #include <regionmill/gouge/gouge_cross_check.h>
-#include <regionmill/io/atomic_file.h>
+#include <regionmill/io/document_set.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/mesh_export.h>
 #include <regionmill/io/number_text.h>
 #include <regionmill/io/polyline_obj.h>
 #include <regionmill/mesh/tessellation.h>
 #include "commands.h"
+#include "phase.h"
 
 namespace regionmill::cli {
 namespace {
@@ -60,12 +60,28 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const bool quiet = args.has("--quiet");
   // --faces: only the selected faces are meshed; every surface index written is the face's
   // index in the file.
-  const LoadedModel loaded = load_model(args);
+  // The output folder is checked and locked before any work. Every format's mesh file is
+  // of the family: a run in another format removes the earlier one.
+  std::optional<DocumentSet> documents;
+  if (const std::string* dir = args.value("--out"))
+    documents.emplace(*dir, std::vector<std::string>{"mesh.ply", "mesh.off", "mesh.obj",
+                                                     "parabolic.obj", "mesh.json"});
+  const LoadedModel loaded = [&] {
+    const Phase phase("reading the surface file");
+    return load_model(args);
+  }();
   const Model& model = loaded.model;
-  const TaggedMesh tm = tessellate(model, o);
+  const TaggedMesh tm = [&] {
+    const Phase phase("the mesh");
+    return tessellate(model, o);
+  }();
   RegionMapOptions ro;
   ro.flip_normals = o.flip_normals;
-  const RegionMap map = compute_region_map(model, ro);
+  const RegionMap map = [&] {
+    const Phase phase("the region map");
+    return compute_region_map(model, ro);
+  }();
+  Phase checks("the cross-checks");
   const RegionTotals ma = mesh_region_areas(tm);
   const auto [checked, contradictions] = mesh_label_check(tm, map);
   const double hausdorff = parabolic_vertex_distance(tm, map);
@@ -96,10 +112,8 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       }
   }
   const GougeCrossCheck gc = cross_check_gouge(tm, map, probe, radius);
-  if (const std::string* dir = args.value("--out")) {
-    std::error_code ec;
-    std::filesystem::create_directories(*dir, ec);
-    if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
+  if (documents) {
+    const Phase phase("the documents");
     std::vector<ParabolicCurve> curves;
     for (const MeshPolyline& pl : tm.parabolic) {
       ParabolicCurve c;
@@ -170,11 +184,13 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"surface_count", loaded.file_count},
         {"surfaces", surfaces}};
     if (loaded.selection) j["faces"] = *loaded.selection;
-    write_mesh_file(*dir + "/" + mesh_name, tm, format);
-    write_file_atomically(*dir + "/parabolic.obj", write_parabolic_obj(curves));
-    write_file_atomically(*dir + "/mesh.json", j.dump(2) + "\n");
+    documents->write(mesh_name, write_mesh(tm, format));
+    documents->write("parabolic.obj", write_parabolic_obj(curves));
+    documents->write("mesh.json", j.dump(2) + "\n");
+    documents->commit();
     if (!quiet)
-      err << "regionmill: wrote " << *dir << "/" << mesh_name << ", parabolic.obj, mesh.json\n";
+      err << "regionmill: wrote " << documents->dir() << "/" << mesh_name
+          << ", parabolic.obj, mesh.json\n";
     return 0;
   }
   out << surface_path << ": " << model.surfaces.size() << " surfaces";

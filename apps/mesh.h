@@ -15,12 +15,13 @@ namespace regionmill::cli {
 /// mesh.EXT in the --format F (ply, the default: ASCII PLY; ply-binary; off; obj:
 /// io/mesh_export.h), parabolic.obj (the mesh's parabolic polylines) and mesh.json
 /// (counts, the mesh file and format, region areas from the mesh and from the symbolic
-/// solver, in all and per surface, cross-check figures), each written atomically. Honours
+/// solver, in all and per surface, cross-check figures), all or none (io/document_set.h;
+/// a mesh file of another format an earlier run left is removed). Honours
 /// --flip-normals and --quiet. SURFACE is read by load_model: with --faces LIST only the
 /// selected faces are meshed, and every surface index written (mesh.json `surfaces[].index`)
 /// is the face's index in the file.
-/// @throws UsageError for a bad --chordal, --format or --faces; InputError from the reader or for
-///         an output folder that cannot be created.
+/// @throws UsageError for a bad --chordal, --format or --faces; InputError from the reader;
+///         FolderBusyError and EnvironmentError from DocumentSet for the output folder.
 int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace regionmill::cli

@@ -3,11 +3,13 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
 #include <utility>
 
+#include <regionmill/io/document_set.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/loaded_model.h>
 #include <regionmill/io/mill_job.h>
@@ -16,6 +18,7 @@
 #include <regionmill/toolpath/tool_side.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
+#include "phase.h"
 #include "report.h"
 
 namespace regionmill::cli {
@@ -160,10 +163,17 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   job.source = args.positionals.at(0);
   const bool quiet = args.has("--quiet");
 
-  const LoadedModel m = load_model(args);
+  // The output folder is checked and locked before any work.
+  std::optional<DocumentSet> documents;
+  if (dir) documents.emplace(*dir, mill_document_names());
+  const LoadedModel m = [&] {
+    const Phase phase("reading the surface file");
+    return load_model(args);
+  }();
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
   MillJob j;
   try {
+    const Phase phase("the toolpath");
     j = run_mill_job(m, job);
   } catch (const ToolpathLimitError& e) {
     throw UsageError(std::string(e.what()) + " (or raise --max-check-positions)", "mill");
@@ -175,7 +185,10 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           "mill");
     throw UsageError(e.what(), "mill");
   }
-  if (dir) write_mill_documents(j.documents, *dir);
+  if (documents) {
+    const Phase phase("writing the documents");
+    write_mill_documents(j.documents, *documents);
+  }
   const MillResult& r = j.result;
   const MillSummary& s = r.summary;
   if (job.orientation == Orientation::Auto) out << tool_side_line(j.sides);

@@ -5,13 +5,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <ostream>
 
 #include <regionmill/classification/region_map.h>
 #include <regionmill/gouge/gouge_cross_check.h>
-#include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
+#include <regionmill/io/document_set.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/mill_job.h>
 #include <regionmill/io/number_text.h>
@@ -22,6 +21,7 @@
 #include <regionmill/mesh/tessellation.h>
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
+#include "phase.h"
 
 namespace regionmill::cli {
 namespace {
@@ -96,9 +96,15 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const bool quiet = args.has("--quiet");
   const std::string& surface_path = args.positionals.at(0);
 
-  const LoadedModel m = load_model(args);
+  // The output folder is checked and locked before any work.
+  DocumentSet documents(*dir, {"report.html"});
+  const LoadedModel m = [&] {
+    const Phase phase("reading the surface file");
+    return load_model(args);
+  }();
   const Model& model = m.model;
   if (!quiet) err << "report: classifying " << model.surfaces.size() << " surface(s)\n";
+  const Phase phase("the region map");
   const RegionMap map = compute_region_map(model, ro);
   ReportDocuments docs = report_documents(
       m, surface_path, ro.flip_normals,
@@ -107,6 +113,7 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   // The 3-D views: the tagged mesh, coloured by f:region, with the region map's curves.
   if (!quiet) err << "report: meshing for the 3-D views\n";
+  const Phase mesh_phase("the mesh");
   TaggedMesh tm = tessellate(model, to);
   for (int k = 0; k < 4 && tm.mesh.number_of_faces() > kMaxViewFaces; ++k) {
     to.chordal_relative *= 2;
@@ -165,6 +172,7 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   if (mill) {
     if (!quiet) err << "report: planning the toolpath\n";
+    const Phase toolpath_phase("the toolpath");
     // As `mill` plans it: the tool side found (auto), or flipped with --flip-normals.
     MillJobOptions jo;
     jo.plan = mo;
@@ -177,12 +185,11 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     docs.toolpath_svg = toolpath_svg_text(m, j.result);
   }
   // Everything is generated before anything is written: a failure leaves no report.
+  const Phase report_phase("the report");
   const std::string html = write_report_html(docs);
-  std::error_code ec;
-  std::filesystem::create_directories(*dir, ec);
-  if (ec) throw InputError(*dir, "", "cannot create the output folder: " + ec.message());
-  const std::string path = (std::filesystem::path(*dir) / "report.html").string();
-  write_file_atomically(path, html);
+  documents.write("report.html", html);
+  documents.commit();
+  const std::string path = documents.path("report.html");
   out << "wrote " << path << " (" << html.size() << " bytes): " << model.surfaces.size()
       << " surface(s), " << map.curves.size() << " parabolic curves, " << map.stats.undecided
       << " undecided cells" << (mill ? ", toolpath" : "") << "\n";

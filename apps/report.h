@@ -14,10 +14,11 @@ namespace regionmill::cli {
 /// Computes the region map (as `classify --out`), a coarse tessellation for the 3-D
 /// views (as `mesh`), and with --tool-radius and --scallop the toolpath (as `mill`, other
 /// options at mill's defaults), then writes DIR/report.html (io/report_html.h) atomically
-/// after everything is generated. Prints the path and a one-line summary.
+/// after everything is generated (the folder is opened before the work starts). Prints the path and
+/// a one-line summary.
 /// @throws UsageError for a missing --out, a bad option, or only one of --tool-radius and
-///         --scallop; InputError from the reader or for an output folder that cannot be
-///         created.
+///         --scallop; InputError from the reader; FolderBusyError and EnvironmentError
+///         from DocumentSet for the output folder.
 int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err);
 
 /// The options --report takes nothing else: it needs --out DIR (the report goes there).

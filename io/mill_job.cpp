@@ -1,14 +1,11 @@
 #include <regionmill/io/mill_job.h>
 
-#include <filesystem>
 #include <future>
 #include <utility>
 #include <vector>
 
 #include <regionmill/io/apt_writer.h>
-#include <regionmill/io/atomic_file.h>
 #include <regionmill/io/classification_json.h>
-#include <regionmill/io/input_error.h>
 #include <regionmill/io/model_documents.h>
 #include <regionmill/io/regions_svg.h>
 #include <regionmill/io/report_html.h>
@@ -117,11 +114,13 @@ MillJob run_mill_job(const LoadedModel& m, const MillJobOptions& options) {
   return job;
 }
 
-void write_mill_documents(const MillDocuments& documents, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "", "cannot create the output folder: " + ec.message());
-  const std::filesystem::path d(dir);
+const std::vector<std::string>& mill_document_names() {
+  static const std::vector<std::string> names = {"toolpath.apt", "toolpath.ngc", "toolpath.svg",
+                                                 "report.json", "report.html"};
+  return names;
+}
+
+void write_mill_documents(const MillDocuments& documents, DocumentSet& set) {
   const std::pair<const char*, const std::string*> files[] = {
       {"toolpath.apt", &documents.apt},
       {"toolpath.ngc", &documents.ngc},
@@ -133,12 +132,17 @@ void write_mill_documents(const MillDocuments& documents, const std::string& dir
   std::vector<std::future<void>> writes;
   for (const auto& [name, text] : files) {
     if (text == &documents.report_html && text->empty()) continue;
-    const std::string path = (d / name).string();
-    writes.push_back(
-        std::async(std::launch::async, [path, text] { write_file_atomically(path, *text); }));
+    writes.push_back(std::async(std::launch::async,
+                                [&set, name = name, text = text] { set.write(name, *text); }));
   }
   for (std::future<void>& w : writes) w.wait();
   for (std::future<void>& w : writes) w.get();
+  set.commit();
+}
+
+void write_mill_documents(const MillDocuments& documents, const std::string& dir) {
+  DocumentSet set(dir, mill_document_names());
+  write_mill_documents(documents, set);
 }
 
 }  // namespace regionmill

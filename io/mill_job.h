@@ -2,10 +2,12 @@
 // The mill pipeline as one call, as `regionmill mill` runs it: plan the toolpath
 // (algorithms/toolpath/toolpath_planner.h), link its passes into moves, generate the
 // documents (APT CLDATA, G-code, toolpath.svg, report.json, optionally report.html),
-// and write them into a folder, each atomically, only after all of them are generated.
+// and write them into a folder, all or none (io/document_set.h), only after all of them
+// are generated.
 #include <optional>
 #include <string>
 
+#include <regionmill/io/document_set.h>
 #include <regionmill/io/gcode_writer.h>
 #include <regionmill/io/loaded_model.h>
 #include <regionmill/toolpath/tool_side.h>
@@ -77,11 +79,21 @@ class MachineError : public ArgumentError {
 ///         MachineError when the G-code machine cannot follow the toolpath.
 MillJob run_mill_job(const LoadedModel& m, const MillJobOptions& options);
 
+/// The documents `mill` writes, in the order they are committed: toolpath.apt,
+/// toolpath.ngc, toolpath.svg, report.json, report.html. A run that does not write one of
+/// them (report.html without --report) removes an earlier run's.
+const std::vector<std::string>& mill_document_names();
+
 /// Writes toolpath.apt, toolpath.ngc, toolpath.svg, report.json and (when not empty)
-/// report.html into `dir`, created if missing; each file atomically (io/atomic_file.h),
-/// side by side; a failure is reported after every write has ended.
-/// @throws InputError when the folder cannot be created; EnvironmentError when a file
-///         cannot be written
+/// report.html into `set` (opened with mill_document_names()), side by side, and commits
+/// it: the folder then holds this run's documents and no report.html unless this run
+/// wrote one; on any failure it is as before.
+/// @throws as DocumentSet::write and DocumentSet::commit (the first failed write, in the
+///         order above, after every write has ended)
+void write_mill_documents(const MillDocuments& documents, DocumentSet& set);
+
+/// As above into a DocumentSet opened here on `dir` (created if missing).
+/// @throws as DocumentSet's constructor, DocumentSet::write and DocumentSet::commit
 void write_mill_documents(const MillDocuments& documents, const std::string& dir);
 
 }  // namespace regionmill

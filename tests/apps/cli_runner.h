@@ -1,8 +1,13 @@
 #pragma once
 // Runs the built `regionmill` program (REGIONMILL_CLI) in a shell with
-// captured stdout, stderr and exit status.
+// captured stdout, stderr and exit status, or as a child process to be signalled.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -59,12 +64,13 @@ inline const ScratchDir& scratch() {
   return dir;
 }
 
-/// Runs `regionmill ARGS...` (each argument passed verbatim).
-inline CliResult run_cli(const std::vector<std::string>& args) {
+/// Runs `regionmill ARGS...` (each argument passed verbatim), after the shell text `prefix`
+/// (e.g. "ulimit -f 100; " or "VAR=value ").
+inline CliResult run_cli(const std::vector<std::string>& args, const std::string& prefix = "") {
   static int counter = 0;
   const std::string tag = std::to_string(++counter);
   const std::string out = scratch().file("stdout" + tag), err = scratch().file("stderr" + tag);
-  std::string cmd = shell_quote(REGIONMILL_CLI);
+  std::string cmd = prefix + shell_quote(REGIONMILL_CLI);
   for (const std::string& a : args) cmd += " " + shell_quote(a);
   cmd += " >" + shell_quote(out) + " 2>" + shell_quote(err) + " </dev/null";
   const int raw = std::system(cmd.c_str());
@@ -75,6 +81,59 @@ inline CliResult run_cli(const std::vector<std::string>& args) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// The signals `regionmill` removes its temporaries on (io/interrupt_cleanup.h).
+inline const std::vector<int>& handled_signals() {
+  static const std::vector<int> s = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT,
+                                     SIGUSR1, SIGUSR2, SIGALRM, SIGPIPE};
+  return s;
+}
+
+/// Starts `regionmill ARGS...` with handled_signals() at their default action (a test
+/// runner or a background shell may ignore some), stdout and stderr to `log`, and `env`
+/// added to the environment.
+inline pid_t spawn_cli(const std::vector<std::string>& args, const std::string& log,
+                       const std::vector<std::string>& env = {}) {
+  std::vector<std::string> argv_s{REGIONMILL_CLI};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_s(env);
+  for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
+  std::vector<char*> envp;
+  for (std::string& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  for (const int sig : handled_signals()) sigaddset(&defaults, sig);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+/// The raw wait status of a spawned child.
+inline int wait_for(pid_t pid) {
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  return status;
 }
 
 /// Surface JSON of the Monge patch z = -x^3 - y^2 on [-1, 1]^2, one polynomial surface

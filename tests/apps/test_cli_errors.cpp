@@ -52,6 +52,7 @@ TEST_CASE("cli: an output that cannot be written is exit 4 naming the file", "[a
   const std::string f = scratch().write("monge_env.json", monge_json());
   const CliResult r = run_cli({"classify", f, "--out", "/proc/self", "--quiet"});
   CHECK(r.status == 4);
-  CHECK_THAT(r.err, Catch::Contains("cannot write /proc/self/"));
+  // Refused when the folder is opened, before any work.
+  CHECK_THAT(r.err, Catch::Contains("cannot write in the output folder /proc/self"));
   CHECK_THAT(r.err, !Catch::Contains("internal error"));
 }

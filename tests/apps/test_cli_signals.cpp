@@ -1,9 +1,10 @@
 // Faults seen from outside: an interrupted `regionmill classify --out DIR` (SIGINT,
-// SIGTERM) dies by that signal and leaves no partial or temporary files; the output
-// size limit (REGIONMILL_MAX_OUTPUT_MB) refuses oversized outputs with exit 2.
-#include <fcntl.h>
+// SIGTERM) dies by that signal and leaves no partial or temporary files; `regionmill mill`
+// ended by any handled signal at any moment leaves the folder with the complete old set
+// of documents or the complete new one; the output size limit (REGIONMILL_MAX_OUTPUT_MB)
+// refuses oversized outputs with exit 2.
 #include <signal.h>
-#include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,14 +12,13 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli_runner.h"
-
-extern char** environ;
 
 using namespace regionmill::test;
 namespace fs = std::filesystem;
@@ -27,52 +27,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 const std::string kTeapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
-
-/// Starts `regionmill ARGS...` with SIGINT and SIGTERM at their default action (a test
-/// runner or a background shell may ignore them), stdout and stderr to files, and
-/// `env` added to the environment.
-pid_t spawn_cli(const std::vector<std::string>& args, const std::string& log,
-                const std::vector<std::string>& env = {}) {
-  std::vector<std::string> argv_s{REGIONMILL_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s(env);
-  for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (std::string& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t defaults;
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  return status;
-}
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> e;
@@ -176,6 +130,164 @@ TEST_CASE("cli signals: a SIGINT at any moment leaves only complete files, never
     fs::remove_all(dir);
   }
   CHECK(signalled >= 2);  // at least the early ones were interrupted
+}
+
+namespace {
+
+// ---- mill: the old set or the new set, whatever the signal and the moment ----
+
+std::vector<std::string> mill_args(const std::string& dir, const char* scallop) {
+  // About half a second on this machine, a few MB of documents.
+  return {"mill", kTeapot,   "--tool-radius", "0.16",  "--scallop", scallop,  "--interference",
+          "off",  "--faces", "0-7",           "--out", dir,         "--quiet"};
+}
+
+using Files = std::map<std::string, std::string>;
+
+void drop_timings(nlohmann::json& j) {
+  if (j.is_object()) {
+    j.erase("seconds");
+    j.erase("seconds_by_phase");
+    for (auto& [k, v] : j.items()) drop_timings(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) drop_timings(v);
+  }
+}
+
+/// Every entry of the folder (hidden ones too) with its content; report.json without
+/// its timings, which differ from run to run (a half-written one does not parse).
+Files documents_of(const fs::path& dir) {
+  Files f;
+  for (const std::string& name : entries(dir)) {
+    std::string text = slurp((dir / name).string());
+    if (name == "report.json") {
+      nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+      drop_timings(j);
+      text = j.is_discarded() ? "(does not parse)" : j.dump();
+    }
+    f[name] = text;
+  }
+  return f;
+}
+
+struct MillSets {
+  fs::path old_dir;  ///< an earlier run's documents (with report.html), to copy
+  Files old_set, new_set;
+  double seconds;  ///< one run of the new job
+};
+
+/// The earlier run: scallop 0.004 with --report; the new one: scallop 0.002 without, so
+/// it also removes report.html.
+const MillSets& mill_sets() {
+  static const MillSets sets = [] {
+    MillSets m;
+    m.old_dir = scratch().file("mill_old_set");
+    const fs::path fresh = scratch().file("mill_new_set");
+    fs::remove_all(m.old_dir);
+    fs::remove_all(fresh);
+    std::vector<std::string> old_args = mill_args(m.old_dir.string(), "0.004");
+    old_args.push_back("--report");
+    int st = wait_for(spawn_cli(old_args, scratch().file("mill_old.log")));
+    REQUIRE(WIFEXITED(st));
+    REQUIRE(WEXITSTATUS(st) == 0);
+    const auto t0 = Clock::now();
+    st = wait_for(spawn_cli(mill_args(fresh.string(), "0.002"), scratch().file("mill_new.log")));
+    m.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    REQUIRE(WIFEXITED(st));
+    REQUIRE(WEXITSTATUS(st) == 0);
+    m.old_set = documents_of(m.old_dir);
+    m.new_set = documents_of(fresh);
+    REQUIRE(m.old_set.size() == 5);
+    REQUIRE(m.new_set.size() == 4);
+    fs::remove_all(fresh);
+    return m;
+  }();
+  return sets;
+}
+
+/// Runs the new job over a copy of the old set and sends `sig` after `delay` seconds, or
+/// (delay < 0) as soon as a temporary appears in the folder. The folder must then hold
+/// the old set or the new set, each complete, and nothing else (no temporary, no lock
+/// file). Returns whether the signal ended the run.
+bool interrupt_mill(int sig, double delay) {
+  const MillSets& sets = mill_sets();
+  const fs::path dir = scratch().file("mill_signal_out");
+  fs::remove_all(dir);
+  fs::copy(sets.old_dir, dir);
+  const pid_t pid = spawn_cli(mill_args(dir.string(), "0.002"), scratch().file("mill_sig.log"));
+  if (delay >= 0) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+  } else {
+    const auto deadline = Clock::now() + std::chrono::seconds(15);
+    bool seen = false;
+    while (!seen && Clock::now() < deadline && ::waitpid(pid, nullptr, WNOHANG) == 0) {
+      for (const std::string& name : entries(dir)) seen |= name.find(".tmp.") != std::string::npos;
+      if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  }
+  ::kill(pid, sig);  // harmless when it has ended (not yet reaped: the pid is still its)
+  const int st = wait_for(pid);
+  const Files now = documents_of(dir);
+  const bool is_old = now == sets.old_set, is_new = now == sets.new_set;
+  CHECK((is_old || is_new));
+  if (!is_old && !is_new)
+    for (const auto& [name, text] : now) UNSCOPED_INFO("found " << name << ", " << text.size());
+  fs::remove_all(dir);
+  if (WIFEXITED(st)) {
+    CHECK(WEXITSTATUS(st) == 0);
+    CHECK(is_new);
+    return false;
+  }
+  REQUIRE(WIFSIGNALED(st));
+  CHECK(WTERMSIG(st) == sig);
+  return true;
+}
+
+/// One signal at several moments: as the first temporary appears (the documents are
+/// being written), and spread over the run up to its end (the commit).
+void sweep(int sig) {
+  // SIGQUIT's default action dumps core: not here.
+  const rlimit no_core{0, 0};
+  ::setrlimit(RLIMIT_CORE, &no_core);
+  const MillSets& sets = mill_sets();
+  int ended = 0;
+  for (const double at : {-1.0, 0.5, 0.9, 1.0}) {
+    INFO("signal " << sig << (at < 0 ? " at the first temporary" : " after ") << at * sets.seconds
+                   << " s of a " << sets.seconds << " s run");
+    ended += interrupt_mill(sig, at < 0 ? at : at * sets.seconds);
+  }
+  INFO("signal " << sig);
+  CHECK(ended >= 1);
+}
+
+}  // namespace
+
+TEST_CASE("cli signals: mill ended by SIGINT, SIGTERM or SIGHUP leaves the old or the new set",
+          "[apps][signal][documents]") {
+  sweep(GENERATE(SIGINT, SIGTERM, SIGHUP));
+}
+
+TEST_CASE("cli signals: mill ended by SIGQUIT, SIGUSR1 or SIGUSR2 leaves the old or the new set",
+          "[apps][signal][documents]") {
+  sweep(GENERATE(SIGQUIT, SIGUSR1, SIGUSR2));
+}
+
+TEST_CASE("cli signals: mill ended by SIGALRM or SIGPIPE leaves the old or the new set",
+          "[apps][signal][documents]") {
+  sweep(GENERATE(SIGALRM, SIGPIPE));
+}
+
+TEST_CASE("cli signals: a shell sees 128 + the signal's number", "[apps][signal]") {
+  // Background jobs of sh ignore SIGINT and SIGQUIT; SIGUSR1 (10) is not.
+  const fs::path dir = scratch().file("shell_status_out");
+  fs::remove_all(dir);
+  std::string cmd = shell_quote(REGIONMILL_CLI);
+  for (const std::string& a : classify_args(dir.string())) cmd += " " + shell_quote(a);
+  const std::string script = cmd + " & pid=$!; sleep 0.2; kill -USR1 $pid; wait $pid; exit $?";
+  const int raw = std::system(("sh -c " + shell_quote(script)).c_str());
+  REQUIRE(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 128 + SIGUSR1);
+  CHECK(entries(dir).empty());
 }
 
 TEST_CASE("cli limits: REGIONMILL_MAX_OUTPUT_MB refuses oversized outputs with exit 2",
