@@ -257,6 +257,11 @@ BoxBounds SurfaceBernstein::refined_box_bounds(int a, int b, double s0, double s
     throw ArgumentError("refined_box_bounds: slack must be >= 0 and depth in [0, 8] (they are " +
                         format_double(slack) + ", " + std::to_string(depth) + ")");
   BoxBounds whole = box_bounds(a, b, s0, s1, t0, t1, flip_normal);
+  // The numerators' products cost (m + 1)^2 (n + 1)^2 per box: worth it up to bicubic
+  // patches; above, splitting is cheaper.
+  const int m = surface_->degree_u(), n = surface_->degree_v();
+  const bool numerators = surface_->rational() && (m + 1) * (n + 1) <= 16;
+  if (depth == 0 && !numerators) return whole;  // nothing to tighten with
   // The curvatures at the box's centre (global parameters of the local centre).
   const double u =
       bu_[static_cast<std::size_t>(a)] +
@@ -279,10 +284,7 @@ BoxBounds SurfaceBernstein::refined_box_bounds(int a, int b, double s0, double s
     return l;
   };
   if (!loose(whole)) return whole;
-  // The numerators' products cost (m + 1)^2 (n + 1)^2 per box: worth it up to bicubic
-  // patches; above, splitting is cheaper.
-  const int m = surface_->degree_u(), n = surface_->degree_v();
-  if (surface_->rational() && (m + 1) * (n + 1) <= 16) {
+  if (numerators) {
     whole = tighter(whole, bounds(a, b, s0, s1, t0, t1, flip_normal, true));
     if (!loose(whole)) return whole;
   }
