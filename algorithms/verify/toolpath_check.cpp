@@ -576,9 +576,11 @@ struct GougeTraversal {
   const FlatDepth* flat = nullptr;
   double best = -1;
   std::size_t best_triangle = 0;
+  /// Only whether some point is deeper than thr is asked: the first one found answers.
+  bool first_above_thr = false;
 
   /// A depth of a whole radius cannot grow: the surface crosses the axis.
-  bool go_further() const { return best < tool->radius; }
+  bool go_further() const { return best < tool->radius && !(first_above_thr && best > thr); }
 
   template <class Query, class Primitive>
   void intersection(const Query&, const Primitive& primitive) {
@@ -1089,8 +1091,11 @@ struct ToolpathCheck {
   }
 
   /// The deepest point of a tool solid above `thr` (-1 when none), holder up to `reach`.
-  double solid_depth(const ToolPosition& p, double reach_max, double thr,
-                     std::size_t* deepest) const {
+  /// The deepest point of the mesh inside the tool solid (only visiting what may be
+  /// deeper than thr); `any_above`: stop at the first point deeper than thr (the result
+  /// is then > thr exactly when the full search's would be, but not the deepest).
+  double solid_depth(const ToolPosition& p, double reach_max, double thr, std::size_t* deepest,
+                     bool any_above = false) const {
     GougeTraversal tr;
     tr.triangles = &triangles;
     tr.tool = &p;
@@ -1103,6 +1108,7 @@ struct ToolpathCheck {
       reach = std::min(reach, std::max(0.0, o.tool_length - (p.flat ? 0.0 : 2 * p.radius)));
     tr.end = tr.start + reach * p.axis;
     tr.thr = thr;
+    tr.first_above_thr = any_above;
     tr.resolution = 1e-6 * res.gouge_tolerance;
     const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
     if (p.flat) tr.flat = &fd;
@@ -1183,14 +1189,14 @@ struct ToolpathCheck {
         p.radius = tp.has_ball ? tp.ball.radius : tp.flat.radius;
         if (p.flat) {
           p.tip = f.at.point, p.axis = f.n, p.c1 = p.tip;
-          exempt[k] = solid_depth(p, kInf, tol, nullptr) > tol;
+          exempt[k] = solid_depth(p, kInf, tol, nullptr, true) > tol;
           return;
         }
         const Vec3 c = f.at.point + p.radius * f.n;
         p.c1 = c;
         p.axis = f.n;
         p.tip = c - p.radius * f.n;
-        if (solid_depth(p, 0.0, tol, nullptr) > tol) {  // the ball alone
+        if (solid_depth(p, 0.0, tol, nullptr, true) > tol) {  // the ball alone
           exempt[k] = 1;
           return;
         }
@@ -1203,7 +1209,7 @@ struct ToolpathCheck {
         for (const Vec3& l : axes_local) {
           p.axis = l.x() * e1 + l.y() * e2 + l.z() * f.n;
           p.tip = c - p.radius * p.axis;
-          if (solid_depth(p, kInf, tol, nullptr) <= tol) return;  // a clear position
+          if (solid_depth(p, kInf, tol, nullptr, true) <= tol) return;  // a clear position
         }
         exempt[k] = 1;
       });
