@@ -454,3 +454,27 @@ TEST_CASE(
   mill_convex_body(scratch().write("egg.json", json_model(nlohmann::json::array({egg})).dump()),
                    "egg");
 }
+
+TEST_CASE("cli: a torus (closed, periodic both ways): mill + verify pass, flat end outside",
+          "[apps][mill][bodies]") {
+  // data/torus.json (R = 2, r = 1): K > 0 on the outer 66 % of the area, where the flat end
+  // cuts except within r of the parabolic circles; the inner saddle is the ball end's.
+  const std::string torus = REGIONMILL_SOURCE_DIR "/data/torus.json";
+  const std::string dir = scratch().file("torus-body");
+  const CliResult m = run_cli(
+      {"mill", torus, "--tool-radius", "0.1", "--scallop", "0.005", "--out", dir, "--quiet"});
+  INFO(m.out << m.err);
+  REQUIRE(m.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+  const nlohmann::json& s = j["summary"];
+  CHECK(s["passes"]["unreachable"] == 0);
+  CHECK(s["passes"]["flat"].get<int>() > 0);
+  CHECK(s["passes"]["ball"].get<int>() > 0);
+  const double flat = s["length"]["flat"].get<double>(), total = s["length"]["total"].get<double>();
+  CHECK(flat >= 0.3 * total);
+  CHECK(s["ratio_to_ball_only"].get<double>() <= 0.7);
+  for (const auto& side : j["tool_sides"]) CHECK(side["basis"] == "enclosed");
+  const CliResult v = run_cli({"verify", torus, "--toolpath", dir + "/report.json", "--quiet"});
+  INFO(v.out << v.err);
+  CHECK(v.status == 0);
+}
