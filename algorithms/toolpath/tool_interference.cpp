@@ -922,10 +922,15 @@ struct Resolver {
   }
 
   /// Are the positions between two ball-end poses (tip and axis interpolated, as the
-  /// machine moves) clear? Checked every 0.05 rad of axis turn.
-  bool turn_is_clear(const ClPoint& a, const ClPoint& b) {
+  /// machine moves) clear? Checked every 0.05 rad of axis turn and every ball spacing of
+  /// the tip's travel: a position moved across its iso curve (shift) is joined to its
+  /// neighbours by a move across the strip, which no sample of the pass has checked.
+  bool move_is_clear(const ClPoint& a, const ClPoint& b) {
     const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
-    const int m = static_cast<int>(std::ceil(angle / 0.05));
+    const double travel = (b.tip - a.tip).norm();
+    const int m = std::max(
+        static_cast<int>(std::ceil(angle / 0.05)),
+        spacing_ball > 0 ? static_cast<int>(std::min(1e6, std::ceil(travel / spacing_ball))) : 1);
     for (int j = 1; j < m; ++j) {
       const double f = static_cast<double>(j) / m;
       const Vec3 tip = (1 - f) * a.tip + f * b.tip;
@@ -1053,9 +1058,64 @@ struct Resolver {
     to.push_back(std::move(q));
   }
 
+  /// The position halfway between two samples handed over from the flat end (tip at the
+  /// CC point, axis the normal): on the surface when it can be evaluated, else
+  /// interpolated. Empty: the point is off the face.
+  std::optional<Sample> halfway(const Pass& p, const Sample& a, const Sample& b) const {
+    const Vec2 uv = 0.5 * (a.uv + b.uv);
+    if (evaluate && *evaluate) {
+      const auto sn = (*evaluate)(p.surface, uv);
+      if (!sn) return std::nullopt;
+      return Sample{uv, sn->first, {sn->first, sn->second}};
+    }
+    Sample m;
+    m.uv = uv;
+    m.cc = 0.5 * (a.cc + b.cc);
+    m.cl.tip = 0.5 * (a.cl.tip + b.cl.tip);
+    const Vec3 axis = a.cl.axis + b.cl.axis;
+    m.cl.axis = axis.norm() > 1e-12 ? Vec3(axis.normalized()) : a.cl.axis;
+    return m;
+  }
+
+  /// Samples handed over from the flat end are as sparse as the flat end's positions:
+  /// where the ball's accessibility changes between two of them, the change is bisected
+  /// to a hundredth of the ball's spacing (as for the planner's ball passes), so that
+  /// the cut piece runs up to the change and the piece cut out starts there.
+  std::vector<Sample> refine_access_changes(const Pass& p, const std::vector<Sample>& s) {
+    if (s.size() < 2) return s;
+    const double res = spacing_ball / 100;
+    std::vector<Sample> out;
+    out.reserve(s.size());
+    Vec3 hint = s.front().cl.axis;
+    bool ok_prev = false;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const BallPose here = ball_pose(s[i], true, hint);
+      if (i > 0 && here.ok != ok_prev) {
+        Sample a = s[i - 1], b = s[i];
+        const Vec3 h0 = hint;
+        while ((a.cc - b.cc).norm() > res) {
+          const std::optional<Sample> m = halfway(p, a, b);
+          if (!m) break;
+          if (ball_pose(*m, true, h0).ok == ok_prev)
+            a = *m;
+          else
+            b = *m;
+        }
+        out.push_back(a);
+        out.push_back(b);
+      }
+      out.push_back(s[i]);
+      if (here.ok) hint = here.cl.axis;
+      ok_prev = here.ok;
+    }
+    return out;
+  }
+
   /// A ball piece (planner's ball pass, or flat samples handed over): tilt or cut out.
-  void resolve_ball(const Pass& p, const std::vector<Sample>& s, bool from_flat,
+  void resolve_ball(const Pass& p, const std::vector<Sample>& given, bool from_flat,
                     bool intermediate = false) {
+    const std::vector<Sample> s =
+        from_flat && spacing_ball > 0 ? refine_access_changes(p, given) : given;
     // Poses of every sample; bisection at changes of accessibility.
     std::vector<BallPose> pose(s.size());
     Vec3 hint = s.empty() ? Vec3::UnitZ() : s.front().cl.axis;
@@ -1072,7 +1132,7 @@ struct Resolver {
     gap.reason = PassReason::Inaccessible;
     bool any_tilt = false;
     for (std::size_t i = 0; i < s.size(); ++i) {
-      if (pose[i].ok && !cur.cl.empty() && !turn_is_clear(cur.cl.back(), pose[i].cl)) {
+      if (pose[i].ok && !cur.cl.empty() && !move_is_clear(cur.cl.back(), pose[i].cl)) {
         // The axis turns between the two and the positions in between meet the model:
         // end the pass here; the linking retracts along the axis and plunges again.
         emit(std::move(cur), out);
@@ -1135,9 +1195,16 @@ struct Resolver {
     for (int side : {-1, 1}) {
       if ((side < 0 && k0 == 0) || (side > 0 && k0 + 1 == w.size())) continue;
       const double other = w[side < 0 ? k0 - 1 : k0 + 1];
+      // The strip's width at each sample. Where the neighbour's point is off the face (a
+      // trim loop running along the neighbouring iso curve counts either side of it), the
+      // width is extrapolated from a point a little short of it.
       double width = 0;
       for (const Sample& x : s)
-        if (const auto q = at(x, other).second) width = std::max(width, (q->first - x.cc).norm());
+        for (double f : {1.0, 0.999, 0.99, 0.9, 0.5})
+          if (const auto q = at(x, p.iso + f * (other - p.iso)).second) {
+            width = std::max(width, (q->first - x.cc).norm() / f);
+            break;
+          }
       const int parts = static_cast<int>(std::ceil(width / stepover_ball));
       if (parts < 2) continue;
       for (int k = 1; k <= (parts + 1) / 2 && k < parts; ++k) {
@@ -1153,13 +1220,41 @@ struct Resolver {
           resolve_ball(q, run, true, true);
           run.clear();
         };
+        // The face's edge between an on-face sample and an off-face one, bisected to a
+        // hundredth of the ball's spacing: the piece runs up to it (a trim edge slanted
+        // across the strip would otherwise leave the stretch before it uncut).
+        auto edge = [&](Sample on, Vec2 off) {
+          const double res = spacing_ball / 100;
+          for (int it = 0; it < 60; ++it) {
+            const Vec2 mid = 0.5 * (on.uv + off);
+            const auto sm = (*evaluate)(p.surface, mid);
+            if (sm) {
+              // The stretch left to the edge is as long as the step just made.
+              const bool close = (sm->first - on.cc).norm() <= res;
+              on = {mid, sm->first, {sm->first, sm->second}};
+              if (close) break;
+            } else {
+              off = mid;
+            }
+          }
+          return on;
+        };
+        std::optional<Sample> prev_on;
+        std::optional<Vec2> prev_off;
         for (const Sample& x : s) {
           const auto [uv, sn] = at(x, iso);
           if (!sn) {
+            if (prev_on) run.push_back(edge(*prev_on, uv));
             finish();
+            prev_on.reset();
+            prev_off = uv;
             continue;
           }
-          run.push_back({uv, sn->first, {sn->first, sn->second}});
+          const Sample here{uv, sn->first, {sn->first, sn->second}};
+          if (prev_off) run.push_back(edge(here, *prev_off));
+          prev_off.reset();
+          run.push_back(here);
+          prev_on = here;
         }
         finish();
       }

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/toolpath/tool_interference.h>
@@ -523,6 +525,171 @@ TEST_CASE("Interference: ball passes added across a strip end at a hole in the f
       beside_hole += std::abs(c.y() - hole_at.y()) < hole && std::abs(c.x()) < 2 * hole;
   }
   CHECK(beside_hole > 0);
+}
+
+TEST_CASE("Interference: ball passes added across a strip run up to a slanted trim edge",
+          "[toolpath][interference]") {
+  // As above, but the face ends at a trim edge slanted across the strip above the middle
+  // pass: x > -0.45 + 1.2 y. The flat end's positions are sparse (t large: about 0.18
+  // apart), so an added pass whose samples stopped short of the edge would leave up to
+  // that much uncut beside it; each must reach the edge within a hundredth of the ball's
+  // spacing (0.05). The ball (rho 0.05) is clear of the plate for x < -0.25.
+  const double H = 0.5, rho = 0.05, t = 0.02;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(0.2, H), o);
+  auto edge_x = [](double y) { return -0.45 + 1.2 * y; };
+  const SurfacePointFn floor_point = [&](int surface,
+                                         const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+    const double x = 4 * uv.x() - 2, y = 4 * uv.y() - 2;
+    if (surface != 0 || x < edge_x(y)) return std::nullopt;
+    return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
+  };
+  std::vector<Pass> passes;
+  for (double y : {-0.6, 0.0, 0.6}) {
+    Pass p;
+    p.surface = 0;
+    p.direction = Direction::U;
+    p.iso = (y + 2) / 4;
+    p.tool = ToolKind::Flat;
+    p.reason = PassReason::Convex;
+    const double x0 = std::max(edge_x(y), -1.8);
+    for (int k = 0; k <= 6; ++k) {
+      const double x = x0 + (1.8 - x0) * k / 6;
+      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+      p.cc.push_back(Vec3(x, y, 0));
+      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+    }
+    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+    passes.push_back(std::move(p));
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.05);
+  REQUIRE(r.report.intermediate_passes > 0);
+  // Per added iso curve whose edge lies where the middle pass went to the ball end (it
+  // stays flat up to x = -0.38: y > 0.06) and the ball reaches it (y < 0.16): its CC
+  // point nearest the edge, over all its pieces.
+  std::map<double, double> nearest;
+  for (const Pass& p : r.passes)
+    for (const Vec3& c : p.cc) {
+      CHECK(c.x() >= edge_x(c.y()) - 1e-12);  // on the face
+      const double y = 4 * p.iso - 2;
+      if (y > 0.06 && y < 0.16) {
+        auto [it, fresh] = nearest.try_emplace(y, 1e300);
+        it->second = std::min(it->second, c.x() - edge_x(c.y()));
+      }
+    }
+  CHECK(nearest.size() >= 2);
+  for (const auto& [y, d] : nearest) {
+    INFO("added pass at y = " << y << ": nearest CC point " << d << " from the edge");
+    CHECK(d < 0.01 * rho * 1.01);
+  }
+}
+
+TEST_CASE("Interference: a position moved across its iso curve is not joined by a colliding move",
+          "[toolpath][interference]") {
+  // A low plate (z = 0.15, |x| < 0.3, |y| < 0.1) over the middle of three ball passes on
+  // the floor (y = -0.6, 0, 0.6): the ball meets it under the plate and from about
+  // x = -0.39 on, and (no tilt allowed) is moved 0.2 across its iso curve there, clear of
+  // the plate. The
+  // straight move from the last position on the curve to the first moved one passes
+  // within 0.09 of the plate's edge, closer than the ball's radius 0.1: the pass must
+  // end before it instead. Every move of every emitted pass is clear, finely sampled.
+  const double rho = 0.1, t = 1e-3;
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  m.surfaces.push_back(square(-0.3, -0.1, 0.3, 0.1, 0.15, true, "plate"));
+  InterferenceOptions o;
+  o.tolerance = t;
+  o.max_tilt = 0;  // no tilting: the ball is either on its curve or moved off it
+  const InterferenceChecker ck(m, o);
+  const SurfacePointFn floor_point = [](int surface,
+                                        const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+    if (surface != 0) return std::nullopt;
+    return std::make_pair(Vec3(4 * uv.x() - 2, 4 * uv.y() - 2, 0), Vec3::UnitZ());
+  };
+  std::vector<Pass> passes;
+  for (double y : {-0.6, 0.0, 0.6}) {
+    Pass p;
+    p.surface = 0;
+    p.direction = Direction::U;
+    p.iso = (y + 2) / 4;
+    p.tool = ToolKind::Ball;
+    p.reason = PassReason::Saddle;
+    for (int k = 0; k <= 16; ++k) {
+      const double x = -0.8 + 0.1 * k;
+      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+      p.cc.push_back(Vec3(x, y, 0));
+      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+    }
+    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+    passes.push_back(std::move(p));
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
+  REQUIRE(r.report.shifted > 0);
+  long moves = 0;
+  for (const Pass& p : r.passes)
+    for (std::size_t k = 0; k + 1 < p.cl.size(); ++k) {
+      const ClPoint &a = p.cl[k], &b = p.cl[k + 1];
+      for (int j = 0; j <= 40; ++j) {
+        const double f = j / 40.0;
+        const Vec3 tip = (1 - f) * a.tip + f * b.tip;
+        const Vec3 axis = ((1 - f) * a.axis + f * b.axis).normalized();
+        INFO("move " << k << " of a pass at y = " << 4 * p.iso - 2 << ", from " << a.tip.transpose()
+                     << " to " << b.tip.transpose() << ", at " << f);
+        CHECK_FALSE(ck.ball_collides(tip + rho * axis, axis, rho));
+      }
+      ++moves;
+    }
+  CHECK(moves > 0);
+}
+
+TEST_CASE("Interference: a strip whose neighbouring curve lies on the face's edge is completed",
+          "[toolpath][interference]") {
+  // Flat passes at y = -0.6, 0 and 0.6 on a floor that ends at y = 0.6 (a trim loop along
+  // the top pass: evaluation there says off the face, as a point on a loop's edge may).
+  // The plate over the origin hands the middle pass to the ball end; the strip up to the
+  // top pass must get ball passes too (step-over 0.1), its width taken just short of the
+  // edge.
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(0.2, H), o);
+  const SurfacePointFn floor_point = [](int surface,
+                                        const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+    const double x = 4 * uv.x() - 2, y = 4 * uv.y() - 2;
+    if (surface != 0 || y >= 0.6) return std::nullopt;
+    return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
+  };
+  std::vector<Pass> passes;
+  for (double y : {-0.6, 0.0, 0.6}) {
+    Pass p;
+    p.surface = 0;
+    p.direction = Direction::U;
+    p.iso = (y + 2) / 4;
+    p.tool = ToolKind::Flat;
+    p.reason = PassReason::Convex;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+      p.cc.push_back(Vec3(x, y, 0));
+      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+    }
+    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+    passes.push_back(std::move(p));
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
+  std::set<double> below, above;
+  for (const Pass& p : r.passes) {
+    const double y = 4 * p.iso - 2;
+    if (y > -0.55 && y < -0.05) below.insert(y);
+    if (y > 0.05 && y < 0.55) above.insert(y);
+  }
+  // Six strips of 0.1 each way; each side adds the half next to the middle pass.
+  CHECK(below.size() >= 2);
+  CHECK(above.size() == below.size());
 }
 
 TEST_CASE("Interference: resolve_interference refuses passes it cannot read",
