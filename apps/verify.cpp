@@ -276,6 +276,12 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           {"mesh_triangles", r.mesh_triangles},
           {"mesh_chordal", r.mesh_chordal},
           {"ok", r.gouge_ok()}}},
+        {"area",
+         {{"total", r.area},
+          {"flat", r.area_flat},
+          {"ball", r.area_ball},
+          {"inaccessible", r.area_inaccessible},
+          {"failing", r.area_failing}}},
         {"move_error", r.move_error},
         {"swept_pieces", r.primitives},
         {"unreachable_passes", report.unreachable},
@@ -304,6 +310,18 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       s << "; " << r.inaccessible << " inaccessible (no tool position touches them without a "
         << "gouge; not counted)";
     s << "\n";
+    if (r.area > 0) {
+      auto pc = [&](double x) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.1f %%", 100 * x / r.area);
+        return std::string(b);
+      };
+      s << "  area: " << r.area << " " << m.model.units << "^2 sampled; cut by the flat end "
+        << pc(r.area_flat) << ", by the ball end " << pc(r.area_ball) << ", inaccessible "
+        << pc(r.area_inaccessible);
+      if (r.area_failing > 0) s << ", failing " << pc(r.area_failing);
+      s << "\n";
+    }
     s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
       << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
       << r.tool_positions << " tool positions";

@@ -10,6 +10,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -199,8 +200,10 @@ class PieceTree {
     build(0, 0, static_cast<int>(pieces.size()));
   }
 
-  /// Smallest entry of the ray x + t d, 0 <= t <= tmax, over the pieces, or kInf.
-  double entry(const Vec3& x, const Vec3& d, double tmax) const {
+  /// Smallest entry of the ray x + t d, 0 <= t <= tmax, over the pieces, or kInf;
+  /// `entered` (when given) gets the index of a piece entered there (-1: none).
+  double entry(const Vec3& x, const Vec3& d, double tmax, int* entered = nullptr) const {
+    if (entered) *entered = -1;
     if (nodes_.empty()) return kInf;
     double best = tmax;
     bool found = false;
@@ -221,6 +224,7 @@ class PieceTree {
           if (t <= best) {
             best = t;
             found = true;
+            if (entered) *entered = order_[static_cast<std::size_t>(k)];
             if (best == 0) return 0;
           }
         }
@@ -743,6 +747,7 @@ struct ScallopAccumulator {
     Vec3 n;
     double scallop;  ///< +inf when uncovered
     bool boundary;
+    double area;  ///< the sample's share of the surface's area
   };
   std::vector<Failing> failing;
 };
@@ -940,9 +945,14 @@ struct ToolpathCheck {
       for (long i = 0; i <= nu; ++i) rows.push_back({f, i, nu, nv});
     }
     std::vector<ScallopAccumulator> acc(threads);
+    // Areas per row, added up in row order: the same sums whatever the threads did.
+    std::vector<std::array<double, 3>> row_area(rows.size(), {0, 0, 0});
     const double tmax = res.search_radius;
     parallel_for(rows.size(), threads, [&](unsigned t, std::size_t r) {
       ScallopAccumulator& a = acc[t];
+      double& area = row_area[r][0];
+      double& area_flat = row_area[r][1];
+      double& area_ball = row_area[r][2];
       const Row& row = rows[r];
       const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(row.surface)];
       const SurfaceStats& st = stats[static_cast<std::size_t>(row.surface)];
@@ -967,14 +977,26 @@ struct ToolpathCheck {
           continue;
         }
         const Vec3 n = flip ? Vec3(-*normal) : *normal;
-        const bool boundary = row.i == 0 || row.i == row.nu || j == 0 || j == row.nv;
+        const bool edge_u = row.i == 0 || row.i == row.nu, edge_v = j == 0 || j == row.nv;
+        const bool boundary = edge_u || edge_v;
         ++a.samples;
         a.boundary += boundary;
-        const double s = grid->entry(der.s, n, tmax);
+        // The trapezoidal rule's weight: |S_u x S_v| du dv, halved on each domain edge.
+        const double w = der.su.cross(der.sv).norm() * (st.u1 - st.u0) /
+                         static_cast<double>(row.nu) * (st.v1 - st.v0) /
+                         static_cast<double>(row.nv) * (edge_u ? 0.5 : 1) * (edge_v ? 0.5 : 1);
+        if (std::isfinite(w)) area += w;
+        int entered = -1;
+        const double s = grid->entry(der.s, n, tmax, &entered);
         if (!std::isfinite(s) || s > h) {
           // Decided after the gouge mesh exists: uncovered / over the limit, or exempt.
-          a.failing.push_back({{row.surface, u, v, der.s}, n, s, boundary});
+          a.failing.push_back({{row.surface, u, v, der.s}, n, s, boundary, w});
           continue;
+        }
+        if (entered >= 0 && std::isfinite(w)) {
+          const Piece& pc = pieces[static_cast<std::size_t>(entered)];
+          (tp.passes[static_cast<std::size_t>(pc.pass)].tool == ToolKind::Flat ? area_flat
+                                                                               : area_ball) += w;
         }
         a.values.push_back(s);
         a.sum += s;
@@ -996,6 +1018,11 @@ struct ToolpathCheck {
       }
       values.insert(values.end(), a.values.begin(), a.values.end());
       failing.insert(failing.end(), a.failing.begin(), a.failing.end());
+    }
+    for (const auto& [area, flat, ball] : row_area) {
+      res.area += area;
+      res.area_flat += flat;
+      res.area_ball += ball;
     }
     // Rows ran in parallel: sort the failing samples for a reproducible "first uncovered".
     std::sort(failing.begin(), failing.end(), [](const auto& x, const auto& y) {
@@ -1223,6 +1250,7 @@ struct ToolpathCheck {
   void tally_failures(const std::vector<char>& exempt) {
     for (std::size_t k = 0; k < failing.size(); ++k) {
       const ScallopAccumulator::Failing& f = failing[k];
+      if (std::isfinite(f.area)) (exempt[k] ? res.area_inaccessible : res.area_failing) += f.area;
       if (exempt[k]) {
         ++res.inaccessible;
         if (std::isfinite(f.scallop))

@@ -195,6 +195,11 @@ struct ToolpathCheckResult {
   /// order; at most ToolpathCheckOptions::max_failures_listed of them.
   std::vector<std::pair<SurfaceSpot, double>> failures;
   double inaccessible_max_scallop = 0;  ///< largest scallop among the exempt covered ones
+  /// The samples' area (trapezoidal rule on the grids, model units squared) and how it
+  /// divides: cut within h with the flat end / the ball end (the tool whose solid the
+  /// sample's normal ray enters first), inaccessible (exempt), failing (uncovered or
+  /// over h, not exempt).
+  double area = 0, area_flat = 0, area_ball = 0, area_inaccessible = 0, area_failing = 0;
   SurfaceSpot max_scallop_at;
   SurfaceSpot first_uncovered_at;  ///< surface -1 when none
 
