@@ -2,6 +2,7 @@
 #include "mill.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -96,6 +97,25 @@ std::string interference_line(const MillResult& r) {
     << " ball axes tilted (max " << format_double(x.max_tilt_used * 180 / 3.14159265358979323846)
     << " deg), " << x.shifted << " moved across their iso curve, " << x.inaccessible
     << " inaccessible (not emitted)\n";
+  return s.str();
+}
+
+/// The areas' line of the summary: which share each tool cuts, and the flat end's best.
+std::string area_line(const MillResult& r) {
+  const ToolAreas& a = r.areas;
+  if (!(a.totals.total > 0)) return "";
+  auto pc = [&](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f %%", 100 * a.share(x));
+    return std::string(b);
+  };
+  std::ostringstream s;
+  s << "area: " << format_double(a.totals.total) << " " << r.toolpath.units << "^2; flat end "
+    << pc(a.totals.flat) << ", ball end " << pc(a.totals.ball);
+  if (a.totals.unreachable > 0) s << ", unreachable " << pc(a.totals.unreachable);
+  if (a.totals.unassigned > 0) s << ", no pass " << pc(a.totals.unassigned);
+  s << "; convex " << pc(a.totals.convex) << ", of it farther than r from parabolic curves "
+    << pc(a.totals.flat_eligible()) << "\n";
   return s.str();
 }
 
@@ -198,12 +218,17 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   out << "\nlength: flat " << format_double(s.flat_length) << ", ball "
       << format_double(s.ball_length) << ", total " << format_double(total) << " " << m.model.units
       << "\n"
-      << "ball-only length: " << format_double(s.ball_only_length) << "; ratio "
-      << (s.mostly_unreachable()
-              ? std::string("not given (most planned passes are unreachable)")
-              : format_double(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0))
+      << "ball-only length: " << format_double(s.ball_only_length) << "; on the surface (CC) "
+      << format_double(s.cc_length) << " against " << format_double(s.ball_only_cc_length);
+  if (s.unreachable_cc_length > 0)
+    out << " (" << format_double(s.accessible_ball_only_cc_length())
+        << " over the area reached, less the unreachable pieces' "
+        << format_double(s.unreachable_cc_length) << ")";
+  out << "; ratio "
+      << (s.mostly_unreachable() ? std::string("not given (most planned passes are unreachable)")
+                                 : format_double(s.ratio_to_ball_only()))
       << "\n"
-      << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
+      << area_line(r) << "time: " << format_double(s.flat_time + s.ball_time) << " min (ball-only "
       << format_double(s.ball_only_time) << " min)\n"
       << interference_line(r) << "gouge trimming: " << r.gouge.symbolic.size() << " symbolic / "
       << r.gouge.aabb.size() << " AABB intervals, max boundary difference "

@@ -431,6 +431,54 @@ std::string mesh_section(const json& j) {
   return h.str();
 }
 
+/// Which tool cuts how much of the area, the flat end's best share, and per surface the
+/// area no tool reaches (the surfaces with most of it first).
+std::string area_section(const json& t, const std::string& doc, const std::string& units) {
+  const std::string a2 = units + "²";
+  std::ostringstream h;
+  // Reports written before the areas were measured have none.
+  if (!t.at("summary").contains("area") || !t.contains("surface_areas")) return "";
+  h << "<h3>Area by tool</h3>\n"
+    << "<p>Each sample of the surfaces (inside the trims, weighted by its area) belongs to the "
+       "pass nearest to it across the passes. The flat end's best is the convex area farther "
+       "than its radius from every parabolic curve; a share of length would understate the flat "
+       "end, whose step-over is the wider.</p>\n"
+    << table_head("report.json summary.area") << row("area", t, doc, "summary.area.total", a2)
+    << row("cut by the flat end", t, doc, "summary.area.flat", a2)
+    << row("cut by the ball end", t, doc, "summary.area.ball", a2)
+    << row("unreachable (not cut)", t, doc, "summary.area.unreachable", a2)
+    << row("no pass near", t, doc, "summary.area.unassigned", a2)
+    << row("convex (certified, sampled)", t, doc, "summary.area.convex", a2)
+    << row("convex within r of a parabolic curve", t, doc, "summary.area.convex_near_parabolic", a2)
+    << row("flat end's share", t, doc, "summary.area.flat_share")
+    << row("flat end's best share", t, doc, "summary.area.flat_eligible_share")
+    << row("of the best, cut by the ball end", t, doc, "summary.area.eligible_ball", a2)
+    << row("of the best, unreachable", t, doc, "summary.area.eligible_unreachable", a2)
+    << "</table>\n";
+  const json& per = t.at("surface_areas");
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < per.size(); ++k)
+    if (per[k].at("unreachable").get<double>() > 0) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return per[x].at("unreachable").get<double>() > per[y].at("unreachable").get<double>();
+  });
+  if (order.empty()) return h.str();
+  constexpr std::size_t kListed = 50;
+  h << "<h4>Unreachable area per surface</h4>\n<p>" << order.size()
+    << " surface(s) have area no tool reaches"
+    << (order.size() > kListed ? " (the " + std::to_string(kListed) + " with most listed)" : "")
+    << ".</p>\n<table>\n<tr><th>surface</th><th>area (" << esc(a2) << ")</th><th>unreachable ("
+    << esc(a2) << ")</th></tr>\n";
+  for (std::size_t i = 0; i < order.size() && i < kListed; ++i) {
+    const std::string at_k = "surface_areas." + std::to_string(order[i]);
+    h << "<tr>" << value_cell(at(t, at_k + ".surface"), doc, at_k + ".surface")
+      << value_cell(at(t, at_k + ".total"), doc, at_k + ".total")
+      << value_cell(at(t, at_k + ".unreachable"), doc, at_k + ".unreachable") << "</tr>\n";
+  }
+  h << "</table>\n";
+  return h.str();
+}
+
 std::string toolpath_section(const json& t) {
   const std::string doc = "report.json";
   const std::string units = t.at("units").get<std::string>();
@@ -456,13 +504,23 @@ std::string toolpath_section(const json& t) {
     << row("length, ball end", t, doc, "summary.length.ball", units)
     << row("length, total", t, doc, "summary.length.total", units)
     << row("ball-only length", t, doc, "summary.ball_only_length", units)
-    << row("ratio to ball-only", t, doc, "summary.ratio_to_ball_only")
+    << (t.at("summary").contains("cc_length")
+            ? row("CC length, emitted", t, doc, "summary.cc_length.emitted", units) +
+                  row("CC length, ball-only", t, doc, "summary.cc_length.ball_only", units) +
+                  row("CC length, unreachable pieces (not emitted)", t, doc,
+                      "summary.cc_length.unreachable", units) +
+                  row("CC length, ball-only over the area reached", t, doc,
+                      "summary.cc_length.ball_only_reached", units)
+            : std::string())
+    << row("ratio to ball-only (CC lengths, over the area reached)", t, doc,
+           "summary.ratio_to_ball_only")
     << row("planned length (before the interference check)", t, doc, "summary.planned_length.total",
            units)
     << row("planned ratio to ball-only", t, doc, "summary.planned_ratio_to_ball_only")
     << row("time", t, doc, "summary.time.total", "min")
     << row("time, ball-only", t, doc, "summary.time.ball_only", "min")
     << row("undecided pieces (ball end)", t, doc, "summary.undecided_pieces") << "</table>\n";
+  h << area_section(t, doc, units);
   h << "<h3>Interference</h3>\n"
     << table_head("report.json interference") << row("enabled", t, doc, "interference.enabled")
     << row("tolerance (allowed penetration)", t, doc, "interference.tolerance", units)

@@ -174,6 +174,20 @@ ordered intervals(const std::vector<TrimInterval>& v) {
   return a;
 }
 
+/// The areas of ToolAreaTotals as members of `e`.
+void put_areas(ordered& e, const ToolAreaTotals& a) {
+  e["total"] = a.total;
+  e["flat"] = a.flat;
+  e["ball"] = a.ball;
+  e["unreachable"] = a.unreachable;
+  e["unassigned"] = a.unassigned;
+  e["convex"] = a.convex;
+  e["convex_certified"] = a.convex_certified;
+  e["convex_near_parabolic"] = a.convex_near_parabolic;
+  e["eligible_ball"] = a.eligible_ball;
+  e["eligible_unreachable"] = a.eligible_unreachable;
+}
+
 }  // namespace
 
 std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& info) {
@@ -236,10 +250,14 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
        {{"flat", s.planned_flat_length},
         {"ball", s.planned_ball_length},
         {"total", s.planned_flat_length + s.planned_ball_length}}},
+      {"cc_length",
+       {{"emitted", s.cc_length},
+        {"ball_only", s.ball_only_cc_length},
+        {"unreachable", s.unreachable_cc_length},
+        {"ball_only_reached", s.accessible_ball_only_cc_length()}}},
       // null when most planned passes are unreachable: no result to compare.
       {"ratio_to_ball_only",
-       s.mostly_unreachable() ? ordered(nullptr)
-                              : ordered(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0)},
+       s.mostly_unreachable() ? ordered(nullptr) : ordered(s.ratio_to_ball_only())},
       {"planned_ratio_to_ball_only",
        s.mostly_unreachable()
            ? ordered(nullptr)
@@ -254,6 +272,7 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
         {"ball", s.ball_time},
         {"total", time},
         {"ball_only", s.ball_only_time}}},
+      {"area", "@"},
       {"undecided_pieces", s.undecided_pieces},
       {"collapsed_pieces", s.collapsed_pieces},
       {"iso_gap_floor_hits", s.iso_gap_floor_hits},
@@ -266,7 +285,22 @@ std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& i
         {"split", s.seconds_split},
         {"trimming", s.seconds_trimming},
         {"sampling", s.seconds_sampling},
-        {"interference", r.interference.seconds}}}};
+        {"interference", r.interference.seconds},
+        {"areas", s.seconds_areas}}}};
+  ordered area = ordered::object();
+  put_areas(area, r.areas.totals);
+  area["flat_share"] = r.areas.share(r.areas.totals.flat);
+  area["flat_eligible_share"] = r.areas.share(r.areas.totals.flat_eligible());
+  area["samples"] = r.areas.samples;
+  j["summary"]["area"] = std::move(area);
+  ordered per_surface = ordered::array();
+  for (const SurfaceToolAreas& a : r.areas.surfaces) {
+    ordered e = ordered::object();
+    e["surface"] = a.surface;
+    put_areas(e, a.areas);
+    per_surface.push_back(std::move(e));
+  }
+  j["surface_areas"] = std::move(per_surface);
   const GougeReport& g = r.gouge;
   j["gouge"] = ordered{
       {"check", to_string(o.gouge_check)},      {"tool_radius", r.toolpath.flat.radius},

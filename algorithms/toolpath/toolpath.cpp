@@ -40,4 +40,10 @@ double Pass::length() const {
   return l;
 }
 
+double Pass::cc_length() const {
+  double l = 0;
+  for (std::size_t i = 1; i < cc.size(); ++i) l += (cc[i] - cc[i - 1]).norm();
+  return l;
+}
+
 }  // namespace regionmill

@@ -60,10 +60,11 @@ struct Pass {
   /// Parameter range of the running parameter, in cutting order (t0 > t1 when the
   /// pass runs backwards, zig-zag).
   double t0 = 0, t1 = 0;
-  std::vector<Vec2> uv;     ///< per point, the surface parameters of the CC point
-  std::vector<Vec3> cc;     ///< cutter-contact points S(u, v)
-  std::vector<ClPoint> cl;  ///< cutter locations, same count as cc
-  double length() const;    ///< length of the CL tip polyline
+  std::vector<Vec2> uv;      ///< per point, the surface parameters of the CC point
+  std::vector<Vec3> cc;      ///< cutter-contact points S(u, v)
+  std::vector<ClPoint> cl;   ///< cutter locations, same count as cc
+  double length() const;     ///< length of the CL tip polyline
+  double cc_length() const;  ///< length of the CC polyline (the path on the surface)
 };
 
 struct Toolpath {

@@ -179,6 +179,7 @@ struct SurfaceContext {
   PointClassifier classifier;
   std::vector<std::unique_ptr<PatchCurvature>> curvature;           // a * nv + b, lazily
   std::vector<std::optional<Bernstein2<Interval>>> mean_curvature;  // lazily
+  std::vector<signed char> flat_end_safe;                           // -1: not yet known
   static constexpr int kGrid = 32;
   std::vector<std::vector<std::optional<BoxBounds>>> cells;  // per patch, kGrid^2, lazily
   SurfaceContext(const ModelSurface& m, bool flip_all)
@@ -190,6 +191,7 @@ struct SurfaceContext {
     const std::size_t n = static_cast<std::size_t>(sb.spans(Direction::U) * sb.spans(Direction::V));
     curvature.resize(n);
     mean_curvature.resize(n);
+    flat_end_safe.assign(n, -1);
     cells.resize(n);
   }
   const PatchCurvature& patch_curvature(int a, int b) {
@@ -197,10 +199,33 @@ struct SurfaceContext {
     if (!p) p = std::make_unique<PatchCurvature>(surface, a, b);
     return *p;
   }
-  // Sign of the mean-curvature numerator (flipped as the normal): -1 bends away.
-  int mean_sign(int a, int b, double s, double t) {
+  const Bernstein2<Interval>& mean_numerator(int a, int b) {
     auto& e = mean_curvature[static_cast<std::size_t>(a * sb.spans(Direction::V) + b)];
     if (!e) e = mean_curvature_numerator(extract_bezier_patch<Interval>(*surface, a, b));
+    return *e;
+  }
+  /// Patch (a, b) is certainly one the flat end cuts everywhere without a curvature of
+  /// its own to fear: planar (L, M, N == 0 exactly), or developable (kappa == 0 exactly)
+  /// with the mean-curvature numerator certainly bending away on all of it (Bernstein
+  /// coefficients of one strict sign: a cylinder seen from outside). split_piece gives
+  /// such a patch the flat end wherever it labels it.
+  bool flat_end_patch(int a, int b) {
+    signed char& known = flat_end_safe[static_cast<std::size_t>(a * sb.spans(Direction::V) + b)];
+    if (known < 0) {
+      const PatchShape shape = classifier.patch_shape(a, b);
+      bool safe = shape == PatchShape::Flat;
+      if (shape == PatchShape::Developable) {
+        safe = true;
+        for (const Interval& x : mean_numerator(a, b).coefficients())
+          safe = safe && (flip ? certainly_positive(x) : certainly_negative(x));
+      }
+      known = safe ? 1 : 0;
+    }
+    return known == 1;
+  }
+  // Sign of the mean-curvature numerator (flipped as the normal): -1 bends away.
+  int mean_sign(int a, int b, double s, double t) {
+    const Bernstein2<Interval>* e = &mean_numerator(a, b);
     Interval x;
     {
       [[maybe_unused]] RoundingGuard<Interval> guard;
@@ -454,6 +479,12 @@ double Planner::allowed_stepover(SurfaceContext& c, Direction d, int j, double x
     const double y1 = std::min(1.0, (y1a - b0) / (b1 - b0) + 1e-15);
     const BoxBounds bb = d == Direction::U ? cell_bounds(c, j, k, x0, x1, y0, y1)
                                            : cell_bounds(c, k, j, y0, y1, x0, x1);
+    // Planar patches and developable ones bending away take the flat end as convex ones
+    // do (split_piece gives it to them), with the flat end's step-over where both
+    // passes keep it.
+    const bool flat_end =
+        bb.certainly_convex ||
+        (adaptive && (d == Direction::U ? c.flat_end_patch(j, k) : c.flat_end_patch(k, j)));
     // The scallop lies in the normal section across the passes: its curvature, not the
     // largest principal one, sets the step-over.
     const double kmax = bb.bend_away_across[d == Direction::U ? 0 : 1];
@@ -465,10 +496,10 @@ double Planner::allowed_stepover(SurfaceContext& c, Direction d, int j, double x
     }
     const Vec3 centre = 0.5 * (lo + hi);
     const double half = 0.5 * (hi - lo).norm();
-    if (could_be_flat && adaptive && bb.possibly_convex &&
+    if (could_be_flat && adaptive && (bb.possibly_convex || flat_end) &&
         !(tree_ && half < o_.tool_radius && tree_->closer_than(centre, o_.tool_radius - half)))
       *could_be_flat = true;
-    if (adaptive && bb.certainly_convex) {
+    if (adaptive && flat_end) {
       // The flat end's step-over needs the flat end on both passes: the box certainly
       // convex (no kappa root: both pieces are labelled convex) and both pieces proven
       // at least r from R (the gouge trimming keeps them). Gouging is decided at the CC
@@ -965,6 +996,10 @@ MillResult Planner::run() {
   for (const Pass& p : ball_passes) res.summary.planned_ball_length += p.length();
   if (o_.interference) check_interference(plans, res, flat_passes, ball_passes);
   summarise(res, std::move(flat_passes), std::move(ball_passes));
+  const auto t_areas = Clock::now();
+  res.areas = measure_tool_areas(model_, index_, res.directions, res.toolpath.passes,
+                                 res.unreachable, res.regions, tree_.get(), o_.tool_radius);
+  res.summary.seconds_areas = since(t_areas);
   res.summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
@@ -1124,6 +1159,7 @@ void Planner::plan_surfaces(std::vector<SurfacePlan>& plans, MillResult& res,
     S.iso_curves += s.iso_curves;
     S.ball_only_iso_curves += s.ball_only_iso_curves;
     S.ball_only_length += s.ball_only_length;
+    S.ball_only_cc_length += s.ball_only_cc_length;
     S.undecided_pieces += s.undecided_pieces;
     S.collapsed_pieces += s.collapsed_pieces;
     S.seconds_ball_only += s.seconds_ball_only;
@@ -1177,7 +1213,9 @@ Planner::SurfaceOut Planner::plan_surface(std::size_t si, SurfacePlan& sp) const
   for (std::size_t k = 0; k < bo.size(); ++k)
     for (const ParamInterval& r : bo_cut[k]) {
       ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
-      res.summary.ball_only_length += sample(c, bd, bo[k].iso, tp, file).length();
+      const Pass bp = sample(c, bd, bo[k].iso, tp, file);
+      res.summary.ball_only_length += bp.length();
+      res.summary.ball_only_cc_length += bp.cc_length();
     }
   res.summary.seconds_ball_only += since(t_phase);
   const std::vector<Intervals> cut =
@@ -1583,13 +1621,16 @@ void Planner::summarise(MillResult& res, std::vector<Pass> flat_passes,
                         std::vector<Pass> ball_passes) const {
   for (const Pass& p : flat_passes) {
     res.summary.flat_length += p.length();
+    res.summary.cc_length += p.cc_length();
     ++res.summary.flat_passes;
   }
   for (const Pass& p : ball_passes) {
     res.summary.ball_length += p.length();
+    res.summary.cc_length += p.cc_length();
     ++res.summary.ball_passes;
   }
   res.summary.unreachable_passes = static_cast<long>(res.unreachable.size());
+  for (const Pass& p : res.unreachable) res.summary.unreachable_cc_length += p.cc_length();
   res.toolpath.passes = std::move(flat_passes);
   for (Pass& p : ball_passes) res.toolpath.passes.push_back(std::move(p));
   for (const Pass& p : res.toolpath.passes)

@@ -4,6 +4,7 @@
 // regions, ball end on the rest, and local-gouge trimming against the parabolic
 // curves, decided symbolically (Bernstein subdivision of Q(u, w)) and by the AABB tree
 // with exact predicates, cross-checked.
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <regionmill/gouge/parabolic_proximity.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/toolpath/tool_areas.h>
 #include <regionmill/toolpath/tool_interference.h>
 #include <regionmill/toolpath/toolpath.h>
 
@@ -141,6 +143,22 @@ struct MillSummary {
   long planned_passes() const { return flat_passes + ball_passes + unreachable_passes; }
   double flat_length = 0, ball_length = 0;
   double ball_only_length = 0;  ///< the ball-only strategy's length at the same h
+  /// The comparison with ball-only is made on the CC paths (the cut on the surface): a
+  /// tilted ball axis lengthens the tip's path, not the cut, and the ball-only toolpath
+  /// is not interference-checked. Emitted passes (flat + ball), the ball-only ones, and
+  /// the pieces not emitted (res.unreachable: ball pieces at the ball end's step-over, so
+  /// about what the ball-only toolpath has over the same area, which no tool gets at).
+  double cc_length = 0, ball_only_cc_length = 0, unreachable_cc_length = 0;
+  /// The ball-only CC length over the area the toolpath reaches: the like-for-like
+  /// baseline (an all-ball plan has ratio 1 to it).
+  double accessible_ball_only_cc_length() const {
+    return std::max(0.0, ball_only_cc_length - unreachable_cc_length);
+  }
+  /// cc_length over accessible_ball_only_cc_length(); 0 without a baseline.
+  double ratio_to_ball_only() const {
+    const double b = accessible_ball_only_cc_length();
+    return b > 0 ? cc_length / b : 0;
+  }
   double flat_time = 0, ball_time = 0, ball_only_time = 0;  ///< minutes
   long iso_curves = 0, ball_only_iso_curves = 0;
   long undecided_pieces = 0;    ///< pieces whose sign could not be certified (ball end)
@@ -154,7 +172,7 @@ struct MillSummary {
   /// try and the ball-only curves), ball-only length, splitting at kappa roots, gouge
   /// trimming (symbolic + AABB), CL sampling and ordering.
   double seconds_region_map = 0, seconds_iso_curves = 0, seconds_ball_only = 0, seconds_split = 0,
-         seconds_trimming = 0, seconds_sampling = 0;
+         seconds_trimming = 0, seconds_sampling = 0, seconds_areas = 0;
   double total_length() const { return flat_length + ball_length; }
   /// Lengths before the interference check (flat, ball): what the ball-only length is
   /// compared with (it is not interference-checked either).
@@ -169,6 +187,8 @@ struct MillResult {
   CrossCheck cross_check;
   InterferenceReport interference;
   MillSummary summary;
+  /// How the milled area divides among the tools (tool_areas.h).
+  ToolAreas areas;
   RegionMap regions;
   double chordal = 0;  ///< the absolute CL spacing tolerance used
 };

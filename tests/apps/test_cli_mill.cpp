@@ -379,9 +379,25 @@ nlohmann::json json_model(const nlohmann::json& surfaces) {
       {"format", "regionmill-surfaces"}, {"version", 1}, {"units", "mm"}, {"surfaces", surfaces}};
 }
 
+/// verify --json of a toolpath: passes, and the share of the area it finds cut by the flat
+/// end (the tool whose solid each sample's normal ray enters first) agrees with the
+/// planner's (the nearest pass) within `within`.
+void verify_flat_share(const std::string& model, const std::string& report, double within) {
+  const CliResult v = run_cli({"verify", model, "--toolpath", report, "--json", "--quiet"});
+  INFO(v.out << v.err);
+  REQUIRE(v.status == 0);
+  const nlohmann::json a = nlohmann::json::parse(v.out)["area"];
+  const nlohmann::json p = nlohmann::json::parse(slurp(report))["summary"]["area"];
+  const double verified = a["flat"].get<double>() / a["total"].get<double>();
+  INFO("flat end's share of the area: planner " << p["flat_share"] << ", verify " << verified);
+  CHECK(a["total"].get<double>() == Approx(p["total"].get<double>()).epsilon(1e-2));
+  CHECK(std::abs(verified - p["flat_share"].get<double>()) <= within);
+}
+
 /// mill (r = 0.1, h = 0.005, orientation auto) + verify of a closed convex body: both
-/// pass, no step-over floor is hit, the flat end cuts at least 90 % of the length and the
-/// plan is at most half the ball-only one.
+/// pass, no step-over floor is hit, the flat end cuts at least 90 % of the length and of
+/// the area (as the planner and as verify measure it), and the plan is at most half the
+/// ball-only one.
 void mill_convex_body(const std::string& model, const std::string& tag) {
   const std::string dir = scratch().file(tag);
   const CliResult m = run_cli(
@@ -395,12 +411,12 @@ void mill_convex_body(const std::string& model, const std::string& tag) {
   CHECK(s["passes"]["unreachable"] == 0);
   CHECK(s["iso_gap_floor_hits"] == 0);
   CHECK(flat >= 0.9 * total);
+  CHECK(s["area"]["flat_share"].get<double>() >= 0.9);
+  CHECK(s["area"]["convex"].get<double>() >= 0.99 * s["area"]["total"].get<double>());
   CHECK(s["ratio_to_ball_only"].get<double>() <= 0.5);
   // The tool side is outward on every surface, found from the enclosed volume.
   for (const auto& side : j["tool_sides"]) CHECK(side["basis"] == "enclosed");
-  const CliResult v = run_cli({"verify", model, "--toolpath", dir + "/report.json", "--quiet"});
-  INFO(v.out << v.err);
-  CHECK(v.status == 0);
+  verify_flat_share(model, dir + "/report.json", 0.03);
 }
 
 }  // namespace
@@ -474,7 +490,17 @@ TEST_CASE("cli: a torus (closed, periodic both ways): mill + verify pass, flat e
   CHECK(flat >= 0.3 * total);
   CHECK(s["ratio_to_ball_only"].get<double>() <= 0.7);
   for (const auto& side : j["tool_sides"]) CHECK(side["basis"] == "enclosed");
-  const CliResult v = run_cli({"verify", torus, "--toolpath", dir + "/report.json", "--quiet"});
-  INFO(v.out << v.err);
-  CHECK(v.status == 0);
+  // Areas in closed form: the torus 4 pi^2 R r; K > 0 where cos v > 0, (pi R + 2 r) / (2 pi R)
+  // of it; within 0.1 of the parabolic circles on that side, the angles phi < 2 asin(0.05)
+  // from them: 2 x 2 pi r (R phi + r (1 - cos phi)). The flat end takes the convex area
+  // beyond that band, but for the strips' halves next to the ball passes.
+  const double pi = 3.14159265358979323846, R = 2, r = 1, phi = 2 * std::asin(0.05);
+  const nlohmann::json& a = s["area"];
+  const double A = a["total"].get<double>();
+  CHECK(A == Approx(4 * pi * pi * R * r).epsilon(1e-3));
+  CHECK(a["convex"].get<double>() == Approx(A * (pi * R + 2 * r) / (2 * pi * R)).epsilon(2e-3));
+  CHECK(a["convex_near_parabolic"].get<double>() ==
+        Approx(4 * pi * r * (R * phi + r * (1 - std::cos(phi)))).epsilon(0.06));
+  CHECK(a["flat_share"].get<double>() >= a["flat_eligible_share"].get<double>() - 0.01);
+  verify_flat_share(torus, dir + "/report.json", 0.02);
 }

@@ -184,7 +184,9 @@ TEST_CASE("cli report: with a tool, the toolpath tables are mill's report.json",
        {"summary.passes.flat", "summary.passes.ball", "summary.length.flat", "summary.length.ball",
         "summary.length.total", "summary.ball_only_length", "summary.ratio_to_ball_only",
         "summary.planned_ratio_to_ball_only", "interference.positions_checked",
-        "interference.flat_to_ball", "cross_check.matched", "cross_check.max_boundary_difference"})
+        "interference.flat_to_ball", "cross_check.matched", "cross_check.max_boundary_difference",
+        "summary.area.total", "summary.area.flat", "summary.area.flat_share",
+        "summary.area.flat_eligible_share", "summary.cc_length.ball_only_reached"})
     check_field(html, want, "report.json", f);
   CHECK(cell(html, "report.json:gouge.symbolic.length").first ==
         std::to_string(want["gouge"]["symbolic"].size()));
@@ -299,11 +301,14 @@ TEST_CASE("cli mill --report: report.html from the plan, report.json's numbers",
        {"summary.passes.flat", "summary.passes.ball", "summary.length.flat", "summary.length.ball",
         "summary.length.total", "summary.ball_only_length", "summary.ratio_to_ball_only",
         "summary.planned_ratio_to_ball_only", "summary.time.total",
-        "interference.positions_checked", "cross_check.max_boundary_difference"})
+        "interference.positions_checked", "cross_check.max_boundary_difference",
+        "summary.area.total", "summary.area.ball", "summary.area.flat_share"})
     check_shown(html, "report.json:" + std::string(f), pointer(want, f));
-  // The ratio shown is the lengths' ratio.
+  // The ratio shown is the CC lengths' ratio, over the area the toolpath reaches.
   CHECK(std::strtod(cell(html, "report.json:summary.ratio_to_ball_only").first.c_str(), nullptr) ==
-        Approx(pointer(want, "summary.length.total") / pointer(want, "summary.ball_only_length"))
+        Approx(pointer(want, "summary.cc_length.emitted") /
+               (pointer(want, "summary.cc_length.ball_only") -
+                pointer(want, "summary.cc_length.unreachable")))
             .epsilon(1e-12));
   // The plan's region map is classify's (same tolerance), up to the timing.
   REQUIRE(run_cli({"classify", surface, "--out", cdir, "--quiet"}).status == 0);

@@ -25,6 +25,26 @@ ordered vec(const Vec3& v) {
   return ordered::array({v.x(), v.y(), v.z()});
 }
 
+/// ToolAreaTotals as report.json writes them; the shares and sample count with `shares`.
+ordered areas(const ToolAreaTotals& a, bool shares, long samples) {
+  ordered e{{"total", a.total},
+            {"flat", a.flat},
+            {"ball", a.ball},
+            {"unreachable", a.unreachable},
+            {"unassigned", a.unassigned},
+            {"convex", a.convex},
+            {"convex_certified", a.convex_certified},
+            {"convex_near_parabolic", a.convex_near_parabolic},
+            {"eligible_ball", a.eligible_ball},
+            {"eligible_unreachable", a.eligible_unreachable}};
+  if (shares) {
+    e["flat_share"] = a.total > 0 ? a.flat / a.total : 0.0;
+    e["flat_eligible_share"] = a.total > 0 ? a.flat_eligible() / a.total : 0.0;
+    e["samples"] = samples;
+  }
+  return e;
+}
+
 ordered pass_json(const Pass& p, bool with_cl) {
   ordered j;
   j["surface"] = p.surface;
@@ -123,9 +143,17 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
        {{"flat", s.planned_flat_length},
         {"ball", s.planned_ball_length},
         {"total", s.planned_flat_length + s.planned_ball_length}}},
+      {"cc_length",
+       {{"emitted", s.cc_length},
+        {"ball_only", s.ball_only_cc_length},
+        {"unreachable", s.unreachable_cc_length},
+        {"ball_only_reached", std::max(0.0, s.ball_only_cc_length - s.unreachable_cc_length)}}},
       {"ratio_to_ball_only",
-       s.mostly_unreachable() ? ordered(nullptr)
-                              : ordered(s.ball_only_length > 0 ? total / s.ball_only_length : 0.0)},
+       s.mostly_unreachable()
+           ? ordered(nullptr)
+           : ordered(s.ball_only_cc_length - s.unreachable_cc_length > 0
+                         ? s.cc_length / (s.ball_only_cc_length - s.unreachable_cc_length)
+                         : 0.0)},
       {"planned_ratio_to_ball_only",
        s.mostly_unreachable()
            ? ordered(nullptr)
@@ -140,6 +168,7 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
         {"ball", s.ball_time},
         {"total", time},
         {"ball_only", s.ball_only_time}}},
+      {"area", areas(r.areas.totals, true, r.areas.samples)},
       {"undecided_pieces", s.undecided_pieces},
       {"collapsed_pieces", s.collapsed_pieces},
       {"iso_gap_floor_hits", s.iso_gap_floor_hits},
@@ -152,7 +181,16 @@ std::string dom_toolpath_json(const MillResult& r, const ToolpathReportInfo& inf
         {"split", s.seconds_split},
         {"trimming", s.seconds_trimming},
         {"sampling", s.seconds_sampling},
-        {"interference", r.interference.seconds}}}};
+        {"interference", r.interference.seconds},
+        {"areas", s.seconds_areas}}}};
+  ordered per_surface = ordered::array();
+  for (const SurfaceToolAreas& a : r.areas.surfaces) {
+    ordered e{{"surface", a.surface}};
+    const ordered fields = areas(a.areas, false, 0);
+    for (const auto& [k, v] : fields.items()) e[k] = v;
+    per_surface.push_back(std::move(e));
+  }
+  j["surface_areas"] = std::move(per_surface);
   const GougeReport& g = r.gouge;
   j["gouge"] = ordered{
       {"check", to_string(o.gouge_check)},      {"tool_radius", r.toolpath.flat.radius},
@@ -251,7 +289,19 @@ MillResult sample_result() {
   r.chordal = 8e-4;
   r.summary.flat_length = 1.5;
   r.summary.seconds = 0.125;
+  r.summary.ball_only_length = 4.25;
+  r.summary.cc_length = 3.125;
+  r.summary.ball_only_cc_length = 4.0;
+  r.summary.unreachable_cc_length = 0.75;
   r.gouge.symbolic.push_back({3, Direction::U, 0.5, 0.25, 0.75});
+  for (int k = 0; k < 2; ++k) {
+    SurfaceToolAreas a;
+    a.surface = 3 * k + 1;
+    a.areas = {2.5 + k, 1.25, 0.75, 0.5, 1e-300, 1.0 / 3, 0.375, 0.125, 0.0625, 1.0 / 7};
+    r.areas.surfaces.push_back(a);
+    r.areas.totals += a.areas;
+  }
+  r.areas.samples = 1234;
   return r;
 }
 
@@ -316,6 +366,9 @@ TEST_CASE("toolpath json: a mostly unreachable plan has no ratio to ball-only",
   r.summary.unreachable_passes = 4;
   r.summary.ball_length = 10;
   r.summary.ball_only_length = 100;
+  r.summary.cc_length = 9;
+  r.summary.ball_only_cc_length = 100;
+  r.summary.unreachable_cc_length = 40;
   const nlohmann::json j = nlohmann::json::parse(write_toolpath_json(r, sample_info()));
   CHECK(j["summary"]["ratio_to_ball_only"].is_null());
   CHECK(j["summary"]["planned_ratio_to_ball_only"].is_null());
@@ -323,5 +376,6 @@ TEST_CASE("toolpath json: a mostly unreachable plan has no ratio to ball-only",
   r.summary.ball_passes = 5;  // 4 of 9: many, not most
   CHECK(r.summary.many_unreachable());
   const nlohmann::json k = nlohmann::json::parse(write_toolpath_json(r, sample_info()));
-  CHECK(k["summary"]["ratio_to_ball_only"] == Approx(0.1));
+  // CC lengths over the area reached: 9 / (100 - 40).
+  CHECK(k["summary"]["ratio_to_ball_only"] == Approx(0.15));
 }

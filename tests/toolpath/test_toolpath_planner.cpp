@@ -517,3 +517,90 @@ TEST_CASE(
   CHECK(bb.bend_away_across[1] == Approx(1).epsilon(0.15));  // passes along the rulings
   CHECK(bb.bend_away_across[1] >= 1);
 }
+
+TEST_CASE("All-ball plan with an unreachable band: ratio 1 to ball-only over the area reached",
+          "[toolpath]") {
+  // The saddle z = x^2 - y^2 (all ball end) under a plate at z = 0.3 over |x| < 0.6 (an
+  // obstacle only, not milled): the band under the plate's middle is unreachable. The
+  // ball-only toolpath is the same one, so over the area the toolpath reaches (less the
+  // unreachable pieces) it has ratio 1; against the whole ball-only length it would not.
+  const Model milled = model_of(analytic::saddle(), "saddle");
+  Model part = milled;
+  NurbsSurface plate(
+      1, 1, {0, 0, 1, 1}, {0, 0, 1, 1},
+      {Vec3(-0.6, -1.2, 0.3), Vec3(-0.6, 1.2, 0.3), Vec3(0.6, -1.2, 0.3), Vec3(0.6, 1.2, 0.3)});
+  part.surfaces.push_back(ModelSurface{"plate", std::move(plate), true, {}, ""});
+  const MillResult res = plan_toolpath(milled, options(0.1, 0.004), {}, &part);
+  const MillSummary& s = res.summary;
+  REQUIRE(s.flat_passes == 0);
+  REQUIRE(s.unreachable_passes > 0);
+  INFO("CC lengths: emitted " << s.cc_length << ", ball-only " << s.ball_only_cc_length
+                              << ", unreachable " << s.unreachable_cc_length);
+  double cc = 0;
+  for (const Pass& p : res.toolpath.passes) cc += p.cc_length();
+  CHECK(s.cc_length == Approx(cc).epsilon(1e-12));
+  // Normal axes along the surface normal: the ball-only tip path is its CC path.
+  CHECK(s.ball_only_cc_length == Approx(s.ball_only_length).epsilon(1e-12));
+  CHECK(s.unreachable_cc_length > 0.05 * s.ball_only_cc_length);
+  CHECK(s.cc_length / s.ball_only_cc_length < 0.95);
+  CHECK(s.ratio_to_ball_only() == Approx(1).epsilon(0.02));
+  // The unreachable area is the band under the plate, about where |x| < 0.6 - 0.3 tan 60°.
+  const ToolAreaTotals& a = res.areas.totals;
+  CHECK(a.unreachable > 0);
+  CHECK(a.flat == 0);
+  CHECK(a.ball + a.unreachable == Approx(a.total).epsilon(1e-9));
+}
+
+TEST_CASE("Planes and convex cylinders get the flat end's step-over, and verify passes",
+          "[toolpath]") {
+  // A plane (K = 0, L = M = N = 0) and the cylinder of radius 2 seen from outside (K = 0,
+  // bending away across its rulings) take the flat end, like convex regions, and its
+  // step-over: on the plane 1.8 r (the disks overlap), on the cylinder sqrt(8 h' k^-1)
+  // across the circles, wider than the ball's 2 sqrt(2 rho' h'). The concave side of the
+  // cylinder stays the ball end's.
+  struct Case {
+    const char* name;
+    NurbsSurface s;
+    bool flip;
+    ToolKind tool;
+  };
+  const double r = 0.25, h = 0.004;
+  for (const Case& cs : {Case{"plane", analytic::plane(), false, ToolKind::Flat},
+                         Case{"cylinder", analytic::cylinder(2, 3), false, ToolKind::Flat},
+                         Case{"cylinder inside", analytic::cylinder(2, 3), true, ToolKind::Ball}}) {
+    CAPTURE(cs.name);
+    Model m = model_of(cs.s, cs.name);
+    m.surfaces[0].flip_normal = cs.flip;
+    MillOptions o = options(r, h);
+    o.interference = false;
+    const MillResult res = plan_toolpath(m, o);
+    const MillSummary& s = res.summary;
+    for (const Pass& p : res.toolpath.passes) CHECK(p.tool == cs.tool);
+    INFO("iso curves " << s.iso_curves << ", ball-only " << s.ball_only_iso_curves << ", ratio "
+                       << s.ratio_to_ball_only());
+    if (cs.tool == ToolKind::Flat) {
+      CHECK(s.iso_curves * 2 < s.ball_only_iso_curves);
+      CHECK(s.ratio_to_ball_only() < 0.6);
+    } else {
+      CHECK(s.iso_curves == s.ball_only_iso_curves);
+    }
+    ToolpathDescription tp;
+    tp.flat = res.toolpath.flat;
+    tp.ball = res.toolpath.ball;
+    tp.scallop = h;
+    tp.flip_normals = false;
+    for (const Pass& p : res.toolpath.passes) {
+      (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
+      tp.passes.push_back({p.surface, p.tool, p.cl});
+    }
+    ToolpathCheckOptions co;
+    co.exempt_inaccessible = false;
+    co.tool_length = 1;  // inside the cylinder a longer holder would meet the far wall
+    const ToolpathCheckResult v = check_toolpath(m, tp, co);
+    INFO("max scallop " << v.max_scallop << ", uncovered " << v.uncovered << ", gouge "
+                        << v.max_gouge);
+    CHECK(v.max_scallop <= h);
+    CHECK(v.uncovered == 0);
+    CHECK(v.max_gouge <= v.gouge_tolerance);
+  }
+}
