@@ -1177,10 +1177,12 @@ struct Resolver {
 
   /// Flat positions handed to the ball end keep the flat end's wide step-over: add ball
   /// passes across each neighbouring strip over the same running-parameter range, at
-  /// fractions k / (n + 1) of the way to the neighbour, n + 1 = ceil(D / s_ball) with D the
-  /// strip's largest 3-D width there; this pass takes k = 1 .. ceil((n + 1) / 2), the
-  /// neighbour's half is cut by the neighbour (flat: within its own planned step-over;
-  /// handed on as well: by its own intermediate passes).
+  /// fractions k / m of the way to the neighbour, m = ceil(D / s_ball) with D the strip's
+  /// largest 3-D width there; this pass takes k = 1 .. floor(m / 2), whose last pass is
+  /// within s_ball / 2 of the strip's middle; the neighbour's half is cut by the neighbour
+  /// (flat: within its own planned step-over, which leaves at most h at the middle; handed
+  /// on as well: by its own intermediate passes). ceil(m / 2) added, for odd m, a pass in
+  /// the neighbour's half, and both of a strip's curves handed on cut all of it twice.
   void densify_strips(const Pass& p, const std::vector<Sample>& s) {
     if (!evaluate || !*evaluate || !isos || !(stepover_ball > 0) || s.empty()) return;
     const std::vector<double>& w = *isos;
@@ -1207,7 +1209,7 @@ struct Resolver {
           }
       const int parts = static_cast<int>(std::ceil(width / stepover_ball));
       if (parts < 2) continue;
-      for (int k = 1; k <= (parts + 1) / 2 && k < parts; ++k) {
+      for (int k = 1; k <= parts / 2; ++k) {
         const double iso = p.iso + (other - p.iso) * k / parts;
         Pass q = piece_of(p);
         q.iso = iso;

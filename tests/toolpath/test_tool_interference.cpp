@@ -692,6 +692,58 @@ TEST_CASE("Interference: a strip whose neighbouring curve lies on the face's edg
   CHECK(above.size() == below.size());
 }
 
+TEST_CASE("Interference: a strip whose two curves both go to the ball end is cut once",
+          "[toolpath][interference]") {
+  // Three flat passes 0.6 apart under a wide plate: all three go to the ball end over
+  // |x| < 1.2, and the strips between them need ball passes every 0.2 (step-over 0.25,
+  // 3 parts). Each curve adds those in its half of each strip: every added iso value
+  // once, not both added from both sides.
+  const double H = 0.5, rho = 0.1, t = 1e-3;
+  InterferenceOptions o;
+  o.tolerance = t;
+  const InterferenceChecker ck(slot(1.0, H), o);
+  const SurfacePointFn floor_point = [](int surface,
+                                        const Vec2& uv) -> std::optional<std::pair<Vec3, Vec3>> {
+    if (surface != 0) return std::nullopt;
+    return std::make_pair(Vec3(4 * uv.x() - 2, 4 * uv.y() - 2, 0), Vec3::UnitZ());
+  };
+  std::vector<Pass> passes;
+  for (double y : {-0.6, 0.0, 0.6}) {
+    Pass p;
+    p.surface = 0;
+    p.direction = Direction::U;
+    p.iso = (y + 2) / 4;
+    p.tool = ToolKind::Flat;
+    p.reason = PassReason::Convex;
+    for (int k = 0; k <= 38; ++k) {
+      const double x = -1.9 + 0.1 * k;
+      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+      p.cc.push_back(Vec3(x, y, 0));
+      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+    }
+    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+    passes.push_back(std::move(p));
+  }
+  const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.25);
+  REQUIRE(r.report.intermediate_passes > 0);
+  // Per iso value strictly inside a strip, how many pieces (cut or cut out) cover x = 0.
+  std::map<long, int> at_middle;
+  for (const std::vector<Pass>* list : {&r.passes, &r.inaccessible})
+    for (const Pass& p : *list) {
+      const double y = 4 * p.iso - 2;
+      if (std::abs(std::remainder(y, 0.6)) < 1e-9 || p.uv.empty()) continue;
+      const double lo = std::min(p.uv.front().x(), p.uv.back().x()),
+                   hi = std::max(p.uv.front().x(), p.uv.back().x());
+      if (lo <= 0.5 && 0.5 <= hi) ++at_middle[std::lround(y * 1e6)];
+    }
+  CHECK(at_middle.size() == 4);  // y = -0.4, -0.2, 0.2, 0.4
+  for (const auto& [y, n] : at_middle) {
+    INFO("iso y = " << y * 1e-6);
+    CHECK(n == 1);
+  }
+}
+
 TEST_CASE("Interference: resolve_interference refuses passes it cannot read",
           "[toolpath][interference]") {
   InterferenceOptions o;
