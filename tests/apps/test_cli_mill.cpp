@@ -379,6 +379,33 @@ nlohmann::json json_model(const nlohmann::json& surfaces) {
       {"format", "regionmill-surfaces"}, {"version", 1}, {"units", "mm"}, {"surfaces", surfaces}};
 }
 
+/// An egg: a surface of revolution (a full circle in u, a profile from pole to pole in
+/// v), its upper half stretched 1.35 in z and its middle rows perturbed by up to 3 %: not
+/// a revolution any more, still convex. Equator radius about 1 at z = 0.
+nlohmann::json egg_surface() {
+  const double w = std::sqrt(0.5);
+  const std::vector<std::array<double, 3>> circle = {{1, 0, 1},  {1, 1, w},  {0, 1, 1},
+                                                     {-1, 1, w}, {-1, 0, 1}, {-1, -1, w},
+                                                     {0, -1, 1}, {1, -1, w}, {1, 0, 1}};
+  const std::vector<std::array<double, 3>> profile = {
+      {0, -1, 1}, {1, -1, w}, {1, 0, 1}, {1, 1.35, w}, {0, 1.35, 1}};
+  std::vector<std::vector<std::array<double, 3>>> points;
+  std::vector<std::vector<double>> weights;
+  for (std::size_t i = 0; i < circle.size(); ++i) {
+    points.emplace_back();
+    weights.emplace_back();
+    for (std::size_t k = 0; k < profile.size(); ++k) {
+      const bool inner = k >= 1 && k <= 3 && i != 0 && i + 1 != circle.size();
+      const double f = inner ? 1 + 0.03 * std::sin(1.7 * static_cast<double>(i) + k) : 1.0;
+      const double r = profile[k][0] * f;
+      points.back().push_back({r * circle[i][0], r * circle[i][1], profile[k][1]});
+      weights.back().push_back(circle[i][2] * profile[k][2]);
+    }
+  }
+  return json_surface("egg", {0, 0, 0, .25, .25, .5, .5, .75, .75, 1, 1, 1},
+                      {0, 0, 0, .5, .5, 1, 1, 1}, points, weights);
+}
+
 /// verify --json of a toolpath: passes, and the share of the area it finds cut by the flat
 /// end (the tool whose solid each sample's normal ray enters first) agrees with the
 /// planner's (the nearest pass) within `within`.
@@ -443,30 +470,7 @@ TEST_CASE("cli: a B-spline sphere of eight octants: mill + verify pass, all flat
 TEST_CASE(
     "cli: an egg, one surface periodic in u with collapsed poles: mill + verify pass, flat end",
     "[apps][mill][bodies]") {
-  // A surface of revolution (a full circle in u, a profile from pole to pole in v), its
-  // upper half stretched 1.35 in z and its middle rows perturbed by up to 3 %: not a
-  // revolution any more, still convex.
-  const double w = std::sqrt(0.5);
-  const std::vector<std::array<double, 3>> circle = {{1, 0, 1},  {1, 1, w},  {0, 1, 1},
-                                                     {-1, 1, w}, {-1, 0, 1}, {-1, -1, w},
-                                                     {0, -1, 1}, {1, -1, w}, {1, 0, 1}};
-  const std::vector<std::array<double, 3>> profile = {
-      {0, -1, 1}, {1, -1, w}, {1, 0, 1}, {1, 1.35, w}, {0, 1.35, 1}};
-  std::vector<std::vector<std::array<double, 3>>> points;
-  std::vector<std::vector<double>> weights;
-  for (std::size_t i = 0; i < circle.size(); ++i) {
-    points.emplace_back();
-    weights.emplace_back();
-    for (std::size_t k = 0; k < profile.size(); ++k) {
-      const bool inner = k >= 1 && k <= 3 && i != 0 && i + 1 != circle.size();
-      const double f = inner ? 1 + 0.03 * std::sin(1.7 * static_cast<double>(i) + k) : 1.0;
-      const double r = profile[k][0] * f;
-      points.back().push_back({r * circle[i][0], r * circle[i][1], profile[k][1]});
-      weights.back().push_back(circle[i][2] * profile[k][2]);
-    }
-  }
-  const nlohmann::json egg = json_surface("egg", {0, 0, 0, .25, .25, .5, .5, .75, .75, 1, 1, 1},
-                                          {0, 0, 0, .5, .5, 1, 1, 1}, points, weights);
+  const nlohmann::json egg = egg_surface();
   mill_convex_body(scratch().write("egg.json", json_model(nlohmann::json::array({egg})).dump()),
                    "egg");
 }
@@ -503,4 +507,51 @@ TEST_CASE("cli: a torus (closed, periodic both ways): mill + verify pass, flat e
         Approx(4 * pi * r * (R * phi + r * (1 - std::cos(phi)))).epsilon(0.06));
   CHECK(a["flat_share"].get<double>() >= a["flat_eligible_share"].get<double>() - 0.01);
   verify_flat_share(torus, dir + "/report.json", 0.02);
+}
+
+TEST_CASE("cli: an egg with two thin saddle-shaped sheets attached: mill + verify pass",
+          "[apps][mill][bodies]") {
+  // The egg above with two fins at its equator, each one biquadratic surface (a sheet of
+  // no thickness) z = 0.08 (s^2 - t^2) reaching from just inside the egg (radius 0.9) to
+  // 1.7, one along +x, one along -y: the tool must keep clear of the fins when it mills the
+  // egg next to them, and mill each fin from the side it can reach.
+  nlohmann::json surfaces = nlohmann::json::array({egg_surface()});
+  const std::vector<double> c = {1, -1, 1};  // Bezier coefficients of s^2 on [-1, 1]
+  for (int fin = 0; fin < 2; ++fin) {
+    std::vector<std::vector<std::array<double, 3>>> points(3);
+    std::vector<std::vector<double>> weights(3, std::vector<double>(3, 1.0));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const double radial = 0.9 + 0.4 * i, across = 0.35 * (j - 1);
+        const double z = 0.08 * (c[static_cast<std::size_t>(i)] - c[static_cast<std::size_t>(j)]);
+        points[static_cast<std::size_t>(i)].push_back(
+            fin == 0 ? std::array<double, 3>{radial, across, z}
+                     : std::array<double, 3>{across, -radial, z});
+      }
+    surfaces.push_back(json_surface(fin == 0 ? "fin +x" : "fin -y", {0, 0, 0, 1, 1, 1},
+                                    {0, 0, 0, 1, 1, 1}, points, weights));
+  }
+  const std::string model = scratch().write("egg-fins.json", json_model(surfaces).dump());
+  const std::string dir = scratch().file("egg-fins");
+  const CliResult m = run_cli(
+      {"mill", model, "--tool-radius", "0.1", "--scallop", "0.005", "--out", dir, "--quiet"});
+  INFO(m.out << m.err);
+  REQUIRE(m.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+  const nlohmann::json& s = j["summary"];
+  // The egg (surface 0) is still cut mostly by the flat end; what it loses lies next to
+  // the fins (the fins' own saddles are the ball end's).
+  const nlohmann::json& egg = j["surface_areas"][0];
+  INFO("egg: flat " << egg["flat"] << " of " << egg["total"] << ", unreachable "
+                    << egg["unreachable"] << "; ratio " << s["ratio_to_ball_only"]);
+  CHECK(egg["flat"].get<double>() >= 0.9 * egg["total"].get<double>());
+  // The fins are saddles: the ball end's, and cut over most of their area.
+  for (int fin : {1, 2}) {
+    const nlohmann::json& a = j["surface_areas"][fin];
+    CHECK(a["flat"].get<double>() == 0);
+    CHECK(a["ball"].get<double>() >= 0.8 * a["total"].get<double>());
+  }
+  CHECK(s["passes"]["ball"].get<int>() > 0);
+  CHECK(s["ratio_to_ball_only"].get<double>() < 0.7);
+  verify_flat_share(model, dir + "/report.json", 0.05);
 }
