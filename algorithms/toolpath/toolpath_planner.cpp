@@ -47,16 +47,30 @@ double ball_stepover(double rho, double h, double kappa) {
   const double k =
       std::isnan(kappa) ? std::numeric_limits<double>::infinity() : std::max(0.0, kappa);
   if (std::isinf(k)) return 0;
-  const double r_eff = 1 / (1 / rho + k);
-  if (h >= r_eff) return 2 * r_eff;
-  return 2 * std::sqrt(2 * r_eff * h - h * h);
+  if (h >= rho) return 2 * rho / (1 + k * rho);
+  // A circle of radius R = 1/k, the balls' centres on the circle R + rho, theta apart: the
+  // cusp is at R + h where cos(theta/2) = ((R+h)^2 + (R+rho)^2 - rho^2) / (2 (R+h)(R+rho)).
+  // With a = 1 - cos(theta/2) = q k^2 and q = h (2 rho - h) / (2 (1 + k h)(1 + k rho)), the
+  // chord 2 R sin(theta/2) is 2 sqrt(q (2 - q k^2)), stable as k -> 0 (the plane's
+  // 2 sqrt(2 rho h - h^2)). The effective-radius rule 1/rho' = 1/rho + k it replaces
+  // underestimates the cusp where k h is not small (a fillet of 0.2 under a ball of 0.25,
+  // h = 0.08: 0.11).
+  const double q = h * (2 * rho - h) / (2 * (1 + k * h) * (1 + k * rho));
+  const double a = q * k * k;
+  if (a >= 1) return 2 / k;  // more than half the circle: its diameter
+  return 2 * std::sqrt(q * (2 - a));
 }
 
 double flat_stepover(double r, double h, double kappa, double cap) {
   const double top = cap * 2 * r;
   if (std::isnan(kappa) || std::isinf(kappa)) return 0;
   if (kappa <= 0) return top;
-  return std::min(std::sqrt(8 * h / kappa), top);
+  // Two disks tangent to a circle of curvature k at points theta apart leave a cusp of
+  // (1/cos(theta/2) - 1) / k in the middle: h there at the chord
+  // 2 sqrt(h (2 + k h) / k) / (1 + k h) (sqrt(8 h / k) while k h is small; that rule
+  // underestimated the cusp on small fillets: 0.083 for h = 0.079).
+  const double x = kappa * h;
+  return std::min(2 * std::sqrt(h * (2 + x) / kappa) / (1 + x), top);
 }
 
 /// An axis-aligned box that contains the rational Bezier curve c (homogeneous, every

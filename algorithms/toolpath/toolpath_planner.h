@@ -209,11 +209,14 @@ MillResult plan_toolpath(const Model& model, const MillOptions& options,
                          const std::vector<std::size_t>& file_index = {},
                          const Model* obstacles = nullptr);
 
-/// The allowed step-over of a ball of radius rho for scallop h where the surface bends
-/// away with normal curvature kappa (> 0 convex; negative values are taken as 0, which is
-/// conservative): 2 sqrt(2 rho' h - h^2) with 1/rho' = 1/rho + kappa.
+/// The allowed step-over (the chord between neighbouring CC points) of a ball of radius
+/// rho for scallop h where the surface bends away with normal curvature kappa (> 0
+/// convex; negative values are taken as 0, which is conservative): exact on a circle of
+/// curvature kappa, 2 sqrt(2 rho h - h^2) on a plane.
 double ball_stepover(double rho, double h, double kappa);
-/// The flat end's: sqrt(8 h / kappa), at most cap * 2 r (kappa <= 0: the cap).
+/// The flat end's (the disks held along the normal): exact on a circle of curvature kappa,
+/// 2 sqrt(h (2 + kappa h) / kappa) / (1 + kappa h) (about sqrt(8 h / kappa)), at most
+/// cap * 2 r (kappa <= 0: the cap).
 double flat_stepover(double r, double h, double kappa, double cap);
 
 class GougeClassifier;

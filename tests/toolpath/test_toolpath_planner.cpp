@@ -50,13 +50,44 @@ TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end ca
   CHECK(ball_stepover(rho, h, -5) == s);  // concave: conservative, the plane's
   CHECK(ball_stepover(rho, h, 1) < s);
   CHECK(ball_stepover(rho, h, INFINITY) == 0);
-  // Flat end on a convex surface of curvature k: h = k s^2 / 8, at most cap * 2 r.
-  CHECK(flat_stepover(10, h, 0.5, 0.9) == Approx(std::sqrt(8 * h / 0.5)));
+  // Flat end on a convex surface of curvature k: about h = k s^2 / 8, at most cap * 2 r.
+  CHECK(flat_stepover(10, h, 0.5, 0.9) == Approx(std::sqrt(8 * h / 0.5)).epsilon(1e-2));
   CHECK(flat_stepover(0.1, h, 0.5, 0.9) == Approx(0.18));
   CHECK(flat_stepover(1, h, 0, 0.9) == Approx(1.8));
   // The flat end's step-over is wider than the ball's on every convex point.
   for (double k : {0.01, 0.1, 1.0, 10.0})
     CHECK(flat_stepover(5, 1e-3, k, 0.9) > ball_stepover(5, 1e-3, k));
+}
+
+TEST_CASE("Step-over on a circle: the cusp is h exactly, also where k h is not small",
+          "[toolpath]") {
+  // Passes at CC points a chord w apart on a circle of radius R = 1/k. Ball: centres on
+  // the circle R + rho, the cusp where the two spheres meet on the bisector, at distance
+  // D = (R + rho) cos(t) - sqrt(rho^2 - (R + rho)^2 sin(t)^2) from the centre, t half the
+  // angle, sin(t) = w k / 2. Flat end: the disks tangent at the two points meet at
+  // R / cos(t). Either cusp, minus R, is h; and the step-over shrinks as k grows.
+  for (double rho : {0.25, 1.0, 5.0})
+    for (double h : {1e-4, 1e-2, 0.08}) {
+      if (h >= rho) continue;
+      double prev_ball = INFINITY, prev_flat = INFINITY;
+      for (double k : {1e-6, 1e-3, 0.1, 1.0, 5.0, 20.0}) {
+        CAPTURE(rho, h, k);
+        const double R = 1 / k;
+        const double wb = ball_stepover(rho, h, k), wf = flat_stepover(1e9, h, k, 0.9);
+        const double tb = std::asin(std::min(1.0, wb * k / 2)),
+                     tf = std::asin(std::min(1.0, wf * k / 2));
+        const double D =
+            (R + rho) * std::cos(tb) - std::sqrt(rho * rho - std::pow((R + rho) * std::sin(tb), 2));
+        if (wb < 2 * R) CHECK(D - R == Approx(h).epsilon(1e-6).margin(1e-12 * R));
+        CHECK(R / std::cos(tf) - R == Approx(h).epsilon(1e-6).margin(1e-12 * R));
+        CHECK(wb <= prev_ball);
+        CHECK(wf <= prev_flat);
+        prev_ball = wb, prev_flat = wf;
+      }
+      // The plane's formulas as k -> 0.
+      CHECK(ball_stepover(rho, h, 1e-12) == Approx(2 * std::sqrt(2 * rho * h - h * h)));
+      CHECK(flat_stepover(1e9, h, 1e-12, 0.9) == Approx(std::sqrt(8 * h / 1e-12)));
+    }
 }
 
 TEST_CASE("Symbolic proximity: a straight iso curve against a segment, analytic interval",
@@ -563,26 +594,36 @@ TEST_CASE("Planes and convex cylinders get the flat end's step-over, and verify 
     NurbsSurface s;
     bool flip;
     ToolKind tool;
+    double h;
+    bool fewer;  ///< fewer iso curves than ball-only (not where knot lines suffice for both)
+    DirectionChoice direction = DirectionChoice::Auto;
   };
-  const double r = 0.25, h = 0.004;
-  for (const Case& cs : {Case{"plane", analytic::plane(), false, ToolKind::Flat},
-                         Case{"cylinder", analytic::cylinder(2, 3), false, ToolKind::Flat},
-                         Case{"cylinder inside", analytic::cylinder(2, 3), true, ToolKind::Ball}}) {
+  const double r = 0.25;
+  // The small cylinder (radius 0.2, h = 0.08: k h = 0.4) is where the small-angle rule
+  // sqrt(8 h / k) is 5 % too wide (the exact rule is tested on circles above).
+  for (const Case& cs :
+       {Case{"plane", analytic::plane(), false, ToolKind::Flat, 0.004, true},
+        Case{"cylinder", analytic::cylinder(2, 3), false, ToolKind::Flat, 0.004, true},
+        Case{"small cylinder", analytic::cylinder(0.2, 1), false, ToolKind::Flat, 0.08, false,
+             DirectionChoice::V},  // passes along the axis, a quarter circle per knot span
+        Case{"cylinder inside", analytic::cylinder(2, 3), true, ToolKind::Ball, 0.004, false}}) {
     CAPTURE(cs.name);
+    const double h = cs.h;
     Model m = model_of(cs.s, cs.name);
     m.surfaces[0].flip_normal = cs.flip;
     MillOptions o = options(r, h);
     o.interference = false;
+    o.direction = cs.direction;
     const MillResult res = plan_toolpath(m, o);
     const MillSummary& s = res.summary;
     for (const Pass& p : res.toolpath.passes) CHECK(p.tool == cs.tool);
     INFO("iso curves " << s.iso_curves << ", ball-only " << s.ball_only_iso_curves << ", ratio "
                        << s.ratio_to_ball_only());
-    if (cs.tool == ToolKind::Flat) {
+    if (cs.fewer) {
       CHECK(s.iso_curves * 2 < s.ball_only_iso_curves);
       CHECK(s.ratio_to_ball_only() < 0.6);
     } else {
-      CHECK(s.iso_curves == s.ball_only_iso_curves);
+      CHECK(s.iso_curves <= s.ball_only_iso_curves);
     }
     ToolpathDescription tp;
     tp.flat = res.toolpath.flat;
