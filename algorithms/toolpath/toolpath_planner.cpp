@@ -665,9 +665,27 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, Direction d, bool a
     Intervals ranges;
   };
   std::vector<Strip> work;
+  // A closed surface: the last boundary curve is the first one again (cut once, below).
+  bool closed = true;
+  const double scale = c.surface->control_box().diagonal();
+  for (int k = 0; k <= 16 && closed; ++k) {
+    const double t = lerp_in(rb.front(), rb.back(), k / 16.0);
+    const Vec2 a = uv(d, i0, t), b = uv(d, i1, t);
+    closed = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <=
+             1e-12 * scale;
+  }
+  const Intervals all{{rb.front(), rb.back()}};
   for (std::size_t k = 0; k < ob.size(); ++k) {
-    out.push_back({ob[k], {{rb.front(), rb.back()}}});
-    if (k + 1 < ob.size()) work.push_back({ob[k], ob[k + 1], {{rb.front(), rb.back()}}});
+    out.push_back({ob[k], all});
+    if (k + 1 < ob.size()) work.push_back({ob[k], ob[k + 1], all});
+  }
+  if (closed && ob.size() == 2) {
+    // One span all the way round: the strip's two curves are the same curve, so their
+    // distance says nothing about the surface between them (MODERN_Sink_1.brep face 54,
+    // degree 6 around, was cut along its seam only). Its middle curve is needed.
+    const double im = 0.5 * (i0 + i1);
+    out.push_back({im, all});
+    work = {{i0, im, all}, {im, i1, all}};
   }
   while (!work.empty()) {
     Strip s = std::move(work.back());
@@ -698,16 +716,7 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, Direction d, bool a
   }
   std::sort(out.begin(), out.end(),
             [](const IsoPiece& a, const IsoPiece& b) { return a.iso < b.iso; });
-  // A closed surface: the last boundary curve is the first one again; cut it once.
-  bool same = out.size() > 2;
-  const double scale = c.surface->control_box().diagonal();
-  for (int k = 0; k <= 16 && same; ++k) {
-    const double t = lerp_in(rb.front(), rb.back(), k / 16.0);
-    const Vec2 a = uv(d, i0, t), b = uv(d, i1, t);
-    same = (c.surface->evaluate(a.x(), a.y()) - c.surface->evaluate(b.x(), b.y())).norm() <=
-           1e-12 * scale;
-  }
-  if (same) out.pop_back();
+  if (closed && out.size() > 2) out.pop_back();
   return out;
 }
 

@@ -645,3 +645,43 @@ TEST_CASE("Planes and convex cylinders get the flat end's step-over, and verify 
     CHECK(v.max_gouge <= v.gouge_tolerance);
   }
 }
+
+TEST_CASE("A surface closed by one span: its seam curves are one curve, the rest is cut too",
+          "[toolpath]") {
+  // A closed degree-4 Bezier loop (first and last control points equal) extruded along z:
+  // one span around. Passes along the extrusion (iso curves around the loop): the only
+  // strip's two boundary curves are the seam twice, at distance 0, which once passed for
+  // a covered strip, and the face was cut along its seam alone (MODERN_Sink_1.brep).
+  const std::vector<std::array<double, 2>> loop = {{0, 0}, {3, -3}, {6, 0}, {3, 3}, {0, 0}};
+  std::vector<Vec3> pts;
+  for (const auto& q : loop)
+    for (double z : {0.0, 1.0}) pts.emplace_back(q[0], q[1], z);
+  Model m = model_of(NurbsSurface(4, 1, {0, 0, 0, 0, 0, 1, 1, 1, 1, 1}, {0, 0, 1, 1}, pts),
+                     "closed loop");
+  MillOptions o = options(0.25, 0.005);
+  o.interference = false;
+  o.direction = DirectionChoice::V;  // passes along z, iso curves around the loop
+  for (bool flip : {false, true}) {
+    CAPTURE(flip);
+    m.surfaces[0].flip_normal = flip;
+    const MillResult res = plan_toolpath(m, o);
+    INFO("iso curves " << res.summary.iso_curves);
+    CHECK(res.summary.iso_curves > 10);
+    ToolpathDescription tp;
+    tp.flat = res.toolpath.flat;
+    tp.ball = res.toolpath.ball;
+    tp.scallop = o.scallop;
+    for (const Pass& p : res.toolpath.passes) {
+      (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
+      tp.passes.push_back({p.surface, p.tool, p.cl});
+    }
+    ToolpathCheckOptions co;
+    co.gouge_all_faces = false;
+    co.tool_length = 0.5;  // inside the loop a longer holder meets the far wall
+    // (Inside, the seam is a corner no ball reaches into: those samples are exempt.)
+    const ToolpathCheckResult v = check_toolpath(m, tp, co);
+    INFO("max scallop " << v.max_scallop << ", uncovered " << v.uncovered);
+    CHECK(v.uncovered == 0);
+    CHECK(v.max_scallop <= o.scallop);
+  }
+}
