@@ -44,6 +44,25 @@ double holder_to_plate(const Vec3& c, const Vec3& axis, double a, double H) {
   return best;
 }
 
+/// A pass along x on the floor at height y, from x0 to x1 in n moves, tip at the CC point
+/// and axis +z: flat passes are convex, ball passes saddle (the reason is not looked at).
+Pass floor_pass(double y, double x0, double x1, int n, ToolKind tool) {
+  Pass p;
+  p.surface = 0;
+  p.direction = Direction::U;
+  p.iso = (y + 2) / 4;
+  p.tool = tool;
+  p.reason = tool == ToolKind::Flat ? PassReason::Convex : PassReason::Saddle;
+  for (int k = 0; k <= n; ++k) {
+    const double x = x0 + (x1 - x0) * k / n;
+    p.uv.push_back(Vec2((x + 2) / 4, p.iso));
+    p.cc.push_back(Vec3(x, y, 0));
+    p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
+  }
+  p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("Interference: a flat end under a plate, with and without a tool length",
@@ -489,22 +508,7 @@ TEST_CASE("Interference: ball passes added across a strip end at a hole in the f
     return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
   };
   std::vector<Pass> passes;
-  for (double y : {-0.6, 0.0, 0.6}) {
-    Pass p;
-    p.surface = 0;
-    p.direction = Direction::U;
-    p.iso = (y + 2) / 4;
-    p.tool = ToolKind::Flat;
-    p.reason = PassReason::Convex;
-    for (int k = 0; k <= 38; ++k) {
-      const double x = -1.9 + 0.1 * k;
-      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
-      p.cc.push_back(Vec3(x, y, 0));
-      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
-    }
-    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
-    passes.push_back(std::move(p));
-  }
+  for (double y : {-0.6, 0.0, 0.6}) passes.push_back(floor_pass(y, -1.9, 1.9, 38, ToolKind::Flat));
   const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
   const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
   REQUIRE(r.report.flat_to_ball > 0);
@@ -546,23 +550,8 @@ TEST_CASE("Interference: ball passes added across a strip run up to a slanted tr
     return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
   };
   std::vector<Pass> passes;
-  for (double y : {-0.6, 0.0, 0.6}) {
-    Pass p;
-    p.surface = 0;
-    p.direction = Direction::U;
-    p.iso = (y + 2) / 4;
-    p.tool = ToolKind::Flat;
-    p.reason = PassReason::Convex;
-    const double x0 = std::max(edge_x(y), -1.8);
-    for (int k = 0; k <= 6; ++k) {
-      const double x = x0 + (1.8 - x0) * k / 6;
-      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
-      p.cc.push_back(Vec3(x, y, 0));
-      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
-    }
-    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
-    passes.push_back(std::move(p));
-  }
+  for (double y : {-0.6, 0.0, 0.6})
+    passes.push_back(floor_pass(y, std::max(edge_x(y), -1.8), 1.8, 6, ToolKind::Flat));
   const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
   const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.05);
   REQUIRE(r.report.intermediate_passes > 0);
@@ -609,22 +598,7 @@ TEST_CASE("Interference: a position moved across its iso curve is not joined by 
     return std::make_pair(Vec3(4 * uv.x() - 2, 4 * uv.y() - 2, 0), Vec3::UnitZ());
   };
   std::vector<Pass> passes;
-  for (double y : {-0.6, 0.0, 0.6}) {
-    Pass p;
-    p.surface = 0;
-    p.direction = Direction::U;
-    p.iso = (y + 2) / 4;
-    p.tool = ToolKind::Ball;
-    p.reason = PassReason::Saddle;
-    for (int k = 0; k <= 16; ++k) {
-      const double x = -0.8 + 0.1 * k;
-      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
-      p.cc.push_back(Vec3(x, y, 0));
-      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
-    }
-    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
-    passes.push_back(std::move(p));
-  }
+  for (double y : {-0.6, 0.0, 0.6}) passes.push_back(floor_pass(y, -0.8, 0.8, 16, ToolKind::Ball));
   const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
   const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
   REQUIRE(r.report.shifted > 0);
@@ -663,22 +637,7 @@ TEST_CASE("Interference: a strip whose neighbouring curve lies on the face's edg
     return std::make_pair(Vec3(x, y, 0), Vec3::UnitZ());
   };
   std::vector<Pass> passes;
-  for (double y : {-0.6, 0.0, 0.6}) {
-    Pass p;
-    p.surface = 0;
-    p.direction = Direction::U;
-    p.iso = (y + 2) / 4;
-    p.tool = ToolKind::Flat;
-    p.reason = PassReason::Convex;
-    for (int k = 0; k <= 38; ++k) {
-      const double x = -1.9 + 0.1 * k;
-      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
-      p.cc.push_back(Vec3(x, y, 0));
-      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
-    }
-    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
-    passes.push_back(std::move(p));
-  }
+  for (double y : {-0.6, 0.0, 0.6}) passes.push_back(floor_pass(y, -1.9, 1.9, 38, ToolKind::Flat));
   const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
   const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.1);
   std::set<double> below, above;
@@ -708,22 +667,7 @@ TEST_CASE("Interference: a strip whose two curves both go to the ball end is cut
     return std::make_pair(Vec3(4 * uv.x() - 2, 4 * uv.y() - 2, 0), Vec3::UnitZ());
   };
   std::vector<Pass> passes;
-  for (double y : {-0.6, 0.0, 0.6}) {
-    Pass p;
-    p.surface = 0;
-    p.direction = Direction::U;
-    p.iso = (y + 2) / 4;
-    p.tool = ToolKind::Flat;
-    p.reason = PassReason::Convex;
-    for (int k = 0; k <= 38; ++k) {
-      const double x = -1.9 + 0.1 * k;
-      p.uv.push_back(Vec2((x + 2) / 4, p.iso));
-      p.cc.push_back(Vec3(x, y, 0));
-      p.cl.push_back({Vec3(x, y, 0), Vec3::UnitZ()});
-    }
-    p.t0 = p.uv.front().x(), p.t1 = p.uv.back().x();
-    passes.push_back(std::move(p));
-  }
+  for (double y : {-0.6, 0.0, 0.6}) passes.push_back(floor_pass(y, -1.9, 1.9, 38, ToolKind::Flat));
   const Tool ft{ToolKind::Flat, 0.2, 1}, bt{ToolKind::Ball, rho, 2};
   const InterferenceResult r = resolve_interference(passes, ft, bt, ck, floor_point, 0.25);
   REQUIRE(r.report.intermediate_passes > 0);

@@ -39,6 +39,19 @@ double to_parabolic_circles(const Vec3& p, double R, double r) {
   return std::min(std::hypot(rho - R, p.z() - r), std::hypot(rho - R, p.z() + r));
 }
 
+/// The planned toolpath as verify reads it, planned for scallop h.
+ToolpathDescription description_of(const MillResult& res, double h) {
+  ToolpathDescription tp;
+  tp.flat = res.toolpath.flat;
+  tp.ball = res.toolpath.ball;
+  tp.scallop = h;
+  for (const Pass& p : res.toolpath.passes) {
+    (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
+    tp.passes.push_back({p.surface, p.tool, p.cl});
+  }
+  return tp;
+}
+
 }  // namespace
 
 TEST_CASE("Step-over: exact on a plane, reduced by convex curvature, flat end capped",
@@ -327,14 +340,7 @@ TEST_CASE("Trimmed faces: iso curves cover the face up to slanted trims, verify 
       CHECK(far == 0);
       CHECK(outside > 0);  // slanted trims: curves run past them
       CHECK(outside < total / 3);
-      ToolpathDescription tp;
-      tp.flat = res.toolpath.flat;
-      tp.ball = res.toolpath.ball;
-      tp.scallop = cs.h;
-      for (const Pass& p : res.toolpath.passes) {
-        (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
-        tp.passes.push_back({p.surface, p.tool, p.cl});
-      }
+      ToolpathDescription tp = description_of(res, cs.h);
       ToolpathCheckOptions co;
       co.exempt_inaccessible = false;
       const ToolpathCheckResult v = check_toolpath(m, tp, co);
@@ -470,14 +476,7 @@ TEST_CASE("Torus, adaptive: the flat step-over next to the parabolic circles hol
   MillOptions o = options(0.3, h);
   const MillResult res = plan_toolpath(m, o);
   REQUIRE(res.summary.flat_passes > 0);
-  ToolpathDescription tp;
-  tp.flat = res.toolpath.flat;
-  tp.ball = res.toolpath.ball;
-  tp.scallop = h;
-  for (const Pass& p : res.toolpath.passes) {
-    (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
-    tp.passes.push_back({p.surface, p.tool, p.cl});
-  }
+  ToolpathDescription tp = description_of(res, h);
   ToolpathCheckOptions co;
   co.exempt_inaccessible = false;
   const ToolpathCheckResult v = check_toolpath(m, tp, co);
@@ -625,15 +624,7 @@ TEST_CASE("Planes and convex cylinders get the flat end's step-over, and verify 
     } else {
       CHECK(s.iso_curves <= s.ball_only_iso_curves);
     }
-    ToolpathDescription tp;
-    tp.flat = res.toolpath.flat;
-    tp.ball = res.toolpath.ball;
-    tp.scallop = h;
-    tp.flip_normals = false;
-    for (const Pass& p : res.toolpath.passes) {
-      (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
-      tp.passes.push_back({p.surface, p.tool, p.cl});
-    }
+    const ToolpathDescription tp = description_of(res, h);
     ToolpathCheckOptions co;
     co.exempt_inaccessible = false;
     co.tool_length = 1;  // inside the cylinder a longer holder would meet the far wall
@@ -667,14 +658,7 @@ TEST_CASE("A surface closed by one span: its seam curves are one curve, the rest
     const MillResult res = plan_toolpath(m, o);
     INFO("iso curves " << res.summary.iso_curves);
     CHECK(res.summary.iso_curves > 10);
-    ToolpathDescription tp;
-    tp.flat = res.toolpath.flat;
-    tp.ball = res.toolpath.ball;
-    tp.scallop = o.scallop;
-    for (const Pass& p : res.toolpath.passes) {
-      (p.tool == ToolKind::Flat ? tp.has_flat : tp.has_ball) = true;
-      tp.passes.push_back({p.surface, p.tool, p.cl});
-    }
+    ToolpathDescription tp = description_of(res, o.scallop);
     ToolpathCheckOptions co;
     co.gouge_all_faces = false;
     co.tool_length = 0.5;  // inside the loop a longer holder meets the far wall
