@@ -232,15 +232,22 @@ struct GridAxis {
     if (X == k + 1) return g[K + 1];
     return g[K] + (X - k) * (g[K + 1] - g[K]);
   }
-  /// Smallest grid step among the cells that [lo, hi] meets.
+  /// Smallest grid step among the cells that [lo, hi] meets, leaving out cells narrower
+  /// than 1e-6 of the axis (a Bezier span between two knots a rounding apart:
+  /// ec_turbine-A.stp face 19 has one 3.4e-7 wide in 12.4, which made each loop edge
+  /// across it a million pieces, 2 million triangles); the widest step met when there is
+  /// nothing else.
   double min_step(double lo, double hi) const {
     const int a = cell_of(lo), c = std::max(a, cell_of(hi));
-    double h = std::numeric_limits<double>::infinity();
+    const double floor = 1e-6 * (g.back() - g.front());
+    double h = std::numeric_limits<double>::infinity(), widest = 0;
     for (int k = a; k <= c; ++k) {
       const std::size_t K = static_cast<std::size_t>(k);
-      h = std::min(h, g[K + 1] - g[K]);
+      const double step = g[K + 1] - g[K];
+      widest = std::max(widest, step);
+      if (step >= floor) h = std::min(h, step);
     }
-    return h;
+    return std::isfinite(h) ? h : widest;
   }
 };
 

@@ -372,3 +372,24 @@ TEST_CASE("Trimmed CAD faces: mesh region areas agree with the region map's trim
     }
   }
 }
+
+TEST_CASE(
+    "Trimmed face with a Bezier span a rounding wide: the loop is not cut into a million pieces",
+    "[mesh][trims]") {
+  // A bilinear plane [0, 3] x [0, 1] with an extra knot 1e-9 after v = 0.5 (two knots a
+  // rounding apart, as in ec_turbine-A.stp), trimmed by its own rectangle. Loop edges are
+  // resampled at the smallest grid step they meet: that span's cells made each edge across
+  // it a million pieces and the mesh two million triangles. The area stays the plane's.
+  NurbsSurface s(1, 1, {0, 0, 1, 1}, {0, 0, 0.5, 0.5 + 1e-9, 1, 1},
+                 {Vec3(0, 0, 0), Vec3(0, 1.5, 0), Vec3(0, 1.5 + 3e-9, 0), Vec3(0, 3, 0),
+                  Vec3(1, 0, 0), Vec3(1, 1.5, 0), Vec3(1, 1.5 + 3e-9, 0), Vec3(1, 3, 0)});
+  TrimLoop loop;
+  loop.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};
+  Model model;
+  model.surfaces.push_back(ModelSurface{"plane", std::move(s), false, {loop}, ""});
+  const TaggedMesh tm = tessellate(model);
+  CHECK(tm.stats.trimmed_surfaces == 1);
+  CHECK(tm.stats.trim_vertices < 1000);
+  CHECK(tm.mesh.number_of_faces() < 2000);
+  CHECK(mesh_area(tm.mesh) == Approx(3.0).epsilon(1e-9));
+}
