@@ -664,8 +664,14 @@ struct InterferenceChecker::Impl {
   }
 
   /// Does some triangle meet the solid? The hierarchy, or (exhaustive) every triangle.
-  bool any(const ToolSolid& h) const {
+  bool any(const ToolSolid& h, InterferenceChecker::Blocker* slot = nullptr) const {
     if (o.exhaustive) return tree.any_exhaustive(h);
+    // The triangle that blocked this slot's last query first (the same cone direction at
+    // the previous position of a pass): along a pass the same triangles block.
+    if (slot) {
+      const Bvh::Ref r{slot->patch, slot->triangle};
+      if (tree.valid(r) && h.hits(tree.at(r))) return true;
+    }
     // The triangles that made this thread's last colliding queries collide, first: the
     // cone search's neighbouring axes and a pass's next positions are mostly blocked by
     // the same ones, and a triangle that meets the solid answers without a traversal.
@@ -676,22 +682,25 @@ struct InterferenceChecker::Impl {
       if (tree.valid(recent[k]) && h.hits(tree.at(recent[k]))) {
         std::rotate(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(k),
                     recent.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        if (slot) *slot = {recent[0].patch, recent[0].tri};
         return true;
       }
     const Bvh::Ref hit = tree.any(h);
     if (hit.patch < 0) return false;
     std::rotate(recent.begin(), recent.end() - 1, recent.end());
     recent[0] = hit;
+    if (slot) *slot = {hit.patch, hit.tri};
     return true;
   }
 
-  bool capsule(const Vec3& p, const Vec3& q, double rad, bool above_p = false) const {
+  bool capsule(const Vec3& p, const Vec3& q, double rad, bool above_p = false,
+               InterferenceChecker::Blocker* slot = nullptr) const {
     if (tree.size() == 0 || !(rad > 0)) return false;
     ToolSolid h;
     h.p = p, h.q = q, h.rad = rad;
     h.above_p = above_p;
     h.prepare();
-    return any(h);
+    return any(h, slot);
   }
 };
 
@@ -744,11 +753,11 @@ bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, do
   return m.capsule(centre, centre + top * axis, radius - m.o.tolerance);
 }
 
-bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis,
-                                          double radius) const {
+bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis, double radius,
+                                          Blocker* blocker) const {
   const Impl& m = *impl_;
   const double top = m.reach(centre, axis, 2 * radius, radius);
-  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true);
+  return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true, blocker);
 }
 
 bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) const {
@@ -758,9 +767,10 @@ bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) con
 namespace {
 
 /// clear_ball_axis() over tests with the checker's answers (`ball(c, a)`: ball and
-/// holder along a collide; `sphere(c)`: the ball alone does; `holder(c, a)`: ball(c, a)
-/// where sphere(c) is false), so that the resolver can answer repeated positions from
-/// its memo.
+/// holder along a collide; `sphere(c)`: the ball alone does; `holder(c, a, slot)`:
+/// ball(c, a) where sphere(c) is false, `slot` the axis's place in the search, 0 the
+/// hint, 1 + (k - 1) * azimuths + j the cone's tilt k and azimuth j), so that the
+/// resolver can answer repeated positions from its memo and keep each slot's blocker.
 template <class Ball, class Sphere, class Holder>
 std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre, const Vec3& normal,
                                const Vec3& hint, Ball&& ball, Sphere&& sphere, Holder&& holder) {
@@ -770,7 +780,7 @@ std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre,
   if (sphere(centre)) return std::nullopt;
   const double cos_max = std::cos(o.max_tilt) - 1e-12;
   // From here on the ball alone is clear: the holder tests skip the ball's half below.
-  if (hint.dot(normal) >= cos_max && !holder(centre, hint)) return hint;
+  if (hint.dot(normal) >= cos_max && !holder(centre, hint, 0)) return hint;
   // The cone, least tilt first.
   // The grid of the cone is fixed (azimuth 0 towards +z, else any fixed direction off
   // the normal): `verify` tests the same tool-axis model. Least tilt first; within a
@@ -790,7 +800,8 @@ std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre,
       const int s = start + (j + 1) / 2 * (j % 2 == 1 ? 1 : -1);
       const double ph = 2 * pi * s / o.azimuths;
       const Vec3 a = std::cos(th) * normal + std::sin(th) * (std::cos(ph) * e1 + std::sin(ph) * e2);
-      if (!holder(centre, a)) return a;
+      const int slot = 1 + (k - 1) * o.azimuths + ((s % o.azimuths) + o.azimuths) % o.azimuths;
+      if (!holder(centre, a, slot)) return a;
     }
   }
   return std::nullopt;
@@ -805,7 +816,7 @@ std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, dou
       impl_->o, centre, normal, hint,
       [&](const Vec3& c, const Vec3& a) { return ball_collides(c, a, radius); },
       [&](const Vec3& c) { return sphere_collides(c, radius); },
-      [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, radius); });
+      [&](const Vec3& c, const Vec3& a, int) { return holder_collides(c, a, radius); });
 }
 
 const InterferenceOptions& InterferenceChecker::options() const {
@@ -869,14 +880,24 @@ struct Resolver {
     }
   };
   std::unordered_map<Key, bool, KeyHash> holder_memo, sphere_memo;
+  /// Per slot of the axis search (clear_axis()), the triangle that blocked it last.
+  std::vector<InterferenceChecker::Blocker> blockers;
 
   /// ck.ball_collides(centre, axis, ball.radius), memoised; `ball_clear`: the ball
   /// alone is known clear there (ck.holder_collides(), the same answer).
-  bool holder_collides(const Vec3& centre, const Vec3& axis, bool ball_clear = false) {
+  bool holder_collides(const Vec3& centre, const Vec3& axis, bool ball_clear = false,
+                       int slot = -1) {
     const Key k{{centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z()}};
     const auto it = holder_memo.find(k);
     if (it != holder_memo.end()) return it->second;
-    const bool r = ball_clear ? ck.holder_collides(centre, axis, ball.radius)
+    InterferenceChecker::Blocker* b = nullptr;
+    if (slot >= 0) {
+      if (blockers.empty())
+        blockers.resize(
+            static_cast<std::size_t>(1 + ck.options().tilt_steps * ck.options().azimuths));
+      b = &blockers[static_cast<std::size_t>(slot)];
+    }
+    const bool r = ball_clear ? ck.holder_collides(centre, axis, ball.radius, b)
                               : ck.ball_collides(centre, axis, ball.radius);
     holder_memo.emplace(k, r);
     return r;
@@ -895,7 +916,7 @@ struct Resolver {
         ck.options(), centre, normal, hint,
         [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a); },
         [&](const Vec3& c) { return ball_alone_collides(c); },
-        [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a, true); });
+        [&](const Vec3& c, const Vec3& a, int slot) { return holder_collides(c, a, true, slot); });
   }
 
   /// The ball-end position at a sample of a pass (ball CL from the planner, or a flat
@@ -1409,6 +1430,7 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
                                 0,
                                 0,
                                 0,
+                                {},
                                 {},
                                 {},
                                 {},

@@ -76,10 +76,18 @@ class InterferenceChecker {
   bool ball_collides(const Vec3& centre, const Vec3& axis, double radius) const;
   /// Does the ball alone (no holder) penetrate deeper than t? Then no axis helps.
   bool sphere_collides(const Vec3& centre, double radius) const;
+  /// A triangle of the mesh that met an earlier tool solid: holder_collides() tests it
+  /// first and keeps there the triangle it finds. Any value gives the same answers (an
+  /// invalid one is ignored); the one of the same search direction at the previous
+  /// position of a pass mostly answers without a search.
+  struct Blocker {
+    int patch = -1, triangle = -1;
+  };
   /// ball_collides() where the caller knows sphere_collides(centre, radius) is false:
   /// the same answer, faster (the solid's half below the centre is the ball's and is
   /// not searched again). Where the ball does collide, the answer is unspecified.
-  bool holder_collides(const Vec3& centre, const Vec3& axis, double radius) const;
+  bool holder_collides(const Vec3& centre, const Vec3& axis, double radius,
+                       Blocker* blocker = nullptr) const;
   /// A clear axis for a ball end at `centre`: `preferred` if clear, else `hint` (the
   /// previous position's axis) if within max_tilt of `normal` and clear, else the
   /// least-tilted clear axis of the cone around `normal`; nullopt when there is none.

@@ -263,7 +263,8 @@ TEST_CASE("Interference: the hierarchy answers as testing every triangle",
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
   long collide[3] = {0, 0, 0}, clear[3] = {0, 0, 0};
-  long holders_colliding = 0, holders_clear = 0;
+  long holders_colliding = 0, holders_clear = 0, blockers_kept = 0;
+  InterferenceChecker::Blocker kept;
   for (int k = 0; k < 400; ++k) {
     const double u = s.knots_u().front() + unit(rng) * (s.knots_u().back() - s.knots_u().front());
     const double v = s.knots_v().front() + unit(rng) * (s.knots_v().back() - s.knots_v().front());
@@ -280,10 +281,22 @@ TEST_CASE("Interference: the hierarchy answers as testing every triangle",
     const bool ball = tree.ball_collides(centre, axis, rho);
     CHECK(ball == all.ball_collides(centre, axis, rho));
     // Where the ball alone is clear, the holder test that skips the ball's lower half
-    // answers the same, with the hierarchy or without.
+    // answers the same, with the hierarchy or without, and with a blocker kept from the
+    // earlier queries (mostly another position's), a stale one or none.
     if (!sphere) {
       CHECK(tree.holder_collides(centre, axis, rho) == ball);
       CHECK(all.holder_collides(centre, axis, rho) == ball);
+      CHECK(tree.holder_collides(centre, axis, rho, &kept) == ball);
+      InterferenceChecker::Blocker stale{k, 1 << 30};
+      CHECK(tree.holder_collides(centre, axis, rho, &stale) == ball);
+      if (ball) {
+        // A colliding query leaves a triangle that makes this one collide.
+        CHECK(kept.patch >= 0);
+        InterferenceChecker::Blocker again = kept;
+        CHECK(tree.holder_collides(centre, axis, rho, &again));
+        CHECK((again.patch == kept.patch && again.triangle == kept.triangle));
+        ++blockers_kept;
+      }
       ++(ball ? holders_colliding : holders_clear);
     }
     // A flat face tilted off the normal digs its rim in: mostly along the normal.
@@ -302,6 +315,7 @@ TEST_CASE("Interference: the hierarchy answers as testing every triangle",
   }
   CHECK(holders_colliding > 20);
   CHECK(holders_clear > 20);
+  CHECK(blockers_kept > 20);
 }
 
 TEST_CASE("Interference: the grid hierarchy over patches and trimmed faces answers exhaustively",
