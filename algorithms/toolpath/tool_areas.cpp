@@ -8,7 +8,7 @@
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/parameter_interval.h>
-#include <regionmill/kernel/trim_loops.h>
+#include <regionmill/kernel/trimmed_domain.h>
 
 namespace regionmill {
 
@@ -143,6 +143,7 @@ ToolAreaTotals measure_surface(const ModelSurface& ms, Direction d, const PieceI
                                const LabelIndex& labels, const GougeClassifier* parabolic, double r,
                                long target, long& samples) {
   const NurbsSurface& s = ms.surface;
+  const TrimmedDomain domain(ms);
   const double u0 = s.knots_u().front(), u1 = s.knots_u().back();
   const double v0 = s.knots_v().front(), v1 = s.knots_v().back();
   // Grid aspect from the lengths of the middle iso lines, so that cells are about square.
@@ -155,7 +156,7 @@ ToolAreaTotals measure_surface(const ModelSurface& ms, Direction d, const PieceI
   ToolAreaTotals a;
   for (int j = 0; j < nv; ++j) {
     const double v = v0 + (j + 0.5) * dv;
-    const auto inside = clip_iso_line(ms, Direction::U, v, u0, u1);
+    const auto inside = domain.clip_iso_line(Direction::U, v, u0, u1);
     std::size_t seg = 0;
     for (int i = 0; i < nu; ++i) {
       const double u = u0 + (i + 0.5) * du;

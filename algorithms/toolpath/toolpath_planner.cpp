@@ -23,6 +23,7 @@
 #include <regionmill/kernel/parallel_for.h>
 #include <regionmill/kernel/parameter_interval.h>
 #include <regionmill/kernel/trim_loops.h>
+#include <regionmill/kernel/trimmed_domain.h>
 #include <regionmill/mesh/tessellation.h>
 
 namespace regionmill {
@@ -135,10 +136,10 @@ struct IsoPiece {
 /// The extension beyond the trims stays within one strip; the interference check keeps
 /// it off the neighbouring faces. [i0, i1]: the iso parameter's range; a closed surface
 /// (its last boundary curve dropped as the first one again) wraps around.
-std::vector<Intervals> cut_ranges(const ModelSurface& ms, Direction d,
+std::vector<Intervals> cut_ranges(const TrimmedDomain& dom, Direction d,
                                   const std::vector<IsoPiece>& curves, double i0, double i1) {
   std::vector<Intervals> out(curves.size());
-  if (ms.trims.empty()) {
+  if (dom.surface().trims.empty()) {
     for (std::size_t k = 0; k < curves.size(); ++k) out[k] = curves[k].ranges;
     return out;
   }
@@ -164,7 +165,7 @@ std::vector<Intervals> cut_ranges(const ModelSurface& ms, Direction d,
       const double w0 = p > 0 ? curves[active[p - 1]].iso : i0;
       const double w1 = p + 1 < active.size() ? curves[active[p + 1]].iso : i1;
       auto add = [&](double a, double b) {
-        for (const auto& x : band_shadow(ms, d, a, b, e0, e1)) parts[k].push_back(x);
+        for (const auto& x : dom.band_shadow(d, a, b, e0, e1)) parts[k].push_back(x);
       };
       add(std::min(w0, curves[k].iso), std::max(w1, curves[k].iso));
       if (closed && p == 0 && active.size() > 1) add(curves[active.back()].iso, i1);
@@ -187,6 +188,7 @@ struct ToolPiece {
 
 struct SurfaceContext {
   const ModelSurface* ms;
+  TrimmedDomain domain;  ///< ms's trimmed domain, indexed for the cut ranges' iso lines
   std::shared_ptr<const NurbsSurface> surface;
   bool flip;
   SurfaceBernstein sb;
@@ -198,6 +200,7 @@ struct SurfaceContext {
   std::vector<std::vector<std::optional<BoxBounds>>> cells;  // per patch, kGrid^2, lazily
   SurfaceContext(const ModelSurface& m, bool flip_all)
       : ms(&m),
+        domain(m),
         surface(std::make_shared<const NurbsSurface>(m.surface)),
         flip(m.flip_normal != flip_all),
         sb(surface),
@@ -996,7 +999,7 @@ Pass Planner::sample(SurfaceContext& c, Direction d, double iso, const ToolPiece
 double Planner::path_length(SurfaceContext& c, Direction d,
                             const std::vector<IsoPiece>& curves) const {
   const std::vector<double>& ob = c.sb.breaks(opposite(d));
-  const std::vector<Intervals> cut = cut_ranges(*c.ms, d, curves, ob.front(), ob.back());
+  const std::vector<Intervals> cut = cut_ranges(c.domain, d, curves, ob.front(), ob.back());
   double length = 0;
   for (std::size_t k = 0; k < curves.size(); ++k)
     for (const ParamInterval& r : cut[k])
@@ -1232,7 +1235,7 @@ Planner::SurfaceOut Planner::plan_surface(std::size_t si, SurfacePlan& sp) const
   const std::vector<double>& ob = c.sb.breaks(opposite(d));
   const Direction bd = adaptive ? sp.ball_only_d : d;
   const std::vector<double>& bob = c.sb.breaks(opposite(bd));
-  const std::vector<Intervals> bo_cut = cut_ranges(*c.ms, bd, bo, bob.front(), bob.back());
+  const std::vector<Intervals> bo_cut = cut_ranges(c.domain, bd, bo, bob.front(), bob.back());
   for (std::size_t k = 0; k < bo.size(); ++k)
     for (const ParamInterval& r : bo_cut[k]) {
       ToolPiece tp{r.lo, r.hi, ToolKind::Ball, PassReason::Convex};
@@ -1242,7 +1245,7 @@ Planner::SurfaceOut Planner::plan_surface(std::size_t si, SurfacePlan& sp) const
     }
   res.summary.seconds_ball_only += since(t_phase);
   const std::vector<Intervals> cut =
-      adaptive ? cut_ranges(*c.ms, d, curves, ob.front(), ob.back()) : bo_cut;
+      adaptive ? cut_ranges(c.domain, d, curves, ob.front(), ob.back()) : bo_cut;
   sp.cut = cut;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
     const IsoPiece& ip = curves[ci];
@@ -1458,15 +1461,19 @@ void Planner::check_interference(std::vector<SurfacePlan>& plans, MillResult& re
   const InterferenceChecker checker(obstacles_, io);
   // Surface points for positions moved across their iso curve (file index -> model).
   std::map<int, std::size_t> model_of;
-  for (std::size_t si = 0; si < model_.surfaces.size(); ++si)
+  std::vector<TrimmedDomain> domains;
+  domains.reserve(model_.surfaces.size());
+  for (std::size_t si = 0; si < model_.surfaces.size(); ++si) {
     model_of[static_cast<int>(index_.empty() ? si : index_[si])] = si;
+    domains.emplace_back(model_.surfaces[si]);
+  }
   const SurfacePointFn evaluate = [&](int file,
                                       const Vec2& q) -> std::optional<std::pair<Vec3, Vec3>> {
     const auto it = model_of.find(file);
     if (it == model_of.end()) return std::nullopt;
     const ModelSurface& ms = model_.surfaces[it->second];
     if (!ms.surface.contains(q.x(), q.y())) return std::nullopt;
-    if (!ms.trims.empty() && !inside_trims(ms, q)) return std::nullopt;
+    if (!ms.trims.empty() && !domains[it->second].contains(q)) return std::nullopt;
     const SurfaceDerivatives der = ms.surface.derivatives(q.x(), q.y());
     const Vec3 n = der.normal();
     const double l = n.norm();
