@@ -887,9 +887,6 @@ struct Resolver {
   /// alone is known clear there (ck.holder_collides(), the same answer).
   bool holder_collides(const Vec3& centre, const Vec3& axis, bool ball_clear = false,
                        int slot = -1) {
-    const Key k{{centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z()}};
-    const auto it = holder_memo.find(k);
-    if (it != holder_memo.end()) return it->second;
     InterferenceChecker::Blocker* b = nullptr;
     if (slot >= 0) {
       if (blockers.empty())
@@ -897,6 +894,13 @@ struct Resolver {
             static_cast<std::size_t>(1 + ck.options().tilt_steps * ck.options().azimuths));
       b = &blockers[static_cast<std::size_t>(slot)];
     }
+    // The cone's axes go without the memo: asked again at the same position, a blocked
+    // one is answered by its slot's triangle as fast as by a lookup, and most are asked
+    // once (the memo's inserts cost more than its hits saved).
+    if (slot > 0) return ck.holder_collides(centre, axis, ball.radius, b);
+    const Key k{{centre.x(), centre.y(), centre.z(), axis.x(), axis.y(), axis.z()}};
+    const auto it = holder_memo.find(k);
+    if (it != holder_memo.end()) return it->second;
     const bool r = ball_clear ? ck.holder_collides(centre, axis, ball.radius, b)
                               : ck.ball_collides(centre, axis, ball.radius);
     holder_memo.emplace(k, r);

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -588,7 +589,11 @@ struct GougeTraversal {
 
   template <class Query, class Primitive>
   void intersection(const Query&, const Primitive& primitive) {
-    const Triangle3& t = *primitive.id();
+    test(*primitive.id(), static_cast<std::size_t>(primitive.id() - triangles->begin()));
+  }
+
+  /// The tool's penetration by triangle t (index `index`), kept if the deepest yet.
+  void test(const Triangle3& t, std::size_t index) {
     const double level = std::max(thr, best);
     double d;
     if (flat) {
@@ -602,26 +607,48 @@ struct GougeTraversal {
       const bool near = squared_distance_point_box(mid, lo, hi) < reach * reach;
       const bool high = max_height(lo, hi, start, tool->axis) > 0;
       if (!near && !high) return;
+      // A triangle wholly below the plane through start normal to the axis is nearer to
+      // start than to any other point of the holder, so the holder need not be measured.
+      Vec3 v[3];
+      bool above = false;
+      for (int i = 0; i < 3; ++i) {
+        v[i] = Vec3(t.vertex(i).x(), t.vertex(i).y(), t.vertex(i).z());
+        above |= (v[i] - start).dot(tool->axis) > 0;
+      }
+      // The squared distance g(x) from the sphere's path [start, c1] (and from the
+      // holder's axis [start, end]) over the triangle: at x = sum l_i v_i it is at least
+      // sum l_i g(v_i) - sum l_i |v_i - x|^2 (g's gradient is 2-Lipschitz), hence at
+      // least its least vertex value less R^2, R <= diameter / sqrt(3) the radius of the
+      // vertices' smallest enclosing circle. Small triangles, beside the tool or well
+      // inside it, are settled by the vertices.
+      double vertex2 = kInf, diam2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        vertex2 = std::min(vertex2, squared_distance_point_segment(v[i], start, tool->c1));
+        if (above) vertex2 = std::min(vertex2, squared_distance_point_segment(v[i], start, end));
+        diam2 = std::max(diam2, (v[(i + 1) % 3] - v[i]).squaredNorm());
+      }
+      const double in = tool->radius - level;
+      if (in > 0 && first_above_thr && vertex2 < in * in * (1 - 1e-9)) {
+        // Only "deeper than thr?" is asked: a vertex well inside answers (its depth a
+        // lower bound of the triangle's; the margin keeps the distance's answer).
+        best = tool->radius - std::sqrt(vertex2);
+        best_triangle = index;
+        return;
+      }
+      if (in > 0 && vertex2 - diam2 / 3 >= in * in * (1 + 1e-12)) return;
       // dist(segment, triangle) >= dist(midpoint, triangle) - half length: one point
       // distance settles most of the rest.
       if (!high) {
         const double dm = std::sqrt(CGAL::squared_distance(cgal(mid), t));
         if (dm - half >= tool->radius - level) return;
       }
-      // Sphere swept along [start, c1], holder rising from start. A triangle wholly
-      // below the plane through start normal to the axis is nearer to start than to
-      // any other point of the holder, so the holder need not be measured.
       double d2 = segment_triangle_squared_distance(start, tool->c1, t);
-      bool above = false;
-      for (int i = 0; i < 3; ++i)
-        above |=
-            (Vec3(t.vertex(i).x(), t.vertex(i).y(), t.vertex(i).z()) - start).dot(tool->axis) > 0;
       if (above && d2 > 0) d2 = std::min(d2, segment_triangle_squared_distance(start, end, t));
       d = tool->radius - std::sqrt(d2);
     }
     if (d > level) {
       best = d;
-      best_triangle = static_cast<std::size_t>(primitive.id() - triangles->begin());
+      best_triangle = index;
     }
   }
 
@@ -739,7 +766,7 @@ std::pair<long, long> mesh_grid(const SurfaceStats& st, double chordal) {
 struct ScallopAccumulator {
   long samples = 0, boundary = 0, trimmed = 0, degenerate = 0, uncovered = 0,
        uncovered_boundary = 0, over = 0;
-  double max = -1, sum = 0;
+  double max = -1;
   SurfaceSpot max_at, uncovered_at;
   std::vector<double> values;
   struct Failing {
@@ -946,13 +973,15 @@ struct ToolpathCheck {
     }
     std::vector<ScallopAccumulator> acc(threads);
     // Areas per row, added up in row order: the same sums whatever the threads did.
-    std::vector<std::array<double, 3>> row_area(rows.size(), {0, 0, 0});
+    // Per row: area, flat, ball, and the scallops' sum (added up in row order below).
+    std::vector<std::array<double, 4>> row_area(rows.size(), {0, 0, 0, 0});
     const double tmax = res.search_radius;
     parallel_for(rows.size(), threads, [&](unsigned t, std::size_t r) {
       ScallopAccumulator& a = acc[t];
       double& area = row_area[r][0];
       double& area_flat = row_area[r][1];
       double& area_ball = row_area[r][2];
+      double& row_sum = row_area[r][3];
       const Row& row = rows[r];
       const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(row.surface)];
       const SurfaceStats& st = stats[static_cast<std::size_t>(row.surface)];
@@ -999,7 +1028,7 @@ struct ToolpathCheck {
                                                                                : area_ball) += w;
         }
         a.values.push_back(s);
-        a.sum += s;
+        row_sum += s;
         if (s > a.max) {
           a.max = s;
           a.max_at = {row.surface, u, v, der.s};
@@ -1011,7 +1040,6 @@ struct ToolpathCheck {
       res.boundary_samples += a.boundary;
       res.skipped_trimmed += a.trimmed;
       res.skipped_degenerate += a.degenerate;
-      sum += a.sum;
       if (a.max > best) {
         best = a.max;
         res.max_scallop_at = a.max_at;
@@ -1019,10 +1047,11 @@ struct ToolpathCheck {
       values.insert(values.end(), a.values.begin(), a.values.end());
       failing.insert(failing.end(), a.failing.begin(), a.failing.end());
     }
-    for (const auto& [area, flat, ball] : row_area) {
+    for (const auto& [area, flat, ball, row_sum] : row_area) {
       res.area += area;
       res.area_flat += flat;
       res.area_ball += ball;
+      sum += row_sum;
     }
     // Rows ran in parallel: sort the failing samples for a reproducible "first uncovered".
     std::sort(failing.begin(), failing.end(), [](const auto& x, const auto& y) {
@@ -1121,8 +1150,13 @@ struct ToolpathCheck {
   /// The deepest point of the mesh inside the tool solid (only visiting what may be
   /// deeper than thr); `any_above`: stop at the first point deeper than thr (the result
   /// is then > thr exactly when the full search's would be, but not the deepest).
+  /// `blocker` (with any_above): a triangle index tried before the tree (a triangle that
+  /// went deeper than thr into a similar position), then those in `more`; the one found
+  /// deeper is left in *blocker. Only a shortcut: whether the depth exceeds thr is the
+  /// same with any hints.
   double solid_depth(const ToolPosition& p, double reach_max, double thr, std::size_t* deepest,
-                     bool any_above = false) const {
+                     bool any_above = false, std::size_t* blocker = nullptr,
+                     std::initializer_list<std::size_t> more = {}) const {
     GougeTraversal tr;
     tr.triangles = &triangles;
     tr.tool = &p;
@@ -1139,7 +1173,13 @@ struct ToolpathCheck {
     tr.resolution = 1e-6 * res.gouge_tolerance;
     const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
     if (p.flat) tr.flat = &fd;
-    tree->traversal(0, tr);
+    if (any_above && blocker) {
+      if (*blocker < triangles.size()) tr.test(triangles[*blocker], *blocker);
+      for (std::size_t m : more)
+        if (tr.go_further() && m < triangles.size() && m != *blocker) tr.test(triangles[m], m);
+    }
+    if (tr.go_further()) tree->traversal(0, tr);
+    if (any_above && blocker && tr.best > thr) *blocker = tr.best_triangle;
     if (deepest) *deepest = tr.best_triangle;
     return tr.best;
   }
@@ -1209,7 +1249,13 @@ struct ToolpathCheck {
           axes_local.push_back(
               Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
         }
-      parallel_for(failing.size(), threads, [&](unsigned, std::size_t k) {
+      // Per worker and per axis, the triangle that blocked it at the worker's last sample:
+      // neighbouring samples (the list runs along the grid rows) are mostly blocked by
+      // the same triangles, tested without a search.
+      std::vector<std::vector<std::size_t>> blockers(
+          threads, std::vector<std::size_t>(axes_local.size() + 1, triangles.size()));
+      parallel_for(failing.size(), threads, [&](unsigned t, std::size_t k) {
+        std::vector<std::size_t>& blocker = blockers[t];
         const ScallopAccumulator::Failing& f = failing[k];
         ToolPosition p;
         p.flat = !tp.has_ball;
@@ -1223,7 +1269,7 @@ struct ToolpathCheck {
         p.c1 = c;
         p.axis = f.n;
         p.tip = c - p.radius * f.n;
-        if (solid_depth(p, 0.0, tol, nullptr, true) > tol) {  // the ball alone
+        if (solid_depth(p, 0.0, tol, nullptr, true, &blocker[0]) > tol) {  // the ball alone
           exempt[k] = 1;
           return;
         }
@@ -1233,10 +1279,16 @@ struct ToolpathCheck {
         if (e1.norm() < 1e-6) e1 = f.n.unitOrthogonal();
         e1.normalize();
         const Vec3 e2 = f.n.cross(e1);
-        for (const Vec3& l : axes_local) {
+        // Then the axis before it here (mostly the neighbouring azimuth) and the one a
+        // tilt step lower.
+        const std::size_t az = static_cast<std::size_t>(std::max(1, o.access_azimuths));
+        for (std::size_t j = 0; j < axes_local.size(); ++j) {
+          const Vec3& l = axes_local[j];
           p.axis = l.x() * e1 + l.y() * e2 + l.z() * f.n;
           p.tip = c - p.radius * p.axis;
-          if (solid_depth(p, kInf, tol, nullptr, true) <= tol) return;  // a clear position
+          if (solid_depth(p, kInf, tol, nullptr, true, &blocker[j + 1],
+                          {blocker[j], j > az ? blocker[j + 1 - az] : triangles.size()}) <= tol)
+            return;  // a clear position
         }
         exempt[k] = 1;
       });

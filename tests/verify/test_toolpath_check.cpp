@@ -397,3 +397,68 @@ TEST_CASE("verify: the gouge mesh of a trimmed face is the face, not its cells",
   const ToolpathCheckResult straddle = check_toolpath(m, one_ball(Vec3(2.05, 1.5, -0.1)), o);
   CHECK(straddle.max_gouge == Approx(rho - std::sqrt(0.025)).margin(2e-4));
 }
+
+TEST_CASE("verify: the samples under a roof are inaccessible, the same on any number of threads",
+          "[verify]") {
+  // The floor z = 0 on [0, 3]^2 and a roof z = 1.2 over y > 1.5 (wide enough that no
+  // axis escapes sideways). A ball of radius 0.5 fits under it; its holder must pass the
+  // roof's edge (y = 1.5, z = 1.2). The best escape is the cone's steepest axis towards
+  // -y, tilted 60 degrees: from the centre (y, 0.5) the edge lies at distance
+  // 0.5 (1.5 - y) + 0.7 sin 60 from it, so every axis meets the roof deeper than the
+  // tolerance t = h / 2 once y > y* = 1.5 + (0.7 sin 60 - (0.5 - t)) / cos 60. No passes:
+  // every sample is uncovered; those beyond y* are exempt.
+  Model m = one_surface(analytic::plane());
+  Mat3 stretch = Mat3::Identity();
+  stretch(0, 0) = 3;
+  stretch(1, 1) = 1.5;
+  m.surfaces.push_back(
+      {"roof", analytic::plane().transformed(stretch, Vec3(-3, 1.5, 1.2)), false, {}, ""});
+  ToolpathDescription tp;
+  tp.has_ball = true;
+  tp.ball = {ToolKind::Ball, 0.5, 2};
+  tp.scallop = 0.01;
+  tp.faces = {0};
+  tp.max_tilt = kPi / 3;
+  ToolpathCheckOptions o;
+  o.samples_per_stepover = 4;
+  o.threads = 1;
+  const ToolpathCheckResult one = check_toolpath(m, tp, o);
+  const double t = one.gouge_tolerance;
+  const double y_star = 1.5 + (0.7 * std::sin(kPi / 3) - (0.5 - t)) / std::cos(kPi / 3);
+  INFO("inaccessible area " << one.area_inaccessible << " of " << one.area << ", expected "
+                            << 3 * (3 - y_star) << ", sample spacing " << one.sample_spacing);
+  CHECK(one.area == Approx(9).epsilon(1e-9));
+  // The grid's rows find y* to within a spacing or two (trapezoidal weights).
+  CHECK(std::fabs(one.area_inaccessible - 3 * (3 - y_star)) <= 3 * 2 * one.sample_spacing);
+  CHECK(one.inaccessible > 0);
+  CHECK(one.uncovered + one.inaccessible == one.samples);
+  // The accessibility search keeps each worker's blocking triangles from sample to
+  // sample: another split of the samples gives other hints, never other answers.
+  for (unsigned threads : {2u, 3u}) {
+    o.threads = threads;
+    const ToolpathCheckResult r = check_toolpath(m, tp, o);
+    CHECK(r.inaccessible == one.inaccessible);
+    CHECK(r.uncovered == one.uncovered);
+    CHECK(r.area_inaccessible == one.area_inaccessible);
+    CHECK(r.area_failing == one.area_failing);
+  }
+}
+
+TEST_CASE("verify: the scallop statistics do not depend on the threads", "[verify]") {
+  // Ball passes over the plane: many rows, summed in row order whatever the workers.
+  const Model plane = one_surface(analytic::plane());
+  const ToolpathDescription passes = plane_ball_passes(0.5, 0.2, 0.012);
+  ToolpathCheckOptions o;
+  o.samples_per_stepover = 20;
+  o.threads = 1;
+  const ToolpathCheckResult one = check_toolpath(plane, passes, o);
+  for (unsigned threads : {2u, 3u}) {
+    o.threads = threads;
+    const ToolpathCheckResult r = check_toolpath(plane, passes, o);
+    CHECK(r.mean_scallop == one.mean_scallop);
+    CHECK(r.p99_scallop == one.p99_scallop);
+    CHECK(r.max_scallop == one.max_scallop);
+    CHECK(r.area == one.area);
+    CHECK(r.area_ball == one.area_ball);
+  }
+}
