@@ -133,15 +133,79 @@ std::pair<Bernstein2<T>, Bernstein2<T>> Bernstein2<T>::split_v(const T& t) const
   return {std::move(a), std::move(b)};
 }
 
+namespace {
+
+/// One de Casteljau split of w (destroyed) at t, writing the kept half to out[k * stride]
+/// with the operations of split_u / split_v (casteljau_halves where they take it, else
+/// casteljau_split's): the coefficients are theirs exactly. `halves` says which applies.
+template <class T>
+void keep_half(std::vector<T>& w, const T& t, bool halves, bool keep_right, T* out,
+               std::size_t stride, std::vector<T>& other) {
+  const std::size_t n = w.size() - 1;
+  if constexpr (!std::is_same_v<T, Exact>) {
+    if (halves) {
+      // Both halves into the scratch (one stride for both), the kept one copied out.
+      other.resize(2 * (n + 1));
+      detail::casteljau_halves(w, detail::halving_scales<T>(), other.data(), other.data() + (n + 1),
+                               1);
+      const T* kept = other.data() + (keep_right ? n + 1 : 0);
+      for (std::size_t k = 0; k <= n; ++k) out[k * stride] = kept[k];
+      return;
+    }
+  }
+  const T s = num<T>(1.0) - t;
+  if (keep_right) {
+    // Level r leaves w[n - r] final (the right half's coefficient n - r): after the last
+    // level w is the right half.
+    for (std::size_t r = 1; r <= n; ++r)
+      for (std::size_t i = 0; i + r <= n; ++i) w[i] = s * w[i] + t * w[i + 1];
+    for (std::size_t k = 0; k <= n; ++k) out[k * stride] = w[k];
+    return;
+  }
+  out[0] = w[0];
+  for (std::size_t r = 1; r <= n; ++r) {
+    for (std::size_t i = 0; i + r <= n; ++i) w[i] = s * w[i] + t * w[i + 1];
+    out[r * stride] = w[0];
+  }
+}
+
+}  // namespace
+
+template <class T>
+void Bernstein2<T>::keep_u(const T& s, bool keep_right, std::vector<T>& w, std::vector<T>& other) {
+  bool halves = false;
+  if constexpr (!std::is_same_v<T, Exact>) halves = detail::halving_applies(s, c_, m_);
+  w.resize(static_cast<std::size_t>(m_ + 1));
+  for (int j = 0; j <= n_; ++j) {
+    for (int i = 0; i <= m_; ++i) w[static_cast<std::size_t>(i)] = c_[idx(i, j)];
+    keep_half(w, s, halves, keep_right, &c_[idx(0, j)], static_cast<std::size_t>(n_ + 1), other);
+  }
+}
+
+template <class T>
+void Bernstein2<T>::keep_v(const T& t, bool keep_right, std::vector<T>& w, std::vector<T>& other) {
+  bool halves = false;
+  if constexpr (!std::is_same_v<T, Exact>) halves = detail::halving_applies(t, c_, n_);
+  w.resize(static_cast<std::size_t>(n_ + 1));
+  for (int i = 0; i <= m_; ++i) {
+    for (int j = 0; j <= n_; ++j) w[static_cast<std::size_t>(j)] = c_[idx(i, j)];
+    keep_half(w, t, halves, keep_right, &c_[idx(i, 0)], 1, other);
+  }
+}
+
 template <class T>
 Bernstein2<T> Bernstein2<T>::restrict(const T& s0, const T& s1, const T& t0, const T& t1) const {
   [[maybe_unused]] RoundingGuard<T> guard;
   const T one = num<T>(1.0);
+  // Split in place, keeping one half each time: the coefficients of
+  // split_u(s0).second, then split_u((s1 - s0) / (1 - s0)).first, and so on along v,
+  // without the halves thrown away and their allocations.
   Bernstein2 f = *this;
-  if (!exactly_zero(s0)) f = f.split_u(s0).second;
-  if (!exactly_zero(s1 - one)) f = f.split_u((s1 - s0) / (one - s0)).first;
-  if (!exactly_zero(t0)) f = f.split_v(t0).second;
-  if (!exactly_zero(t1 - one)) f = f.split_v((t1 - t0) / (one - t0)).first;
+  std::vector<T> w, other;
+  if (!exactly_zero(s0)) f.keep_u(s0, true, w, other);
+  if (!exactly_zero(s1 - one)) f.keep_u((s1 - s0) / (one - s0), false, w, other);
+  if (!exactly_zero(t0)) f.keep_v(t0, true, w, other);
+  if (!exactly_zero(t1 - one)) f.keep_v((t1 - t0) / (one - t0), false, w, other);
   return f;
 }
 

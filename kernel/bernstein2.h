@@ -62,6 +62,10 @@ class Bernstein2 {
   static Bernstein2 add(const Bernstein2& a, const Bernstein2& b, bool subtract);
   static Bernstein2 multiply(const Bernstein2& a, const Bernstein2& b);
   static Bernstein2 scale(const Bernstein2& a, const T& s);
+  /// In place: the half [s, 1] (keep_right) or [0, s] of the split along u (v) at s, the
+  /// same coefficients as split_u (split_v) computes. w and other: scratch.
+  void keep_u(const T& s, bool keep_right, std::vector<T>& w, std::vector<T>& other);
+  void keep_v(const T& t, bool keep_right, std::vector<T>& w, std::vector<T>& other);
   int m_, n_;
   std::vector<T> c_;
 };

@@ -222,6 +222,68 @@ TEST_CASE("Splits at 1/2 equal the general de Casteljau pass bit for bit",
   }
 }
 
+namespace {
+
+/// restrict() by the definition: split along u at s0, keep the right half, split it at
+/// (s1 - s0) / (1 - s0), keep the left half; then along v.
+template <class T>
+Bernstein2<T> restrict_by_splits(const Bernstein2<T>& f, const T& s0, const T& s1, const T& t0,
+                                 const T& t1) {
+  [[maybe_unused]] RoundingGuard<T> guard;
+  const T one = num<T>(1.0);
+  Bernstein2<T> g = f;
+  if (!exactly_zero(s0)) g = g.split_u(s0).second;
+  if (!exactly_zero(s1 - one)) g = g.split_u((s1 - s0) / (one - s0)).first;
+  if (!exactly_zero(t0)) g = g.split_v(t0).second;
+  if (!exactly_zero(t1 - one)) g = g.split_v((t1 - t0) / (one - t0)).first;
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("Bernstein2 restrict keeps the halves the splits give, bit for bit",
+          "[kernel][bernstein][interval]") {
+  // restrict() splits in place, keeping one half; its coefficients must be those of the
+  // splits (the certified bounds of the planner's step-over and the sign maps read
+  // them). Boxes on a 1/32 grid (cells starting at 1/2 take the halving pass) and
+  // random ones; degrees 1 to 9.
+  std::mt19937_64 rng(31);
+  for (const auto& [m, n] : {std::pair{1, 1}, {3, 3}, {2, 5}, {9, 4}}) {
+    const Bernstein2<Interval> fi = random_poly<Interval>(rng, m, n);
+    const Bernstein2<double> fd = random_poly<double>(rng, m, n);
+    const Bernstein2<Exact> fe = random_poly<Exact>(rng, m, n);
+    for (int k = 0; k < 40; ++k) {
+      double a = 0, b = 1, c = 0, d = 1;
+      if (k < 20) {
+        const int i = static_cast<int>(rng() % 32), j = static_cast<int>(rng() % 32);
+        a = i / 32.0, b = (i + 1) / 32.0, c = j / 32.0, d = (j + 1) / 32.0;
+        if (k % 5 == 0) a = 0.5, b = 0.75;
+      } else {
+        a = test::uniform(rng, 0, 0.5), b = test::uniform(rng, 0.5, 1);
+        c = test::uniform(rng, 0, 0.5), d = k % 3 ? test::uniform(rng, 0.5, 1) : 1.0;
+      }
+      CAPTURE(m, n, a, b, c, d);
+      const Bernstein2<Interval> ri =
+          fi.restrict(Interval(a), Interval(b), Interval(c), Interval(d));
+      const Bernstein2<Interval> si =
+          restrict_by_splits(fi, Interval(a), Interval(b), Interval(c), Interval(d));
+      const Bernstein2<double> rd = fd.restrict(a, b, c, d),
+                               sd = restrict_by_splits(fd, a, b, c, d);
+      for (int i = 0; i <= m; ++i)
+        for (int j = 0; j <= n; ++j) {
+          CHECK(ri(i, j).inf() == si(i, j).inf());
+          CHECK(ri(i, j).sup() == si(i, j).sup());
+          CHECK(rd(i, j) == sd(i, j));
+        }
+      if (k % 4 == 0) {
+        const Bernstein2<Exact> re = fe.restrict(ex(a), ex(b), ex(c), ex(d));
+        CHECK(re.coefficients() ==
+              restrict_by_splits(fe, ex(a), ex(b), ex(c), ex(d)).coefficients());
+      }
+    }
+  }
+}
+
 TEST_CASE("Interval values at a point enclose the exact value, within a few ulps per degree",
           "[kernel][bernstein][interval][exact]") {
   std::mt19937_64 rng(31);
