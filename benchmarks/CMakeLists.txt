@@ -14,6 +14,10 @@ foreach(src ${_b})
     add_dependencies(${name} regionmill_cad)  # read_cad_model() loads it
   endif()
 endforeach()
+# bench_mill reads OCCT's sample parts (not OCCT itself).
+if(TARGET bench_mill)
+  target_compile_definitions(bench_mill PRIVATE REGIONMILL_OCCT_DATA="${REGIONMILL_OCCT_DATA}")
+endif()
 # The side-by-sides with OCCT (its curvature per point, its sampling of whole parts)
 # call OCCT directly.
 foreach(name bench_occt_curvature bench_cad_region_map)
