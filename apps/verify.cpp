@@ -263,6 +263,7 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           {"max_depth", r.max_gouge},
           {"gouging_positions", r.gouging_positions},
           {"tool_positions", r.tool_positions},
+          {"sweep_positions", r.sweep_positions},
           {"max_at", r.max_gouge_at.pass < 0 ? nlohmann::json(nullptr)
                                              : nlohmann::json{{"pass", r.max_gouge_at.pass},
                                                               {"point", r.max_gouge_at.point},
@@ -324,7 +325,9 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     }
     s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
       << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
-      << r.tool_positions << " tool positions";
+      << r.tool_positions + r.sweep_positions << " tool positions";
+    if (r.sweep_positions > 0)
+      s << " (" << r.sweep_positions << " of them where a turning axis swings the holder)";
     if (r.max_gouge_at.pass >= 0 && r.max_gouge > 0)
       s << "; deepest at pass " << r.max_gouge_at.pass << " point " << r.max_gouge_at.point;
     s << "\n";

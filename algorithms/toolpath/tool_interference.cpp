@@ -760,6 +760,37 @@ bool InterferenceChecker::holder_collides(const Vec3& centre, const Vec3& axis, 
   return m.capsule(centre, centre + top * axis, radius - m.o.tolerance, true, blocker);
 }
 
+bool InterferenceChecker::cylinder_collides(const Vec3& base, const Vec3& axis, double from,
+                                            double to, double radius) const {
+  const Impl& m = *impl_;
+  if (m.tree.size() == 0 || !(radius > m.o.tolerance) || !(to > from)) return false;
+  ToolSolid h;
+  h.flat = true;
+  h.tip = base, h.a = axis;
+  h.e1 = axis.unitOrthogonal();
+  h.e2 = axis.cross(h.e1);
+  h.s0 = from;
+  h.s1 = to;
+  h.rad = radius - m.o.tolerance;
+  h.p = base + from * axis, h.q = base + to * axis;
+  h.prepare();
+  return m.any(h);
+}
+
+double InterferenceChecker::max_reach(const Vec3& tip, double radius) const {
+  const Impl& m = *impl_;
+  // The solids run to the box grown by radius + 1 (Impl::reach): its farthest corner.
+  const double grow = radius + 1.0;
+  double far2 = 0;
+  for (int c = 0; c < 8; ++c) {
+    Vec3 corner;
+    for (int i = 0; i < 3; ++i) corner[i] = (c >> i & 1) ? m.hi[i] + grow : m.lo[i] - grow;
+    far2 = std::max(far2, (corner - tip).squaredNorm());
+  }
+  const double far = std::sqrt(far2) * (1 + 1e-12);
+  return m.o.tool_length > 0 ? std::min(far, m.o.tool_length) : far;
+}
+
 bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) const {
   return impl_->capsule(centre, centre, radius - impl_->o.tolerance);
 }
@@ -948,24 +979,69 @@ struct Resolver {
 
   /// Are the positions between two ball-end poses (tip and axis interpolated, as the
   /// machine moves) clear? Checked every 0.05 rad of axis turn and every ball spacing of
-  /// the tip's travel: a position moved across its iso curve (shift) is joined to its
-  /// neighbours by a move across the strip, which no sample of the pass has checked.
+  /// the tip's travel, and the upper part's sweep between those (sweep_clear()): a
+  /// position moved across its iso curve (shift) is joined to its neighbours by a move
+  /// across the strip, which no sample of the pass has checked.
   bool move_is_clear(const ClPoint& a, const ClPoint& b) {
     const double angle = std::acos(std::clamp(a.axis.dot(b.axis), -1.0, 1.0));
     const double travel = (b.tip - a.tip).norm();
     const int m = std::max(
         static_cast<int>(std::ceil(angle / 0.05)),
         spacing_ball > 0 ? static_cast<int>(std::min(1e6, std::ceil(travel / spacing_ball))) : 1);
-    for (int j = 1; j < m; ++j) {
+    ClPoint prev = a;
+    for (int j = 1; j <= m; ++j) {
       const double f = static_cast<double>(j) / m;
-      const Vec3 tip = (1 - f) * a.tip + f * b.tip;
-      Vec3 axis = (1 - f) * a.axis + f * b.axis;
-      if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
-      axis.normalize();
-      ++rep.positions_checked;
-      if (holder_collides(tip + ball.radius * axis, axis)) return false;
+      ClPoint here = b;
+      if (j < m) {
+        here.tip = (1 - f) * a.tip + f * b.tip;
+        here.axis = (1 - f) * a.axis + f * b.axis;
+        if (here.axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
+        here.axis.normalize();
+        ++rep.positions_checked;
+        if (holder_collides(here.tip + ball.radius * here.axis, here.axis)) return false;
+      }
+      if (!sweep_clear(prev, here, false, spacing_ball, 0)) return false;
+      prev = here;
     }
     return true;
+  }
+
+  /// Does the tool's part more than 2 R above the tip (R its radius) stay clear while
+  /// it moves from pose a to pose b (tip linear, axis on the arc between a's and b's)?
+  /// A point s above the tip moves at most dtip + s dtheta, so below
+  /// lambda0 = max(2 R, (spacing - dtip) / dtheta) it moves no more than the tip's own
+  /// sampling allows (or is the cutting part, sampled as the tip), and above it every
+  /// position of the move lies inside one cylinder around the middle pose's axis
+  /// (bisecting a's and b's): radius R + dtip / 2 + L dtheta / 2 (L the solid's reach),
+  /// heights from lambda0 cos(dtheta / 2) - dtip / 2 - R sin(dtheta / 2) to
+  /// L + dtip / 2 + R sin(dtheta / 2). Clear: the move is. Else the middle pose is
+  /// checked and both halves again (halving dtheta doubles lambda0), down to moves whose
+  /// upper part moves no more than the spacing. False: a position of the move collides,
+  /// or 24 halvings did not settle it.
+  bool sweep_clear(const ClPoint& a, const ClPoint& b, bool flat_tool, double spacing, int depth) {
+    const double R = flat_tool ? flat.radius : ball.radius;
+    const double dth = std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
+    if (!(dth > 0)) return true;  // a translation: the positions' spacing covers it
+    const double dtip = (b.tip - a.tip).norm();
+    const double L = std::max(ck.max_reach(a.tip, R), ck.max_reach(b.tip, R)) + R;
+    const double lambda0 = std::max(2 * R, std::max(0.0, spacing - dtip) / dth);
+    if (lambda0 >= L) return true;
+    Vec3 axis = a.axis + b.axis;
+    if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
+    axis.normalize();
+    const ClPoint mid{0.5 * (a.tip + b.tip), axis};
+    const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
+    const double lower = lambda0 * cs - dtip / 2 - R * sn, upper = L + dtip / 2 + R * sn;
+    ++rep.positions_checked;
+    if (!ck.cylinder_collides(mid.tip, mid.axis, lower, upper, R + dtip / 2 + L * dth / 2))
+      return true;
+    if (depth >= 24) return false;
+    ++rep.positions_checked;
+    const bool hit = flat_tool ? ck.flat_collides(mid.tip, mid.axis, flat.radius)
+                               : holder_collides(mid.tip + ball.radius * mid.axis, mid.axis);
+    if (hit) return false;
+    return sweep_clear(a, mid, flat_tool, spacing, depth + 1) &&
+           sweep_clear(mid, b, flat_tool, spacing, depth + 1);
   }
 
   /// Moves an inaccessible position across its iso curve towards the neighbours.
@@ -1037,6 +1113,64 @@ struct Resolver {
       }
     }
     return d;
+  }
+
+  /// Dense samples added between two clear ones where the tool's upper part may meet the
+  /// mesh on the way (sweep_clear()'s cylinder meets it): the middle of the move between
+  /// them, and, while that one is clear too, again in both halves, as sweep_clear()
+  /// splits. `clear[i]`: sample i is clear (computed for the added ones by `is_clear`).
+  /// True when some added sample is not clear.
+  template <class IsClear>
+  bool refine_sweeps(const Pass& p, Dense& d, std::vector<bool>& clear, bool flat_tool,
+                     double spacing, IsClear&& is_clear) {
+    if (d.s.size() < 2) return false;
+    const double R = flat_tool ? flat.radius : ball.radius;
+    Dense out;
+    std::vector<bool> out_clear;
+    bool added_colliding = false;
+    // Samples between fractions f0 and f1 of move k (a and b the clear samples there).
+    std::function<void(std::size_t, double, double, const Sample&, const Sample&, int)> split =
+        [&](std::size_t k, double f0, double f1, const Sample& a, const Sample& b, int depth) {
+          const double dth =
+              std::atan2(a.cl.axis.cross(b.cl.axis).norm(), a.cl.axis.dot(b.cl.axis));
+          if (!(dth > 0) || depth >= 24) return;
+          const double dtip = (b.cl.tip - a.cl.tip).norm();
+          const double L = std::max(ck.max_reach(a.cl.tip, R), ck.max_reach(b.cl.tip, R)) + R;
+          const double lambda0 = std::max(2 * R, std::max(0.0, spacing - dtip) / dth);
+          if (lambda0 >= L) return;
+          Vec3 axis = a.cl.axis + b.cl.axis;
+          if (axis.norm() < 1e-9) return;
+          axis.normalize();
+          const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
+          ++rep.positions_checked;
+          if (!ck.cylinder_collides(0.5 * (a.cl.tip + b.cl.tip), axis,
+                                    lambda0 * cs - dtip / 2 - R * sn, L + dtip / 2 + R * sn,
+                                    R + dtip / 2 + L * dth / 2))
+            return;
+          const double fm = 0.5 * (f0 + f1);
+          const Sample m = lerp(p, k, fm);
+          const bool ok = is_clear(m);
+          if (ok) split(k, f0, fm, a, m, depth + 1);
+          out.s.push_back(m);
+          out.original.push_back(false);
+          out.where.push_back({k, fm});
+          out_clear.push_back(ok);
+          added_colliding = added_colliding || !ok;
+          if (ok) split(k, fm, f1, m, b, depth + 1);
+        };
+    for (std::size_t i = 0; i < d.s.size(); ++i) {
+      out.s.push_back(d.s[i]);
+      out.original.push_back(d.original[i]);
+      out.where.push_back(d.where[i]);
+      out_clear.push_back(clear[i]);
+      if (i + 1 == d.s.size() || !clear[i] || !clear[i + 1]) continue;
+      const std::size_t k = d.where[i].first;
+      const double f1 = d.where[i + 1].first == k ? d.where[i + 1].second : 1.0;
+      split(k, d.where[i].second, f1, d.s[i], d.s[i + 1], 0);
+    }
+    d = std::move(out);
+    clear = std::move(out_clear);
+    return added_colliding;
   }
 
   /// Bisects the change of `state` between two dense samples; returns the sample on
@@ -1311,6 +1445,14 @@ struct Resolver {
         holder = holder_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis);
       }
       if (!holder) {
+        // Every sample clear: the holder's sweeps between them too?
+        std::vector<bool> clear(d.s.size(), true);
+        holder = refine_sweeps(p, d, clear, false, spacing, [&](const Sample& x) {
+          ++rep.positions_checked;
+          return !holder_collides(x.cl.tip + ball.radius * x.cl.axis, x.cl.axis);
+        });
+      }
+      if (!holder) {
         out.push_back(p);
         return;
       }
@@ -1337,6 +1479,17 @@ struct Resolver {
     }
     std::vector<State> st(d.s.size());
     for (std::size_t i = 0; i < d.s.size(); ++i) st[i] = flat_state(d.s[i]);
+    {
+      // The upper part's sweeps between clear samples: samples added where it may meet
+      // the mesh, with their states.
+      std::vector<bool> clear(st.size());
+      for (std::size_t i = 0; i < st.size(); ++i) clear[i] = st[i] == State::FlatClear;
+      refine_sweeps(p, d, clear, true, spacing,
+                    [&](const Sample& x) { return flat_state(x) == State::FlatClear; });
+      st.resize(clear.size());
+      for (std::size_t i = 0; i < clear.size(); ++i)
+        st[i] = clear[i] ? State::FlatClear : State::Ball;
+    }
     bool all_clear =
         std::all_of(st.begin(), st.end(), [](State x) { return x == State::FlatClear; });
     if (all_clear) {

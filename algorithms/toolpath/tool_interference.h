@@ -88,6 +88,14 @@ class InterferenceChecker {
   /// not searched again). Where the ball does collide, the answer is unspecified.
   bool holder_collides(const Vec3& centre, const Vec3& axis, double radius,
                        Blocker* blocker = nullptr) const;
+  /// Does the cylinder {base + s axis + q : from < s < to, q . axis = 0, |q| < radius - t}
+  /// meet the mesh (penetration deeper than t)? The tool's upper part thickened by how
+  /// far it moves between two checked positions (resolve_interference()).
+  bool cylinder_collides(const Vec3& base, const Vec3& axis, double from, double to,
+                         double radius) const;
+  /// How far the tool solid of radius `radius` may reach from `tip` along any axis: the
+  /// tool length, or the farthest corner of the box its solids run to.
+  double max_reach(const Vec3& tip, double radius) const;
   /// A clear axis for a ball end at `centre`: `preferred` if clear, else `hint` (the
   /// previous position's axis) if within max_tilt of `normal` and clear, else the
   /// least-tilted clear axis of the cone around `normal`; nullopt when there is none.
@@ -130,7 +138,12 @@ struct InterferenceResult {
 /// pieces are tilted or cut out. Moves are checked at sub-positions spaced
 /// sqrt(8 t R) apart (R the tool radius; tip, axis and CC point interpolated linearly,
 /// as the machine moves), and every change between clear and colliding is bisected to
-/// a hundredth of that spacing. A flat pass's axes are taken for the surface normals, as
+/// a hundredth of that spacing. A turning axis swings the tool's upper part much
+/// farther than its tip (a holder 100 R long moves 100 times the tip's way per radian):
+/// between two checked positions, the part more than 2 R above the tip, where it moves
+/// more than the spacing, is tested as one cylinder thickened by how far it moves, and
+/// the move is split where that cylinder meets the mesh (until the part left moves less
+/// than the spacing). A flat pass's axes are taken for the surface normals, as
 /// the planner makes them (a ball put there has its tip at the CC point).
 /// @throws ArgumentError when a pass's uv, cc and cl differ in size, a CL point is not
 ///         finite or its axis not a unit vector (beyond 1e-9), a tool radius is not a

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/trim_clip.h>
@@ -1185,6 +1186,87 @@ struct ToolpathCheck {
   }
 
   /// The gouge depth per tool position, per pass and overall.
+  /// Is some mesh point deeper than thr inside the cylinder {base + s axis + q :
+  /// from < s < to, q . axis = 0, |q| < radius}?
+  bool cylinder_deeper(const Vec3& base, const Vec3& axis, double from, double to, double radius,
+                       double thr) const {
+    // The flat end's depth min(s', radius - |q|) from a tip thr below `from`, clipped
+    // thr above `to`: deeper than thr exactly inside the cylinder shrunk by thr.
+    ToolPosition p;
+    p.flat = true;
+    p.tip = base + (from - thr) * axis;
+    p.axis = axis;
+    p.radius = radius;
+    p.c1 = p.tip;
+    const double length = to - from + 2 * thr;
+    GougeTraversal tr;
+    tr.triangles = &triangles;
+    tr.tool = &p;
+    tr.start = p.tip;
+    tr.end = p.tip + length * axis;
+    tr.thr = thr;
+    tr.first_above_thr = true;
+    tr.resolution = 1e-6 * res.gouge_tolerance;
+    const FlatDepth fd(p.tip, axis, radius, length);
+    tr.flat = &fd;
+    tree->traversal(0, tr);
+    return tr.best > thr;
+  }
+
+  /// How far a tool solid of radius r may reach from `tip` along any axis: the tool
+  /// length, or the farthest corner of the box its holder runs to (solid_depth()).
+  double max_reach(const Vec3& tip, double r) const {
+    double far2 = 0;
+    for (int c = 0; c < 8; ++c) {
+      Vec3 corner;
+      for (int i = 0; i < 3; ++i) corner[i] = (c >> i & 1) ? box_hi[i] + r : box_lo[i] - r;
+      far2 = std::max(far2, (corner - tip).squaredNorm());
+    }
+    const double far = std::sqrt(far2) * (1 + 1e-12) + r;
+    return o.tool_length > 0 ? std::min(far, o.tool_length) : far;
+  }
+
+  /// The tool positions between two consecutive ones of a pass (a, b) where the tool's
+  /// part more than 2 R above the tip sweeps farther than the sub-positions' spacing
+  /// delta = sqrt(8 e R) allows: a turning axis moves a point s above the tip by up to
+  /// dtip + s dtheta. Above lambda0 = max(2 R, (delta - dtip) / dtheta) every position of
+  /// the move lies in one cylinder around the middle pose's axis (the bisector of a's and
+  /// b's), radius R + dtip / 2 + L dtheta / 2 (L the reach), heights lambda0 cos(dtheta / 2)
+  /// - dtip / 2 - R sin(dtheta / 2) to L + dtip / 2 + R sin(dtheta / 2); a surface point
+  /// deeper than thr in one of them is deeper than thr in that cylinder. None: nothing to
+  /// add. Else the middle pose is measured (appended to `extra` with its depth and
+  /// triangle) and both halves again, down to moves whose upper part moves within delta.
+  void sweep_positions(const ToolPosition& a, const ToolPosition& b, double thr, int depth,
+                       std::vector<std::tuple<ToolPosition, double, std::size_t>>& extra) const {
+    const double R = a.radius;
+    const double dth = angle_between(a.axis, b.axis);
+    if (!(dth > 0) || depth >= 24) return;
+    const double dtip = (b.tip - a.tip).norm();
+    const double delta = std::sqrt(8 * res.move_error * R);
+    const double L = std::max(max_reach(a.tip, R), max_reach(b.tip, R)) + R;
+    const double lambda0 = std::max(2 * R, std::max(0.0, delta - dtip) / dth);
+    if (lambda0 >= L) return;
+    Vec3 axis = a.axis + b.axis;
+    if (axis.norm() < 1e-9) return;
+    axis.normalize();
+    const Vec3 tip = 0.5 * (a.tip + b.tip);
+    const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
+    if (!cylinder_deeper(tip, axis, lambda0 * cs - dtip / 2 - R * sn, L + dtip / 2 + R * sn,
+                         R + dtip / 2 + L * dth / 2, thr))
+      return;
+    ToolPosition m = a;
+    m.tip = tip;
+    m.axis = axis;
+    m.fraction = b.point == a.point ? 0.5 * (a.fraction + b.fraction) : 0.5 * (a.fraction + 1);
+    m.c1 = m.flat ? tip : Vec3(tip + R * axis);  // the ball at the middle pose
+    std::size_t tri = 0;
+    const double dm = solid_depth(m, kInf, 0.0, &tri);
+    sweep_positions(a, m, thr, depth + 1, extra);
+    extra.emplace_back(m, dm, tri);
+    sweep_positions(m, b, thr, depth + 1, extra);
+  }
+
+  /// The gouge depth per tool position, per pass and overall.
   void measure_gouge() {
     if (!triangles.empty() && !positions.empty()) {
       // Per position, the deepest point inside the tool (so that every pass's figures
@@ -1193,7 +1275,12 @@ struct ToolpathCheck {
       std::vector<double> depth(positions.size(), -1);
       std::vector<std::size_t> deepest(positions.size(), 0);
       const double tol = res.gouge_tolerance;
+      // After position k: the positions sweep_positions() adds before position k + 1.
+      std::vector<std::vector<std::tuple<ToolPosition, double, std::size_t>>> between(
+          positions.size());
       parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
+        if (k + 1 < positions.size() && positions[k + 1].pass == positions[k].pass)
+          sweep_positions(positions[k], positions[k + 1], tol, 0, between[k]);
         std::size_t tri = 0;
         const double dk = solid_depth(positions[k], kInf, 0.0, &tri);
         if (!(dk > 0)) return;
@@ -1201,18 +1288,17 @@ struct ToolpathCheck {
         deepest[k] = tri;
       });
       double gmax = 0;
-      for (std::size_t k = 0; k < positions.size(); ++k) {
-        if (!(depth[k] > 0)) continue;
-        const ToolPosition& p = positions[k];
-        const Triangle3& tri = triangles[deepest[k]];
+      auto tally = [&](const ToolPosition& p, double dk, std::size_t tri_index) {
+        if (!(dk > 0)) return;
+        const Triangle3& tri = triangles[tri_index];
         const Point3 c = CGAL::centroid(tri);
-        const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[deepest[k]],
+        const ToolSpot at{p.pass, p.point, p.fraction, triangle_surface[tri_index],
                           Vec3(c.x(), c.y(), c.z())};
-        if (depth[k] > gmax) {
-          gmax = depth[k];
+        if (dk > gmax) {
+          gmax = dk;
           res.max_gouge_at = at;
         }
-        if (depth[k] <= tol) continue;
+        if (dk <= tol) return;
         ++res.gouging_positions;
         if (res.gouging_passes.empty() || res.gouging_passes.back().pass != p.pass) {
           PassGouge g;
@@ -1223,10 +1309,15 @@ struct ToolpathCheck {
         }
         PassGouge& g = res.gouging_passes.back();
         ++g.positions;
-        if (depth[k] > g.max_depth) {
-          g.max_depth = depth[k];
+        if (dk > g.max_depth) {
+          g.max_depth = dk;
           g.max_at = at;
         }
+      };
+      for (std::size_t k = 0; k < positions.size(); ++k) {
+        tally(positions[k], depth[k], deepest[k]);
+        for (const auto& [p, dk, tri] : between[k]) tally(p, dk, tri);
+        res.sweep_positions += static_cast<long>(between[k].size());
       }
       res.max_gouge = gmax;
     }

@@ -44,6 +44,12 @@
 // over its triangles is traversed with the tool solid (the holder up to the model's box).
 // Tool positions: flat end, the CL points and the sub-positions of the moves; ball, the
 // capsule of each move (the sphere swept exactly) with the holder rising from its start.
+// Between two consecutive positions a turning axis swings the tool's upper part farther
+// than its tip (dtheta per unit of length): above two radii from the tip, every position
+// in between lies in one cylinder around the middle pose's axis, thickened by how far the
+// part moves; where the mesh enters it deeper than the tolerance, the middle position is
+// measured too, and both halves again, until the part moves within the sub-positions'
+// spacing (ToolpathCheckResult::sweep_positions counts these).
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -205,7 +211,12 @@ struct ToolpathCheckResult {
 
   // Gouge.
   long tool_positions = 0;  ///< CL points and move sub-positions checked
-  long primitives = 0;      ///< swept-solid pieces indexed for the scallop rays
+  /// Positions measured besides tool_positions: where a turning axis swings the tool's
+  /// upper part (more than two radii above the tip) farther than the sub-positions'
+  /// spacing and it may meet the mesh on the way (see the header's gouge paragraph).
+  /// gouging_positions counts both kinds.
+  long sweep_positions = 0;
+  long primitives = 0;  ///< swept-solid pieces indexed for the scallop rays
   long mesh_triangles = 0;
   long gouging_positions = 0;  ///< positions deeper than gouge_tolerance
   /// The deepest the mesh enters any tool solid, as measured, also when within the

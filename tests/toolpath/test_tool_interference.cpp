@@ -9,6 +9,7 @@
 
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/toolpath/tool_interference.h>
+#include <regionmill/verify/toolpath_check.h>
 
 using namespace regionmill;
 
@@ -727,4 +728,71 @@ TEST_CASE("Interference: resolve_interference refuses passes it cannot read",
   const Tool no_ball{ToolKind::Ball, 0, 2};
   CHECK_THROWS_AS(resolve_interference({p}, ft, no_ball, ck), ArgumentError);
   CHECK_THROWS_AS(resolve_interference({p}, ft, bt, ck, {}, -1), ArgumentError);
+}
+
+TEST_CASE("Interference: a turning axis does not swing the holder through a thin plate",
+          "[toolpath][interference]") {
+  // A ball of radius 0.2 on the floor at the origin while its axis turns from 30 degrees
+  // towards -y to 30 degrees towards +y (the centre stays), and a plate 0.2 x 0.1 across
+  // y = -4.42, 10 above the tip where the axis 26.25 degrees towards -y passes: every
+  // position the pass's spacing puts on the move (tilts -30, -18, -6, ...) clears it by
+  // more than a radius, the holder in between sweeps through it. The check must not
+  // emit that move as it is; what it emits, `verify` (its own sweep test) finds clear.
+  const double rho = 0.2, pi = 3.14159265358979323846;
+  Model m;
+  m.surfaces.push_back(square(-2, -2, 2, 2, 0, false, "floor"));
+  const double a = 26.25 * pi / 180, y = -10 * std::sin(a), z = 10 * std::cos(a);
+  m.surfaces.push_back({"plate",
+                        NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1},
+                                     {Vec3(-0.1, y, z - 0.05), Vec3(-0.1, y, z + 0.05),
+                                      Vec3(0.1, y, z - 0.05), Vec3(0.1, y, z + 0.05)}),
+                        false,
+                        {},
+                        ""});
+  InterferenceOptions o;
+  o.tolerance = 1e-3;
+  const InterferenceChecker ck(m, o);
+  Pass p;
+  p.surface = 0;
+  p.direction = Direction::U;
+  p.iso = 0.5;
+  p.tool = ToolKind::Ball;
+  p.reason = PassReason::Saddle;
+  const Vec3 centre(0, 0, rho);
+  for (double deg : {-30.0, 30.0}) {
+    const double t = deg * pi / 180;
+    const Vec3 axis(0, std::sin(t), std::cos(t));
+    p.uv.push_back(Vec2(0.5, 0.5));
+    p.cc.push_back(Vec3(0, 0, 0));
+    p.cl.push_back({centre - rho * axis, axis});
+  }
+  p.t0 = p.t1 = 0.5;
+  const Tool ft{ToolKind::Flat, rho, 1}, bt{ToolKind::Ball, rho, 2};
+  const InterferenceResult r = resolve_interference({p}, ft, bt, ck, {}, 0);
+  // Not the one move from -30 to +30 degrees.
+  bool unchanged = false;
+  for (const Pass& q : r.passes)
+    for (std::size_t k = 0; k + 1 < q.cl.size(); ++k)
+      unchanged =
+          unchanged ||
+          (q.cl[k].axis - p.cl[0].axis).norm() + (q.cl[k + 1].axis - p.cl[1].axis).norm() < 1e-9;
+  CHECK_FALSE(unchanged);
+  ToolpathDescription tp;
+  tp.has_ball = true;
+  tp.ball = bt;
+  tp.scallop = 4 * o.tolerance;
+  tp.faces = {0};
+  tp.max_tilt = o.max_tilt;
+  for (const Pass& q : r.passes) {
+    CheckPass c;
+    c.surface = 0;
+    c.tool = ToolKind::Ball;
+    c.cl = q.cl;
+    tp.passes.push_back(c);
+  }
+  REQUIRE_FALSE(tp.passes.empty());
+  const ToolpathCheckResult v = check_toolpath(m, tp, {});
+  INFO("passes " << r.passes.size() << ", max gouge " << v.max_gouge << " (tolerance "
+                 << v.gouge_tolerance << "), sweep positions " << v.sweep_positions);
+  CHECK(v.gouging_positions == 0);
 }

@@ -462,3 +462,68 @@ TEST_CASE("verify: the scallop statistics do not depend on the threads", "[verif
     CHECK(r.area_ball == one.area_ball);
   }
 }
+
+namespace {
+
+/// A ball of radius 0.2 resting on the floor z = 0 at the origin while its axis turns
+/// from 30 degrees towards -y to 30 degrees towards +y (the centre stays put), and a
+/// small plate across y = -4.42 at the height where the axis 26.25 degrees towards -y
+/// passes, 10 above the tip: the holders at the move's ends and at its sub-positions
+/// pass it by more than a radius; the holder in between sweeps through it. `plate_shift`
+/// moves the plate along x (3: beside the whole sweep).
+struct SwungHolder {
+  Model model;
+  ToolpathDescription tp;
+};
+
+SwungHolder swung_holder(double plate_shift) {
+  SwungHolder s;
+  Mat3 floor_box = Mat3::Identity();
+  floor_box(0, 0) = floor_box(1, 1) = 4.0 / 3;  // plane() spans [0, 3]^2
+  s.model.surfaces.push_back(
+      {"floor", analytic::plane().transformed(floor_box, Vec3(-2, -2, 0)), false, {}, ""});
+  const double a = 26.25 * kPi / 180, y = -10 * std::sin(a), z = 10 * std::cos(a);
+  const double x0 = plate_shift - 0.1, x1 = plate_shift + 0.1;
+  s.model.surfaces.push_back({"plate",
+                              NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1},
+                                           {Vec3(x0, y, z - 0.05), Vec3(x0, y, z + 0.05),
+                                            Vec3(x1, y, z - 0.05), Vec3(x1, y, z + 0.05)}),
+                              false,
+                              {},
+                              ""});
+  s.tp.has_ball = true;
+  s.tp.ball = {ToolKind::Ball, 0.2, 2};
+  s.tp.scallop = 0.01;
+  s.tp.faces = {0};
+  CheckPass p;
+  p.surface = 0;
+  p.tool = ToolKind::Ball;
+  const Vec3 centre(0, 0, 0.2);
+  for (double deg : {-30.0, 30.0}) {
+    const double t = deg * kPi / 180;
+    const Vec3 axis(0, std::sin(t), std::cos(t));
+    p.cl.push_back({centre - 0.2 * axis, axis});
+  }
+  s.tp.passes.push_back(p);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("verify: a holder swung through a thin plate between two positions gouges it",
+          "[verify]") {
+  const SwungHolder hit = swung_holder(0);
+  const ToolpathCheckResult r = check_toolpath(hit.model, hit.tp, {});
+  INFO("sweep positions " << r.sweep_positions << ", max gouge " << r.max_gouge);
+  CHECK(r.sweep_positions > 0);
+  CHECK(r.gouging_positions > 0);
+  CHECK(r.max_gouge_at.surface == 1);
+  // The move's own sub-positions miss the plate: without the sweep's positions there
+  // would be no gouge. The plate moved 3 beside the sweep: none.
+  CHECK(r.max_gouge > 0.1);
+  CHECK(std::fmod(r.max_gouge_at.fraction * 8, 1.0) != 0);  // not one of the 8 capsules
+  const SwungHolder miss = swung_holder(3);
+  const ToolpathCheckResult m = check_toolpath(miss.model, miss.tp, {});
+  CHECK(m.gouging_positions == 0);
+  CHECK(m.max_gouge < 1e-9);
+}
