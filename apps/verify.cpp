@@ -250,6 +250,7 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
           {"uncovered_boundary", r.uncovered_boundary},
           {"uncovered_fraction", r.uncovered_fraction},
           {"inaccessible", r.inaccessible},
+          {"access_tolerance", r.access_tolerance},
           {"inaccessible_max_scallop", r.inaccessible_max_scallop},
           {"failing_checked", r.failing_checked},
           {"failures", failures(r)},
@@ -308,8 +309,9 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
       << "), uncovered " << r.uncovered << " (fraction " << r.uncovered_fraction << ", "
       << r.uncovered_boundary << " on the domain boundary)";
     if (r.inaccessible > 0)
-      s << "; " << r.inaccessible << " inaccessible (no tool position touches them without a "
-        << "gouge; not counted)";
+      s << "; " << r.inaccessible
+        << " inaccessible (every tool position touching them enters the model deeper than "
+        << r.access_tolerance << "; not counted)";
     s << "\n";
     if (r.area > 0) {
       auto pc = [&](double x) {

@@ -1059,27 +1059,67 @@ struct Resolver {
     const std::optional<double> above =
         planned ? (k + 1 < w.size() ? std::optional<double>(w[k + 1]) : std::nullopt) : w[k];
     const double t = p.direction == Direction::U ? s.uv.x() : s.uv.y();
+    // The position a fraction f of the way towards `to`, with its clear axis (none:
+    // off the face, or no axis clears it).
+    struct Try {
+      Vec2 uv;
+      Vec3 point, normal, centre;
+      std::optional<Vec3> axis;
+      bool on_face = false;
+    };
+    auto attempt = [&](double to, double f) {
+      Try x;
+      const double iso = p.iso + f * (to - p.iso);
+      x.uv = p.direction == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
+      const auto sn = (*evaluate)(p.surface, x.uv);
+      if (!sn) return x;
+      x.on_face = true;
+      x.point = sn->first;
+      x.normal = sn->second;
+      x.centre = sn->first + ball.radius * sn->second;
+      ++rep.positions_checked;
+      x.axis = clear_ball_axis(x.centre, sn->second, hint);
+      return x;
+    };
     for (double f : {1.0 / 3, 2.0 / 3})
       for (int side : {-1, 1}) {
-        const std::optional<double>& to = side < 0 ? below : above;
-        if (!to) continue;
-        const double iso = p.iso + f * (*to - p.iso);
-        const Vec2 uv = p.direction == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
-        const auto sn = (*evaluate)(p.surface, uv);
-        if (!sn) continue;
-        const Vec3 centre = sn->first + ball.radius * sn->second;
-        ++rep.positions_checked;
-        const std::optional<Vec3> a = clear_ball_axis(centre, sn->second, hint);
-        if (!a) continue;
+        const std::optional<double>& neighbour = side < 0 ? below : above;
+        if (!neighbour) continue;
+        const double to = neighbour.value();
+        Try x = attempt(to, f);
+        if (!x.axis) continue;
+        // Towards the blocked side as far as the tool gets: bisected between the last
+        // fraction known blocked on this side and f, until the two points are within half
+        // the ball's spacing (the band left between the cut and the blocked region then
+        // holds no scallop above h that the tool could have reached).
+        double blocked = f > 0.5 ? 1.0 / 3 : 0.0, reached = f;
+        Vec3 blocked_point = s.cc;
+        if (f > 0.5) {
+          const Try b = attempt(to, blocked);
+          if (b.on_face) blocked_point = b.point;
+        }
+        for (int step = 0;
+             step < 6 && spacing_ball > 0 && (x.point - blocked_point).norm() > 0.5 * spacing_ball;
+             ++step) {
+          const double mid = 0.5 * (blocked + reached);
+          const Try m = attempt(to, mid);
+          if (m.axis) {
+            reached = mid;
+            x = m;
+          } else {
+            blocked = mid;
+            if (m.on_face) blocked_point = m.point;
+          }
+        }
         ++rep.shifted;
-        s.uv = uv;
-        s.cc = sn->first;
+        s.uv = x.uv;
+        s.cc = x.point;
         pose.ok = true;
-        pose.tilted = (*a - sn->second).norm() > 1e-12;
-        pose.cl.axis = *a;
-        pose.cl.tip = centre - ball.radius * *a;
+        pose.tilted = (*x.axis - x.normal).norm() > 1e-12;
+        pose.cl.axis = *x.axis;
+        pose.cl.tip = x.centre - ball.radius * *x.axis;
         // Report the tilt against this position's own normal.
-        s.cl.axis = sn->second;
+        s.cl.axis = x.normal;
         return;
       }
   }

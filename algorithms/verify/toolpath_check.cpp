@@ -1330,7 +1330,9 @@ struct ToolpathCheck {
     // along every axis of the cone; without a ball end, the flat end along n.
     std::vector<char> exempt(failing.size(), 0);
     if (o.exempt_inaccessible && !triangles.empty() && !failing.empty()) {
-      const double tol = res.gouge_tolerance;
+      // Blocked: penetrating deeper than the mesh can be wrong by (see the header).
+      const double tol = res.access_tolerance =
+          std::max(res.mesh_chordal, 1e-6 * res.gouge_tolerance);
       std::vector<Vec3> axes_local;  // (tilt, azimuth) in the frame (e1, e2, n)
       axes_local.push_back(Vec3::UnitZ());
       const double step = tp.max_tilt / std::max(1, o.access_tilt_steps);

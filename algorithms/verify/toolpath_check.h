@@ -130,11 +130,17 @@ struct ToolpathCheckOptions {
   bool flip_normals = false;
   /// Accessibility of the samples that fail (uncovered, or scallop > h): such a sample is
   /// exempt (counted as inaccessible, not as a failure) when every tool position
-  /// touching it would itself be a gouge: the ball of the toolpath's ball end tangent
-  /// at the sample, with its holder along every axis of a cone around the normal (tilts
-  /// up to ToolpathDescription::max_tilt in access_tilt_steps steps, access_azimuths
-  /// azimuths), penetrates the mesh deeper than the gouge tolerance; without a ball end,
-  /// the flat end along the normal. false: no exemption.
+  /// touching it penetrates the model: the ball of the toolpath's ball end tangent at
+  /// the sample, with its holder along every axis of a cone around the normal (tilts up
+  /// to ToolpathDescription::max_tilt in access_tilt_steps steps, access_azimuths
+  /// azimuths), enters the mesh deeper than the mesh's own error (mesh_chordal of the
+  /// result, at least 1e-6 of the gouge tolerance: ToolpathCheckResult::access_tolerance),
+  /// so the penetration is real; without a ball end, the flat end along the normal. The
+  /// gouge tolerance allows for the errors of a planner's model of the tool and the
+  /// surface, not for reaching further: a sample only a gouge within it touches is not
+  /// one a tool can get at (and a planner that checks its positions with a margin, as
+  /// regionmill's does, h / 4 on a mesh within h / 8, would otherwise be asked to cut
+  /// what it must refuse). false: no exemption.
   bool exempt_inaccessible = true;
   int access_tilt_steps = 6;  ///< tilts k * max_tilt / access_tilt_steps, k = 1 ..
   int access_azimuths = 16;
@@ -176,6 +182,9 @@ struct ToolpathCheckResult {
   // What was used.
   double scallop_limit = 0;    ///< h
   double gouge_tolerance = 0;  ///< absolute
+  /// A tool position touching a failing sample counts as blocked when it enters the mesh
+  /// deeper than this (ToolpathCheckOptions::exempt_inaccessible).
+  double access_tolerance = 0;
   double search_radius = 0;
   double sample_spacing = 0;  ///< 3-D spacing d of the sample grids
   double mesh_chordal = 0;    ///< estimated chordal error of the gouge mesh (depth error bound)

@@ -405,8 +405,9 @@ TEST_CASE("verify: the samples under a roof are inaccessible, the same on any nu
   // roof's edge (y = 1.5, z = 1.2). The best escape is the cone's steepest axis towards
   // -y, tilted 60 degrees: from the centre (y, 0.5) the edge lies at distance
   // 0.5 (1.5 - y) + 0.7 sin 60 from it, so every axis meets the roof deeper than the
-  // tolerance t = h / 2 once y > y* = 1.5 + (0.7 sin 60 - (0.5 - t)) / cos 60. No passes:
-  // every sample is uncovered; those beyond y* are exempt.
+  // access tolerance t (the gouge mesh's chordal error, h / 8) once
+  // y > y* = 1.5 + (0.7 sin 60 - (0.5 - t)) / cos 60. No passes: every sample is
+  // uncovered; those beyond y* are exempt.
   Model m = one_surface(analytic::plane());
   Mat3 stretch = Mat3::Identity();
   stretch(0, 0) = 3;
@@ -423,7 +424,9 @@ TEST_CASE("verify: the samples under a roof are inaccessible, the same on any nu
   o.samples_per_stepover = 4;
   o.threads = 1;
   const ToolpathCheckResult one = check_toolpath(m, tp, o);
-  const double t = one.gouge_tolerance;
+  const double t = one.access_tolerance;
+  CHECK(t == one.mesh_chordal);
+  CHECK(t < one.gouge_tolerance);
   const double y_star = 1.5 + (0.7 * std::sin(kPi / 3) - (0.5 - t)) / std::cos(kPi / 3);
   INFO("inaccessible area " << one.area_inaccessible << " of " << one.area << ", expected "
                             << 3 * (3 - y_star) << ", sample spacing " << one.sample_spacing);
