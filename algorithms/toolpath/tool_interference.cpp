@@ -730,21 +730,11 @@ long InterferenceChecker::triangles() const {
 }
 
 bool InterferenceChecker::flat_collides(const Vec3& tip, const Vec3& axis, double radius) const {
+  // The cylinder from t above the tip (the face may touch the surface) to the reach.
   const Impl& m = *impl_;
   const double t = m.o.tolerance;
   if (m.tree.size() == 0 || !(radius > t)) return false;
-  ToolSolid h;
-  h.flat = true;
-  h.tip = tip, h.a = axis;
-  h.e1 = axis.unitOrthogonal();
-  h.e2 = axis.cross(h.e1);
-  h.s0 = t;
-  h.s1 = m.reach(tip, axis, 0, radius);
-  if (!(h.s1 > h.s0)) return false;
-  h.rad = radius - t;
-  h.p = tip + t * axis, h.q = tip + h.s1 * axis;
-  h.prepare();
-  return m.any(h);
+  return cylinder_collides(tip, axis, t, m.reach(tip, axis, 0, radius), radius);
 }
 
 bool InterferenceChecker::ball_collides(const Vec3& centre, const Vec3& axis, double radius) const {
@@ -1006,6 +996,29 @@ struct Resolver {
     return true;
   }
 
+  /// sweep_clear()'s test of one move: Clear (nothing to test, or the cylinder misses the
+  /// mesh), Meets (split the move: `mid` is its middle pose), Opposite (opposite axes, no
+  /// interpolation).
+  enum class Sweep { Clear, Meets, Opposite };
+  Sweep sweep(const ClPoint& a, const ClPoint& b, double R, double spacing, ClPoint& mid) {
+    const double dth = std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
+    if (!(dth > 0)) return Sweep::Clear;  // a translation: the positions' spacing covers it
+    const double dtip = (b.tip - a.tip).norm();
+    const double L = std::max(ck.max_reach(a.tip, R), ck.max_reach(b.tip, R)) + R;
+    const double lambda0 = std::max(2 * R, std::max(0.0, spacing - dtip) / dth);
+    if (lambda0 >= L) return Sweep::Clear;
+    Vec3 axis = a.axis + b.axis;
+    if (axis.norm() < 1e-9) return Sweep::Opposite;
+    axis.normalize();
+    mid = {0.5 * (a.tip + b.tip), axis};
+    const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
+    const double lower = lambda0 * cs - dtip / 2 - R * sn, upper = L + dtip / 2 + R * sn;
+    ++rep.positions_checked;
+    return ck.cylinder_collides(mid.tip, mid.axis, lower, upper, R + dtip / 2 + L * dth / 2)
+               ? Sweep::Meets
+               : Sweep::Clear;
+  }
+
   /// Does the tool's part more than 2 R above the tip (R its radius) stay clear while
   /// it moves from pose a to pose b (tip linear, axis on the arc between a's and b's)?
   /// A point s above the tip moves at most dtip + s dtheta, so below
@@ -1019,22 +1032,9 @@ struct Resolver {
   /// upper part moves no more than the spacing. False: a position of the move collides,
   /// or 24 halvings did not settle it.
   bool sweep_clear(const ClPoint& a, const ClPoint& b, bool flat_tool, double spacing, int depth) {
-    const double R = flat_tool ? flat.radius : ball.radius;
-    const double dth = std::atan2(a.axis.cross(b.axis).norm(), a.axis.dot(b.axis));
-    if (!(dth > 0)) return true;  // a translation: the positions' spacing covers it
-    const double dtip = (b.tip - a.tip).norm();
-    const double L = std::max(ck.max_reach(a.tip, R), ck.max_reach(b.tip, R)) + R;
-    const double lambda0 = std::max(2 * R, std::max(0.0, spacing - dtip) / dth);
-    if (lambda0 >= L) return true;
-    Vec3 axis = a.axis + b.axis;
-    if (axis.norm() < 1e-9) return false;  // opposite axes: no interpolation
-    axis.normalize();
-    const ClPoint mid{0.5 * (a.tip + b.tip), axis};
-    const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
-    const double lower = lambda0 * cs - dtip / 2 - R * sn, upper = L + dtip / 2 + R * sn;
-    ++rep.positions_checked;
-    if (!ck.cylinder_collides(mid.tip, mid.axis, lower, upper, R + dtip / 2 + L * dth / 2))
-      return true;
+    ClPoint mid;
+    const Sweep sw = sweep(a, b, flat_tool ? flat.radius : ball.radius, spacing, mid);
+    if (sw != Sweep::Meets) return sw == Sweep::Clear;
     if (depth >= 24) return false;
     ++rep.positions_checked;
     const bool hit = flat_tool ? ck.flat_collides(mid.tip, mid.axis, flat.radius)
@@ -1054,10 +1054,10 @@ struct Resolver {
     const bool planned = it != w.end() && *it == p.iso;
     if (!planned && (it == w.begin() || it == w.end())) return;
     const std::size_t k = static_cast<std::size_t>(it - w.begin());
-    const std::optional<double> below =
-        planned ? (k > 0 ? std::optional<double>(w[k - 1]) : std::nullopt) : w[k - 1];
-    const std::optional<double> above =
-        planned ? (k + 1 < w.size() ? std::optional<double>(w[k + 1]) : std::nullopt) : w[k];
+    // (Plain doubles with flags: GCC 12 warns about std::optional<double> here.)
+    const bool has_below = !planned || k > 0, has_above = !planned || k + 1 < w.size();
+    const double below = has_below ? w[k - 1] : 0.0;
+    const double above = !has_above ? 0.0 : planned ? w[k + 1] : w[k];
     const double t = p.direction == Direction::U ? s.uv.x() : s.uv.y();
     // The position a fraction f of the way towards `to`, with its clear axis (none:
     // off the face, or no axis clears it).
@@ -1083,9 +1083,8 @@ struct Resolver {
     };
     for (double f : {1.0 / 3, 2.0 / 3})
       for (int side : {-1, 1}) {
-        const std::optional<double>& neighbour = side < 0 ? below : above;
-        if (!neighbour) continue;
-        const double to = neighbour.value();
+        if (!(side < 0 ? has_below : has_above)) continue;
+        const double to = side < 0 ? below : above;
         Try x = attempt(to, f);
         if (!x.axis) continue;
         // Towards the blocked side as far as the tool gets: bisected between the last
@@ -1171,22 +1170,8 @@ struct Resolver {
     // Samples between fractions f0 and f1 of move k (a and b the clear samples there).
     std::function<void(std::size_t, double, double, const Sample&, const Sample&, int)> split =
         [&](std::size_t k, double f0, double f1, const Sample& a, const Sample& b, int depth) {
-          const double dth =
-              std::atan2(a.cl.axis.cross(b.cl.axis).norm(), a.cl.axis.dot(b.cl.axis));
-          if (!(dth > 0) || depth >= 24) return;
-          const double dtip = (b.cl.tip - a.cl.tip).norm();
-          const double L = std::max(ck.max_reach(a.cl.tip, R), ck.max_reach(b.cl.tip, R)) + R;
-          const double lambda0 = std::max(2 * R, std::max(0.0, spacing - dtip) / dth);
-          if (lambda0 >= L) return;
-          Vec3 axis = a.cl.axis + b.cl.axis;
-          if (axis.norm() < 1e-9) return;
-          axis.normalize();
-          const double sn = std::sin(dth / 2), cs = std::cos(dth / 2);
-          ++rep.positions_checked;
-          if (!ck.cylinder_collides(0.5 * (a.cl.tip + b.cl.tip), axis,
-                                    lambda0 * cs - dtip / 2 - R * sn, L + dtip / 2 + R * sn,
-                                    R + dtip / 2 + L * dth / 2))
-            return;
+          ClPoint middle;
+          if (depth >= 24 || sweep(a.cl, b.cl, R, spacing, middle) != Sweep::Meets) return;
           const double fm = 0.5 * (f0 + f1);
           const Sample m = lerp(p, k, fm);
           const bool ok = is_clear(m);
