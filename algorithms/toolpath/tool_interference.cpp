@@ -1081,22 +1081,23 @@ struct Resolver {
       x.axis = clear_ball_axis(x.centre, sn->second, hint);
       return x;
     };
+    // Per side, the point of the last fraction found blocked (the position itself first).
+    Vec3 blocked_at[2] = {s.cc, s.cc};
     for (double f : {1.0 / 3, 2.0 / 3})
       for (int side : {-1, 1}) {
         if (!(side < 0 ? has_below : has_above)) continue;
         const double to = side < 0 ? below : above;
         Try x = attempt(to, f);
-        if (!x.axis) continue;
+        if (!x.axis) {
+          if (x.on_face) blocked_at[side > 0] = x.point;
+          continue;
+        }
         // Towards the blocked side as far as the tool gets: bisected between the last
         // fraction known blocked on this side and f, until the two points are within half
         // the ball's spacing (the band left between the cut and the blocked region then
         // holds no scallop above h that the tool could have reached).
         double blocked = f > 0.5 ? 1.0 / 3 : 0.0, reached = f;
-        Vec3 blocked_point = s.cc;
-        if (f > 0.5) {
-          const Try b = attempt(to, blocked);
-          if (b.on_face) blocked_point = b.point;
-        }
+        Vec3 blocked_point = blocked_at[side > 0];
         for (int step = 0;
              step < 6 && spacing_ball > 0 && (x.point - blocked_point).norm() > 0.5 * spacing_ball;
              ++step) {
