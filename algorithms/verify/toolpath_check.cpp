@@ -1147,10 +1147,24 @@ struct ToolpathCheck {
     res.mesh_triangles = static_cast<long>(triangles.size());
   }
 
-  /// The deepest point of a tool solid above `thr` (-1 when none), holder up to `reach`.
-  /// The deepest point of the mesh inside the tool solid (only visiting what may be
-  /// deeper than thr); `any_above`: stop at the first point deeper than thr (the result
-  /// is then > thr exactly when the full search's would be, but not the deepest).
+  /// A traversal of the tree with tool position p, its axis piece [start, end].
+  GougeTraversal traversal(const ToolPosition& p, const Vec3& start, const Vec3& end, double thr,
+                           bool any_above) const {
+    GougeTraversal tr;
+    tr.triangles = &triangles;
+    tr.tool = &p;
+    tr.start = start;
+    tr.end = end;
+    tr.thr = thr;
+    tr.first_above_thr = any_above;
+    tr.resolution = 1e-6 * res.gouge_tolerance;
+    return tr;
+  }
+
+  /// The deepest point above `thr` (-1 when none) of the mesh inside the tool solid, the
+  /// holder up to reach_max (only visiting what may be deeper than thr); `any_above`:
+  /// stop at the first point deeper than thr (the result is then > thr exactly when the
+  /// full search's would be, but not the deepest).
   /// `blocker` (with any_above): a triangle index tried before the tree (a triangle that
   /// went deeper than thr into a similar position), then those in `more`; the one found
   /// deeper is left in *blocker. Only a shortcut: whether the depth exceeds thr is the
@@ -1158,20 +1172,14 @@ struct ToolpathCheck {
   double solid_depth(const ToolPosition& p, double reach_max, double thr, std::size_t* deepest,
                      bool any_above = false, std::size_t* blocker = nullptr,
                      std::initializer_list<std::size_t> more = {}) const {
-    GougeTraversal tr;
-    tr.triangles = &triangles;
-    tr.tool = &p;
-    tr.start = p.flat ? p.tip : Vec3(p.tip + p.radius * p.axis);
+    const Vec3 start = p.flat ? p.tip : Vec3(p.tip + p.radius * p.axis);
     const Vec3 lo = box_lo.array() - p.radius, hi = box_hi.array() + p.radius;
-    double reach = std::min(reach_max, exit_distance(tr.start, p.axis, lo, hi));
+    double reach = std::min(reach_max, exit_distance(start, p.axis, lo, hi));
     // A finite ball-end tool: the points within radius of the axis segment, the
     // segment ending one radius below the top so that the rounded end stays inside.
     if (o.tool_length > 0)
       reach = std::min(reach, std::max(0.0, o.tool_length - (p.flat ? 0.0 : 2 * p.radius)));
-    tr.end = tr.start + reach * p.axis;
-    tr.thr = thr;
-    tr.first_above_thr = any_above;
-    tr.resolution = 1e-6 * res.gouge_tolerance;
+    GougeTraversal tr = traversal(p, start, start + reach * p.axis, thr, any_above);
     const FlatDepth fd(p.tip, p.axis, p.radius, o.tool_length);
     if (p.flat) tr.flat = &fd;
     if (any_above && blocker) {
@@ -1185,7 +1193,6 @@ struct ToolpathCheck {
     return tr.best;
   }
 
-  /// The gouge depth per tool position, per pass and overall.
   /// Is some mesh point deeper than thr inside the cylinder {base + s axis + q :
   /// from < s < to, q . axis = 0, |q| < radius}?
   bool cylinder_deeper(const Vec3& base, const Vec3& axis, double from, double to, double radius,
@@ -1199,14 +1206,7 @@ struct ToolpathCheck {
     p.radius = radius;
     p.c1 = p.tip;
     const double length = to - from + 2 * thr;
-    GougeTraversal tr;
-    tr.triangles = &triangles;
-    tr.tool = &p;
-    tr.start = p.tip;
-    tr.end = p.tip + length * axis;
-    tr.thr = thr;
-    tr.first_above_thr = true;
-    tr.resolution = 1e-6 * res.gouge_tolerance;
+    GougeTraversal tr = traversal(p, p.tip, p.tip + length * axis, thr, true);
     const FlatDepth fd(p.tip, axis, radius, length);
     tr.flat = &fd;
     tree->traversal(0, tr);
