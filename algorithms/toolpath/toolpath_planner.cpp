@@ -1,5 +1,7 @@
 #include <regionmill/toolpath/toolpath_planner.h>
 
+#include <regionmill/toolpath/detail/planner.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -105,14 +107,13 @@ bool curve_piece_far(const HomogeneousCurve& c, const GougeClassifier& tree, dou
   return !tree.closer_than(centre, r * (1 + 1e-9) + half * (1 + 1e-9));
 }
 
+namespace detail {
 namespace {
 
-using Segments = std::vector<std::array<Vec3, 2>>;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
-using Intervals = std::vector<ParamInterval>;
 
 void push_merged(Intervals& v, double lo, double hi) {
   if (!v.empty() && v.back().hi >= lo)
@@ -121,21 +122,9 @@ void push_merged(Intervals& v, double lo, double hi) {
     v.push_back({lo, hi});
 }
 
-/// An iso curve (or the part of one that Elber-Cohen refinement inserted).
-struct IsoPiece {
-  double iso;
-  Intervals ranges;
-};
+}  // namespace
 
-/// Per iso curve (sorted by iso value), the running-parameter intervals to cut. On a
-/// trimmed surface each range is restricted to the shadow of the face in the band between
-/// the curve's neighbours at the same t (band_shadow): the step-over bound holds between
-/// neighbouring curves, so both must run wherever the face lies between them. Clipping
-/// each curve to the face itself would leave the corners between a curve's end, its
-/// neighbour and a slanted trim edge uncovered (scallops of several h next to the trims).
-/// The extension beyond the trims stays within one strip; the interference check keeps
-/// it off the neighbouring faces. [i0, i1]: the iso parameter's range; a closed surface
-/// (its last boundary curve dropped as the first one again) wraps around.
+// cut_ranges: see detail/planner.h.
 std::vector<Intervals> cut_ranges(const TrimmedDomain& dom, Direction d,
                                   const std::vector<IsoPiece>& curves, double i0, double i1) {
   std::vector<Intervals> out(curves.size());
@@ -178,13 +167,6 @@ std::vector<Intervals> cut_ranges(const TrimmedDomain& dom, Direction d,
   }
   return out;
 }
-
-/// A piece of an iso curve with one tool.
-struct ToolPiece {
-  double lo, hi;
-  ToolKind tool;
-  PassReason reason;
-};
 
 struct SurfaceContext {
   const ModelSurface* ms;
@@ -337,127 +319,6 @@ struct StripPolynomials {
   std::array<const HomogeneousCurve*, 2> full_{nullptr, nullptr};
   double lo_ = 0, hi_ = 1;  ///< local range in the span
   mutable std::optional<std::array<HomogeneousCurve, 2>> pieces_;
-};
-
-class Planner {
- public:
-  Planner(const Model& model, const MillOptions& o, const std::vector<std::size_t>& index,
-          const Model* obstacles)
-      : model_(model), obstacles_(obstacles ? *obstacles : model), o_(o), index_(index) {}
-
-  MillResult run();
-
- private:
-  /// One surface's iso curves (plan_iso_curves), with its caches.
-  struct SurfacePlan {
-    std::unique_ptr<SurfaceContext> c;
-    Direction d = Direction::U, ball_only_d = Direction::U;
-    long floor_hits = 0;
-    std::vector<IsoPiece> curves, ball_only_curves;
-    std::vector<Intervals> cut;  ///< per curve, the running ranges it is cut over
-  };
-  /// One surface's share of the result (plan_surface): its passes before the
-  /// interference check, its counts, gouge intervals and unreachable pieces.
-  struct SurfaceOut {
-    MillResult res;
-    std::vector<Pass> flat_passes, ball_passes;
-  };
-
-  // ---- the phases of run(), in order ----
-  /// Options and file indices (@throws ArgumentError); the radii and tolerances derived.
-  void check_inputs();
-  /// The tools, units and safety sphere of the toolpath; nothing planned.
-  MillResult empty_result() const;
-  /// The region map, the parabolic set R as segments, the local-gouge distance r_gouge_
-  /// and the trees that answer "closer than r_gouge_ to R" (and, strict, to the concave
-  /// and saddle triangles).
-  void find_parabolic_set(MillResult& res);
-  /// Per surface (in parallel): the direction and the iso curves, and the ball-only
-  /// toolpath's curves for the comparison.
-  std::vector<SurfacePlan> plan_iso_curves(MillResult& res) const;
-  /// Per surface (in parallel, plan_surface), merged in surface order into `res` and the
-  /// two pass lists.
-  void plan_surfaces(std::vector<SurfacePlan>& plans, MillResult& res,
-                     std::vector<Pass>& flat_passes, std::vector<Pass>& ball_passes) const;
-  /// One surface: the ball-only length, then per iso curve split (tool by region),
-  /// trimming near R, merging, sampling, zig-zag order.
-  SurfaceOut plan_surface(std::size_t si, SurfacePlan& sp) const;
-  /// A flat piece with its ranges within r_gouge_ of R (symbolic and AABB, cross-checked)
-  /// handed to the ball end, appended to `out`.
-  void trim_near_parabolic(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
-                           int file, MillResult& res, std::vector<ToolPiece>& out) const;
-  /// Neighbouring pieces with one tool and reason joined.
-  static std::vector<ToolPiece> merge_pieces(const std::vector<ToolPiece>& pieces);
-  /// The pieces of one iso curve sampled into passes (collapsed curves as one point,
-  /// 3-axis ball passes split where the normal turns down).
-  void sample_pieces(SurfaceContext& c, Direction d, double iso,
-                     const std::vector<ToolPiece>& pieces, int file, MillResult& res,
-                     std::vector<Pass>& flat_here, std::vector<Pass>& ball_here) const;
-  /// A collapsed iso curve (a pole, an apex) as the one-point pass that cuts it.
-  Pass sample_collapsed(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp, int file,
-                        const Pass& pass) const;
-  /// --ball-axis z: the pass split into the runs the ball reaches from above; the others
-  /// go to res.unreachable.
-  void split_by_reach(SurfaceContext& c, Direction d, double iso, const ToolPiece& tp,
-                      const Pass& pass, MillResult& res, std::vector<Pass>& ball_here) const;
-  /// The global interference check over all passes (interference.h), with the strips it
-  /// hands to the ball end completed; passes regrouped into the two lists.
-  void check_interference(std::vector<SurfacePlan>& plans, MillResult& res,
-                          std::vector<Pass>& flat_passes, std::vector<Pass>& ball_passes) const;
-  /// @throws ToolpathLimitError when the check would test more than max_check_positions
-  void check_budget(const InterferenceOptions& io, const std::vector<Pass>& flat_passes,
-                    const std::vector<Pass>& ball_passes) const;
-  /// Ball passes for the strips whose real neighbour lies beyond the next iso value.
-  std::vector<Pass> strip_completion_passes(
-      std::vector<SurfacePlan>& plans, const InterferenceResult& ir,
-      const std::map<std::pair<int, Direction>, std::vector<double>>& family,
-      const std::map<std::pair<int, double>, Intervals>& flat_ranges,
-      const std::map<int, std::size_t>& model_of, double s_ball) const;
-  /// Lengths, times, counts; the passes into the toolpath (flat first).
-  void summarise(MillResult& res, std::vector<Pass> flat_passes,
-                 std::vector<Pass> ball_passes) const;
-
-  // ---- step-over ----
-  double allowed_stepover(SurfaceContext& c, Direction d, int run_span, double x0, double x1,
-                          double ia, double ib, bool adaptive, bool* could_be_flat = nullptr,
-                          const StripPolynomials* curves = nullptr) const;
-  bool strip_needs(SurfaceContext& c, Direction d, int j, const StripPolynomials& sp, double lo,
-                   double hi, double ia, double ib, bool adaptive, Intervals& out) const;
-  /// The iso curves; empty (not computed to the end) when there would be more than
-  /// `limit` of them.
-  std::vector<IsoPiece> iso_curves(SurfaceContext& c, Direction d, bool adaptive, long& floor_hits,
-                                   std::size_t limit = SIZE_MAX) const;
-  // ---- split, trim, sample ----
-  std::vector<ToolPiece> split_piece(SurfaceContext& c, Direction d, double iso, double lo,
-                                     double hi, long& undecided) const;
-  Intervals aabb_near(SurfaceContext& c, Direction d, double iso, double lo, double hi,
-                      const GougeClassifier& tree) const;
-  Vec3 unit_normal(SurfaceContext& c, Direction d, double iso, double t, double lo,
-                   double hi) const;
-  Pass sample(SurfaceContext& c, Direction d, double iso, const ToolPiece& p,
-              int surface_file) const;
-  /// The CL length of these iso curves over their cut ranges (cut_ranges).
-  double path_length(SurfaceContext& c, Direction d, const std::vector<IsoPiece>& curves) const;
-  Vec2 uv(Direction d, double iso, double t) const {
-    return d == Direction::U ? Vec2(t, iso) : Vec2(iso, t);
-  }
-
-  double sampled_bend_away(SurfaceContext& c, double u, double v) const;
-  BoxBounds cell_bounds(SurfaceContext& c, int a, int b, double s0, double s1, double t0,
-                        double t1) const;
-
-  const Model& model_;
-  const Model& obstacles_;  ///< what the interference check keeps the tool clear of
-  MillOptions o_;
-  mutable std::atomic<long> sampled_boxes_{0};
-  std::vector<std::size_t> index_;
-  double rho_ = 0, chordal_ = 0, h_cusp_ = 0;
-  double diag_ = 0;  ///< the model's control-box diagonal
-  /// The local-gouge distance: r, plus how far the true parabolic set may lie from its
-  /// polylines (their chord error and band), so that r from the polylines is r from R.
-  double r_gouge_ = 0;
-  Segments segments_;
-  std::unique_ptr<GougeClassifier> tree_, strict_tree_;
 };
 
 // ---------------------------------------------------------------- step-over
@@ -725,6 +586,8 @@ std::vector<IsoPiece> Planner::iso_curves(SurfaceContext& c, Direction d, bool a
 
 // ---------------------------------------------------------------- split at kappa roots
 
+namespace {
+
 ToolPiece piece_for(SurfaceLabel l, int mean_sign, double lo, double hi) {
   switch (l) {
     case SurfaceLabel::Convex:
@@ -745,6 +608,8 @@ ToolPiece piece_for(SurfaceLabel l, int mean_sign, double lo, double hi) {
   }
   return {lo, hi, ToolKind::Ball, PassReason::Undecided};
 }
+
+}  // namespace
 
 std::vector<ToolPiece> Planner::split_piece(SurfaceContext& c, Direction d, double iso, double lo,
                                             double hi, long& undecided) const {
@@ -1119,7 +984,7 @@ std::vector<Planner::SurfacePlan> Planner::plan_iso_curves(MillResult& res) cons
   const auto t_phase = Clock::now();
   parallel_for(plans.size(), 0, [&](unsigned, std::size_t si) {
     SurfacePlan& sp = plans[si];
-    sp.c = std::make_unique<SurfaceContext>(model_.surfaces[si], o_.flip_normals);
+    sp.c = context(si);
     SurfaceContext& c = *sp.c;
     // Direction: the one with fewer passes (iso curves) under this strategy; ties: the
     // shorter toolpath (its CL length over the cut ranges, before trimming and
@@ -1673,7 +1538,15 @@ void Planner::summarise(MillResult& res, std::vector<Pass> flat_passes,
   res.summary.sampled_curvature_boxes = sampled_boxes_;
 }
 
-}  // namespace
+void SurfaceContextDeleter::operator()(SurfaceContext* c) const {
+  delete c;
+}
+
+SurfaceContextPtr Planner::context(std::size_t si) const {
+  return SurfaceContextPtr(new SurfaceContext(model_.surfaces.at(si), o_.flip_normals));
+}
+
+}  // namespace detail
 
 void check_mill_options(const MillOptions& o) {
   auto refuse = [](const std::string& what, double value) {
@@ -1708,7 +1581,7 @@ void check_mill_options(const MillOptions& o) {
 
 MillResult plan_toolpath(const Model& model, const MillOptions& options,
                          const std::vector<std::size_t>& file_index, const Model* obstacles) {
-  return Planner(model, options, file_index, obstacles).run();
+  return detail::Planner(model, options, file_index, obstacles).run();
 }
 
 }  // namespace regionmill
