@@ -179,7 +179,7 @@ TEST_CASE(
     // between no wider than 1e-6.
     for (const ToolPiece& tp : pieces) {
       CAPTURE(tp.lo, tp.hi);
-      const bool before = tp.lo < 0.5 - 1e-6, after = tp.hi > 0.5 + 1e-6;
+      const bool before = tp.lo<0.5 - 1e-6, after = tp.hi> 0.5 + 1e-6;
       CHECK(!(before && after));
       if (before) {
         CHECK(tp.tool == ToolKind::Ball);

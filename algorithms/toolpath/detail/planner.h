@@ -157,8 +157,8 @@ class Planner {
                           const StripPolynomials* curves = nullptr) const;
 
   /// The iso curves of one surface in direction d, each within the step-over bound of
-  /// the one before (Elber-Cohen refinement where a strip needs it); empty (not computed to the end) when there would be more than
-  /// `limit` of them.
+  /// the one before (Elber-Cohen refinement where a strip needs it); empty (not computed to the
+  /// end) when there would be more than `limit` of them.
   std::vector<IsoPiece> iso_curves(SurfaceContext& c, Direction d, bool adaptive, long& floor_hits,
                                    std::size_t limit = SIZE_MAX) const;
   // ---- split, trim, sample: parts of plan_surface, public for their tests ----
