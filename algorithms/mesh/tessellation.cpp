@@ -5,6 +5,8 @@
 // lose one are dropped, so no face has zero area through a repeated vertex.
 #include <regionmill/mesh/tessellation.h>
 
+#include <regionmill/mesh/detail/tessellation.h>
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_face_base_2.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -29,6 +31,9 @@
 #include <regionmill/mesh/chord_sizing.h>
 
 namespace regionmill {
+
+using detail::MeshSoup;
+
 namespace {
 
 int kappa_class(SurfaceLabel l) {
@@ -54,25 +59,6 @@ std::vector<double> grid_values(const std::vector<double>& breaks, const std::ve
   g.push_back(breaks.back());
   return g;
 }
-
-struct Builder {
-  // Soup vertices.
-  std::vector<Vec3> pos;
-  std::vector<SurfaceUV> uv;
-  std::vector<SurfaceLabel> label;
-  std::vector<double> K;
-  std::vector<Vec3> normal;
-  std::vector<int> kclass;  // -1, 0, +1 for crossing detection
-  std::vector<char> parabolic;
-  struct Tri {
-    std::array<int, 3> v;
-    std::array<Vec2, 3> uv;  // corner parameters of grid triangles (welded vertices keep their own)
-    RegionLabel region;
-    int ksign;
-  };
-  std::vector<Tri> tris;
-  std::map<std::pair<int, int>, int> crossing;
-};
 
 Vec3 unit_normal(const NurbsSurface& s, double u, double v, bool flip) {
   Vec3 n = s.derivatives(u, v).normal();
@@ -197,7 +183,7 @@ class BoundaryZeros {
 // increasing in both directions, so orientation (and hence the face normal) carries over.
 
 struct CdtVertexInfo {
-  int id = -1;  ///< index into TrimmedDomain::uv; -1 for a point CGAL constructed
+  int id = -1;  ///< index into DomainTriangulation::uv; -1 for a point CGAL constructed
 };
 struct CdtFaceInfo {
   int component = -1;  ///< connected set of faces between constraints
@@ -251,15 +237,15 @@ struct GridAxis {
   }
 };
 
-struct TrimmedDomain {
+struct DomainTriangulation {
   std::vector<Vec2> uv;                  ///< per vertex (loop points, grid points, others)
   std::vector<char> on_boundary;         ///< on a trim loop or on the domain rectangle
   std::vector<std::array<int, 3>> tris;  ///< counter-clockwise in (u, v)
 };
 
 // The triangles of the trimmed domain of `ms`, whose grid is gu x gv.
-TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
-                                  const std::vector<double>& gv) {
+DomainTriangulation triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
+                                        const std::vector<double>& gv) {
   const GridAxis au{gu}, av{gv};
   const double u0 = gu.front(), u1 = gu.back(), v0 = gv.front(), v1 = gv.back();
   // Loop points within 1e-9 of the domain's width from its boundary are put on it (CAD
@@ -287,7 +273,7 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
       outside = outside || q.x() < u0 || q.x() > u1 || q.y() < v0 || q.y() > v1;
     loops.push_back(std::move(c));
   }
-  TrimmedDomain d;
+  DomainTriangulation d;
   if (loops.empty()) return d;
   auto index_point = [&](const Vec2& p) {
     return CdtPoint(au.to_index(p.x()), av.to_index(p.y()));
@@ -448,6 +434,9 @@ TrimmedDomain triangulate_trimmed(const ModelSurface& ms, const std::vector<doub
 
 // ---------------------------------------------------------------- per surface
 
+}  // namespace
+namespace detail {
+
 // The grid lines of a surface (every breakpoint among them) in u and v, spaced for the
 // chord error (chord_sizing.h).
 std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurface& s, double tol,
@@ -469,7 +458,10 @@ std::pair<std::vector<double>, std::vector<double>> chordal_grid(const NurbsSurf
   return {grid_values(bu, nu), grid_values(bv, nv)};
 }
 
-// Union-find representatives of `count` vertices from `base` on: candidates (builder
+}  // namespace detail
+namespace {
+
+// Union-find representatives of `count` vertices from `base` on: candidates (soup
 // indices) that coincide in 3-D within eps are joined (sorted by x, compared within eps).
 // rep[x] is the smallest vertex x is welded to, relative to base.
 std::vector<int> weld(const std::vector<Vec3>& pos, std::vector<int> candidates, int base,
@@ -502,7 +494,7 @@ std::vector<int> weld(const std::vector<Vec3>& pos, std::vector<int> candidates,
 // their split along K = 0.
 class SurfaceMesher {
  public:
-  SurfaceMesher(Builder& b, TessellationStats& stats, const TessellationOptions& o, std::size_t si,
+  SurfaceMesher(MeshSoup& b, TessellationStats& stats, const TessellationOptions& o, std::size_t si,
                 const ModelSurface& ms, double weld_eps)
       : b_(b),
         stats_(stats),
@@ -516,7 +508,7 @@ class SurfaceMesher {
         weld_eps_(weld_eps) {}
 
   void run(double tol) {
-    const auto [gu, gv] = chordal_grid(s_, tol, o_);
+    const auto [gu, gv] = detail::chordal_grid(s_, tol, o_);
     const std::size_t tri_start = b_.tris.size();
     if (ms_.trims.empty())
       add_grid(gu, gv);
@@ -581,7 +573,7 @@ class SurfaceMesher {
           }
         }
         auto tri = [&](int x, int y, int z) {
-          Builder::Tri t;
+          MeshSoup::Tri t;
           t.v = {id[static_cast<std::size_t>(x)], id[static_cast<std::size_t>(y)],
                  id[static_cast<std::size_t>(z)]};
           for (int k = 0; k < 3; ++k) {
@@ -621,7 +613,7 @@ class SurfaceMesher {
   // that coincide in 3-D (a loop along both sides of a closed surface's seam, or through
   // a collapsed edge) welded as in the grid.
   void add_trimmed(const std::vector<double>& gu, const std::vector<double>& gv) {
-    const TrimmedDomain dom = triangulate_trimmed(ms_, gu, gv);
+    const DomainTriangulation dom = triangulate_trimmed(ms_, gu, gv);
     std::vector<int> local(dom.uv.size(), -1);
     for (const std::array<int, 3>& t : dom.tris)
       for (int k : t) local[static_cast<std::size_t>(k)] = 0;
@@ -647,7 +639,7 @@ class SurfaceMesher {
     for (const std::array<int, 3>& t : dom.tris) {
       std::array<int, 3> c = t;
       if (flip_) std::swap(c[1], c[2]);
-      Builder::Tri r;
+      MeshSoup::Tri r;
       for (int k = 0; k < 3; ++k) {
         const std::size_t ck = static_cast<std::size_t>(c[static_cast<std::size_t>(k)]);
         r.v[static_cast<std::size_t>(k)] = base + rep[static_cast<std::size_t>(local[ck] - base)];
@@ -667,10 +659,10 @@ class SurfaceMesher {
   // certified signs differ (a certified bracket of the crossing on each such edge,
   // shared by the triangles on both sides), each piece tagged with its region.
   void split_at_parabolic(std::size_t tri_start) {
-    std::vector<Builder::Tri> mine(b_.tris.begin() + static_cast<std::ptrdiff_t>(tri_start),
-                                   b_.tris.end());
+    std::vector<MeshSoup::Tri> mine(b_.tris.begin() + static_cast<std::ptrdiff_t>(tri_start),
+                                    b_.tris.end());
     b_.tris.resize(tri_start);
-    auto cross = [&](const Builder::Tri& t, int k0, int k1) {
+    auto cross = [&](const MeshSoup::Tri& t, int k0, int k1) {
       const int a = t.v[static_cast<std::size_t>(k0)], c = t.v[static_cast<std::size_t>(k1)];
       const auto key = std::make_pair(std::min(a, c), std::max(a, c));
       const auto it = b_.crossing.find(key);
@@ -727,7 +719,7 @@ class SurfaceMesher {
       }
       return RegionLabel::Undecided;
     };
-    for (const Builder::Tri& t : mine) {
+    for (const MeshSoup::Tri& t : mine) {
       std::array<int, 3> k;
       for (int i = 0; i < 3; ++i)
         k[static_cast<std::size_t>(i)] =
@@ -735,7 +727,7 @@ class SurfaceMesher {
       const bool split = o_.split_parabolic && std::find(k.begin(), k.end(), 1) != k.end() &&
                          std::find(k.begin(), k.end(), -1) != k.end();
       if (!split) {
-        Builder::Tri r = t;
+        MeshSoup::Tri r = t;
         r.ksign = *std::max_element(k.begin(), k.end()) > 0
                       ? 1
                       : (*std::min_element(k.begin(), k.end()) < 0 ? -1 : 0);
@@ -764,7 +756,7 @@ class SurfaceMesher {
         }
         const RegionLabel reg = region_of(p, ksign);
         for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-          Builder::Tri r = t;  // corner uv of the parent grid triangle are not used again
+          MeshSoup::Tri r = t;  // corner uv of the parent grid triangle are not used again
           r.v = {p[0], p[i], p[i + 1]};
           r.ksign = ksign;
           r.region = reg;
@@ -777,7 +769,7 @@ class SurfaceMesher {
     }
   }
 
-  Builder& b_;
+  MeshSoup& b_;
   TessellationStats& stats_;
   const TessellationOptions& o_;
   std::size_t si_;
@@ -791,9 +783,12 @@ class SurfaceMesher {
 
 // ---------------------------------------------------------------- the whole mesh
 
+}  // namespace
+namespace detail {
+
 // The Surface_mesh from the soup, with the vertices that some face uses; its property
 // maps v:uv, v:normal, v:K, v:sign, v:parabolic, f:region, f:ksign.
-void build_surface_mesh(const Builder& b, TaggedMesh& out) {
+void build_surface_mesh(const MeshSoup& b, TaggedMesh& out) {
   Mesh& m = out.mesh;
   auto vuv = m.add_property_map<Mesh::Vertex_index, SurfaceUV>("v:uv").first;
   auto vn =
@@ -807,7 +802,7 @@ void build_surface_mesh(const Builder& b, TaggedMesh& out) {
   auto fks = m.add_property_map<Mesh::Face_index, int>("f:ksign", 0).first;
   std::vector<Mesh::Vertex_index> vmap(b.pos.size());
   std::vector<char> used(b.pos.size(), 0);
-  for (const Builder::Tri& t : b.tris) {
+  for (const MeshSoup::Tri& t : b.tris) {
     for (int v : t.v) used[static_cast<std::size_t>(v)] = 1;
   }
   for (std::size_t i = 0; i < b.pos.size(); ++i) {
@@ -820,7 +815,7 @@ void build_surface_mesh(const Builder& b, TaggedMesh& out) {
     vs[v] = b.label[i];
     vp[v] = b.parabolic[i] != 0;
   }
-  for (const Builder::Tri& t : b.tris) {
+  for (const MeshSoup::Tri& t : b.tris) {
     const Mesh::Face_index f =
         m.add_face(vmap[static_cast<std::size_t>(t.v[0])], vmap[static_cast<std::size_t>(t.v[1])],
                    vmap[static_cast<std::size_t>(t.v[2])]);
@@ -832,6 +827,9 @@ void build_surface_mesh(const Builder& b, TaggedMesh& out) {
     fks[f] = t.ksign;
   }
 }
+
+}  // namespace detail
+namespace {
 
 // Parabolic edges, three kinds (chained separately, so a chain has one kind):
 // 0 "interior": both ends on the parabolic set, faces on either side of opposite K sign.
@@ -1086,10 +1084,10 @@ class ParabolicEdges {
 
 }  // namespace
 
-namespace {
+namespace detail {
 
 // The soup of every surface (SurfaceMesher), before the mesh is built.
-Builder tessellate_surfaces(const Model& model, const TessellationOptions& o, TaggedMesh& out) {
+MeshSoup tessellate_surfaces(const Model& model, const TessellationOptions& o, TaggedMesh& out) {
   if (model.surfaces.empty()) throw ArgumentError("tessellate: empty model");
   if (!(o.chordal >= 0) || !(o.chordal_relative > 0) || o.min_segments_per_span < 1 ||
       o.max_segments_per_span < o.min_segments_per_span || o.crossing_steps < 1 ||
@@ -1099,20 +1097,25 @@ Builder tessellate_surfaces(const Model& model, const TessellationOptions& o, Ta
   const double diag = model.control_box().diagonal();
   const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
   out.chordal = tol;
-  Builder b;
+  MeshSoup b;
   for (std::size_t si = 0; si < model.surfaces.size(); ++si)
     SurfaceMesher(b, out.stats, o, si, model.surfaces[si], 1e-10 * diag).run(tol);
   return b;
 }
 
-}  // namespace
+std::vector<MeshPolyline> parabolic_edges(const Model& model, const TessellationOptions& o,
+                                          const Mesh& mesh, double diag) {
+  return ParabolicEdges(model, o, mesh).run(diag);
+}
+
+}  // namespace detail
 
 std::vector<SoupTriangle> tessellate_soup(const Model& model, const TessellationOptions& o) {
   TaggedMesh unused;
-  const Builder b = tessellate_surfaces(model, o, unused);
+  const MeshSoup b = detail::tessellate_surfaces(model, o, unused);
   std::vector<SoupTriangle> out;
   out.reserve(b.tris.size());
-  for (const Builder::Tri& t : b.tris) {
+  for (const MeshSoup::Tri& t : b.tris) {
     SoupTriangle s;
     for (int k = 0; k < 3; ++k)
       s.p[static_cast<std::size_t>(k)] =
@@ -1126,10 +1129,10 @@ std::vector<SoupTriangle> tessellate_soup(const Model& model, const Tessellation
 TaggedMesh tessellate(const Model& model, const TessellationOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   TaggedMesh out;
-  const Builder b = tessellate_surfaces(model, o, out);
+  const MeshSoup b = detail::tessellate_surfaces(model, o, out);
   const double diag = model.control_box().diagonal();
-  build_surface_mesh(b, out);
-  if (o.classify) out.parabolic = ParabolicEdges(model, o, out.mesh).run(diag);
+  detail::build_surface_mesh(b, out);
+  if (o.classify) out.parabolic = detail::parabolic_edges(model, o, out.mesh, diag);
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

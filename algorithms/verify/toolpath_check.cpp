@@ -4,6 +4,8 @@
 // one mistake pass both. Only the kernel's surface evaluation and trim clipping are shared.
 #include <regionmill/verify/toolpath_check.h>
 
+#include <regionmill/verify/detail/toolpath_check.h>
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -28,6 +30,9 @@
 #include <regionmill/kernel/trim_clip.h>
 
 namespace regionmill {
+
+using detail::ToolPosition;
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -309,17 +314,6 @@ class PieceTree {
 };
 
 // ---- tool positions along the moves ----
-
-struct ToolPosition {
-  Vec3 tip, axis;
-  bool flat = false;
-  double radius = 0;
-  int pass = -1, point = -1;
-  double fraction = 0;
-  /// Ball: the centre moves from tip + radius * axis to c1 (the capsule of one move
-  /// piece); the holder rises from the first centre.
-  Vec3 c1 = Vec3::Zero();
-};
 
 Vec3 lerp_axis(const ClPoint& a, const ClPoint& b, double f) {
   const Vec3 x = (1 - f) * a.axis + f * b.axis;
@@ -781,6 +775,10 @@ struct ScallopAccumulator {
 };
 
 // One run of the check: its inputs, what each phase leaves for the next, the result.
+}  // namespace
+
+namespace detail {
+
 struct ToolpathCheck {
   const Model& model;
   const ToolpathDescription& tp;
@@ -829,12 +827,10 @@ struct ToolpathCheck {
       return dt;
     };
     build_gouge_mesh();
-    tree = std::make_unique<TriangleTree>(triangles.begin(), triangles.end());
-    if (!triangles.empty()) tree->build();
     res.seconds_mesh = lap();
     measure_gouge();
     res.seconds_gouge = lap();
-    tally_failures(find_inaccessible());
+    decide_failures();
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return std::move(res);
   }
@@ -1145,6 +1141,8 @@ struct ToolpathCheck {
         }
     }
     res.mesh_triangles = static_cast<long>(triangles.size());
+    tree = std::make_unique<TriangleTree>(triangles.begin(), triangles.end());
+    if (!triangles.empty()) tree->build();
   }
 
   /// A traversal of the tree with tool position p, its axis piece [start, end].
@@ -1323,6 +1321,10 @@ struct ToolpathCheck {
     }
   }
 
+  /// The samples no tool can reach (exempt from coverage) decided, then the failures
+  /// tallied into the result.
+  void decide_failures() { tally_failures(find_inaccessible()); }
+
   /// Per failing sample: whether every tool position touching it gouges.
   std::vector<char> find_inaccessible() {
     // A sample x (normal n) is inaccessible when every tool position touching it gouges:
@@ -1431,11 +1433,49 @@ struct ToolpathCheck {
   }
 };
 
-}  // namespace
+void ToolpathCheckDeleter::operator()(ToolpathCheck* c) const {
+  delete c;
+}
+
+ToolpathCheckPhases::ToolpathCheckPhases(const Model& model, const ToolpathDescription& tp,
+                                         const ToolpathCheckOptions& o)
+    : c_(new ToolpathCheck(model, tp, o)) {}
+
+void ToolpathCheckPhases::check_inputs() {
+  c_->check_inputs();
+  c_->start_result();
+  c_->check_work();
+}
+const std::vector<ToolPosition>& ToolpathCheckPhases::build_tool_moves() {
+  c_->build_tool_moves();
+  return c_->positions;
+}
+double ToolpathCheckPhases::choose_sample_spacing() {
+  c_->choose_sample_spacing();
+  return c_->d;
+}
+void ToolpathCheckPhases::sample_scallop() {
+  c_->sample_scallop();
+}
+std::size_t ToolpathCheckPhases::build_gouge_mesh() {
+  c_->build_gouge_mesh();
+  return c_->triangles.size();
+}
+void ToolpathCheckPhases::measure_gouge() {
+  c_->measure_gouge();
+}
+void ToolpathCheckPhases::decide_failures() {
+  c_->decide_failures();
+}
+const ToolpathCheckResult& ToolpathCheckPhases::result() const {
+  return c_->res;
+}
+
+}  // namespace detail
 
 ToolpathCheckResult check_toolpath(const Model& model, const ToolpathDescription& tp,
                                    const ToolpathCheckOptions& o) {
-  return ToolpathCheck(model, tp, o).run();
+  return detail::ToolpathCheck(model, tp, o).run();
 }
 
 ToolpathCheckWork estimate_check_work(const ToolpathDescription& tp,
