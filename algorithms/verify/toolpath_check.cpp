@@ -333,18 +333,30 @@ struct MoveSplit {
   double m = 1, mc = 0;
 };
 
+/// The chord of a circle of radius rho whose sagitta is e: 2 sqrt(e (2 rho - e)), a
+/// little under the small-angle sqrt(8 rho e), whose sagitta is e (1 + e / (2 rho)).
+double chord_for_sagitta(double rho, double e) {
+  return e < rho ? 2 * std::sqrt(e * (2 * rho - e)) : 2 * rho;
+}
+
 MoveSplit split_move(const ClPoint& A, const ClPoint& B, bool flat, double r, double e) {
   const double len = (B.tip - A.tip).norm(), theta = angle_between(A.axis, B.axis);
   MoveSplit s;
   if (flat) {
     const double kappa = len > 0 ? theta / len : 0.0;
-    const double delta = std::sqrt(8 * e / std::max(1 / r, kappa));
-    s.m = std::ceil(std::max({1.0, len / delta, r * theta / std::sqrt(8 * e * r)}));
+    const double delta = chord_for_sagitta(1 / std::max(1 / r, kappa), e);
+    s.m = std::ceil(std::max({1.0, len / delta, r * theta / chord_for_sagitta(r, e)}));
   } else {
-    const double delta = std::sqrt(8 * e * r);
+    const double delta = chord_for_sagitta(r, e);
     s.m = std::ceil(std::max({1.0, len / delta, r * theta / delta}));
-    // The centre path bends away from the chord by <= r theta^2 / 8 per capsule.
-    s.mc = std::ceil(std::max(1.0, theta / std::sqrt(8 * e / r)));
+    // Over a capsule of angle t = theta / mc the centre path leaves the chord of its ends
+    // by the arc's sagitta, r t^2 / 8, plus what the interpolated axis (normalised linear
+    // interpolation: uneven in angle) moves along the arc: to first order in t, at most
+    // r t tan^2(theta / 2) / (2 mc). Both within e:
+    // mc^2 >= r (theta^2 / 8 + theta tan^2(theta / 2) / 2) / e.
+    const double tn = std::tan(0.5 * std::min(theta, 3.1));
+    s.mc = std::ceil(std::max(1.0, std::sqrt(r * (theta * theta / 8 + theta * tn * tn / 2) / e)));
+    s.mc = std::min(s.mc, 100000.0);
   }
   s.m = std::min(s.m, 100000.0);  // a pathological move must not exhaust memory
   return s;
@@ -1456,6 +1468,9 @@ double ToolpathCheckPhases::choose_sample_spacing() {
 }
 void ToolpathCheckPhases::sample_scallop() {
   c_->sample_scallop();
+}
+ToolpathCheckPhases::Sampled ToolpathCheckPhases::sampled() const {
+  return {c_->best, c_->values.size(), c_->failing.size()};
 }
 std::size_t ToolpathCheckPhases::build_gouge_mesh() {
   c_->build_gouge_mesh();

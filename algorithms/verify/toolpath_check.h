@@ -22,12 +22,13 @@
 //    (exact when the axis is constant; a turning axis bends the centre path away from
 //    the chord by rho (1 - cos(theta / 2)) <= rho theta^2 / 8, so moves are split until
 //    that is within the budget); the holder cylinder is placed at sub-positions spaced
-//    delta = sqrt(8 rho e) apart (e the budget), whose cusps are <= e deep;
-//  * flat end: the cylinder is placed at sub-positions spaced delta = sqrt(8 e / k) with
-//    k = max(1 / r, axis turning rate): the cusps between neighbouring disks along the
-//    pass (rim: delta^2 / (8 r); bottom on a surface of curvature k: k delta^2 / 8) are
-//    within e. Leaving out the continuous sweep only removes tool, so a scallop is never
-//    under-reported by more than sampling (see below).
+//    delta = 2 sqrt(e (2 rho - e)) apart (e the budget: the chord of the circle of
+//    radius rho whose sagitta is e), whose cusps are <= e deep;
+//  * flat end: the cylinder is placed at sub-positions spaced delta = 2 sqrt(e (2 R - e))
+//    with R = 1 / max(1 / r, axis turning rate): the cusps between neighbouring disks
+//    along the pass (rim: the sagitta of delta on the radius r; bottom on a surface of
+//    curvature k: that on 1 / k) are within e. Leaving out the continuous sweep only removes tool,
+//    so a scallop is never under-reported by more than sampling (see below).
 // For the scallop, the holder above the cutting part is clipped at one tool radius above
 // the ball centre (flat end: above the tip): that too only removes tool.
 // Samples are a (u, v) grid per surface (samples outside trims skipped) with 3-D spacing

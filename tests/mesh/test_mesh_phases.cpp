@@ -47,9 +47,10 @@ double sagitta(const NurbsSurface& s, double u0, double u1, double v0) {
 
 }  // namespace
 
-TEST_CASE("Mesh phase chordal_grid: every breakpoint, chords within the tolerance on a circle, "
-          "not many more than needed",
-          "[mesh][phases]") {
+TEST_CASE(
+    "Mesh phase chordal_grid: every breakpoint, chords within the tolerance on a circle, "
+    "not many more than needed",
+    "[mesh][phases]") {
   const double R = 10;
   const NurbsSurface s = analytic::cylinder(R, 5);
   TessellationOptions o;
@@ -72,9 +73,10 @@ TEST_CASE("Mesh phase chordal_grid: every breakpoint, chords within the toleranc
   }
 }
 
-TEST_CASE("Mesh phase tessellate_surfaces: soup vertices on the surface with the analytic "
-          "signs, no triangle across the parabolic line",
-          "[mesh][phases]") {
+TEST_CASE(
+    "Mesh phase tessellate_surfaces: soup vertices on the surface with the analytic "
+    "signs, no triangle across the parabolic line",
+    "[mesh][phases]") {
   const Model m = model_of(monge_patch());
   TessellationOptions o;
   o.chordal = 0.01;
@@ -117,9 +119,10 @@ TEST_CASE("Mesh phase tessellate_surfaces: soup vertices on the surface with the
   }
 }
 
-TEST_CASE("Mesh phase build_surface_mesh: the torus soup becomes a closed mesh of genus one "
-          "with the soup's tags",
-          "[mesh][phases]") {
+TEST_CASE(
+    "Mesh phase build_surface_mesh: the torus soup becomes a closed mesh of genus one "
+    "with the soup's tags",
+    "[mesh][phases]") {
   const Model m = model_of(analytic::torus(10, 3));
   TessellationOptions o;
   o.chordal = 0.02;
@@ -150,9 +153,10 @@ TEST_CASE("Mesh phase build_surface_mesh: the torus soup becomes a closed mesh o
   }
 }
 
-TEST_CASE("Mesh phase parabolic_edges: the torus's two circles z = +-r at distance R from "
-          "the axis",
-          "[mesh][phases]") {
+TEST_CASE(
+    "Mesh phase parabolic_edges: the torus's two circles z = +-r at distance R from "
+    "the axis",
+    "[mesh][phases]") {
   const double R = 10, r = 3;
   const Model m = model_of(analytic::torus(R, r));
   TessellationOptions o;

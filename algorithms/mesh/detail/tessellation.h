@@ -27,7 +27,8 @@ struct MeshSoup {
   std::vector<char> parabolic;
   struct Tri {
     std::array<int, 3> v;
-    std::array<Vec2, 3> uv;  ///< corner parameters of grid triangles (welded vertices keep their own)
+    std::array<Vec2, 3>
+        uv;  ///< corner parameters of grid triangles (welded vertices keep their own)
     RegionLabel region;
     int ksign;
   };

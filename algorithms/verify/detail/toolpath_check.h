@@ -47,12 +47,21 @@ class ToolpathCheckPhases {
   /// The spacing of the scallop samples: the step-over of the smallest tool on a plane
   /// over samples_per_stepover, coarsened to the sample budget.
   double choose_sample_spacing();
-  /// Scallop at every sample (result(): max/mean/p99 scallop, sample counts).
+  /// Scallop at every sample (result(): sample counts and areas; the scallop statistics
+  /// follow in decide_failures, once the failing samples are decided).
   void sample_scallop();
+  /// What sample_scallop found: the largest scallop within h (-1: none), the count of
+  /// samples within h and of the failing ones (uncovered or over h, to be decided).
+  struct Sampled {
+    double max_within = -1;
+    std::size_t within = 0, failing = 0;
+  };
+  Sampled sampled() const;
   /// The check's own mesh of the surfaces the gouge depth is measured against; its
   /// triangle count.
   std::size_t build_gouge_mesh();
-  /// The deepest tool penetration into the mesh (result(): gouge depth and positions).
+  /// The deepest the mesh enters each tool solid (the largest distance from a mesh point
+  /// inside the solid to its boundary), per pass and in all (result()).
   void measure_gouge();
   /// The samples no tool can reach decided, then the failures tallied (result().passed).
   void decide_failures();
