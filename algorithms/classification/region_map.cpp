@@ -985,7 +985,9 @@ void chain(const Model& model, std::vector<Segment> segs, double eps, double cho
 
 }  // namespace
 
-RegionMap compute_region_map(const Model& model, const RegionMapOptions& options) {
+namespace {
+
+void check_region_map_options(const RegionMapOptions& options) {
   if (!(options.tolerance >= 1e-9 && options.tolerance <= 0.1))
     throw ArgumentError("region map: tolerance must be in [1e-9, 0.1]");
   if (!(options.chord_tolerance > 0 && options.chord_tolerance < 1))
@@ -993,13 +995,14 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   if (std::isnan(options.exact_budget))
     throw ArgumentError("region map: exact budget must be a number");
   if (options.max_nodes < 0) throw ArgumentError("region map: max_nodes must be >= 0");
-  const auto t0 = std::chrono::steady_clock::now();
-  RegionMap out;
+}
+
+// Every Bezier patch mapped, one job per patch on all cores; each fills its own map,
+// segments and edges, merged afterwards in patch order into `out`, `segs` and `edges`
+// (the result does not depend on the threads).
+void map_patches(const Model& model, const RegionMapOptions& options, RegionMap& out,
+                 std::vector<Segment>& segs, std::vector<PatchEdges>& edges) {
   out.per_surface.resize(model.surfaces.size());
-  std::vector<Segment> segs;
-  std::vector<PatchEdges> edges;
-  // One job per Bezier patch, on all cores; each fills its own map, segments and edges,
-  // merged afterwards in patch order (the result does not depend on the threads).
   struct Job {
     int si, a, b;
     std::shared_ptr<const NurbsSurface> s;
@@ -1069,20 +1072,25 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
     p = Part{};
   }
   for (const RegionTotals& t : out.per_surface) out.totals += t;
-  const double diag = model.surfaces.empty() ? 1.0 : model.control_box().diagonal();
-  // One singular point per place: a collapsed edge shared by several patches (the
-  // teapot lid's apex) is reported once.
+}
+
+// One singular point per place: a collapsed edge shared by several patches (the
+// teapot lid's apex) is reported once.
+void merge_singular_points(std::vector<SingularPoint>& points, double eps) {
   std::vector<SingularPoint> unique;
-  for (const SingularPoint& p : out.singular_points) {
+  for (const SingularPoint& p : points) {
     bool seen = false;
     for (const SingularPoint& q : unique)
-      seen = seen || (q.kind == p.kind && (q.xyz - p.xyz).norm() <= 1e-9 * diag);
+      seen = seen || (q.kind == p.kind && (q.xyz - p.xyz).norm() <= eps);
     if (!seen) unique.push_back(p);
   }
-  out.singular_points = std::move(unique);
-  discontinuities(model, edges, 1e-9 * diag, segs);
-  // Trimmed faces: curves and points count only inside the face. A segment crossing a
-  // trim loop keeps its inside part, the crossing bisected to 2^-40 of the segment.
+  points = std::move(unique);
+}
+
+// Trimmed faces: curves and points count only inside the face. A segment crossing a
+// trim loop keeps its inside part, the crossing bisected to 2^-40 of the segment.
+void clip_to_trims(const Model& model, std::vector<Segment>& segs,
+                   std::vector<SingularPoint>& points) {
   std::vector<Segment> kept;
   for (const Segment& g : segs) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(g.surface)];
@@ -1130,18 +1138,38 @@ RegionMap compute_region_map(const Model& model, const RegionMapOptions& options
   }
   segs = std::move(kept);
   std::vector<SingularPoint> inside;
-  for (const SingularPoint& p : out.singular_points) {
+  for (const SingularPoint& p : points) {
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(p.surface)];
     if (ms.trims.empty() || inside_trims(ms, p.uv)) inside.push_back(p);
   }
-  out.singular_points = std::move(inside);
-  chain(model, std::move(segs), 1e-9 * diag, options.chord_tolerance * diag, out);
-  // A curve ending in an unresolved singular point passes through undecided cells.
+  points = std::move(inside);
+}
+
+// A curve ending in an unresolved singular point passes through undecided cells: its
+// topology is not certified.
+void mark_uncertified_ends(RegionMap& out, double diag) {
   for (ParabolicCurve& c : out.curves)
     for (const SingularPoint& sp : out.singular_points)
       if (sp.kind == SingularKind::Unresolved && !c.closed)
         for (const Vec3& e : {c.xyz.front(), c.xyz.back()})
           if ((e - sp.xyz).norm() <= 2 * sp.size * diag + 1e-9 * diag) c.topology_certified = false;
+}
+
+}  // namespace
+
+RegionMap compute_region_map(const Model& model, const RegionMapOptions& options) {
+  check_region_map_options(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  RegionMap out;
+  std::vector<Segment> segs;
+  std::vector<PatchEdges> edges;
+  map_patches(model, options, out, segs, edges);
+  const double diag = model.surfaces.empty() ? 1.0 : model.control_box().diagonal();
+  merge_singular_points(out.singular_points, 1e-9 * diag);
+  discontinuities(model, edges, 1e-9 * diag, segs);
+  clip_to_trims(model, segs, out.singular_points);
+  chain(model, std::move(segs), 1e-9 * diag, options.chord_tolerance * diag, out);
+  mark_uncertified_ends(out, diag);
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

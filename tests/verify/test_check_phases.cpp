@@ -73,9 +73,10 @@ TEST_CASE("Check phase check_inputs: the limits derived from h and the options",
   CHECK_THROWS_AS(bad.check_inputs(), ArgumentError);
 }
 
-TEST_CASE("Check phase build_tool_moves: flat discs and ball centres within the move error "
-          "between positions",
-          "[verify][phases]") {
+TEST_CASE(
+    "Check phase build_tool_moves: flat discs and ball centres within the move error "
+    "between positions",
+    "[verify][phases]") {
   const Model m = plane_model();
   const double r = 0.4, h = 0.01;
   ToolpathDescription tp;
@@ -87,8 +88,8 @@ TEST_CASE("Check phase build_tool_moves: flat discs and ball centres within the 
   // 40 degrees about y.
   const double a = 40 * M_PI / 180;
   const Vec3 tilted(std::sin(a), 0, std::cos(a));
-  tp.passes.push_back(straight(ToolKind::Flat, Vec3(0, 1, 0), Vec3(3, 1, 0), Vec3::UnitZ(),
-                               Vec3::UnitZ(), r));
+  tp.passes.push_back(
+      straight(ToolKind::Flat, Vec3(0, 1, 0), Vec3(3, 1, 0), Vec3::UnitZ(), Vec3::UnitZ(), r));
   tp.passes.push_back(
       straight(ToolKind::Ball, Vec3(0, 2, 0), Vec3(3, 2, 0), Vec3::UnitZ(), tilted, r));
   ToolpathCheckOptions o;
@@ -136,9 +137,10 @@ TEST_CASE("Check phase build_tool_moves: flat discs and ball centres within the 
   }
 }
 
-TEST_CASE("Check phase choose_sample_spacing: a sixth of the plane's ball step-over, coarsened "
-          "to the budget",
-          "[verify][phases]") {
+TEST_CASE(
+    "Check phase choose_sample_spacing: a sixth of the plane's ball step-over, coarsened "
+    "to the budget",
+    "[verify][phases]") {
   const Model m = plane_model();
   const double rho = 0.5, h = 0.02;
   const ToolpathDescription tp = parallel_ball_passes(rho, 0.3, h);
@@ -199,9 +201,10 @@ TEST_CASE("Check phase sample_scallop: parallel ball passes on a plane leave the
   CHECK(r.mean_scallop < cusp);
 }
 
-TEST_CASE("Check phase measure_gouge: a tilted flat end and a sunk ball go as deep as the "
-          "geometry says",
-          "[verify][phases]") {
+TEST_CASE(
+    "Check phase measure_gouge: a tilted flat end and a sunk ball go as deep as the "
+    "geometry says",
+    "[verify][phases]") {
   const Model m = plane_model();
   const double r = 0.4, a = 10 * M_PI / 180, sink = 0.003;
   ToolpathDescription tp;
@@ -215,8 +218,8 @@ TEST_CASE("Check phase measure_gouge: a tilted flat end and a sunk ball go as de
   // dips r sin(a) below the plane). The ball's centre at r - sink: it enters sink deep.
   const Vec3 tilted(std::sin(a), 0, std::cos(a));
   tp.passes.push_back(straight(ToolKind::Flat, Vec3(1, 1, 0), Vec3(2, 1, 0), tilted, tilted, r));
-  tp.passes.push_back(straight(ToolKind::Ball, Vec3(1, 2, -sink), Vec3(2, 2, -sink),
-                               Vec3::UnitZ(), Vec3::UnitZ(), r));
+  tp.passes.push_back(straight(ToolKind::Ball, Vec3(1, 2, -sink), Vec3(2, 2, -sink), Vec3::UnitZ(),
+                               Vec3::UnitZ(), r));
   ToolpathCheckOptions o;
   o.gouge_tolerance = 1e-4;
   ToolpathCheckPhases ph(m, tp, o);
