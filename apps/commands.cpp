@@ -70,6 +70,8 @@ const std::vector<OptionSpec>& common_options() {
   return options;
 }
 
+// Long by nature: the table of every command with its arguments, options and help text,
+// in the order `regionmill --help` lists them.
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {{"info",

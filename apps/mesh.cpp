@@ -19,18 +19,9 @@
 #include <regionmill/mesh/tessellation.h>
 #include "commands.h"
 #include "phase.h"
+#include "region_totals_json.h"
 
 namespace regionmill::cli {
-namespace {
-
-nlohmann::json areas(const RegionTotals& t) {
-  return {{"convex", t.convex}, {"concave", t.concave},
-          {"saddle", t.saddle}, {"developable", t.developable},
-          {"flat", t.flat},     {"undecided", t.undecided},
-          {"total", t.total()}};
-}
-
-}  // namespace
 
 int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string& surface_path = args.positionals.at(0);
@@ -135,12 +126,12 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const std::vector<RegionTotals>& symbolic_by_surface = map.per_surface;
     nlohmann::json surfaces = nlohmann::json::array();
     for (std::size_t k = 0; k < model.surfaces.size(); ++k)
-      surfaces.push_back(
-          {{"index", loaded.index[k]},
-           {"name", model.surfaces[k].name},
-           {"trimmed", !model.surfaces[k].trims.empty()},
-           {"areas",
-            {{"mesh", areas(mesh_by_surface[k])}, {"symbolic", areas(symbolic_by_surface[k])}}}});
+      surfaces.push_back({{"index", loaded.index[k]},
+                          {"name", model.surfaces[k].name},
+                          {"trimmed", !model.surfaces[k].trims.empty()},
+                          {"areas",
+                           {{"mesh", region_totals_json(mesh_by_surface[k])},
+                            {"symbolic", region_totals_json(symbolic_by_surface[k])}}}});
     nlohmann::json j = {
         {"surface_file", surface_path},
         {"mesh_file", mesh_name},
@@ -154,7 +145,7 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"crossings_inserted", tm.stats.crossings},
         {"trimmed_surfaces", tm.stats.trimmed_surfaces},
         {"trim_vertices", tm.stats.trim_vertices},
-        {"areas", {{"mesh", areas(ma)}, {"symbolic", areas(map.totals)}}},
+        {"areas", {{"mesh", region_totals_json(ma)}, {"symbolic", region_totals_json(map.totals)}}},
         {"cross_check",
          {{"vertices_in_certified_cells", checked},
           {"label_contradictions", contradictions},

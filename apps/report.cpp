@@ -22,6 +22,7 @@
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
 #include "phase.h"
+#include "region_totals_json.h"
 
 namespace regionmill::cli {
 namespace {
@@ -48,13 +49,6 @@ double positive_option(const ParsedArgs& args, const char* option) {
         std::string(option) + " must be a positive number (model units), not '" + *t + "'",
         "report");
   return d.value;
-}
-
-nlohmann::ordered_json areas(const RegionTotals& t) {
-  return {{"convex", t.convex}, {"concave", t.concave},
-          {"saddle", t.saddle}, {"developable", t.developable},
-          {"flat", t.flat},     {"undecided", t.undecided},
-          {"total", t.total()}};
 }
 
 }  // namespace
@@ -129,7 +123,9 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
         {"faces", tm.mesh.number_of_faces()},
         {"parabolic_polylines", tm.parabolic.size()},
         {"crossings_inserted", tm.stats.crossings},
-        {"areas", {{"mesh", areas(mesh_region_areas(tm))}, {"symbolic", areas(map.totals)}}},
+        {"areas",
+         {{"mesh", region_totals_json(mesh_region_areas(tm))},
+          {"symbolic", region_totals_json(map.totals)}}},
         {"cross_check",
          {{"parabolic_hausdorff",
            {{"mesh_to_symbolic", ph.mesh_to_symbolic},

@@ -148,11 +148,8 @@ void check_near_model(const ToolpathReport& report, const Model& model, const st
   }
 }
 
-}  // namespace
-
-int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
-  const std::string* report_path = args.value("--toolpath");
-  if (!report_path) throw UsageError("verify needs --toolpath DIR/report.json", "verify");
+// The check's options from the command line (before the report is read).
+ToolpathCheckOptions check_options(const ParsedArgs& args) {
   ToolpathCheckOptions o;
   if (args.value("--scallop")) o.scallop = positive_option(args, "--scallop", 0, 1e300);
   if (args.value("--gouge-tolerance"))
@@ -176,6 +173,155 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   // The tool length defaults to the one the planner checked interference with.
   if (args.value("--tool-length")) o.tool_length = positive_option(args, "--tool-length", 0, 1e300);
+  return o;
+}
+
+// The report's passes, faces and flipped surfaces must name surfaces of the model, and
+// its points lie near it.
+void check_report_fits(const ToolpathReport& report, const Model& model,
+                       const std::string& report_path, const std::string& model_path) {
+  const int count = static_cast<int>(model.surfaces.size());
+  for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
+    if (report.toolpath.passes[i].surface >= count)
+      throw InputError(report_path, "passes[" + std::to_string(i) + "].surface",
+                       "surface " + std::to_string(report.toolpath.passes[i].surface) +
+                           " is not in " + model_path + " (" + std::to_string(count) +
+                           " surfaces)");
+  for (int f : report.toolpath.faces)
+    if (f >= count)
+      throw InputError(report_path, "faces",
+                       "face " + std::to_string(f) + " is not in " + model_path + " (" +
+                           std::to_string(count) + " surfaces)");
+  for (int f : report.toolpath.flipped_surfaces)
+    if (f >= count)
+      throw InputError(report_path, "tool_sides",
+                       "surface " + std::to_string(f) + " is not in " + model_path + " (" +
+                           std::to_string(count) + " surfaces)");
+  check_near_model(report, model, report_path, model_path);
+}
+
+void print_json(std::ostream& out, const ToolpathCheckResult& r, const Limits& limits,
+                const ToolpathReport& report, bool pass) {
+  const nlohmann::json j = {
+      {"passed", pass},
+      {"limits",
+       {{"scallop", {{"value", limits.scallop.value}, {"source", limits.scallop.source}}},
+        {"gouge_tolerance", {{"value", limits.gouge.value}, {"source", limits.gouge.source}}},
+        {"report", {{"scallop", limits.report_scallop}, {"gouge_tolerance", limits.report_gouge}}},
+        {"report_looser", limits.looser},
+        {"ok", limits.looser.empty()}}},
+      {"scallop",
+       {{"limit", r.scallop_limit},
+        {"max", r.max_scallop},
+        {"p99", r.p99_scallop},
+        {"mean", r.mean_scallop},
+        {"max_at", spot(r.max_scallop_at)},
+        {"over_limit", r.over_limit},
+        {"ok", r.scallop_ok()}}},
+      {"coverage",
+       {{"samples", r.samples},
+        {"boundary_samples", r.boundary_samples},
+        {"uncovered", r.uncovered},
+        {"uncovered_boundary", r.uncovered_boundary},
+        {"uncovered_fraction", r.uncovered_fraction},
+        {"inaccessible", r.inaccessible},
+        {"access_tolerance", r.access_tolerance},
+        {"inaccessible_max_scallop", r.inaccessible_max_scallop},
+        {"failing_checked", r.failing_checked},
+        {"failures", failures(r)},
+        {"first_uncovered_at", spot(r.first_uncovered_at)},
+        {"skipped_trimmed", r.skipped_trimmed},
+        {"skipped_degenerate", r.skipped_degenerate},
+        {"sample_spacing", r.sample_spacing},
+        {"search_radius", r.search_radius}}},
+      {"gouge",
+       {{"tolerance", r.gouge_tolerance},
+        {"max_depth", r.max_gouge},
+        {"gouging_positions", r.gouging_positions},
+        {"tool_positions", r.tool_positions},
+        {"sweep_positions", r.sweep_positions},
+        {"max_at", r.max_gouge_at.pass < 0 ? nlohmann::json(nullptr)
+                                           : nlohmann::json{{"pass", r.max_gouge_at.pass},
+                                                            {"point", r.max_gouge_at.point},
+                                                            {"fraction", r.max_gouge_at.fraction},
+                                                            {"surface", r.max_gouge_at.surface},
+                                                            {"xyz",
+                                                             {r.max_gouge_at.point_xyz.x(),
+                                                              r.max_gouge_at.point_xyz.y(),
+                                                              r.max_gouge_at.point_xyz.z()}}}},
+        {"passes", gouging_passes(r)},
+        {"mesh_triangles", r.mesh_triangles},
+        {"mesh_chordal", r.mesh_chordal},
+        {"ok", r.gouge_ok()}}},
+      {"area",
+       {{"total", r.area},
+        {"flat", r.area_flat},
+        {"ball", r.area_ball},
+        {"inaccessible", r.area_inaccessible},
+        {"failing", r.area_failing}}},
+      {"move_error", r.move_error},
+      {"swept_pieces", r.primitives},
+      {"unreachable_passes", report.unreachable},
+      {"seconds",
+       {{"total", r.seconds},
+        {"scallop", r.seconds_scallop},
+        {"mesh", r.seconds_mesh},
+        {"gouge", r.seconds_gouge}}}};
+  out << j.dump(2) << "\n";
+}
+
+void print_text(std::ostream& out, const ToolpathCheckResult& r, const Limits& limits,
+                const ToolpathReport& report, const std::string& model_path,
+                const std::string& report_path, const std::string& units, bool pass) {
+  std::ostringstream s;
+  s << (pass ? "PASS" : "FAIL") << ": " << model_path << " with " << report_path << "\n";
+  s << "  limits: scallop h " << limits.scallop.value << " (" << limits.scallop.source
+    << "), gouge tolerance " << limits.gouge.value << " (" << limits.gouge.source << ")\n";
+  for (const std::string& l : limits.looser) s << "  limits: " << l << "\n";
+  s << "  scallop: max " << r.max_scallop << ", p99 " << r.p99_scallop << " (limit h "
+    << r.scallop_limit << "; " << r.over_limit << " samples above)";
+  if (r.max_scallop_at.surface >= 0)
+    s << " at surface " << r.max_scallop_at.surface << " (u, v) = (" << r.max_scallop_at.u << ", "
+      << r.max_scallop_at.v << ")";
+  s << "\n  coverage: " << r.samples << " samples (spacing " << r.sample_spacing << "), uncovered "
+    << r.uncovered << " (fraction " << r.uncovered_fraction << ", " << r.uncovered_boundary
+    << " on the domain boundary)";
+  if (r.inaccessible > 0)
+    s << "; " << r.inaccessible
+      << " inaccessible (every tool position touching them enters the model deeper than "
+      << r.access_tolerance << "; not counted)";
+  s << "\n";
+  if (r.area > 0) {
+    auto pc = [&](double x) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f %%", 100 * x / r.area);
+      return std::string(b);
+    };
+    s << "  area: " << r.area << " " << units << "^2 sampled; cut by the flat end "
+      << pc(r.area_flat) << ", by the ball end " << pc(r.area_ball) << ", inaccessible "
+      << pc(r.area_inaccessible);
+    if (r.area_failing > 0) s << ", failing " << pc(r.area_failing);
+    s << "\n";
+  }
+  s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
+    << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
+    << r.tool_positions + r.sweep_positions << " tool positions";
+  if (r.sweep_positions > 0)
+    s << " (" << r.sweep_positions << " of them where a turning axis swings the holder)";
+  if (r.max_gouge_at.pass >= 0 && r.max_gouge > 0)
+    s << "; deepest at pass " << r.max_gouge_at.pass << " point " << r.max_gouge_at.point;
+  s << "\n";
+  if (report.unreachable > 0)
+    s << "  note: the report lists " << report.unreachable << " unreachable passes\n";
+  out << s.str();
+}
+
+}  // namespace
+
+int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
+  const std::string* report_path = args.value("--toolpath");
+  if (!report_path) throw UsageError("verify needs --toolpath DIR/report.json", "verify");
+  ToolpathCheckOptions o = check_options(args);
   // The report is read first: a bad report is cheaper to find than a large model.
   const ToolpathReport report = read_toolpath_report(*report_path);
   // The normals are the ones the toolpath was planned for (the report's flip_normals),
@@ -202,140 +348,16 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                      "here with h " +
                      format_double(limits.scallop.value) + " (" + limits.scallop.source + ")");
   const LoadedModel m = load_model(args);
-  const int count = static_cast<int>(m.model.surfaces.size());
-  for (std::size_t i = 0; i < report.toolpath.passes.size(); ++i)
-    if (report.toolpath.passes[i].surface >= count)
-      throw InputError(*report_path, "passes[" + std::to_string(i) + "].surface",
-                       "surface " + std::to_string(report.toolpath.passes[i].surface) +
-                           " is not in " + args.positionals.at(0) + " (" + std::to_string(count) +
-                           " surfaces)");
-  for (int f : report.toolpath.faces)
-    if (f >= count)
-      throw InputError(*report_path, "faces",
-                       "face " + std::to_string(f) + " is not in " + args.positionals.at(0) + " (" +
-                           std::to_string(count) + " surfaces)");
-  for (int f : report.toolpath.flipped_surfaces)
-    if (f >= count)
-      throw InputError(*report_path, "tool_sides",
-                       "surface " + std::to_string(f) + " is not in " + args.positionals.at(0) +
-                           " (" + std::to_string(count) + " surfaces)");
-  check_near_model(report, m.model, *report_path, args.positionals.at(0));
+  check_report_fits(report, m.model, *report_path, args.positionals.at(0));
   if (!args.has("--quiet"))
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";
   const ToolpathCheckResult r = check_toolpath(m.model, report.toolpath, o);
   const bool pass = r.passed() && limits.looser.empty();
   if (args.has("--json")) {
-    const nlohmann::json j = {
-        {"passed", pass},
-        {"limits",
-         {{"scallop", {{"value", limits.scallop.value}, {"source", limits.scallop.source}}},
-          {"gouge_tolerance", {{"value", limits.gouge.value}, {"source", limits.gouge.source}}},
-          {"report",
-           {{"scallop", limits.report_scallop}, {"gouge_tolerance", limits.report_gouge}}},
-          {"report_looser", limits.looser},
-          {"ok", limits.looser.empty()}}},
-        {"scallop",
-         {{"limit", r.scallop_limit},
-          {"max", r.max_scallop},
-          {"p99", r.p99_scallop},
-          {"mean", r.mean_scallop},
-          {"max_at", spot(r.max_scallop_at)},
-          {"over_limit", r.over_limit},
-          {"ok", r.scallop_ok()}}},
-        {"coverage",
-         {{"samples", r.samples},
-          {"boundary_samples", r.boundary_samples},
-          {"uncovered", r.uncovered},
-          {"uncovered_boundary", r.uncovered_boundary},
-          {"uncovered_fraction", r.uncovered_fraction},
-          {"inaccessible", r.inaccessible},
-          {"access_tolerance", r.access_tolerance},
-          {"inaccessible_max_scallop", r.inaccessible_max_scallop},
-          {"failing_checked", r.failing_checked},
-          {"failures", failures(r)},
-          {"first_uncovered_at", spot(r.first_uncovered_at)},
-          {"skipped_trimmed", r.skipped_trimmed},
-          {"skipped_degenerate", r.skipped_degenerate},
-          {"sample_spacing", r.sample_spacing},
-          {"search_radius", r.search_radius}}},
-        {"gouge",
-         {{"tolerance", r.gouge_tolerance},
-          {"max_depth", r.max_gouge},
-          {"gouging_positions", r.gouging_positions},
-          {"tool_positions", r.tool_positions},
-          {"sweep_positions", r.sweep_positions},
-          {"max_at", r.max_gouge_at.pass < 0 ? nlohmann::json(nullptr)
-                                             : nlohmann::json{{"pass", r.max_gouge_at.pass},
-                                                              {"point", r.max_gouge_at.point},
-                                                              {"fraction", r.max_gouge_at.fraction},
-                                                              {"surface", r.max_gouge_at.surface},
-                                                              {"xyz",
-                                                               {r.max_gouge_at.point_xyz.x(),
-                                                                r.max_gouge_at.point_xyz.y(),
-                                                                r.max_gouge_at.point_xyz.z()}}}},
-          {"passes", gouging_passes(r)},
-          {"mesh_triangles", r.mesh_triangles},
-          {"mesh_chordal", r.mesh_chordal},
-          {"ok", r.gouge_ok()}}},
-        {"area",
-         {{"total", r.area},
-          {"flat", r.area_flat},
-          {"ball", r.area_ball},
-          {"inaccessible", r.area_inaccessible},
-          {"failing", r.area_failing}}},
-        {"move_error", r.move_error},
-        {"swept_pieces", r.primitives},
-        {"unreachable_passes", report.unreachable},
-        {"seconds",
-         {{"total", r.seconds},
-          {"scallop", r.seconds_scallop},
-          {"mesh", r.seconds_mesh},
-          {"gouge", r.seconds_gouge}}}};
-    out << j.dump(2) << "\n";
+    print_json(out, r, limits, report, pass);
   } else {
-    std::ostringstream s;
-    s << (pass ? "PASS" : "FAIL") << ": " << args.positionals.at(0) << " with " << *report_path
-      << "\n";
-    s << "  limits: scallop h " << limits.scallop.value << " (" << limits.scallop.source
-      << "), gouge tolerance " << limits.gouge.value << " (" << limits.gouge.source << ")\n";
-    for (const std::string& l : limits.looser) s << "  limits: " << l << "\n";
-    s << "  scallop: max " << r.max_scallop << ", p99 " << r.p99_scallop << " (limit h "
-      << r.scallop_limit << "; " << r.over_limit << " samples above)";
-    if (r.max_scallop_at.surface >= 0)
-      s << " at surface " << r.max_scallop_at.surface << " (u, v) = (" << r.max_scallop_at.u << ", "
-        << r.max_scallop_at.v << ")";
-    s << "\n  coverage: " << r.samples << " samples (spacing " << r.sample_spacing
-      << "), uncovered " << r.uncovered << " (fraction " << r.uncovered_fraction << ", "
-      << r.uncovered_boundary << " on the domain boundary)";
-    if (r.inaccessible > 0)
-      s << "; " << r.inaccessible
-        << " inaccessible (every tool position touching them enters the model deeper than "
-        << r.access_tolerance << "; not counted)";
-    s << "\n";
-    if (r.area > 0) {
-      auto pc = [&](double x) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%.1f %%", 100 * x / r.area);
-        return std::string(b);
-      };
-      s << "  area: " << r.area << " " << m.model.units << "^2 sampled; cut by the flat end "
-        << pc(r.area_flat) << ", by the ball end " << pc(r.area_ball) << ", inaccessible "
-        << pc(r.area_inaccessible);
-      if (r.area_failing > 0) s << ", failing " << pc(r.area_failing);
-      s << "\n";
-    }
-    s << "  gouge: max depth " << r.max_gouge << " (tolerance " << r.gouge_tolerance
-      << ", mesh error <= " << r.mesh_chordal << "), " << r.gouging_positions << " of "
-      << r.tool_positions + r.sweep_positions << " tool positions";
-    if (r.sweep_positions > 0)
-      s << " (" << r.sweep_positions << " of them where a turning axis swings the holder)";
-    if (r.max_gouge_at.pass >= 0 && r.max_gouge > 0)
-      s << "; deepest at pass " << r.max_gouge_at.pass << " point " << r.max_gouge_at.point;
-    s << "\n";
-    if (report.unreachable > 0)
-      s << "  note: the report lists " << report.unreachable << " unreachable passes\n";
-    out << s.str();
+    print_text(out, r, limits, report, args.positionals.at(0), *report_path, m.model.units, pass);
   }
   return pass ? 0 : kExitCheckFailed;
 }

@@ -148,6 +148,8 @@ ClPoint ac_table_part_point(const AcTableKinematics& k, const MachinePose& m) {
   return cl;
 }
 
+// One program written in its block order (header, per move its blocks, footer), each
+// block next to the reason it is emitted: longer than a phase, read as a listing.
 GcodeProgram generate_gcode(const Toolpath& tp, const std::vector<Move>& moves,
                             const GcodeOptions& o) {
   check_options(o);

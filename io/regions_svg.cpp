@@ -54,6 +54,8 @@ std::string num(double x) {
 
 }  // namespace
 
+// One document written top to bottom (layout, per surface its pieces, curves and points,
+// the legend): split up, its drawing order would be harder to follow.
 std::string write_regions_svg(const Model& model, const RegionMap& map,
                               const RegionsSvgOptions& o) {
   const int n = static_cast<int>(model.surfaces.size());

@@ -190,6 +190,7 @@ void put_areas(ordered& e, const ToolAreaTotals& a) {
 
 }  // namespace
 
+// report.json field by field, in the order docs/toolpath-report.md describes it.
 std::string write_toolpath_json(const MillResult& r, const ToolpathReportInfo& info) {
   const MillOptions& o = info.options;
   const MillSummary& s = r.summary;

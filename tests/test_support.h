@@ -54,4 +54,19 @@ inline double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
+/// z = -(X^3 / 300 + Y^2 / 20) on [-10, 10]^2 as one Bezier patch of degree (3, 2), u and
+/// v linear in X and Y (X = 10 x, x = -1 + 2u; x^3 has the Bernstein coefficients
+/// (-1, 1, -1, 1), y^2 (1, -1, 1)). f_XX f_YY = X / 500: K has the sign of X, a dome
+/// (convex seen from +z, the normal's side) for X > 0, a saddle for X < 0; the parabolic
+/// curve is X = 0, C(Y) = (0, Y, -Y^2 / 20).
+inline NurbsSurface monge_dome_saddle() {
+  const double x[4] = {-1, -1.0 / 3, 1.0 / 3, 1}, x3[4] = {-1, 1, -1, 1};
+  const double y[3] = {-1, 0, 1}, y2[3] = {1, -1, 1};
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j)
+      pts.emplace_back(10 * x[i], 10 * y[j], -(1000 * x3[i] / 300 + 100 * y2[j] / 20));
+  return NurbsSurface(3, 2, {0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, std::move(pts));
+}
+
 }  // namespace regionmill::test

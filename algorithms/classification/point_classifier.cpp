@@ -266,6 +266,55 @@ std::pair<double, double> local_parameter(double x, double x0, double x1) {
 }
 }  // namespace
 
+void PointClassifier::build_tree(std::unique_ptr<PatchTree>& tree, int a, int b, std::size_t k) {
+  std::unique_ptr<PatchCurvature> curvature = std::make_unique<PatchCurvature>(surface_, a, b);
+  const PatchCurvature& pc = *curvature;
+  tree = std::make_unique<PatchTree>();
+  tree->u0 = pc.u0();
+  tree->u1 = pc.u1();
+  tree->v0 = pc.v0();
+  tree->v1 = pc.v1();
+  tree->shape = pc.shape();
+  shapes_[k] = tree->shape;
+  ++cache_stats_.trees;
+  if (tree->shape != PatchShape::Generic) {
+    tree->zero = true;
+    ++cache_stats_.patch_exact_proofs;
+    ++cache_stats_.zero_patch_proofs;
+    for (const Bernstein2<Interval>& c : pc.enclosure().n) {
+      const CoefficientSign cs = c.coefficient_sign();
+      if (cs == CoefficientSign::Positive || cs == CoefficientSign::Negative)
+        tree->normal_nonzero = true;
+    }
+  } else {
+    tree->nodes.resize(1);
+    const Bernstein2<Interval>& f = pc.enclosure().kappa;
+    tree->nodes[0].state = PatchTree::state_of(f);
+    tree->grid_level = std::min(options_.tree_depth, 6);
+    tree->grid.assign(std::size_t{1} << (2 * tree->grid_level), -1);
+    tree->answers.assign(tree->grid.size(), 0);
+    // Kept for the exact coefficients (computed at most once).
+    tree->curvature = std::move(curvature);
+    if (tree->nodes[0].state == PatchTree::Pending) {
+      tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
+      // Every coefficient interval straddles 0 or agrees with the others (the exact
+      // coefficients may all have one sign), or a point here already needed exact
+      // arithmetic (the intervals are too wide for this patch): the exact coefficients.
+      if (!mixed_for_certain(f) || exact_seen_[k]) {
+        const CoefficientSign es = exact_kappa(*tree).coefficient_sign();
+        if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
+          tree->nodes[0].state =
+              es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
+          tree->nodes[0].certificate = Certificate::Exact;
+          tree->nodes[0].kappa.reset();
+        } else {
+          make_tight(*tree);
+        }
+      }
+    }
+  }
+}
+
 PointClassifier::Located PointClassifier::locate(double u, double v) {
   if (options_.tree_after < 0) return {};
   const int a = span_to_patch_u_[static_cast<std::size_t>(surface_->knots_u().find_span(u))];
@@ -274,52 +323,7 @@ PointClassifier::Located PointClassifier::locate(double u, double v) {
   std::unique_ptr<PatchTree>& tree = trees_[k];
   if (!tree) {
     if (queries_[k]++ < options_.tree_after) return {Located::Pointwise, nullptr, -1, k};
-    std::unique_ptr<PatchCurvature> curvature = std::make_unique<PatchCurvature>(surface_, a, b);
-    const PatchCurvature& pc = *curvature;
-    tree = std::make_unique<PatchTree>();
-    tree->u0 = pc.u0();
-    tree->u1 = pc.u1();
-    tree->v0 = pc.v0();
-    tree->v1 = pc.v1();
-    tree->shape = pc.shape();
-    shapes_[k] = tree->shape;
-    ++cache_stats_.trees;
-    if (tree->shape != PatchShape::Generic) {
-      tree->zero = true;
-      ++cache_stats_.patch_exact_proofs;
-      ++cache_stats_.zero_patch_proofs;
-      for (const Bernstein2<Interval>& c : pc.enclosure().n) {
-        const CoefficientSign cs = c.coefficient_sign();
-        if (cs == CoefficientSign::Positive || cs == CoefficientSign::Negative)
-          tree->normal_nonzero = true;
-      }
-    } else {
-      tree->nodes.resize(1);
-      const Bernstein2<Interval>& f = pc.enclosure().kappa;
-      tree->nodes[0].state = PatchTree::state_of(f);
-      tree->grid_level = std::min(options_.tree_depth, 6);
-      tree->grid.assign(std::size_t{1} << (2 * tree->grid_level), -1);
-      tree->answers.assign(tree->grid.size(), 0);
-      // Kept for the exact coefficients (computed at most once).
-      tree->curvature = std::move(curvature);
-      if (tree->nodes[0].state == PatchTree::Pending) {
-        tree->nodes[0].kappa = std::make_unique<Bernstein2<Interval>>(f);
-        // Every coefficient interval straddles 0 or agrees with the others (the exact
-        // coefficients may all have one sign), or a point here already needed exact
-        // arithmetic (the intervals are too wide for this patch): the exact coefficients.
-        if (!mixed_for_certain(f) || exact_seen_[k]) {
-          const CoefficientSign es = exact_kappa(*tree).coefficient_sign();
-          if (es == CoefficientSign::Positive || es == CoefficientSign::Negative) {
-            tree->nodes[0].state =
-                es == CoefficientSign::Positive ? PatchTree::Positive : PatchTree::Negative;
-            tree->nodes[0].certificate = Certificate::Exact;
-            tree->nodes[0].kappa.reset();
-          } else {
-            make_tight(*tree);
-          }
-        }
-      }
-    }
+    build_tree(tree, a, b, k);
   }
   PatchTree& t = *tree;
   if (t.zero) return {Located::Zero, &t, -1, k};

@@ -108,6 +108,9 @@ class PointClassifier {
   struct PatchTree;
   struct Located;
   Located locate(double u, double v);
+  /// Patch (a, b)'s tree (index k) built on its first use: its shape, its root's state,
+  /// exact coefficients where the intervals cannot decide.
+  void build_tree(std::unique_ptr<PatchTree>& tree, int a, int b, std::size_t k);
   /// Decides or expands a pending node (returns its PatchTree::State).
   int settle(PatchTree& t, int node, int depth, double s0, double s1, double t0, double t1);
   /// Computes PatchTree::tight_kappa (one exact computation for the patch).

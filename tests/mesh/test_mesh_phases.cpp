@@ -10,6 +10,7 @@
 
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/mesh/detail/tessellation.h>
+#include "test_support.h"
 
 using namespace regionmill;
 
@@ -19,18 +20,6 @@ Model model_of(NurbsSurface s) {
   Model m;
   m.surfaces.push_back(ModelSurface{"s", std::move(s), false, {}, ""});
   return m;
-}
-
-// z = -(X^3 / 300 + Y^2 / 20) on [-10, 10]^2, u and v linear in X and Y: K has the
-// sign of X (convex from +z for X > 0, saddle for X < 0), parabolic line X = 0.
-NurbsSurface monge_patch() {
-  const double x[4] = {-1, -1.0 / 3, 1.0 / 3, 1}, x3[4] = {-1, 1, -1, 1};
-  const double y[3] = {-1, 0, 1}, y2[3] = {1, -1, 1};
-  std::vector<Vec3> pts;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 3; ++j)
-      pts.emplace_back(10 * x[i], 10 * y[j], -(1000 * x3[i] / 300 + 100 * y2[j] / 20));
-  return NurbsSurface(3, 2, {0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, std::move(pts));
 }
 
 // The largest distance from the surface's iso curve v = v0 between u0 and u1 to its chord.
@@ -77,7 +66,7 @@ TEST_CASE(
     "Mesh phase tessellate_surfaces: soup vertices on the surface with the analytic "
     "signs, no triangle across the parabolic line",
     "[mesh][phases]") {
-  const Model m = model_of(monge_patch());
+  const Model m = model_of(test::monge_dome_saddle());
   TessellationOptions o;
   o.chordal = 0.01;
   TaggedMesh out;

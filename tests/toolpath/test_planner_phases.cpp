@@ -11,6 +11,7 @@
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/kernel/trimmed_domain.h>
 #include <regionmill/toolpath/detail/planner.h>
+#include "test_support.h"
 
 using namespace regionmill;
 using regionmill::detail::IsoPiece;
@@ -32,21 +33,7 @@ MillOptions options(double r, double h) {
   return o;
 }
 
-// z = -(X^3 / 300 + Y^2 / 20) on [-10, 10]^2 (X = 10 x, x = -1 + 2u; Y likewise in v):
-// f_XX f_YY = X / 50 * 1 / 10, so K has the sign of X. A dome (convex from +z, the
-// normal's side) for X > 0, a saddle for X < 0; the parabolic curve is X = 0,
-// C(Y) = (0, Y, -Y^2 / 20). Degree (3, 2): x^3 has the Bernstein coefficients
-// (-1, 1, -1, 1), y^2 (1, -1, 1).
-NurbsSurface monge_patch() {
-  const double x[4] = {-1, -1.0 / 3, 1.0 / 3, 1}, x3[4] = {-1, 1, -1, 1};
-  const double y[3] = {-1, 0, 1}, y2[3] = {1, -1, 1};
-  std::vector<Vec3> pts;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 3; ++j)
-      pts.emplace_back(10 * x[i], 10 * y[j], -(1000 * x3[i] / 300 + 100 * y2[j] / 20));
-  return NurbsSurface(3, 2, {0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 1, 1, 1}, std::move(pts));
-}
-
+// The height of test::monge_dome_saddle at (X, Y).
 double z_of(double X, double Y) {
   return -(X * X * X / 300 + Y * Y / 20);
 }
@@ -97,7 +84,7 @@ TEST_CASE(
     "patch, within the distance the flat end keeps",
     "[toolpath][phases]") {
   const double r = 1.5;
-  Planned p(monge_patch(), options(r, 0.01));
+  Planned p(test::monge_dome_saddle(), options(r, 0.01));
   const auto& segs = p.planner.parabolic_segments();
   REQUIRE(!segs.empty());
   // Every segment point lies within gouge_distance() - r of C (what the distance adds is
@@ -162,7 +149,7 @@ TEST_CASE(
     "Planner phase split_piece: flat end where K > 0, ball where K < 0, split at the "
     "parabolic line",
     "[toolpath][phases]") {
-  Planned p(monge_patch(), options(1.5, 0.01));
+  Planned p(test::monge_dome_saddle(), options(1.5, 0.01));
   detail::SurfaceContextPtr c = p.planner.context(0);
   for (double v : {0.1, 0.37, 0.5, 0.8}) {
     CAPTURE(v);
@@ -201,7 +188,7 @@ TEST_CASE(
     "and loses no more than needed",
     "[toolpath][phases]") {
   const double r = 1.5;
-  Planned p(monge_patch(), options(r, 0.01));
+  Planned p(test::monge_dome_saddle(), options(r, 0.01));
   detail::SurfaceContextPtr c = p.planner.context(0);
   const NurbsSurface& S = p.model.surfaces[0].surface;
   for (double v : {0.2, 0.5, 0.9}) {
@@ -238,7 +225,7 @@ TEST_CASE(
     "for each tool",
     "[toolpath][phases]") {
   MillOptions o = options(1.5, 0.01);
-  Planned p(monge_patch(), o);
+  Planned p(test::monge_dome_saddle(), o);
   detail::SurfaceContextPtr c = p.planner.context(0);
   const NurbsSurface& S = p.model.surfaces[0].surface;
   const double rho = p.planner.ball_radius(), e = p.planner.chordal();
