@@ -243,193 +243,259 @@ struct DomainTriangulation {
   std::vector<std::array<int, 3>> tris;  ///< counter-clockwise in (u, v)
 };
 
-// The triangles of the trimmed domain of `ms`, whose grid is gu x gv.
-DomainTriangulation triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
-                                        const std::vector<double>& gv) {
-  const GridAxis au{gu}, av{gv};
-  const double u0 = gu.front(), u1 = gu.back(), v0 = gv.front(), v1 = gv.back();
-  // Loop points within 1e-9 of the domain's width from its boundary are put on it (CAD
-  // pcurves along a surface's edge are rarely exactly on it), so that they do not make
-  // slivers against the rectangle.
-  const double eu = 1e-9 * (u1 - u0), ev = 1e-9 * (v1 - v0);
-  auto snap = [](double x, double lo, double hi, double e) {
-    return std::abs(x - lo) <= e ? lo : (std::abs(x - hi) <= e ? hi : x);
-  };
-  std::vector<TrimLoop> loops;
-  bool outside = false;  // some loop point lies outside the parameter rectangle
-  for (const TrimLoop& l : ms.trims) {
-    TrimLoop c;
-    c.outer = l.outer;
-    for (const Vec2& p : l.uv) {
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
-        throw ArgumentError("tessellate: trim loop point is not finite");
-      const Vec2 q(snap(p.x(), u0, u1, eu), snap(p.y(), v0, v1, ev));
-      if (!c.uv.empty() && c.uv.back() == q) continue;
-      c.uv.push_back(q);
-    }
-    while (c.uv.size() > 1 && c.uv.back() == c.uv.front()) c.uv.pop_back();
-    if (c.uv.size() < 3) continue;
-    for (const Vec2& q : c.uv)
-      outside = outside || q.x() < u0 || q.x() > u1 || q.y() < v0 || q.y() > v1;
-    loops.push_back(std::move(c));
+// The triangles of the trimmed domain of a surface whose grid is gu x gv: the loops
+// cleaned, resampled to the grid's step, the grid points away from them added, all of
+// them triangulated with the loops (and the rectangle, when a loop leaves it) as
+// constraints, and the triangles inside the face kept.
+class DomainTriangulator {
+ public:
+  DomainTriangulator(const ModelSurface& ms, const std::vector<double>& gu,
+                     const std::vector<double>& gv)
+      : ms_(ms),
+        gu_(gu),
+        gv_(gv),
+        au_{gu},
+        av_{gv},
+        u0_(gu.front()),
+        u1_(gu.back()),
+        v0_(gv.front()),
+        v1_(gv.back()) {}
+
+  DomainTriangulation run() {
+    clean_loops();
+    if (loops_.empty()) return std::move(d_);
+    resample_loops();
+    add_grid_points();
+    if (outside_) add_rectangle();
+    Cdt cdt;
+    triangulate(cdt);
+    const std::vector<char> inside = components_inside(cdt);
+    collect_triangles(cdt, inside);
+    return std::move(d_);
   }
-  DomainTriangulation d;
-  if (loops.empty()) return d;
-  auto index_point = [&](const Vec2& p) {
-    return CdtPoint(au.to_index(p.x()), av.to_index(p.y()));
-  };
-  std::vector<std::pair<CdtPoint, CdtVertexInfo>> points;
-  auto add = [&](const Vec2& uv, bool boundary) {
-    const int id = static_cast<int>(d.uv.size());
-    d.uv.push_back(uv);
-    d.on_boundary.push_back(boundary ? 1 : 0);
-    points.emplace_back(index_point(uv), CdtVertexInfo{id});
+
+ private:
+  /// The loops without repeated points, snapped onto the rectangle where they are within
+  /// 1e-9 of it, without loops of fewer than 3 points; outside_ when a point leaves it.
+  /// @throws ArgumentError for a point that is not finite
+  void clean_loops() {
+    const double u0 = u0_, u1 = u1_, v0 = v0_, v1 = v1_;
+    // Loop points within 1e-9 of the domain's width from its boundary are put on it (CAD
+    // pcurves along a surface's edge are rarely exactly on it), so that they do not make
+    // slivers against the rectangle.
+    const double eu = 1e-9 * (u1 - u0), ev = 1e-9 * (v1 - v0);
+    auto snap = [](double x, double lo, double hi, double e) {
+      return std::abs(x - lo) <= e ? lo : (std::abs(x - hi) <= e ? hi : x);
+    };
+    for (const TrimLoop& l : ms_.trims) {
+      TrimLoop c;
+      c.outer = l.outer;
+      for (const Vec2& p : l.uv) {
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+          throw ArgumentError("tessellate: trim loop point is not finite");
+        const Vec2 q(snap(p.x(), u0, u1, eu), snap(p.y(), v0, v1, ev));
+        if (!c.uv.empty() && c.uv.back() == q) continue;
+        c.uv.push_back(q);
+      }
+      while (c.uv.size() > 1 && c.uv.back() == c.uv.front()) c.uv.pop_back();
+      if (c.uv.size() < 3) continue;
+      for (const Vec2& q : c.uv)
+        outside_ = outside_ || q.x() < u0 || q.x() > u1 || q.y() < v0 || q.y() > v1;
+      loops_.push_back(std::move(c));
+    }
+  }
+
+  CdtPoint index_point(const Vec2& p) const {
+    return CdtPoint(au_.to_index(p.x()), av_.to_index(p.y()));
+  }
+  int add(const Vec2& uv, bool boundary) {
+    const int id = static_cast<int>(d_.uv.size());
+    d_.uv.push_back(uv);
+    d_.on_boundary.push_back(boundary ? 1 : 0);
+    points_.emplace_back(index_point(uv), CdtVertexInfo{id});
     return id;
-  };
-  // Resample each loop edge (straight in (u, v), as the loops define the face) so that
-  // no piece is longer than the smallest grid step it meets, in either direction.
-  std::vector<std::vector<int>> chains;
-  for (const TrimLoop& l : loops) {
-    std::vector<int> chain;
-    const std::size_t n = l.uv.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const Vec2 a = l.uv[k], b = l.uv[(k + 1) % n];
-      const double hu = au.min_step(std::min(a.x(), b.x()), std::max(a.x(), b.x()));
-      const double hv = av.min_step(std::min(a.y(), b.y()), std::max(a.y(), b.y()));
-      const double m = std::max(
-          {1.0, std::ceil(std::abs(b.x() - a.x()) / hu), std::ceil(std::abs(b.y() - a.y()) / hv)});
-      const int pieces = static_cast<int>(std::min(m, 1e6));
-      chain.push_back(add(a, true));
-      for (int i = 1; i < pieces; ++i)
-        chain.push_back(add(a + (static_cast<double>(i) / pieces) * (b - a), true));
-    }
-    chains.push_back(std::move(chain));
   }
-  // Grid points inside the loops' box, except those closer than `clearance` (in grid
-  // steps) to a loop piece: they would make slivers against the constraints.
-  const double clearance = 0.3;
-  const int NU = static_cast<int>(gu.size()), NV = static_cast<int>(gv.size());
-  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
-  for (const auto& pv : points) {
-    xlo = std::min(xlo, pv.first.x());
-    xhi = std::max(xhi, pv.first.x());
-    ylo = std::min(ylo, pv.first.y());
-    yhi = std::max(yhi, pv.first.y());
-  }
-  const int i0 = std::clamp(static_cast<int>(std::floor(xlo)), 0, NU - 1);
-  const int i1 = std::clamp(static_cast<int>(std::ceil(xhi)), 0, NU - 1);
-  const int j0 = std::clamp(static_cast<int>(std::floor(ylo)), 0, NV - 1);
-  const int j1 = std::clamp(static_cast<int>(std::ceil(yhi)), 0, NV - 1);
-  const int W = i1 - i0 + 1, H = j1 - j0 + 1;
-  std::vector<char> near(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
-  for (const std::vector<int>& chain : chains) {
-    for (std::size_t k = 0; k < chain.size(); ++k) {
-      const CdtPoint& pa = points[static_cast<std::size_t>(chain[k])].first;
-      const CdtPoint& pb = points[static_cast<std::size_t>(chain[(k + 1) % chain.size()])].first;
-      const Vec2 a(pa.x(), pa.y()), b(pb.x(), pb.y());
-      const int ia = std::max(i0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - clearance)));
-      const int ib = std::min(i1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + clearance)));
-      const int ja = std::max(j0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - clearance)));
-      const int jb = std::min(j1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + clearance)));
-      for (int i = ia; i <= ib; ++i)
-        for (int j = ja; j <= jb; ++j)
-          if (point_segment_distance(Vec2(i, j), a, b) < clearance)
-            near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
-                 static_cast<std::size_t>(j - j0)] = 1;
+
+  void resample_loops() {
+    // Resample each loop edge (straight in (u, v), as the loops define the face) so that
+    // no piece is longer than the smallest grid step it meets, in either direction.
+    for (const TrimLoop& l : loops_) {
+      std::vector<int> chain;
+      const std::size_t n = l.uv.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec2 a = l.uv[k], b = l.uv[(k + 1) % n];
+        const double hu = au_.min_step(std::min(a.x(), b.x()), std::max(a.x(), b.x()));
+        const double hv = av_.min_step(std::min(a.y(), b.y()), std::max(a.y(), b.y()));
+        const double m = std::max({1.0, std::ceil(std::abs(b.x() - a.x()) / hu),
+                                   std::ceil(std::abs(b.y() - a.y()) / hv)});
+        const int pieces = static_cast<int>(std::min(m, 1e6));
+        chain.push_back(add(a, true));
+        for (int i = 1; i < pieces; ++i)
+          chain.push_back(add(a + (static_cast<double>(i) / pieces) * (b - a), true));
+      }
+      chains_.push_back(std::move(chain));
     }
   }
-  for (int i = i0; i <= i1; ++i)
-    for (int j = j0; j <= j1; ++j)
-      if (!near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
-                static_cast<std::size_t>(j - j0)])
-        add(Vec2(gu[static_cast<std::size_t>(i)], gv[static_cast<std::size_t>(j)]), false);
-  // The rectangle bounds the face too when a loop leaves it.
-  std::array<int, 4> corner{-1, -1, -1, -1};
-  if (outside) {
-    corner = {add(Vec2(u0, v0), true), add(Vec2(u1, v0), true), add(Vec2(u1, v1), true),
-              add(Vec2(u0, v1), true)};
+
+  void add_grid_points() {
+    // Grid points inside the loops' box, except those closer than `clearance` (in grid
+    // steps) to a loop piece: they would make slivers against the constraints.
+    const double clearance = 0.3;
+    const int NU = static_cast<int>(gu_.size()), NV = static_cast<int>(gv_.size());
+    double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
+    for (const auto& pv : points_) {
+      xlo = std::min(xlo, pv.first.x());
+      xhi = std::max(xhi, pv.first.x());
+      ylo = std::min(ylo, pv.first.y());
+      yhi = std::max(yhi, pv.first.y());
+    }
+    const int i0 = std::clamp(static_cast<int>(std::floor(xlo)), 0, NU - 1);
+    const int i1 = std::clamp(static_cast<int>(std::ceil(xhi)), 0, NU - 1);
+    const int j0 = std::clamp(static_cast<int>(std::floor(ylo)), 0, NV - 1);
+    const int j1 = std::clamp(static_cast<int>(std::ceil(yhi)), 0, NV - 1);
+    const int W = i1 - i0 + 1, H = j1 - j0 + 1;
+    std::vector<char> near(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
+    for (const std::vector<int>& chain : chains_) {
+      for (std::size_t k = 0; k < chain.size(); ++k) {
+        const CdtPoint& pa = points_[static_cast<std::size_t>(chain[k])].first;
+        const CdtPoint& pb = points_[static_cast<std::size_t>(chain[(k + 1) % chain.size()])].first;
+        const Vec2 a(pa.x(), pa.y()), b(pb.x(), pb.y());
+        const int ia =
+            std::max(i0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - clearance)));
+        const int ib =
+            std::min(i1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + clearance)));
+        const int ja =
+            std::max(j0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - clearance)));
+        const int jb =
+            std::min(j1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + clearance)));
+        for (int i = ia; i <= ib; ++i)
+          for (int j = ja; j <= jb; ++j)
+            if (point_segment_distance(Vec2(i, j), a, b) < clearance)
+              near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
+                   static_cast<std::size_t>(j - j0)] = 1;
+      }
+    }
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        if (!near[static_cast<std::size_t>(i - i0) * static_cast<std::size_t>(H) +
+                  static_cast<std::size_t>(j - j0)])
+          add(Vec2(gu_[static_cast<std::size_t>(i)], gv_[static_cast<std::size_t>(j)]), false);
   }
-  Cdt cdt;
-  cdt.insert(points.begin(), points.end());  // spatially sorted
-  // Handles of the constrained points (a repeated point keeps one vertex and one id).
-  std::vector<Cdt::Vertex_handle> handle(d.uv.size());
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
-    if (v->info().id >= 0) handle[static_cast<std::size_t>(v->info().id)] = v;
-  auto vertex = [&](int id) {
-    Cdt::Vertex_handle& h = handle[static_cast<std::size_t>(id)];
-    if (h == Cdt::Vertex_handle()) h = cdt.insert(points[static_cast<std::size_t>(id)].first);
-    return h;
-  };
-  auto constrain = [&](int a, int b) {
-    const Cdt::Vertex_handle va = vertex(a), vb = vertex(b);
-    if (va != vb) cdt.insert_constraint(va, vb);
-  };
-  for (const std::vector<int>& chain : chains)
-    for (std::size_t k = 0; k < chain.size(); ++k)
-      constrain(chain[k], chain[(k + 1) % chain.size()]);
-  if (outside)
-    for (int k = 0; k < 4; ++k)
-      constrain(corner[static_cast<std::size_t>(k)], corner[static_cast<std::size_t>((k + 1) % 4)]);
-  // Faces in connected sets between constraints; a set is in the face when it is bounded
-  // and the winding number of the loops around the centroid of its largest triangle is
-  // positive (inside the rectangle too). The nesting of the loops decides, as their
-  // orientations say: outer loops counter-clockwise, holes clockwise.
-  std::vector<char> inside;
-  std::vector<Cdt::Face_handle> stack;
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
-    if (f->info().component >= 0) continue;
-    const int c = static_cast<int>(inside.size());
-    bool bounded = true;
-    double best_area = -1;
-    CdtPoint best;
-    f->info().component = c;
-    stack.push_back(f);
-    while (!stack.empty()) {
-      const Cdt::Face_handle g = stack.back();
-      stack.pop_back();
-      if (cdt.is_infinite(g)) {
-        bounded = false;
-      } else {
-        const CdtKernel::Triangle_2 t = cdt.triangle(g);
-        const double a = t.area();
-        if (a > best_area) {
-          best_area = a;
-          best = CGAL::centroid(t);
+
+  void add_rectangle() {
+    // The rectangle bounds the face too when a loop leaves it.
+    corner_ = {add(Vec2(u0_, v0_), true), add(Vec2(u1_, v0_), true), add(Vec2(u1_, v1_), true),
+               add(Vec2(u0_, v1_), true)};
+  }
+
+  /// Every point inserted, the loops' chains (and the rectangle) as constraints.
+  void triangulate(Cdt& cdt) {
+    cdt.insert(points_.begin(), points_.end());  // spatially sorted
+    // Handles of the constrained points (a repeated point keeps one vertex and one id).
+    std::vector<Cdt::Vertex_handle> handle(d_.uv.size());
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+      if (v->info().id >= 0) handle[static_cast<std::size_t>(v->info().id)] = v;
+    auto vertex = [&](int id) {
+      Cdt::Vertex_handle& h = handle[static_cast<std::size_t>(id)];
+      if (h == Cdt::Vertex_handle()) h = cdt.insert(points_[static_cast<std::size_t>(id)].first);
+      return h;
+    };
+    auto constrain = [&](int a, int b) {
+      const Cdt::Vertex_handle va = vertex(a), vb = vertex(b);
+      if (va != vb) cdt.insert_constraint(va, vb);
+    };
+    for (const std::vector<int>& chain : chains_)
+      for (std::size_t k = 0; k < chain.size(); ++k)
+        constrain(chain[k], chain[(k + 1) % chain.size()]);
+    if (outside_)
+      for (int k = 0; k < 4; ++k)
+        constrain(corner_[static_cast<std::size_t>(k)],
+                  corner_[static_cast<std::size_t>((k + 1) % 4)]);
+  }
+
+  /// Per connected set of faces between constraints, whether it is in the face.
+  std::vector<char> components_inside(Cdt& cdt) const {
+    // Faces in connected sets between constraints; a set is in the face when it is bounded
+    // and the winding number of the loops around the centroid of its largest triangle is
+    // positive (inside the rectangle too). The nesting of the loops decides, as their
+    // orientations say: outer loops counter-clockwise, holes clockwise.
+    std::vector<char> inside;
+    std::vector<Cdt::Face_handle> stack;
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+      if (f->info().component >= 0) continue;
+      const int c = static_cast<int>(inside.size());
+      bool bounded = true;
+      double best_area = -1;
+      CdtPoint best;
+      f->info().component = c;
+      stack.push_back(f);
+      while (!stack.empty()) {
+        const Cdt::Face_handle g = stack.back();
+        stack.pop_back();
+        if (cdt.is_infinite(g)) {
+          bounded = false;
+        } else {
+          const CdtKernel::Triangle_2 t = cdt.triangle(g);
+          const double a = t.area();
+          if (a > best_area) {
+            best_area = a;
+            best = CGAL::centroid(t);
+          }
+        }
+        for (int i = 0; i < 3; ++i) {
+          if (g->is_constrained(i)) continue;
+          const Cdt::Face_handle n = g->neighbor(i);
+          if (n->info().component >= 0) continue;
+          n->info().component = c;
+          stack.push_back(n);
         }
       }
-      for (int i = 0; i < 3; ++i) {
-        if (g->is_constrained(i)) continue;
-        const Cdt::Face_handle n = g->neighbor(i);
-        if (n->info().component >= 0) continue;
-        n->info().component = c;
-        stack.push_back(n);
+      bool in = bounded && best_area > 0;
+      if (in) {
+        const Vec2 q(au_.from_index(best.x()), av_.from_index(best.y()));
+        in = ms_.surface.contains(q.x(), q.y()) && winding_number(loops_, q) > 0;
       }
+      inside.push_back(in ? 1 : 0);
     }
-    bool in = bounded && best_area > 0;
-    if (in) {
-      const Vec2 q(au.from_index(best.x()), av.from_index(best.y()));
-      in = ms.surface.contains(q.x(), q.y()) && winding_number(loops, q) > 0;
-    }
-    inside.push_back(in ? 1 : 0);
+    return inside;
   }
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!inside[static_cast<std::size_t>(f->info().component)]) continue;
-    std::array<int, 3> t;
-    for (int k = 0; k < 3; ++k) {
-      const Cdt::Vertex_handle v = f->vertex(k);
-      if (v->info().id < 0) {
-        // A point where constraints cross: on the boundary, put into the rectangle.
-        const Vec2 q(std::clamp(au.from_index(v->point().x()), u0, u1),
-                     std::clamp(av.from_index(v->point().y()), v0, v1));
-        v->info().id = static_cast<int>(d.uv.size());
-        d.uv.push_back(q);
-        d.on_boundary.push_back(1);
+
+  void collect_triangles(Cdt& cdt, const std::vector<char>& inside) {
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (!inside[static_cast<std::size_t>(f->info().component)]) continue;
+      std::array<int, 3> t;
+      for (int k = 0; k < 3; ++k) {
+        const Cdt::Vertex_handle v = f->vertex(k);
+        if (v->info().id < 0) {
+          // A point where constraints cross: on the boundary, put into the rectangle.
+          const Vec2 q(std::clamp(au_.from_index(v->point().x()), u0_, u1_),
+                       std::clamp(av_.from_index(v->point().y()), v0_, v1_));
+          v->info().id = static_cast<int>(d_.uv.size());
+          d_.uv.push_back(q);
+          d_.on_boundary.push_back(1);
+        }
+        t[static_cast<std::size_t>(k)] = v->info().id;
       }
-      t[static_cast<std::size_t>(k)] = v->info().id;
+      d_.tris.push_back(t);
     }
-    d.tris.push_back(t);
   }
-  return d;
+
+  const ModelSurface& ms_;
+  const std::vector<double>& gu_;
+  const std::vector<double>& gv_;
+  const GridAxis au_, av_;
+  const double u0_, u1_, v0_, v1_;
+  std::vector<TrimLoop> loops_;
+  bool outside_ = false;  ///< some loop point lies outside the parameter rectangle
+  DomainTriangulation d_;
+  std::vector<std::pair<CdtPoint, CdtVertexInfo>> points_;
+  std::vector<std::vector<int>> chains_;
+  std::array<int, 4> corner_{-1, -1, -1, -1};
+};
+
+DomainTriangulation triangulate_trimmed(const ModelSurface& ms, const std::vector<double>& gu,
+                                        const std::vector<double>& gv) {
+  return DomainTriangulator(ms, gu, gv).run();
 }
 
 // ---------------------------------------------------------------- per surface
