@@ -1,12 +1,17 @@
 // Teapot classification (region map + parabolic curves) at tolerances 1e-3 .. 1e-6,
 // with the share of quadtree cells decided by interval vs exact arithmetic; and how the
 // time grows with the number of patches: the same teapot with every patch split k x k
-// by knot insertion (32 k^2 Bezier patches, the same geometry).
+// by knot insertion (32 k^2 Bezier patches, the same geometry); and with the number of
+// surfaces: n separate bilinear patches (saddles), whose time per surface stays flat (it
+// grew with n when every patch job kept a per-surface array of the whole model: 5 000
+// surfaces took 4.9 s and 1.4 GB).
 //
 //   build/benchmarks/bench_classify
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include <regionmill/classification/region_map.h>
 #include <regionmill/io/surface_reader.h>
@@ -77,6 +82,40 @@ void BM_ClassifyTeapotPatches(benchmark::State& state) {
 // apexes) become nearly parabolic and the quadtree refines along them to its depth
 // limit (k = 4: 490 k cells, 187 s; k = 8: 748 k cells, 281 s on one core).
 BENCHMARK(BM_ClassifyTeapotPatches)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+/// n bilinear patches side by side on a grid, corner heights varying: n surfaces.
+Model bilinear_grid(int n) {
+  Model m;
+  const int k = static_cast<int>(std::ceil(std::sqrt(n)));
+  for (int i = 0; i < n; ++i) {
+    const int x = i % k, y = i / k;
+    std::vector<Vec3> pts;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        pts.emplace_back(x + a, y + b, 0.1 * (((x + a) * 7 + (y + b) * 3) % 5));
+    m.surfaces.push_back(ModelSurface{"p" + std::to_string(i),
+                                      NurbsSurface(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, pts),
+                                      false,
+                                      {},
+                                      ""});
+  }
+  return m;
+}
+
+void BM_ClassifySurfaces(benchmark::State& state) {
+  const Model m = bilinear_grid(static_cast<int>(state.range(0)));
+  RegionMapOptions o;
+  o.threads = 1;
+  for (auto _ : state) {
+    RegionMap r = compute_region_map(m, o);
+    double sink = r.totals.saddle;
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["us_per_surface"] = benchmark::Counter(
+      static_cast<double>(state.range(0)) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_ClassifySurfaces)->Arg(1000)->Arg(4000)->Arg(16000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

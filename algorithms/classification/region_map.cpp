@@ -506,7 +506,7 @@ class PatchWork {
     } else {
       piece.area = polygon_area_3d(s_, piece.uv);
     }
-    RegionTotals& t = out_.per_surface[static_cast<std::size_t>(si_)];
+    RegionTotals& t = out_.totals;  // this patch's surface (map_patches)
     t.add(label, piece.area);
     if (label == RegionLabel::Developable && bends_away) t.developable_bends_away += piece.area;
     out_.pieces.push_back(std::move(piece));
@@ -809,7 +809,7 @@ void classify_analytic_patch(const ModelSurface& ms, int si, int a, int b, bool 
         ms.trims.empty() ? polygon_area_3d(s, piece.uv) : trimmed_piece_area(s, piece.uv, ms.trims);
     if (label == RegionLabel::Undecided) out.stats.undecided_area_param += (vb - va) / (v1 - v0);
     if (!(piece.area > 0) && !ms.trims.empty()) return;  // wholly outside the face
-    RegionTotals& t = out.per_surface[static_cast<std::size_t>(si)];
+    RegionTotals& t = out.totals;                        // this patch's surface (map_patches)
     t.add(label, piece.area);
     if (piece.bends_away) t.developable_bends_away += piece.area;
     out.pieces.push_back(std::move(piece));
@@ -1030,7 +1030,7 @@ void map_patches(const Model& model, const RegionMapOptions& options, RegionMap&
         jobs.push_back({static_cast<int>(si), a, b, sp});
   }
   struct Part {
-    RegionMap map;
+    RegionMap map;  ///< the patch's pieces, points, stats; map.totals: its share of its surface
     std::vector<Segment> segs;
     std::vector<PatchEdges> edges;
   };
@@ -1039,7 +1039,6 @@ void map_patches(const Model& model, const RegionMapOptions& options, RegionMap&
     const Job& j = jobs[k];
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(j.si)];
     Part& p = parts[k];
-    p.map.per_surface.resize(model.surfaces.size());
     const TrimClipper* clipper = clippers[static_cast<std::size_t>(j.si)].get();
     TrimClipper::Side side = TrimClipper::Side::inside;
     if (clipper) {
@@ -1063,7 +1062,7 @@ void map_patches(const Model& model, const RegionMapOptions& options, RegionMap&
   for (std::size_t k = 0; k < parts.size(); ++k) {
     Part& p = parts[k];
     const std::size_t si = static_cast<std::size_t>(jobs[k].si);
-    out.per_surface[si] += p.map.per_surface[si];
+    out.per_surface[si] += p.map.totals;
     out.stats += p.map.stats;
     for (RegionPiece& x : p.map.pieces) out.pieces.push_back(std::move(x));
     for (SingularPoint& x : p.map.singular_points) out.singular_points.push_back(std::move(x));

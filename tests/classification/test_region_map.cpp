@@ -500,3 +500,32 @@ TEST_CASE("RegionTotals: add() by label and += field by field", "[classification
   CHECK(a.undecided_area_param == 3);
   CHECK(a.exact_skipped == 1);
 }
+
+TEST_CASE("Region map per surface: each surface's totals are those of its own map, bit for bit",
+          "[region_map]") {
+  // The whole model's map adds each patch job's share into its surface; mapping one
+  // surface alone adds the same shares in the same order.
+  const Model teapot = read_model(REGIONMILL_SOURCE_DIR "/data/teapot.bpt");
+  RegionMapOptions o;
+  o.flip_normals = true;
+  const RegionMap all = compute_region_map(teapot, o);
+  REQUIRE(all.per_surface.size() == teapot.surfaces.size());
+  RegionTotals sum;
+  for (std::size_t k = 0; k < teapot.surfaces.size(); ++k) {
+    CAPTURE(k);
+    Model one;
+    one.surfaces.push_back(teapot.surfaces[k]);
+    const RegionTotals alone = compute_region_map(one, o).totals;
+    const RegionTotals& t = all.per_surface[k];
+    CHECK(t.convex == alone.convex);
+    CHECK(t.concave == alone.concave);
+    CHECK(t.saddle == alone.saddle);
+    CHECK(t.developable == alone.developable);
+    CHECK(t.flat == alone.flat);
+    CHECK(t.undecided == alone.undecided);
+    CHECK(t.developable_bends_away == alone.developable_bends_away);
+    CHECK(t.total() > 0);
+    sum += t;
+  }
+  CHECK(all.totals.total() == sum.total());
+}
