@@ -20,6 +20,7 @@
 #include <regionmill/io/folder_lock.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/number_text.h>
+#include <regionmill/io/text_file.h>
 #include "cli_args.h"
 #include "commands.h"
 #include "phase.h"
@@ -109,6 +110,18 @@ void apply_output_limit() {
   set_max_output_bytes(static_cast<std::uint64_t>(mb.value) << 20);
 }
 
+/// REGIONMILL_MAX_INPUT_MB: the largest input file, in MiB, as REGIONMILL_MAX_OUTPUT_MB.
+void apply_input_limit() {
+  const char* env = std::getenv("REGIONMILL_MAX_INPUT_MB");
+  if (env == nullptr || *env == '\0') return;
+  const ParsedInteger mb = parse_integer(env);
+  if (mb.status != NumberStatus::Ok || mb.value < 1 || mb.value > (1LL << 40))
+    throw UsageError("REGIONMILL_MAX_INPUT_MB must be a whole number of MiB >= 1, not '" +
+                         std::string(env).substr(0, 60) + "'",
+                     "");
+  set_max_input_bytes(static_cast<std::uint64_t>(mb.value) << 20);
+}
+
 /// " in the region map", or nothing outside the commands' phases.
 std::string in_phase() {
   const char* phase = Phase::current();
@@ -119,6 +132,7 @@ int run(int argc, const char* const* argv) {
   const std::vector<CommandSpec> all = specs();
   try {
     apply_output_limit();
+    apply_input_limit();
     const ParsedArgs args = parse_args(arguments(argc, argv), all, common_options());
     if (args.has("--help")) {
       std::cout << (args.command ? command_help(*args.command) : general_help());

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include <regionmill/io/input_error.h>
+#include <regionmill/io/text_file.h>
 #include "occt/cad_module.h"
 
 namespace regionmill {
@@ -113,6 +114,7 @@ const char* to_string(CadFormat format) {
 }
 
 CadModel read_cad_model(const std::string& path, CadFormat format, const CadReadOptions& options) {
+  check_input_file(path);
   return cad_module(path).read(path, format, options);
 }
 

@@ -56,3 +56,28 @@ TEST_CASE("cli: an output that cannot be written is exit 4 naming the file", "[a
   CHECK_THAT(r.err, Catch::Contains("cannot write in the output folder /proc/self"));
   CHECK_THAT(r.err, !Catch::Contains("internal error"));
 }
+
+TEST_CASE("cli: an input that is an endless stream or over REGIONMILL_MAX_INPUT_MB is exit 2",
+          "[apps][limits]") {
+  namespace fs = std::filesystem;
+  for (const char* name : {"zero.json", "zero.bpt", "zero.step"}) {
+    INFO(name);
+    const std::string link = scratch().file(name);
+    fs::remove(link);
+    fs::create_symlink("/dev/zero", link);
+    const CliResult r = run_cli({"info", link}, "REGIONMILL_MAX_INPUT_MB=4 ");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(link));
+    CHECK_THAT(r.err,
+               Catch::Contains("input limit of 4 MiB") || Catch::Contains("not a regular file"));
+    fs::remove(link);
+  }
+  // A real file over the limit, and a bad value of the variable.
+  const std::string big = scratch().write("big.json", std::string((std::size_t{1} << 20) + 7, ' '));
+  const CliResult over = run_cli({"info", big}, "REGIONMILL_MAX_INPUT_MB=1 ");
+  CHECK(over.status == 2);
+  CHECK_THAT(over.err, Catch::Contains("big.json") && Catch::Contains("input limit of 1 MiB"));
+  const CliResult bad = run_cli({"info", big}, "REGIONMILL_MAX_INPUT_MB=0 ");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("REGIONMILL_MAX_INPUT_MB must be"));
+}
