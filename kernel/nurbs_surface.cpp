@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <regionmill/kernel/bezier_patch.h>
@@ -85,6 +86,31 @@ NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<V
     }
     if (weights_[k] != 1.0) rational_ = true;
   }
+  normalise_weights();
+}
+
+void NurbsSurface::normalise_weights() {
+  if (!rational_) return;
+  // Weights all equal: the surface is the polynomial one, exactly.
+  if (std::all_of(weights_.begin(), weights_.end(),
+                  [&](double w) { return w == weights_.front(); })) {
+    weights_.assign(weights_.size(), 1.0);
+    rational_ = false;
+    return;
+  }
+  // Weights far from 1 (beyond 2^+-64: a whole-model scaling, 1e77 or 1e300) are scaled
+  // by the power of two that brings the largest into [1, 2): exact (no weight is
+  // rounded), the same surface, evaluations bit for bit the same, and the products of
+  // weights that curvature and distance polynomials take far from overflow and
+  // underflow. Weights of ordinary size (a circle's 1 and 2, or 1 and sqrt(2)/2) stay.
+  const auto [lo, hi] = std::minmax_element(weights_.begin(), weights_.end());
+  int k = std::ilogb(*hi);
+  if (std::abs(k) <= 64) return;
+  // Scaling down may not push the smallest weight below the normal range.
+  if (k > 0)
+    k = std::max(0, std::min(k, std::ilogb(*lo) - std::numeric_limits<double>::min_exponent + 1));
+  if (k == 0) return;
+  for (double& w : weights_) w = std::ldexp(w, -k);
 }
 
 NurbsSurface::NurbsSurface(int degree_u, int degree_v, std::vector<double> knots_u,

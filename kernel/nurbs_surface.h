@@ -27,7 +27,9 @@ struct Box3 {
 class NurbsSurface {
  public:
   /// @param points row-major: points[i * count_v() + j], i along u, j along v.
-  /// @param weights empty (polynomial) or one weight > 0 per point, same layout.
+  /// @param weights empty (polynomial) or one weight > 0 per point, same layout. Stored
+  ///        normalised (the same surface): all equal -> all 1; largest beyond 2^+-64 ->
+  ///        all scaled by a power of two so that the largest lies in [1, 2).
   /// @throws NurbsError when counts mismatch, a value is not finite or a weight <= 0
   ///         (KnotVector validates the knots and degrees).
   NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<Vec3> points,
@@ -92,6 +94,9 @@ class NurbsSurface {
   KnotVector ku_, kv_;
   std::vector<Vec3> points_;
   std::vector<double> weights_;
+  /// Equal weights become 1 (polynomial); weights beyond 2^+-64 are scaled by the power of
+  /// two that puts the largest in [1, 2) (exact: the same surface).
+  void normalise_weights();
   bool rational_;
 };
 

@@ -2,10 +2,10 @@
 // streams are refused with an InputError naming the file, files within it are read whole.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/surface_reader.h>
@@ -31,15 +31,15 @@ std::string scratch_file(const std::string& name, std::size_t bytes) {
 
 }  // namespace
 
-TEST_CASE("Input limit: a file within it is read whole, one byte over is refused",
-          "[io][limits]") {
+TEST_CASE("Input limit: a file within it is read whole, one byte over is refused", "[io][limits]") {
   CHECK(max_input_bytes() == kDefaultMaxInputBytes);
   const InputLimit limit(std::uint64_t{3} << 20);  // 3 MiB: more than one read piece
   const std::string at = scratch_file("rm_at_limit", std::size_t{3} << 20);
   const std::string over = scratch_file("rm_over_limit", (std::size_t{3} << 20) + 1);
   CHECK(read_text_file(at).size() == (std::size_t{3} << 20));
-  CHECK_THROWS_WITH(read_text_file(over), Catch::Contains(over) &&
-                                              Catch::Contains("larger than the input limit of 3 MiB"));
+  CHECK_THROWS_WITH(
+      read_text_file(over),
+      Catch::Contains(over) && Catch::Contains("larger than the input limit of 3 MiB"));
   CHECK_NOTHROW(check_input_file(at));
   CHECK_THROWS_AS(check_input_file(over), InputError);
   fs::remove(at);
@@ -49,12 +49,12 @@ TEST_CASE("Input limit: a file within it is read whole, one byte over is refused
 TEST_CASE("Input limit: an endless stream is refused at the limit, for every reader",
           "[io][limits]") {
   const InputLimit limit(std::uint64_t{2} << 20);
-  CHECK_THROWS_WITH(read_text_file("/dev/zero"), Catch::Contains("/dev/zero") &&
-                                                     Catch::Contains("larger than the input limit"));
+  CHECK_THROWS_WITH(read_text_file("/dev/zero"),
+                    Catch::Contains("/dev/zero") && Catch::Contains("larger than the input limit"));
   // The readers by extension, through a link named as their format.
   for (const char* ext : {".json", ".bpt"}) {
-    const fs::path link = fs::temp_directory_path() /
-                          ("rm_zero_" + std::to_string(::getpid()) + std::string(ext));
+    const fs::path link =
+        fs::temp_directory_path() / ("rm_zero_" + std::to_string(::getpid()) + std::string(ext));
     fs::remove(link);
     fs::create_symlink("/dev/zero", link);
     CHECK_THROWS_AS(read_model(link.string()), InputError);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -354,4 +355,53 @@ TEST_CASE("SurfaceBernstein: refined_box_bounds split loose boxes and still boun
   CHECK(worst_refined <= 2 * 2.5);
   CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, -1, 3), ArgumentError);
   CHECK_THROWS_AS(sb.refined_box_bounds(0, 0, 0, 1, 0, 1, false, 0.1, 9), ArgumentError);
+}
+
+TEST_CASE("Weights scaled uniformly give the same surface: normalised on construction",
+          "[kernel][surface]") {
+  const NurbsSurface t = analytic::torus(3, 1);
+  auto scaled = [&](double f) {
+    std::vector<double> w = t.weights();
+    for (double& x : w) x *= f;
+    return NurbsSurface(t.knots_u(), t.knots_v(), t.points(), w);
+  };
+  // Ordinary weights stay as given (a circle's 1, 2 and 4).
+  CHECK(scaled(1).weights() == t.weights());
+  CHECK(scaled(8).weights() == scaled(8).weights());
+  CHECK(scaled(8).weights()[0] == 8 * t.weights()[0]);
+  // Far from 1 by a power of two: one stored form for all of them (the largest weight 1),
+  // and the unscaled surface's points and derivatives bit for bit (a power of two
+  // scales numerator and denominator exactly).
+  const std::vector<double> far = scaled(std::ldexp(1.0, 80)).weights();
+  CHECK(*std::max_element(far.begin(), far.end()) == 1);
+  for (int e : {80, 200, 900, -80, -200, -900}) {
+    CAPTURE(e);
+    const NurbsSurface s = scaled(std::ldexp(1.0, e));
+    CHECK(s.weights() == far);
+    for (double u : {0.0, 0.13, 0.5, 0.77})
+      for (double v : {0.0, 0.31, 0.6}) {
+        CHECK(s.evaluate(u, v) == t.evaluate(u, v));
+        CHECK(s.derivatives(u, v).suv == t.derivatives(u, v).suv);
+      }
+  }
+  // By any factor far from 1: the same points to rounding, derivatives finite.
+  for (double f : {1e30, 1e77, 1e150, 1e300, 1e-30, 1e-300}) {
+    CAPTURE(f);
+    const NurbsSurface s = scaled(f);
+    double wmax = 0;
+    for (double w : s.weights()) wmax = std::max(wmax, w);
+    CHECK(wmax < 8);
+    for (double u : {0.0, 0.13, 0.5, 0.77})
+      for (double v : {0.0, 0.31, 0.6}) {
+        CHECK((s.evaluate(u, v) - t.evaluate(u, v)).norm() <= 1e-14 * 4);
+        const SurfaceDerivatives d = s.derivatives(u, v), e = t.derivatives(u, v);
+        CHECK((d.suu - e.suu).norm() <= 1e-12 * (1 + e.suu.norm()));
+      }
+  }
+  // Weights all equal: the polynomial surface.
+  const NurbsSurface p = analytic::plane();
+  const NurbsSurface q(p.knots_u(), p.knots_v(), p.points(),
+                       std::vector<double>(p.points().size(), 1e200));
+  CHECK(!q.rational());
+  CHECK(q.weights() == p.weights());
 }
