@@ -2,6 +2,7 @@
 
 #include "mesh.h"
 #include "mill.h"
+#include "read_watchdog.h"
 #include "report.h"
 #include "verify.h"
 
@@ -53,7 +54,10 @@ LoadedModel load_model(const ParsedArgs& args) {
   // A bad list is a usage error, reported before a large file is read.
   const std::vector<FaceRange> ranges =
       text ? parse_face_list(*text, command) : std::vector<FaceRange>{};
-  CadModel file = read_surface_file(path);
+  CadModel file = [&] {
+    const ReadWatchdog watchdog(path, read_timeout_seconds());
+    return read_surface_file(path);
+  }();
   if (!text) return take_all_surfaces(std::move(file));
   const std::vector<std::size_t> index =
       select_faces(ranges, file.model.surfaces.size(), path, command);

@@ -83,6 +83,15 @@ sigset_t interrupt_signals() {
   return s;
 }
 
+void remove_listed_and_exit(int status) {
+  CleanupList& list = cleanup_list();
+  // Kept locked, as clean_up_and_end: nothing creates or renames a path after this.
+  list.mutex.lock();
+  for (const std::string& f : list.files) ::unlink(f.c_str());
+  for (auto d = list.folders.rbegin(); d != list.folders.rend(); ++d) ::rmdir(d->c_str());
+  ::_exit(status);
+}
+
 void install_interrupt_cleanup() {
   static std::once_flag once;
   std::call_once(once, [] {

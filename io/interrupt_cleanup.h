@@ -29,6 +29,10 @@ sigset_t interrupt_signals();
 /// installs handlers by itself. Without it the list is kept all the same, and unused.
 void install_interrupt_cleanup();
 
+/// Removes every path listed (as an interrupt would) and ends the process with `status`,
+/// from any thread, at once: for a watchdog that gives up on a call that does not return.
+[[noreturn]] void remove_listed_and_exit(int status);
+
 /// Holds the list of paths to remove on an interrupt, with interrupt_signals() blocked in
 /// this thread, for as long as it lives: create a path and register it inside one scope,
 /// and remove it and forget it inside one scope, and no interrupt can fall in between.

@@ -1,6 +1,8 @@
 // The CLI on CAD files: info's per-face summary and --faces for every command.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -254,4 +256,29 @@ TEST_CASE("cli: mill plans a face whose domain's end the affine map a + 1 (b - a
   const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
   CHECK(rep["passes"].size() > 10);
   for (const auto& p : rep["passes"]) CHECK(p["surface"] == 12);
+}
+
+TEST_CASE("cli cad: a BREP cut short makes OCCT's reader spin; the read time limit ends it, exit 2",
+          "[apps][cad][limits]") {
+  // BRepTools::Read does not return on Motor-c.brep cut at 95 % of its bytes.
+  const std::string whole = slurp(REGIONMILL_OCCT_DATA "/occ/Motor-c.brep");
+  REQUIRE(whole.size() > 1000);
+  const std::string cut = scratch().write("cut95.brep", whole.substr(0, whole.size() * 95 / 100));
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli({"info", cut}, "REGIONMILL_READ_TIMEOUT=1 ");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains(cut) && Catch::Contains("did not finish within 1 s"));
+  CHECK(seconds < 20);
+  // A run with --out leaves the folder as it was: a new one is not left behind.
+  const std::string out = scratch().file("cut95_out");
+  const CliResult m = run_cli({"mill", cut, "--tool-radius", "1", "--scallop", "0.1", "--out", out},
+                              "REGIONMILL_READ_TIMEOUT=1 ");
+  CHECK(m.status == 2);
+  CHECK(!std::filesystem::exists(out));
+  // The limit's value is checked.
+  const CliResult bad = run_cli({"info", cut}, "REGIONMILL_READ_TIMEOUT=-3 ");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("REGIONMILL_READ_TIMEOUT must be"));
 }
