@@ -878,6 +878,7 @@ double Planner::path_length(SurfaceContext& c, Direction d,
 MillResult Planner::run() {
   const auto start = std::chrono::steady_clock::now();
   check_inputs();
+  check_work_estimate();
   MillResult res = empty_result();
   find_parabolic_set(res);
   std::vector<SurfacePlan> plans = plan_iso_curves(res);
@@ -907,6 +908,63 @@ void Planner::check_inputs() {
   // where the pass bends toward the tool: the cross-feed cusps get the rest of h.
   h_cusp_ = o_.scallop - chordal_;
   diag_ = model_.control_box().diagonal();
+}
+
+void Planner::check_work_estimate() const {
+  if (!o_.interference || !(o_.max_check_positions > 0)) return;
+  // Before any planning: a pass cuts a strip no wider than the widest step-over there
+  // (the tool's on a circle of the smallest curvature bending away from it: flat_stepover
+  // and ball_stepover, each at most their plane's value), so the passes are at least
+  // sum(area / widest) long over a 16 x 16 grid per surface (midpoint rule, inside the
+  // trims); the interference check places a position every `spacing` along them
+  // (check_budget). Above the limit the check would refuse after the planning: refused
+  // now, before the iso curves can take minutes and gigabytes.
+  const double tolerance =
+      o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
+  const double spacing = std::sqrt(8 * tolerance * std::min(o_.tool_radius, rho_));
+  const bool flat = o_.strategy != MillStrategy::BallOnly;
+  double length = 0, area = 0;
+  for (const ModelSurface& ms : model_.surfaces) {
+    const NurbsSurface& S = ms.surface;
+    const bool flip = ms.flip_normal != o_.flip_normals;
+    const double u0 = S.knots_u().front(), u1 = S.knots_u().back();
+    const double v0 = S.knots_v().front(), v1 = S.knots_v().back();
+    constexpr int kN = 16;
+    for (int i = 0; i < kN; ++i)
+      for (int j = 0; j < kN; ++j) {
+        const double u = lerp_in(u0, u1, (i + 0.5) / kN), v = lerp_in(v0, v1, (j + 0.5) / kN);
+        if (!ms.trims.empty() && !inside_trims(ms, Vec2(u, v))) continue;
+        const SurfaceDerivatives d = S.derivatives(u, v);
+        const Vec3 nn = d.normal();
+        const double dA = nn.norm() * (u1 - u0) * (v1 - v0) / (kN * kN);
+        if (!(dA > 0) || !std::isfinite(dA)) continue;
+        const Vec3 n = (flip ? -1.0 : 1.0) * nn / nn.norm();
+        // Principal curvatures along n; bending away from the tool is -kappa.
+        const double E = d.su.dot(d.su), F = d.su.dot(d.sv), G = d.sv.dot(d.sv);
+        const double L = d.suu.dot(n), M = d.suv.dot(n), N = d.svv.dot(n);
+        const double det = E * G - F * F;
+        const double K = (L * N - M * M) / det, H = (E * N - 2 * F * M + G * L) / (2 * det);
+        const double root = std::sqrt(std::max(0.0, H * H - K));
+        const double away = std::max(0.0, std::min(-(H + root), -(H - root)));
+        if (!std::isfinite(away)) continue;
+        const double widest = std::max(
+            ball_stepover(rho_, h_cusp_, away),
+            flat ? flat_stepover(o_.tool_radius, h_cusp_, away, o_.flat_stepover_cap) : 0.0);
+        area += dA;
+        length += dA / widest;
+      }
+  }
+  const double n = length / spacing;
+  if (n > static_cast<double>(o_.max_check_positions)) {
+    char msg[500];
+    std::snprintf(msg, sizeof msg,
+                  "the interference check would test at least about %.3g tool positions "
+                  "(limit %ld; passes of at least %.3g over an area of %.3g, a position every "
+                  "%.3g): a larger scallop or tool, fewer faces, or no interference check "
+                  "makes it smaller",
+                  n, o_.max_check_positions, length, area, spacing);
+    throw ToolpathLimitError(msg);
+  }
 }
 
 MillResult Planner::empty_result() const {

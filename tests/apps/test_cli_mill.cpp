@@ -221,12 +221,22 @@ TEST_CASE("cli: mill refuses a toolpath over --max-check-positions, writing noth
   const CliResult r =
       run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
                "--max-check-positions", "1000", "--out", dir, "--quiet"});
+  // 1000: below the bound from the area alone (about 3.7e3), refused before planning.
   CHECK(r.status == 2);
-  CHECK_THAT(r.err, Catch::StartsWith("regionmill: the interference check would test about "));
-  CHECK_THAT(r.err, Catch::Contains("(limit 1000)"));
+  CHECK_THAT(r.err,
+             Catch::StartsWith("regionmill: the interference check would test at least about "));
+  CHECK_THAT(r.err, Catch::Contains("(limit 1000;"));
   CHECK_THAT(r.err, Catch::Contains("--max-check-positions"));
   CHECK_FALSE(std::filesystem::exists(dir + "/report.json"));
   CHECK_FALSE(std::filesystem::exists(dir + "/toolpath.apt"));
+  // 10 000: above that bound, below what the planned passes need: refused after planning.
+  const CliResult later =
+      run_cli({"mill", teapot, "--flip-normals", "--tool-radius", "0.16", "--scallop", "0.008",
+               "--max-check-positions", "10000", "--out", dir, "--quiet"});
+  CHECK(later.status == 2);
+  CHECK_THAT(later.err, Catch::StartsWith("regionmill: the interference check would test about "));
+  CHECK_THAT(later.err, Catch::Contains("(limit 10000)"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/report.json"));
   for (const char* bad : {"-1", "1.5", "x"}) {
     const CliResult b = run_cli({"mill", teapot, "--tool-radius", "0.16", "--scallop", "0.008",
                                  "--max-check-positions", bad});

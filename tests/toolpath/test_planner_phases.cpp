@@ -329,3 +329,30 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE(
+    "Planner phase check_work_estimate: a scallop tiny against the part is refused before "
+    "any planning, a usual one is not",
+    "[toolpath][phases]") {
+  // Sphere octant of radius 1: area pi / 2, curvature 1 bending away everywhere, so no
+  // pass strip is wider than the flat end's sqrt(8 h) (h << r): the passes are at least
+  // (pi / 2) / sqrt(8 h) long, with a position every sqrt(8 (h / 4) r).
+  const double r = 0.05;
+  for (double h : {1e-7, 1e-8}) {
+    CAPTURE(h);
+    const MillOptions o = options(r, h);
+    const Model m = model_of(analytic::sphere_octant(1));
+    std::vector<std::size_t> index;
+    Planner planner(m, o, index, nullptr);
+    planner.check_inputs();
+    const double cusp = planner.cusp_limit();
+    const double bound =
+        (M_PI / 2) / flat_stepover(r, cusp, 1, o.flat_stepover_cap) / std::sqrt(8 * (h / 4) * r);
+    REQUIRE(bound > 2.0 * o.max_check_positions);
+    CHECK_THROWS_WITH(planner.check_work_estimate(), Catch::Contains("at least about"));
+    CHECK_THROWS_AS(plan_toolpath(m, o), ToolpathLimitError);
+  }
+  // At h = 1e-3 the bound is far below the limit: planning goes on.
+  Planned usual(analytic::sphere_octant(1), options(r, 1e-3));
+  CHECK_NOTHROW(usual.planner.check_work_estimate());
+}

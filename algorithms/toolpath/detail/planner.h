@@ -87,6 +87,10 @@ class Planner {
   // ---- the phases of run(), in order; public so that each can be run and tested ----
   /// Options and file indices (@throws ArgumentError); the radii and tolerances derived.
   void check_inputs();
+  /// @throws ToolpathLimitError when a lower bound on the interference check's
+  ///         positions (the model's area over the widest step-over and the position
+  ///         spacing) exceeds max_check_positions: refused before any planning
+  void check_work_estimate() const;
   /// The tools, units and safety sphere of the toolpath; nothing planned.
   MillResult empty_result() const;
   /// The region map, the parabolic set R as segments, the local-gouge distance r_gouge_
