@@ -24,6 +24,7 @@
 #include <regionmill/io/surface_reader.h>
 #include "commands.h"
 #include "phase.h"
+#include "progress_printer.h"
 #include "report.h"
 
 namespace regionmill::cli {
@@ -115,9 +116,12 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   const Model& model = m.model;
   long patches = 0;
   for (const ModelSurface& s : model.surfaces) patches += s.surface.patch_count();
-  if (!quiet)
+  ProgressPrinter progress(err);
+  if (!quiet) {
     err << "regionmill: classifying " << model.surfaces.size() << " surfaces (" << patches
         << " Bezier patches) at tolerance " << o.tolerance << "\n";
+    o.progress = progress.fn();
+  }
   const RegionMap map = [&] {
     const Phase phase("the region map");
     return compute_region_map(model, o);

@@ -20,6 +20,7 @@
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
 #include "phase.h"
+#include "progress_printer.h"
 #include "report.h"
 
 namespace regionmill::cli {
@@ -191,6 +192,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     return load_model(args);
   }();
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
+  ProgressPrinter progress(err);
+  if (!quiet) job.plan.progress = progress.fn();
   MillJob j;
   try {
     const Phase phase("the toolpath");

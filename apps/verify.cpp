@@ -16,6 +16,7 @@
 #include <regionmill/kernel/error.h>
 #include <regionmill/verify/toolpath_check.h>
 #include "commands.h"
+#include "progress_printer.h"
 
 namespace regionmill::cli {
 
@@ -349,9 +350,12 @@ int run_verify(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
                      format_double(limits.scallop.value) + " (" + limits.scallop.source + ")");
   const LoadedModel m = load_model(args);
   check_report_fits(report, m.model, *report_path, args.positionals.at(0));
-  if (!args.has("--quiet"))
+  ProgressPrinter progress(err);
+  if (!args.has("--quiet")) {
     err << "regionmill: verifying " << report.toolpath.passes.size() << " passes against "
         << args.positionals.at(0) << "\n";
+    o.progress = progress.fn();
+  }
   const ToolpathCheckResult r = check_toolpath(m.model, report.toolpath, o);
   const bool pass = r.passed() && limits.looser.empty();
   if (args.has("--json")) {

@@ -1035,7 +1035,9 @@ void map_patches(const Model& model, const RegionMapOptions& options, RegionMap&
     std::vector<PatchEdges> edges;
   };
   std::vector<Part> parts(jobs.size());
+  ProgressCounter progress(options.progress, "region map", static_cast<long>(jobs.size()));
   parallel_for(jobs.size(), options.threads, [&](unsigned, std::size_t k) {
+    const ProgressStep done(progress);
     const Job& j = jobs[k];
     const ModelSurface& ms = model.surfaces[static_cast<std::size_t>(j.si)];
     Part& p = parts[k];

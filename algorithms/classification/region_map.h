@@ -12,6 +12,7 @@
 #include <regionmill/classification/sign_map.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/progress.h>
 
 namespace regionmill {
 
@@ -34,6 +35,8 @@ struct RegionMapOptions {
   /// Worker threads over the Bezier patches; 0 means std::thread::hardware_concurrency().
   /// The result does not depend on it.
   unsigned threads = 0;
+  /// Reports "region map" patches done (kernel/progress.h); empty: none.
+  ProgressFn progress;
 };
 
 enum class RegionLabel { Convex, Concave, Saddle, Developable, Flat, Undecided };

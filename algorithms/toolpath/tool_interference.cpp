@@ -1590,7 +1590,8 @@ void check_passes(const std::vector<Pass>& passes, const Tool& flat, const Tool&
 
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
-                                        const SurfacePointFn& evaluate, double ball_stepover) {
+                                        const SurfacePointFn& evaluate, double ball_stepover,
+                                        const ProgressFn& progress) {
   check_passes(passes, flat, ball, ball_stepover);
   const auto start = std::chrono::steady_clock::now();
   const double t = checker.tolerance();
@@ -1623,8 +1624,11 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
     per_pass.back().spacing_ball = std::sqrt(8 * t * ball.radius);
     per_pass.back().stepover_ball = ball_stepover;
   }
-  parallel_for(passes.size(), threads,
-               [&](unsigned, std::size_t k) { per_pass[k].resolve(passes[k]); });
+  ProgressCounter done(progress, "interference", static_cast<long>(passes.size()));
+  parallel_for(passes.size(), threads, [&](unsigned, std::size_t k) {
+    per_pass[k].resolve(passes[k]);
+    done.step();
+  });
   InterferenceResult r;
   InterferenceReport& rep = r.report;
   rep.enabled = true;

@@ -31,6 +31,7 @@
 
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/progress.h>
 #include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
@@ -162,6 +163,6 @@ using SurfacePointFn = std::function<std::optional<std::pair<Vec3, Vec3>>(int, c
 InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& flat,
                                         const Tool& ball, const InterferenceChecker& checker,
                                         const SurfacePointFn& evaluate = {},
-                                        double ball_stepover = 0);
+                                        double ball_stepover = 0, const ProgressFn& progress = {});
 
 }  // namespace regionmill

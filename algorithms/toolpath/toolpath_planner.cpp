@@ -986,6 +986,7 @@ void Planner::find_parabolic_set(MillResult& res) {
   RegionMapOptions ro;
   ro.tolerance = o_.region_tolerance;
   ro.flip_normals = o_.flip_normals;
+  ro.progress = o_.progress;
   const auto t_phase = Clock::now();
   res.regions = compute_region_map(model_, ro);
   res.summary.seconds_region_map = since(t_phase);
@@ -1040,7 +1041,9 @@ std::vector<Planner::SurfacePlan> Planner::plan_iso_curves(MillResult& res) cons
   // in order.
   std::vector<SurfacePlan> plans(model_.surfaces.size());
   const auto t_phase = Clock::now();
+  ProgressCounter done(o_.progress, "iso curves", static_cast<long>(plans.size()));
   parallel_for(plans.size(), 0, [&](unsigned, std::size_t si) {
+    const ProgressStep step(done);
     SurfacePlan& sp = plans[si];
     sp.c = context(si);
     SurfaceContext& c = *sp.c;
@@ -1094,8 +1097,11 @@ void Planner::plan_surfaces(std::vector<SurfacePlan>& plans, MillResult& res,
   // toolpath does not depend on the threads).
   std::vector<SurfaceOut> outs(model_.surfaces.size());
   const auto t_surfaces = Clock::now();
-  parallel_for(model_.surfaces.size(), 0,
-               [&](unsigned, std::size_t si) { outs[si] = plan_surface(si, plans[si]); });
+  ProgressCounter done(o_.progress, "passes", static_cast<long>(model_.surfaces.size()));
+  parallel_for(model_.surfaces.size(), 0, [&](unsigned, std::size_t si) {
+    outs[si] = plan_surface(si, plans[si]);
+    done.step();
+  });
   // The per-surface phases' wall time, shared out in proportion to their CPU time.
   const double wall = since(t_surfaces);
   double cpu = 0;
@@ -1425,7 +1431,7 @@ void Planner::check_interference(std::vector<SurfacePlan>& plans, MillResult& re
   InterferenceResult ir =
       resolve_interference(std::move(all), res.toolpath.flat, res.toolpath.ball, checker, evaluate,
                            // Conservative for surfaces bending away by up to 1 / rho.
-                           s_ball);
+                           s_ball, o_.progress);
   std::vector<Pass> extra =
       strip_completion_passes(plans, ir, family, flat_ranges, model_of, s_ball);
   if (!extra.empty()) {

@@ -13,6 +13,7 @@
 #include <regionmill/gouge/parabolic_proximity.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/progress.h>
 #include <regionmill/toolpath/tool_areas.h>
 #include <regionmill/toolpath/tool_interference.h>
 #include <regionmill/toolpath/toolpath.h>
@@ -97,6 +98,9 @@ struct MillOptions {
   /// starts). Above it plan_toolpath throws ToolpathLimitError rather than run for hours
   /// (a tool and scallop tiny against the part). 0: no bound. About 10 µs per position.
   long max_check_positions = 5'000'000;
+  /// Reports the phases' progress (kernel/progress.h): "region map" patches, "iso
+  /// curves" and "passes" surfaces, "interference" passes; empty: none.
+  ProgressFn progress;
 };
 
 /// The planned toolpath is larger than a MillOptions bound allows; the message says how

@@ -985,7 +985,9 @@ struct ToolpathCheck {
     // Per row: area, flat, ball, and the scallops' sum (added up in row order below).
     std::vector<std::array<double, 4>> row_area(rows.size(), {0, 0, 0, 0});
     const double tmax = res.search_radius;
+    ProgressCounter done(o.progress, "scallop", static_cast<long>(rows.size()));
     parallel_for(rows.size(), threads, [&](unsigned t, std::size_t r) {
+      const ProgressStep step(done);
       ScallopAccumulator& a = acc[t];
       double& area = row_area[r][0];
       double& area_flat = row_area[r][1];
@@ -1288,7 +1290,9 @@ struct ToolpathCheck {
       // After position k: the positions sweep_positions() adds before position k + 1.
       std::vector<std::vector<std::tuple<ToolPosition, double, std::size_t>>> between(
           positions.size());
+      ProgressCounter done(o.progress, "gouge", static_cast<long>(positions.size()));
       parallel_for(positions.size(), threads, [&](unsigned, std::size_t k) {
+        const ProgressStep step(done);
         if (k + 1 < positions.size() && positions[k + 1].pass == positions[k].pass)
           sweep_positions(positions[k], positions[k + 1], tol, 0, between[k]);
         std::size_t tri = 0;

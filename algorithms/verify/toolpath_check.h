@@ -57,6 +57,7 @@
 
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/progress.h>
 #include <regionmill/toolpath/toolpath.h>
 
 namespace regionmill {
@@ -150,6 +151,9 @@ struct ToolpathCheckOptions {
   double max_uncovered_fraction = 0;
   /// Worker threads; 0 means std::thread::hardware_concurrency().
   unsigned threads = 0;
+  /// Reports "scallop" sample rows and "gouge" tool positions done (kernel/progress.h);
+  /// empty: none.
+  ProgressFn progress;
 };
 
 /// A place on the model: surface index, parameters and point.
