@@ -16,7 +16,7 @@ using ProgressFn = std::function<void(const char* phase, long done, long total)>
 class ProgressCounter {
  public:
   ProgressCounter(const ProgressFn& fn, const char* phase, long total)
-      : fn_(fn), phase_(phase), total_(total), step_(total / 100 > 0 ? total / 100 : 1) {}
+      : fn_(fn), phase_(phase), total_(total), step_(total > 100 ? (total + 99) / 100 : 1) {}
   void step() {
     if (!fn_) return;
     const long d = done_.fetch_add(1) + 1;
