@@ -12,6 +12,7 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -95,31 +96,26 @@ std::vector<CommandSpec> specs() {
   return s;
 }
 
-/// REGIONMILL_MAX_OUTPUT_MB: the largest output file, in MiB (README, "Bad input, limits and
-/// fuzzing"). An environment variable rather than an option, so that every command and every script
-/// calling them honours it without each command knowing about it.
-void apply_output_limit() {
-  const char* env = std::getenv("REGIONMILL_MAX_OUTPUT_MB");
-  if (env == nullptr || *env == '\0') return;
+/// The size limit in bytes from the environment variable `name` (a whole number of MiB),
+/// if set. An environment variable rather than an option, so that every command and every
+/// script calling them honours it without each command knowing about it.
+std::optional<std::uint64_t> mib_limit(const char* name) {
+  const char* env = std::getenv(name);
+  if (env == nullptr || *env == '\0') return std::nullopt;
   const ParsedInteger mb = parse_integer(env);
   // 2^40 MiB = 1 EiB: anything larger is a typo, and the product stays within 64 bits.
   if (mb.status != NumberStatus::Ok || mb.value < 1 || mb.value > (1LL << 40))
-    throw UsageError("REGIONMILL_MAX_OUTPUT_MB must be a whole number of MiB >= 1, not '" +
+    throw UsageError(std::string(name) + " must be a whole number of MiB >= 1, not '" +
                          std::string(env).substr(0, 60) + "'",
                      "");
-  set_max_output_bytes(static_cast<std::uint64_t>(mb.value) << 20);
+  return static_cast<std::uint64_t>(mb.value) << 20;
 }
 
-/// REGIONMILL_MAX_INPUT_MB: the largest input file, in MiB, as REGIONMILL_MAX_OUTPUT_MB.
-void apply_input_limit() {
-  const char* env = std::getenv("REGIONMILL_MAX_INPUT_MB");
-  if (env == nullptr || *env == '\0') return;
-  const ParsedInteger mb = parse_integer(env);
-  if (mb.status != NumberStatus::Ok || mb.value < 1 || mb.value > (1LL << 40))
-    throw UsageError("REGIONMILL_MAX_INPUT_MB must be a whole number of MiB >= 1, not '" +
-                         std::string(env).substr(0, 60) + "'",
-                     "");
-  set_max_input_bytes(static_cast<std::uint64_t>(mb.value) << 20);
+/// REGIONMILL_MAX_OUTPUT_MB and REGIONMILL_MAX_INPUT_MB: the largest output and input file
+/// (docs/limits.md).
+void apply_size_limits() {
+  if (const auto bytes = mib_limit("REGIONMILL_MAX_OUTPUT_MB")) set_max_output_bytes(*bytes);
+  if (const auto bytes = mib_limit("REGIONMILL_MAX_INPUT_MB")) set_max_input_bytes(*bytes);
 }
 
 /// " in the region map", or nothing outside the commands' phases.
@@ -131,8 +127,7 @@ std::string in_phase() {
 int run(int argc, const char* const* argv) {
   const std::vector<CommandSpec> all = specs();
   try {
-    apply_output_limit();
-    apply_input_limit();
+    apply_size_limits();
     const ParsedArgs args = parse_args(arguments(argc, argv), all, common_options());
     if (args.has("--help")) {
       std::cout << (args.command ? command_help(*args.command) : general_help());
