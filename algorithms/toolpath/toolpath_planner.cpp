@@ -3,6 +3,7 @@
 #include <regionmill/toolpath/detail/planner.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -454,19 +455,30 @@ BoxBounds Planner::cell_bounds(SurfaceContext& c, int a, int b, double s0, doubl
   return out;
 }
 
-double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
-  const SurfaceDerivatives sd = c.surface->derivatives(u, v);
+namespace {
+
+/// The principal curvatures at a point measured bending away from the tool side's normal
+/// (flip: -n), smaller first; nothing next to a collapsed edge, where n is tiny and the
+/// curvature formula meaningless.
+std::optional<std::array<double, 2>> bend_away_curvatures(const SurfaceDerivatives& sd, bool flip) {
   Vec3 n = sd.normal();
   const double l = n.norm();
-  // Next to a collapsed edge n is tiny and the curvature formula meaningless: skip.
-  if (!(l > 1e-9 * (sd.su.squaredNorm() + sd.sv.squaredNorm())) || !std::isfinite(l)) return 0;
-  n /= (c.flip ? -l : l);
+  if (!(l > 1e-9 * (sd.su.squaredNorm() + sd.sv.squaredNorm())) || !std::isfinite(l)) return {};
+  n /= (flip ? -l : l);
   const double E = sd.su.dot(sd.su), F = sd.su.dot(sd.sv), G = sd.sv.dot(sd.sv);
   const double L = sd.suu.dot(n), M = sd.suv.dot(n), N = sd.svv.dot(n);
   const double det = E * G - F * F;
-  if (!(det > 0)) return 0;
+  if (!(det > 0)) return {};
   const double K = (L * N - M * M) / det, H = (L * G - 2 * M * F + N * E) / (2 * det);
-  return -H + std::sqrt(std::max(0.0, H * H - K));
+  const double root = std::sqrt(std::max(0.0, H * H - K));
+  return std::array<double, 2>{-H - root, -H + root};
+}
+
+}  // namespace
+
+double Planner::sampled_bend_away(SurfaceContext& c, double u, double v) const {
+  const auto k = bend_away_curvatures(c.surface->derivatives(u, v), c.flip);
+  return k ? (*k)[1] : 0;
 }
 
 // D(s) = ||X_a w_b - X_b w_a||^2 - sigma^2 w_a^2 w_b^2 on [lo, hi] (local to span j):
@@ -919,9 +931,7 @@ void Planner::check_work_estimate() const {
   // trims); the interference check places a position every `spacing` along them
   // (check_budget). Above the limit the check would refuse after the planning: refused
   // now, before the iso curves can take minutes and gigabytes.
-  const double tolerance =
-      o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
-  const double spacing = std::sqrt(8 * tolerance * std::min(o_.tool_radius, rho_));
+  const double spacing = position_spacing(interference_tolerance());
   const bool flat = o_.strategy != MillStrategy::BallOnly;
   double length = 0, area = 0;
   for (const ModelSurface& ms : model_.surfaces) {
@@ -935,17 +945,10 @@ void Planner::check_work_estimate() const {
         const double u = lerp_in(u0, u1, (i + 0.5) / kN), v = lerp_in(v0, v1, (j + 0.5) / kN);
         if (!ms.trims.empty() && !inside_trims(ms, Vec2(u, v))) continue;
         const SurfaceDerivatives d = S.derivatives(u, v);
-        const Vec3 nn = d.normal();
-        const double dA = nn.norm() * (u1 - u0) * (v1 - v0) / (kN * kN);
-        if (!(dA > 0) || !std::isfinite(dA)) continue;
-        const Vec3 n = (flip ? -1.0 : 1.0) * nn / nn.norm();
-        // Principal curvatures along n; bending away from the tool is -kappa.
-        const double E = d.su.dot(d.su), F = d.su.dot(d.sv), G = d.sv.dot(d.sv);
-        const double L = d.suu.dot(n), M = d.suv.dot(n), N = d.svv.dot(n);
-        const double det = E * G - F * F;
-        const double K = (L * N - M * M) / det, H = (E * N - 2 * F * M + G * L) / (2 * det);
-        const double root = std::sqrt(std::max(0.0, H * H - K));
-        const double away = std::max(0.0, std::min(-(H + root), -(H - root)));
+        const double dA = d.normal().norm() * (u1 - u0) * (v1 - v0) / (kN * kN);
+        const auto k = bend_away_curvatures(d, flip);
+        if (!(dA > 0) || !std::isfinite(dA) || !k) continue;
+        const double away = std::max(0.0, (*k)[0]);
         if (!std::isfinite(away)) continue;
         const double widest = std::max(
             ball_stepover(rho_, h_cusp_, away),
@@ -1382,7 +1385,7 @@ void Planner::check_interference(std::vector<SurfacePlan>& plans, MillResult& re
   // Global interference: flat positions that meet the model go to the ball end, ball
   // axes tilt, positions with no clear axis are reported and not emitted.
   InterferenceOptions io;
-  io.tolerance = o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
+  io.tolerance = interference_tolerance();
   io.tool_length = o_.tool_length;
   io.max_tilt = o_.max_tilt;
   check_budget(io, flat_passes, ball_passes);
@@ -1561,7 +1564,7 @@ void Planner::check_budget(const InterferenceOptions& io, const std::vector<Pass
   if (!(o_.max_check_positions > 0)) return;
   // The positions resolve_interference() will test, before it starts (the sub-
   // position spacing of the smaller tool; bisections and axis searches come on top).
-  const double spacing = std::sqrt(8 * io.tolerance * std::min(o_.tool_radius, rho_));
+  const double spacing = position_spacing(io.tolerance);
   double n = 0;
   for (const std::vector<Pass>* group : {&flat_passes, &ball_passes})
     for (const Pass& p : *group) n += static_cast<double>(p.cl.size()) + p.length() / spacing;

@@ -2,7 +2,9 @@
 // The phases of plan_toolpath (toolpath_planner.h) as the members of one class, public
 // so that each phase can be run and tested alone. A library user calls plan_toolpath;
 // this interface follows the planner's implementation and may change with it.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -187,6 +189,14 @@ class Planner {
   }
 
  private:
+  /// The interference check's allowed penetration: the option, else h / 4.
+  double interference_tolerance() const {
+    return o_.interference_tolerance > 0 ? o_.interference_tolerance : o_.scallop / 4;
+  }
+  /// The check's sub-position spacing sqrt(8 t R) for the smaller tool (check_budget).
+  double position_spacing(double tolerance) const {
+    return std::sqrt(8 * tolerance * std::min(o_.tool_radius, rho_));
+  }
   bool strip_needs(SurfaceContext& c, Direction d, int j, const StripPolynomials& sp, double lo,
                    double hi, double ia, double ib, bool adaptive, Intervals& out) const;
   double sampled_bend_away(SurfaceContext& c, double u, double v) const;
