@@ -20,6 +20,7 @@
 #include <regionmill/mesh/tessellation.h>
 #include "commands.h"
 #include "phase.h"
+#include "progress_printer.h"
 #include "region_totals_json.h"
 
 namespace regionmill::cli {
@@ -29,6 +30,7 @@ namespace {
 struct MeshCommand {
   TessellationOptions o;
   MeshFormat format = MeshFormat::Ply;
+  std::optional<double> gouge_radius;  ///< --tool-radius, else 2 % of the box diagonal
 };
 
 MeshCommand mesh_command(const ParsedArgs& args) {
@@ -55,6 +57,13 @@ MeshCommand mesh_command(const ParsedArgs& args) {
     // Only --out writes files; a silently ignored --format would hide a mistake.
     if (!args.value("--out")) throw UsageError("--format needs --out DIR", "mesh");
   }
+  if (const std::string* t = args.value("--tool-radius")) {
+    const ParsedDouble d = parse_double(*t);
+    if (d.status != NumberStatus::Ok || !(d.value > 0) || !std::isfinite(d.value))
+      throw UsageError("--tool-radius must be a positive number (model units), not '" + *t + "'",
+                       "mesh");
+    m.gouge_radius = d.value;
+  }
   o.flip_normals = args.has("--flip-normals");
   return m;
 }
@@ -70,29 +79,26 @@ struct CrossChecks {
   GougeCrossCheck gc;
 };
 
-CrossChecks cross_checks(const ParsedArgs& args, const Model& model, const TaggedMesh& tm,
-                         const RegionMap& map) {
+CrossChecks cross_checks(std::optional<double> gouge_radius, const Model& model,
+                         const TaggedMesh& tm, const RegionMap& map, const ProgressFn& fn) {
   CrossChecks c;
+  ProgressCounter progress(fn, "cross-checks", 4);
   c.ma = mesh_region_areas(tm);
   const MeshLabelCheck labels = mesh_label_check(tm, map);
   c.checked = labels.checked;
   c.contradictions = labels.contradictions;
+  progress.step();
   c.hausdorff = parabolic_vertex_distance(tm, map);
+  progress.step();
   // Cross-check (b) proper: sampled along segments, not only at vertices; the symbolic
   // K = 0 curves and the sign jumps across seams (not K = 0) measured apart.
   c.ph = parabolic_hausdorff(tm, map);
+  progress.step();
   c.polylines_by_kind = {{"interior", 0}, {"boundary", 0}, {"discontinuity", 0}};
   for (const MeshPolyline& pl : tm.parabolic) ++c.polylines_by_kind[to_string(pl.kind)];
   // Gouge cross-check (c) on mesh vertices (every k-th, at most 4000), at the radius
   // --tool-radius or 2 % of the control-box diagonal.
-  double radius = 0.02 * model.control_box().diagonal();
-  if (const std::string* t = args.value("--tool-radius")) {
-    const ParsedDouble d = parse_double(*t);
-    if (d.status != NumberStatus::Ok || !(d.value > 0))
-      throw UsageError("--tool-radius must be a positive number (model units), not '" + *t + "'",
-                       "mesh");
-    radius = d.value;
-  }
+  const double radius = gouge_radius.value_or(0.02 * model.control_box().diagonal());
   std::vector<Vec3> probe;
   {
     const std::size_t n = tm.mesh.number_of_vertices(), step = std::max<std::size_t>(1, n / 4000);
@@ -104,6 +110,7 @@ CrossChecks cross_checks(const ParsedArgs& args, const Model& model, const Tagge
       }
   }
   c.gc = cross_check_gouge(tm, map, probe, radius);
+  progress.step();
   return c;
 }
 
@@ -218,10 +225,12 @@ void print_summary(std::ostream& out, const std::string& surface_path, const Loa
 
 int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   const std::string& surface_path = args.positionals.at(0);
-  const MeshCommand cmd = mesh_command(args);
+  MeshCommand cmd = mesh_command(args);
+  const bool quiet = args.has("--quiet");
+  ProgressPrinter progress(err);
+  if (!quiet) cmd.o.progress = progress.fn();
   const TessellationOptions& o = cmd.o;
   const MeshFormat format = cmd.format;
-  const bool quiet = args.has("--quiet");
   // --faces: only the selected faces are meshed; every surface index written is the face's
   // index in the file.
   // The output folder is checked and locked before any work. Every format's mesh file is
@@ -241,12 +250,13 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }();
   RegionMapOptions ro;
   ro.flip_normals = o.flip_normals;
+  ro.progress = o.progress;
   const RegionMap map = [&] {
     const Phase phase("the region map");
     return compute_region_map(model, ro);
   }();
   Phase checking("the cross-checks");
-  const CrossChecks checks = cross_checks(args, model, tm, map);
+  const CrossChecks checks = cross_checks(cmd.gouge_radius, model, tm, map, o.progress);
   if (documents) {
     const Phase phase("the documents");
     const std::vector<ParabolicCurve> curves = parabolic_curves(tm, loaded);

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include <regionmill/io/document_set.h>
+#include <regionmill/io/gcode_writer.h>
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/loaded_model.h>
 #include <regionmill/io/mill_job.h>
@@ -178,6 +179,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   job.gcode.ac.a_axis = pair_option(args, "--a-axis", job.gcode.ac.a_axis);
   const Vec2 limits = pair_option(args, "--a-limits", Vec2(job.gcode.ac.a_min, job.gcode.ac.a_max));
   job.gcode.ac.a_min = limits.x(), job.gcode.ac.a_max = limits.y();
+  if (!(limits.x() < limits.y() && limits.x() >= -360 && limits.y() <= 360))
+    throw UsageError("--a-limits must be MIN,MAX degrees with -360 <= MIN < MAX <= 360", "mill");
+  check_gcode_options(job.gcode);
   const std::string* dir = args.value("--out");
   job.documents = dir != nullptr;
   job.report_html = report_requested(args, "mill");

@@ -22,6 +22,7 @@
 #include <regionmill/toolpath/toolpath_planner.h>
 #include "commands.h"
 #include "phase.h"
+#include "progress_printer.h"
 #include "region_totals_json.h"
 
 namespace regionmill::cli {
@@ -89,6 +90,8 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   }
   const bool quiet = args.has("--quiet");
   const std::string& surface_path = args.positionals.at(0);
+  ProgressPrinter progress(err);
+  if (!quiet) ro.progress = to.progress = mo.progress = progress.fn();
 
   // The output folder is checked and locked before any work.
   DocumentSet documents(*dir, {"report.html"});

@@ -52,21 +52,6 @@ std::string fixed(double x, int decimals) {
   return std::string(b, static_cast<std::size_t>(end - b));
 }
 
-void check_options(const GcodeOptions& o) {
-  if (o.kinematics != Kinematics::Xyz && o.kinematics != Kinematics::AcTable)
-    throw ArgumentError("gcode: kinematics must be xyz or ac-table");
-  if (o.decimals < 1 || o.decimals > 15) throw ArgumentError("gcode: decimals must lie in 1..15");
-  if (!std::isfinite(o.spindle_rpm) || o.spindle_rpm < 0)
-    throw ArgumentError("gcode: spindle_rpm must be finite and >= 0");
-  const AcTableKinematics& k = o.ac;
-  if (!k.c_axis.allFinite() || !k.a_axis.allFinite())
-    throw ArgumentError("gcode: the A and C axis positions must be finite");
-  if (!(k.a_min < k.a_max) || k.a_min < -360 || k.a_max > 360)
-    throw ArgumentError("gcode: A travel needs -360 <= a_min < a_max <= 360");
-  if (!(k.singular_angle >= 0 && k.singular_angle < 0.1))
-    throw ArgumentError("gcode: singular_angle must lie in [0, 0.1) radians");
-}
-
 Vec3 slerp(const Vec3& u, const Vec3& w, double t) {
   const double phi = std::atan2(u.cross(w).norm(), u.dot(w));
   if (phi == 0) return u;
@@ -99,6 +84,21 @@ bool joint_path_outside(const AcTableKinematics& k, const MachinePose& p, const 
 }
 
 }  // namespace
+
+void check_gcode_options(const GcodeOptions& o) {
+  if (o.kinematics != Kinematics::Xyz && o.kinematics != Kinematics::AcTable)
+    throw ArgumentError("gcode: kinematics must be xyz or ac-table");
+  if (o.decimals < 1 || o.decimals > 15) throw ArgumentError("gcode: decimals must lie in 1..15");
+  if (!std::isfinite(o.spindle_rpm) || o.spindle_rpm < 0)
+    throw ArgumentError("gcode: spindle_rpm must be finite and >= 0");
+  const AcTableKinematics& k = o.ac;
+  if (!k.c_axis.allFinite() || !k.a_axis.allFinite())
+    throw ArgumentError("gcode: the A and C axis positions must be finite");
+  if (!(k.a_min < k.a_max) || k.a_min < -360 || k.a_max > 360)
+    throw ArgumentError("gcode: A travel needs -360 <= a_min < a_max <= 360");
+  if (!(k.singular_angle >= 0 && k.singular_angle < 0.1))
+    throw ArgumentError("gcode: singular_angle must lie in [0, 0.1) radians");
+}
 
 MachinePose ac_table_pose(const AcTableKinematics& k, const ClPoint& cl,
                           const MachinePose& previous) {
@@ -152,7 +152,7 @@ ClPoint ac_table_part_point(const AcTableKinematics& k, const MachinePose& m) {
 // block next to the reason it is emitted: longer than a phase, read as a listing.
 GcodeProgram generate_gcode(const Toolpath& tp, const std::vector<Move>& moves,
                             const GcodeOptions& o) {
-  check_options(o);
+  check_gcode_options(o);
   const bool five = o.kinematics == Kinematics::AcTable, inverse = five && o.inverse_time;
   std::string units;
   if (tp.units == "mm")

@@ -91,6 +91,10 @@ struct GcodeProgram {
   std::vector<GcodeMotion> motions;  ///< one per G0/G1 line, in order
 };
 
+/// Checks the options as generate_gcode does, for a caller that validates before work.
+/// @throws ArgumentError naming the option out of range.
+void check_gcode_options(const GcodeOptions& o);
+
 /// Writes the program: header comments, G21/G20 from toolpath.units ("mm", "inch"/"in"),
 /// G90 G94 G17 G40 G49 G80 (G93 for inverse time), per tool group T<n> M6, G43 H<n>,
 /// S M3, the moves (rapids and retracts as G0, plunges and cuts as G1 with F), M5, M2.

@@ -1164,8 +1164,11 @@ MeshSoup tessellate_surfaces(const Model& model, const TessellationOptions& o, T
   const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
   out.chordal = tol;
   MeshSoup b;
-  for (std::size_t si = 0; si < model.surfaces.size(); ++si)
+  ProgressCounter progress(o.progress, "tessellation", static_cast<long>(model.surfaces.size()));
+  for (std::size_t si = 0; si < model.surfaces.size(); ++si) {
     SurfaceMesher(b, out.stats, o, si, model.surfaces[si], 1e-10 * diag).run(tol);
+    progress.step();
+  }
   return b;
 }
 

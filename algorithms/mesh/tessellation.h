@@ -25,6 +25,7 @@
 #include <regionmill/classification/surface_label.h>
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/model.h>
+#include <regionmill/kernel/progress.h>
 
 namespace regionmill {
 
@@ -65,6 +66,8 @@ struct TessellationOptions {
   /// Bisection steps for a crossing, valid 1..60: the certified bracket shrinks to
   /// 2^-steps of the edge's parameter segment; the inserted vertex is its midpoint.
   int crossing_steps = 30;
+  /// Reports "tessellation" surfaces meshed (kernel/progress.h); empty: none.
+  ProgressFn progress;
 };
 
 /// A parabolic polyline of the mesh: a chain of mesh edges on K = 0 (or on a jump of the

@@ -3,6 +3,9 @@
 // file, never "internal error".
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -80,4 +83,35 @@ TEST_CASE("cli: an input that is an endless stream or over REGIONMILL_MAX_INPUT_
   const CliResult bad = run_cli({"info", big}, "REGIONMILL_MAX_INPUT_MB=0 ");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("REGIONMILL_MAX_INPUT_MB must be"));
+}
+
+TEST_CASE("cli: every option is validated before the input is read", "[apps][errors]") {
+  // The input does not exist: a message about the option, not about the file, shows that
+  // the option was checked first.
+  const std::string missing = scratch().file("no_such_part.json");
+  const std::string out = scratch().file("early-validation");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"classify", missing, "--tolerance", "0", "--out", out}, "--tolerance"},
+      {{"classify", missing, "--faces", "0-x"}, "--faces"},
+      {{"mesh", missing, "--tool-radius", "-1"}, "--tool-radius"},
+      {{"mesh", missing, "--chordal", "5"}, "--chordal"},
+      {{"mesh", missing, "--format", "xyz", "--out", out}, "--format"},
+      {{"mill", missing, "--tool-radius", "1", "--scallop", "-1", "--out", out}, "--scallop"},
+      {{"mill", missing, "--tool-radius", "1", "--scallop", "0.1", "--c-axis", "x", "--out", out},
+       "--c-axis"},
+      {{"mill", missing, "--tool-radius", "1", "--scallop", "0.1", "--a-limits", "5,1", "--out",
+        out},
+       "--a-limits"},
+      {{"verify", missing, "--toolpath", missing, "--scallop", "-1"}, "--scallop"},
+      {{"report", missing, "--tool-radius", "1", "--out", out}, "--scallop"},
+      {{"report", missing, "--chordal", "7", "--out", out}, "--chordal"},
+  };
+  for (const auto& [argv, option] : cases) {
+    INFO(argv[0] << " " << option);
+    const CliResult r = run_cli(argv);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(option));
+    CHECK_THAT(r.err, !Catch::Contains("cannot open"));
+  }
+  CHECK_FALSE(std::filesystem::exists(out));
 }

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <regionmill/kernel/analytic_surfaces.h>
 #include <regionmill/mesh/detail/tessellation.h>
@@ -173,4 +175,25 @@ TEST_CASE(
   // Each circle whole: its polygon's length within the chord error of 2 pi R.
   CHECK(length_up == Approx(2 * M_PI * R).epsilon(1e-3));
   CHECK(length_down == Approx(2 * M_PI * R).epsilon(1e-3));
+}
+
+TEST_CASE("Mesh phase tessellate_surfaces: reports each surface meshed, and the same soup",
+          "[mesh][phases][progress]") {
+  Model m = model_of(analytic::torus(10, 3));
+  m.surfaces.push_back(m.surfaces[0]);
+  m.surfaces.push_back(m.surfaces[0]);
+  TessellationOptions o;
+  o.chordal = 0.05;
+  TaggedMesh quiet, reported;
+  const detail::MeshSoup a = detail::tessellate_surfaces(m, o, quiet);
+  std::vector<long> done;
+  o.progress = [&](const char* phase, long d, long total) {
+    CHECK(std::string(phase) == "tessellation");
+    CHECK(total == 3);
+    done.push_back(d);
+  };
+  const detail::MeshSoup b = detail::tessellate_surfaces(m, o, reported);
+  CHECK(done == std::vector<long>{1, 2, 3});
+  REQUIRE(a.tris.size() == b.tris.size());
+  CHECK(a.pos == b.pos);
 }
