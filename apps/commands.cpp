@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <ostream>
+#include <sstream>
 
 #include <regionmill/io/input_error.h>
 #include <regionmill/io/points_csv.h>
@@ -58,10 +59,27 @@ LoadedModel load_model(const ParsedArgs& args) {
     const ReadWatchdog watchdog(path, read_timeout_seconds());
     return read_surface_file(path);
   }();
-  if (!text) return take_all_surfaces(std::move(file));
-  const std::vector<std::size_t> index =
-      select_faces(ranges, file.model.surfaces.size(), path, command);
-  return select_surfaces(std::move(file), index, *text);
+  LoadedModel m = [&] {
+    if (!text) return take_all_surfaces(std::move(file));
+    const std::vector<std::size_t> index =
+        select_faces(ranges, file.model.surfaces.size(), path, command);
+    return select_surfaces(std::move(file), index, *text);
+  }();
+  // Tolerances and tool sizes are fractions of the model's size: a model of (almost) no
+  // size has none. `info` still describes it.
+  if (command != "info" && !m.model.surfaces.empty()) {
+    const Box3 box = m.model.control_box();
+    if (!(box.diagonal() >= kMinModelSize)) {
+      std::ostringstream detail;
+      // The extent, not the diagonal: a subnormal box's squared diagonal is 0.
+      detail << "the model's control box is " << (box.hi - box.lo).cwiseAbs().maxCoeff()
+             << " model units across, below the " << kMinModelSize
+             << " that its tolerances need (scale the model, or check that its "
+             << "control points do not all coincide)";
+      throw InputError(path, "", detail.str());
+    }
+  }
+  return m;
 }
 
 const std::vector<OptionSpec>& common_options() {
@@ -187,6 +205,9 @@ const std::vector<Command>& commands() {
          {"--max-check-positions", "N",
           "refuse (exit 2) a toolpath whose interference check would test\n"
           "more than about N tool positions (default 5000000; 0: no bound)"},
+         {"--max-cl-points", "N",
+          "refuse (exit 2) a toolpath of more than about N CL points, estimated\n"
+          "before planning (default 20000000; 0: no bound)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
         "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"

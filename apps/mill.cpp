@@ -66,6 +66,18 @@ Vec2 pair_option(const ParsedArgs& args, const char* option, Vec2 fallback) {
   throw UsageError(std::string(option) + " must be two numbers 'A,B', not '" + *t + "'", "mill");
 }
 
+// A whole number >= 0 (a bound on work; 0: none).
+long count_option(const ParsedArgs& args, const char* option, long fallback) {
+  const std::string* n = args.value(option);
+  if (!n) return fallback;
+  const ParsedDouble d = parse_double(*n);
+  if (d.status != NumberStatus::Ok || !(d.value >= 0 && d.value <= 1e15) ||
+      d.value != std::floor(d.value))
+    throw UsageError(std::string(option) + " must be a whole number >= 0, not '" + *n + "'",
+                     "mill");
+  return static_cast<long>(d.value);
+}
+
 }  // namespace
 
 /// The tool sides auto found: how many surfaces are milled from the other side of their
@@ -161,14 +173,8 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     if (!(deg <= 90)) throw UsageError("--max-tilt must be in (0, 90] degrees", "mill");
     o.max_tilt = deg * 3.14159265358979323846 / 180;
   }
-  if (const std::string* n = args.value("--max-check-positions")) {
-    const ParsedDouble d = parse_double(*n);
-    if (d.status != NumberStatus::Ok || !(d.value >= 0 && d.value <= 1e15) ||
-        d.value != std::floor(d.value))
-      throw UsageError("--max-check-positions must be a whole number >= 0, not '" + *n + "'",
-                       "mill");
-    o.max_check_positions = static_cast<long>(d.value);
-  }
+  o.max_check_positions = count_option(args, "--max-check-positions", o.max_check_positions);
+  o.max_cl_points = count_option(args, "--max-cl-points", o.max_cl_points);
   // The planner's own checks (scallop below the ball radius, chordal below the scallop),
   // before a large file is read.
   check_mill_options(o);
@@ -203,7 +209,9 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
     const Phase phase("the toolpath");
     j = run_mill_job(m, job);
   } catch (const ToolpathLimitError& e) {
-    throw UsageError(std::string(e.what()) + " (or raise --max-check-positions)", "mill");
+    const char* option = e.bound() == ToolpathLimitError::Bound::ClPoints ? "--max-cl-points"
+                                                                          : "--max-check-positions";
+    throw UsageError(std::string(e.what()) + " (or raise " + option + ")", "mill");
   } catch (const MachineError& e) {
     if (e.problem() == MachineError::Problem::AxisNotVertical)
       throw UsageError(

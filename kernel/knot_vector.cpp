@@ -34,6 +34,9 @@ KnotVector::KnotVector(int degree, std::vector<double> knots) : p_(degree), t_(s
                                            std::to_string(2 * (p_ + 1)) + ")");
   for (int i = 0; i < m; ++i)
     if (!std::isfinite(t_[i])) throw NurbsError(NurbsRule::NonFinite, at(i, t_[i]));
+  for (int i = 0; i < m; ++i)
+    if (std::fabs(t_[i]) > kMaxKnot)
+      throw NurbsError(NurbsRule::Magnitude, at(i, t_[i]) + " (knots must lie within +-1e15)");
   for (int i = 1; i < m; ++i)
     if (t_[i] < t_[i - 1])
       throw NurbsError(NurbsRule::KnotOrder, at(i, t_[i]) + " < " + at(i - 1, t_[i - 1]));

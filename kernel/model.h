@@ -32,6 +32,12 @@ struct ModelSurface {
   std::optional<AnalyticForm> analytic;
 };
 
+/// Smallest control-box diagonal the stages work with: their tolerances, mesh sizes and
+/// tool sizes are fractions of it, and below 1e-30 their powers (curvature numerators,
+/// squared distances) reach the subnormal range. A model of every control point at one
+/// place has size 0. (Coordinates are bounded above by kMaxCoordinate.)
+constexpr double kMinModelSize = 1e-30;
+
 struct Model {
   std::string units = "mm";
   std::vector<ModelSurface> surfaces;

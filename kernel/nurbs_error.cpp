@@ -22,6 +22,8 @@ const char* to_string(NurbsRule rule) {
       return "parameter outside the domain";
     case NurbsRule::Size:
       return "too many control points";
+    case NurbsRule::Magnitude:
+      return "value beyond the supported magnitude";
   }
   return "invalid NURBS";
 }

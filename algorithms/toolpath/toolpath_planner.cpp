@@ -923,17 +923,20 @@ void Planner::check_inputs() {
 }
 
 void Planner::check_work_estimate() const {
-  if (!o_.interference || !(o_.max_check_positions > 0)) return;
+  const bool check = o_.interference && o_.max_check_positions > 0;
+  if (!check && !(o_.max_cl_points > 0)) return;
   // Before any planning: a pass cuts a strip no wider than the widest step-over there
   // (the tool's on a circle of the smallest curvature bending away from it: flat_stepover
   // and ball_stepover, each at most their plane's value), so the passes are at least
   // sum(area / widest) long over a 16 x 16 grid per surface (midpoint rule, inside the
   // trims); the interference check places a position every `spacing` along them
-  // (check_budget). Above the limit the check would refuse after the planning: refused
-  // now, before the iso curves can take minutes and gigabytes.
+  // (check_budget), and where the surface curves in every direction (principal
+  // curvatures of one sign) the chord error needs a CL point every sqrt(8 chordal /
+  // kappa) at least, kappa the smaller magnitude. Above a limit the planning would take
+  // minutes and gigabytes before the check refused, or write documents beyond any use.
   const double spacing = position_spacing(interference_tolerance());
   const bool flat = o_.strategy != MillStrategy::BallOnly;
-  double length = 0, area = 0;
+  double length = 0, area = 0, cl_points = 0;
   for (const ModelSurface& ms : model_.surfaces) {
     const NurbsSurface& S = ms.surface;
     const bool flip = ms.flip_normal != o_.flip_normals;
@@ -955,18 +958,29 @@ void Planner::check_work_estimate() const {
             flat ? flat_stepover(o_.tool_radius, h_cusp_, away, o_.flat_stepover_cap) : 0.0);
         area += dA;
         length += dA / widest;
+        const double bend =
+            (*k)[0] * (*k)[1] > 0 ? std::min(std::fabs((*k)[0]), std::fabs((*k)[1])) : 0.0;
+        if (std::isfinite(bend)) cl_points += dA / widest * std::sqrt(bend / (8 * chordal_));
       }
   }
   const double n = length / spacing;
-  if (n > static_cast<double>(o_.max_check_positions)) {
-    char msg[500];
+  char msg[600];
+  if (check && n > static_cast<double>(o_.max_check_positions)) {
     std::snprintf(msg, sizeof msg,
                   "the interference check would test at least about %.3g tool positions "
                   "(limit %ld; passes of at least %.3g over an area of %.3g, a position every "
                   "%.3g): a larger scallop or tool, fewer faces, or no interference check "
                   "makes it smaller",
                   n, o_.max_check_positions, length, area, spacing);
-    throw ToolpathLimitError(msg);
+    throw ToolpathLimitError(ToolpathLimitError::Bound::CheckPositions, msg);
+  }
+  if (o_.max_cl_points > 0 && cl_points > static_cast<double>(o_.max_cl_points)) {
+    std::snprintf(msg, sizeof msg,
+                  "the toolpath would have at least about %.3g CL points (limit %ld; passes of "
+                  "at least %.3g over an area of %.3g, chordal %.3g): a larger scallop or "
+                  "chordal, a larger tool, or fewer faces makes it smaller",
+                  cl_points, o_.max_cl_points, length, area, chordal_);
+    throw ToolpathLimitError(ToolpathLimitError::Bound::ClPoints, msg);
   }
 }
 
@@ -1575,7 +1589,7 @@ void Planner::check_budget(const InterferenceOptions& io, const std::vector<Pass
                   "a larger scallop or tool, fewer faces, or no interference check makes "
                   "it smaller",
                   n, o_.max_check_positions);
-    throw ToolpathLimitError(msg);
+    throw ToolpathLimitError(ToolpathLimitError::Bound::CheckPositions, msg);
   }
 }
 
@@ -1639,6 +1653,8 @@ void check_mill_options(const MillOptions& o) {
   if (!(o.feed_ball > 0)) refuse("the ball end's feed must be > 0", o.feed_ball);
   if (o.max_check_positions < 0)
     refuse("max_check_positions must be >= 0", static_cast<double>(o.max_check_positions));
+  if (o.max_cl_points < 0)
+    refuse("max_cl_points must be >= 0", static_cast<double>(o.max_cl_points));
   const double chordal = o.chordal > 0 ? o.chordal : 0.1 * o.scallop;
   if (!(chordal < o.scallop))
     refuse(

@@ -98,6 +98,13 @@ struct MillOptions {
   /// starts). Above it plan_toolpath throws ToolpathLimitError rather than run for hours
   /// (a tool and scallop tiny against the part). 0: no bound. About 10 µs per position.
   long max_check_positions = 5'000'000;
+  /// Bound on the toolpath's CL points, estimated before planning from a lower bound (the
+  /// passes' least length over the doubly curved area, where the chord error needs a
+  /// point every sqrt(8 chordal / kappa)): with or without the interference check, above
+  /// it plan_toolpath throws ToolpathLimitError. 0: no bound. About 100 bytes each in
+  /// memory and in each document, about 8 µs each to plan and write: the default is a
+  /// few minutes of work (real parts at h = 0.05 % of their size have under 10^5).
+  long max_cl_points = 5'000'000;
   /// Reports the phases' progress (kernel/progress.h): "region map" patches, "iso
   /// curves" and "passes" surfaces, "interference" passes; empty: none.
   ProgressFn progress;
@@ -107,7 +114,14 @@ struct MillOptions {
 /// large, the bound, and what makes it smaller.
 class ToolpathLimitError : public LimitError {
  public:
-  using LimitError::LimitError;
+  /// Which MillOptions bound was exceeded.
+  enum class Bound { CheckPositions, ClPoints };
+  ToolpathLimitError(Bound bound, const std::string& message)
+      : LimitError(message), bound_(bound) {}
+  Bound bound() const noexcept { return bound_; }
+
+ private:
+  Bound bound_;
 };
 
 /// One u-interval (running parameter) of a flat piece that moves to the ball end.

@@ -2,7 +2,9 @@
 // validation of user values is exit 2 with its message, a failed write exit 4 naming the
 // file, never "internal error".
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -114,4 +116,67 @@ TEST_CASE("cli: every option is validated before the input is read", "[apps][err
     CHECK_THAT(r.err, !Catch::Contains("cannot open"));
   }
   CHECK_FALSE(std::filesystem::exists(out));
+}
+
+namespace {
+
+// A bilinear patch with the given corner coordinates (x of the far corner, the rest
+// scaled alike) and knots.
+std::string patch_json(double scale, const std::string& knots_u = "[0, 0, 1, 1]") {
+  std::ostringstream s;
+  s.precision(17);
+  s << R"({"format": "regionmill-surfaces", "version": 1, "units": "mm", "surfaces": [)"
+    << R"({"name": "s", "degree": [1, 1], "knots_u": )" << knots_u
+    << R"(, "knots_v": [0, 0, 1, 1], "control_points": [[[0, 0, 0], [0, )" << scale
+    << R"(, 0]], [[)" << scale << ", 0, 0], [" << scale << ", " << scale << ", " << scale / 2
+    << "]]]}]}";
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("cli: models beyond the supported size, or of no size, are exit 2 naming the file",
+          "[apps][errors][limits]") {
+  namespace fs = std::filesystem;
+  // Size 0 and subnormal: every tolerance would be 0. 1e150 and 1e300: the curvature
+  // numerators overflow (areas were null: "internal error"; mill ran without end).
+  // Mixed: one coordinate 1e300 among unit ones. Knots +-1e308: NaN parameters.
+  const std::vector<std::pair<std::string, std::string>> models = {
+      {"size0.json", patch_json(0)},
+      {"subnormal.json", patch_json(1e-310)},
+      {"size1e-300.json", patch_json(1e-300)},
+      {"size1e150.json", patch_json(1e150)},
+      {"size1e300.json", patch_json(1e300)},
+      {"mixed.json",
+       R"({"format": "regionmill-surfaces", "version": 1, "surfaces": [{"degree": [1, 1],
+          "knots_u": [0, 0, 1, 1], "knots_v": [0, 0, 1, 1], "control_points":
+          [[[0, 0, 0], [0, 1, 0]], [[1e300, 0, 0], [1, 1, 1e-300]]]}]})"},
+      {"knots1e308.json", patch_json(1, "[-1e308, -1e308, 1e308, 1e308]")},
+  };
+  for (const auto& [name, text] : models) {
+    const std::string f = scratch().write(name, text);
+    const std::string out = scratch().file("out-" + name);
+    const std::vector<std::vector<std::string>> runs = {
+        {"classify", f, "--out", out, "--report", "--quiet"},
+        {"mesh", f, "--out", out, "--quiet"},
+        {"mill", f, "--tool-radius", "0.01", "--scallop", "0.001", "--out", out, "--quiet"},
+        {"report", f, "--out", out, "--quiet"}};
+    for (const std::vector<std::string>& argv : runs) {
+      INFO(name << ": " << argv[0]);
+      const auto t0 = std::chrono::steady_clock::now();
+      const CliResult r = run_cli(argv);
+      CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
+      CHECK(r.status == 2);
+      CHECK_THAT(r.err, Catch::Contains(f));
+      CHECK_THAT(r.err, !Catch::Contains("internal error"));
+      CHECK_FALSE(fs::exists(out));
+    }
+  }
+  // The supported extremes still work: a part 1e-12 and one 1e25 across.
+  for (const double scale : {1e-12, 1e25}) {
+    INFO(scale);
+    const std::string f = scratch().write("extreme.json", patch_json(scale));
+    const CliResult r = run_cli({"classify", f, "--out", scratch().file("extreme"), "--quiet"});
+    CHECK(r.status == 0);
+  }
 }

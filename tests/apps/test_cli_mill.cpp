@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -242,6 +243,29 @@ TEST_CASE("cli: mill refuses a toolpath over --max-check-positions, writing noth
                                  "--max-check-positions", bad});
     CHECK(b.status == 2);
     CHECK_THAT(b.err, Catch::Contains("--max-check-positions must be a whole number"));
+  }
+}
+
+TEST_CASE("cli: mill without the interference check is bounded by --max-cl-points",
+          "[apps][mill][malformed]") {
+  // The teapot at h = 1e-7: at least about 1e8 CL points; no check positions to bound.
+  const std::string teapot = REGIONMILL_SOURCE_DIR "/data/teapot.bpt";
+  const std::string dir = scratch().file("teapot-cl-limit");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli({"mill", teapot, "--tool-radius", "0.16", "--scallop", "1e-7",
+                               "--interference", "off", "--out", dir, "--quiet"});
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2));
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::StartsWith("regionmill: the toolpath would have at least about "));
+  CHECK_THAT(r.err, Catch::Contains("CL points (limit 5000000;"));
+  CHECK_THAT(r.err, Catch::Contains("(or raise --max-cl-points)"));
+  CHECK_FALSE(std::filesystem::exists(dir));
+  // 0: no bound (not run here: it would plan for hours); a bad value is a usage error.
+  for (const char* bad : {"-1", "1.5", "x"}) {
+    const CliResult b = run_cli(
+        {"mill", teapot, "--tool-radius", "0.16", "--scallop", "0.008", "--max-cl-points", bad});
+    CHECK(b.status == 2);
+    CHECK_THAT(b.err, Catch::Contains("--max-cl-points must be a whole number"));
   }
 }
 

@@ -33,6 +33,10 @@ TEST_CASE("KnotVector rejects every invalid definition with the rule it broke", 
   CHECK(rule_of(2, {0, 0, 0.5, 1, 1, 1}) == NurbsRule::KnotClamping);
   CHECK(rule_of(2, {0, 0, 0, 0.5, 1, 1}) == NurbsRule::KnotClamping);
   CHECK(rule_of(1, {0, 0, 0, 0}) == NurbsRule::KnotMultiplicity);
+  // Knots spanning +-1e308 gave NaN parameters; 1e15 still resolves its spans.
+  CHECK(rule_of(1, {-1e308, -1e308, 1e308, 1e308}) == NurbsRule::Magnitude);
+  CHECK(rule_of(1, {0, 0, 1e16, 1e16}) == NurbsRule::Magnitude);
+  CHECK_NOTHROW(KnotVector(1, {-1e15, -1e15, 1e15, 1e15}));
   // The message names the index and the value.
   try {
     KnotVector kv(2, {0, 0, 0, 0.7, 0.3, 1, 1, 1});

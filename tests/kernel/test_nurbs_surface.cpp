@@ -53,6 +53,11 @@ TEST_CASE("NurbsSurface validates counts, finiteness and weights", "[kernel][sur
           NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, nan, 0}, {1, 0, 0}, {1, 1, 1}});
         }) == NurbsRule::NonFinite);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 0, 1}); }) == NurbsRule::Weight);
+  // Beyond 1e30 the curvature numerators leave the double range: refused, not undecided.
+  CHECK(rule_of([&] {
+          NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, -2e30}});
+        }) == NurbsRule::Magnitude);
+  CHECK_NOTHROW(NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1e30, 0}, {1e30, 0, 0}, {1, 1, -1e30}}));
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, -2, 1, 1}); }) == NurbsRule::Weight);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, nan, 1, 1}); }) == NurbsRule::NonFinite);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, {0, 0, 2, 1}, pts); }) == NurbsRule::KnotOrder);

@@ -356,3 +356,33 @@ TEST_CASE(
   Planned usual(analytic::sphere_octant(1), options(r, 1e-3));
   CHECK_NOTHROW(usual.planner.check_work_estimate());
 }
+
+TEST_CASE(
+    "Planner phase check_work_estimate: without the interference check, a toolpath of too "
+    "many CL points is refused by its own bound",
+    "[toolpath][phases]") {
+  // The sphere octant again: the chord error of a pass of curvature >= 1 needs a CL point
+  // every sqrt(8 chordal) at least, chordal = h / 10.
+  const double r = 0.05, h = 1e-8;
+  MillOptions o = options(r, h);
+  o.interference = false;
+  const Model m = model_of(analytic::sphere_octant(1));
+  std::vector<std::size_t> index;
+  Planner planner(m, o, index, nullptr);
+  planner.check_inputs();
+  const double bound = (M_PI / 2) / flat_stepover(r, planner.cusp_limit(), 1, o.flat_stepover_cap) /
+                       std::sqrt(8 * (h / 10));
+  REQUIRE(bound > 2.0 * o.max_cl_points);
+  try {
+    planner.check_work_estimate();
+    FAIL("not refused");
+  } catch (const ToolpathLimitError& e) {
+    CHECK(e.bound() == ToolpathLimitError::Bound::ClPoints);
+    CHECK_THAT(e.what(), Catch::Contains("CL points"));
+  }
+  // No bound: nothing refused before planning.
+  o.max_cl_points = 0;
+  Planner unbounded(m, o, index, nullptr);
+  unbounded.check_inputs();
+  CHECK_NOTHROW(unbounded.check_work_estimate());
+}
