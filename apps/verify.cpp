@@ -130,7 +130,8 @@ void check_near_model(const ToolpathReport& report, const Model& model, const st
   const Box3 box = model.control_box();
   const double reach = 10 * box.diagonal();
   auto check = [&](const Vec3& p, const std::string& place, const char* what) {
-    const double d = (box.lo - p).cwiseMax(p - box.hi).cwiseMax(0.0).norm();
+    // stableNorm: a point 1e308 away is that far, not inf.
+    const double d = (box.lo - p).cwiseMax(p - box.hi).cwiseMax(0.0).stableNorm();
     if (!(d <= reach))
       throw InputError(file, place,
                        std::string(what) + " (" + format_double(p.x()) + ", " +

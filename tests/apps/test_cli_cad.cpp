@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <regionmill/io/surface_reader.h>
 #include <regionmill/kernel/trim_loops.h>
@@ -281,4 +284,34 @@ TEST_CASE("cli cad: a BREP cut short makes OCCT's reader spin; the read time lim
   const CliResult bad = run_cli({"info", cut}, "REGIONMILL_READ_TIMEOUT=-3 ");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("REGIONMILL_READ_TIMEOUT must be"));
+}
+
+TEST_CASE("cli cad: a BREP cut at 99 % and a STEP coordinate 1.E400 or NAN end in exit 2",
+          "[apps][cad][limits]") {
+  // Each made OCCT spin (BRepTools::Read; shape fixing in the STEP transfer) or is
+  // refused: either way exit 2 naming the file, within the read time limit.
+  const std::string brep = slurp(REGIONMILL_OCCT_DATA "/occ/Motor-c.brep");
+  const std::string step = slurp(REGIONMILL_OCCT_DATA "/step/screw.step");
+  const std::string point = "#20 = CARTESIAN_POINT('',(-27.8196811084,";
+  const std::size_t at = step.find(point);
+  REQUIRE(at != std::string::npos);
+  const std::size_t number = at + point.size() - std::string("-27.8196811084,").size();
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"cut99.brep", brep.substr(0, brep.size() * 99 / 100)}};
+  for (const char* value : {"1.E400", "NAN"}) {
+    std::string t = step;
+    t.replace(number, std::string("-27.8196811084").size(), value);
+    files.emplace_back(std::string("coordinate_") + (value[0] == 'N' ? "nan" : "1e400") + ".step",
+                       t);
+  }
+  for (const auto& [name, text] : files) {
+    INFO(name);
+    const std::string f = scratch().write(name, text);
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliResult r = run_cli({"info", f}, "REGIONMILL_READ_TIMEOUT=2 ");
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20));
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(f));
+    CHECK_THAT(r.err, !Catch::Contains("internal error"));
+  }
 }

@@ -228,3 +228,99 @@ TEST_CASE("cli documents: out of memory is exit 4 naming the phase", "[apps][env
   CHECK_THAT(r.err, Catch::Contains("regionmill: out of memory in the region map"));
   CHECK_FALSE(fs::exists(dir));
 }
+
+TEST_CASE(
+    "cli documents: a write or rename failing at any document of any command leaves the "
+    "folder as it was",
+    "[apps][documents][environment]") {
+  const std::string surface = scratch().write("docs-each-monge.json", monge_json());
+  // Per command: the run that makes the earlier set, and the rerun (other options, so
+  // that every document would change) in which one document fails.
+  struct Run {
+    std::vector<std::string> first, again;
+  };
+  const std::string dir = scratch().file("docs-each");
+  const std::vector<Run> runs = {
+      {{"classify", surface, "--out", dir, "--report", "--quiet"},
+       {"classify", surface, "--out", dir, "--report", "--flip-normals", "--quiet"}},
+      {{"mesh", surface, "--out", dir, "--quiet"},
+       {"mesh", surface, "--out", dir, "--chordal", "0.002", "--quiet"}},
+      {with(mill_args(surface, dir), "--report"),
+       with(with(mill_args(surface, dir), "--report"), "--flip-normals")},
+      {{"report", surface, "--out", dir, "--quiet"},
+       {"report", surface, "--out", dir, "--flip-normals", "--quiet"}},
+  };
+  for (const Run& run : runs) {
+    fs::remove_all(dir);
+    REQUIRE(run_cli(run.first).status == 0);
+    const auto before = snapshot(dir);
+    std::vector<std::string> documents;
+    for (const std::string& n : names(dir))
+      if (n[0] != '.') documents.push_back(n);
+    REQUIRE(!documents.empty());
+    for (const std::string& doc : documents)
+      for (const std::string fault : {doc, "rename:" + doc}) {
+        INFO(run.first[0] << ", REGIONMILL_FAIL_WRITE=" << fault);
+        const CliResult r = run_cli(run.again, "REGIONMILL_FAIL_WRITE=" + fault + " ");
+        CHECK(r.status == 4);
+        CHECK_THAT(r.err, Catch::Contains(dir + "/" + doc));
+        CHECK_THAT(r.err, !Catch::Contains("internal error"));
+        CHECK(snapshot(dir) == before);
+      }
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cli documents: a real full disk (a small tmpfs) is exit 4; the earlier set stays",
+          "[apps][documents][environment]") {
+  // A private mount namespace (unshare -rm) with a 12 MB tmpfs: the coarse toolpath's
+  // documents (about 7 MB) fit; the finer one's (about 10 MB) do not beside them. The
+  // injected failures above stand in for this where unshare is not allowed.
+  const fs::path root = scratch().file("docs-tmpfs");
+  fs::remove_all(root);
+  fs::create_directories(root / "mnt");
+  const std::string script = R"(
+mount -t tmpfs -o size=12m tmpfs "$1/mnt" || exit 99
+"$2" mill "$3" --tool-radius 0.3 --scallop 0.05 --out "$1/mnt/a" --quiet 2>/dev/null
+echo "first $?" > "$1/log"
+(cd "$1/mnt/a" && ls -A && md5sum -- *) > "$1/before"
+"$2" mill "$3" --tool-radius 0.2 --scallop 0.02 --out "$1/mnt/a" --quiet 2>"$1/err"
+echo "second $?" >> "$1/log"
+(cd "$1/mnt/a" && ls -A && md5sum -- *) > "$1/after"
+)";
+  const std::string sh = scratch().write("docs-tmpfs.sh", script);
+  const std::string cmd = "unshare -rm sh " + shell_quote(sh) + " " + shell_quote(root.string()) +
+                          " " + shell_quote(REGIONMILL_CLI) + " " + shell_quote(kTeapot) +
+                          " >/dev/null 2>&1";
+  const int raw = std::system(cmd.c_str());
+  if (!(raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0)) {
+    WARN("no private tmpfs here (unshare -rm or mount refused): skipped");
+    return;
+  }
+  CHECK(slurp((root / "log").string()) == "first 0\nsecond 4\n");
+  CHECK_THAT(slurp((root / "err").string()),
+             Catch::StartsWith("regionmill: no space left writing " + (root / "mnt/a/").string()));
+  const std::string before = slurp((root / "before").string());
+  CHECK_THAT(before, Catch::Contains("report.json") && Catch::Contains("toolpath.ngc"));
+  CHECK(slurp((root / "after").string()) == before);
+  fs::remove_all(root);
+}
+
+TEST_CASE("cli documents: REGIONMILL_MAX_OUTPUT_MB over an earlier set is exit 2; the set stays",
+          "[apps][documents][limits]") {
+  const std::string dir = scratch().file("docs-output-limit");
+  fs::remove_all(dir);
+  REQUIRE(run_cli({"mill", kTeapot, "--tool-radius", "0.3", "--scallop", "0.05", "--out", dir,
+                   "--report", "--quiet"})
+              .status == 0);
+  const auto before = snapshot(dir);
+  // report.json of the finer toolpath is about 5 MB.
+  const CliResult r = run_cli(
+      {"mill", kTeapot, "--tool-radius", "0.2", "--scallop", "0.02", "--out", dir, "--quiet"},
+      "REGIONMILL_MAX_OUTPUT_MB=1 ");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("REGIONMILL_MAX_OUTPUT_MB") || Catch::Contains("1 MiB"));
+  CHECK_THAT(r.err, !Catch::Contains("internal error"));
+  CHECK(snapshot(dir) == before);
+  fs::remove_all(dir);
+}

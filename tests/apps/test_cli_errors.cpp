@@ -1,6 +1,8 @@
 // Exit codes by the kind of the library's exception (kernel/error.h): the library's own
 // validation of user values is exit 2 with its message, a failed write exit 4 naming the
 // file, never "internal error".
+#include <sys/resource.h>
+
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
@@ -179,4 +181,36 @@ TEST_CASE("cli: models beyond the supported size, or of no size, are exit 2 nami
     const CliResult r = run_cli({"classify", f, "--out", scratch().file("extreme"), "--quiet"});
     CHECK(r.status == 0);
   }
+}
+
+TEST_CASE("cli: the region map of 10 000 patches takes memory and time linear in their number",
+          "[apps][limits][regions]") {
+  // Each patch job once sized an array to the surface count and all were kept: 5 000
+  // patches took 1.4 GB and 10 000 31 s. A grid of 100 x 100 saddles z = x y, each one
+  // unit wide, now needs a few tens of MB.
+  std::ostringstream bpt;
+  bpt << 10000 << "\n";
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) {
+      bpt << "1 1\n";
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+          bpt << i + a << " " << j + b << " " << (a - 0.5) * (b - 0.5) << "\n";
+    }
+  const std::string f = scratch().write("saddles10000.bpt", bpt.str());
+  const std::string out = scratch().file("saddles10000");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli({"classify", f, "--out", out, "--quiet"});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(r.status == 0);
+  // The largest child's peak memory: this test's only large one.
+  rusage usage{};
+  REQUIRE(getrusage(RUSAGE_CHILDREN, &usage) == 0);
+  CHECK(usage.ru_maxrss < 400 * 1024);  // KiB
+  CHECK(seconds < 40);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out + "/classification.json"));
+  CHECK(double(j["regions"]["saddle"]["area"]) > 0.99 * 10000);
+  CHECK(j["surfaces"].size() == 10000);
+  std::filesystem::remove_all(out);
 }

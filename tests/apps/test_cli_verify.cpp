@@ -345,6 +345,14 @@ TEST_CASE("cli: verify refuses points far outside the model and numbers beyond a
       run_cli({"verify", surface, "--toolpath", scratch().write("verify_farcc.json", j.dump())});
   CHECK(farcc.status == 2);
   CHECK_THAT(farcc.err, Catch::Contains("passes[5].cc[6]: the contact point"));
+  // 1e308 is a double: refused as far, and its distance is that far, not inf.
+  j = nlohmann::json::parse(plane_report(0.5, 15, 0.012));
+  j["passes"][2]["cl"][1][1] = 1e308;
+  const CliResult huge =
+      run_cli({"verify", surface, "--toolpath", scratch().write("verify_1e308.json", j.dump())});
+  CHECK(huge.status == 2);
+  CHECK_THAT(huge.err, Catch::Contains("passes[2].cl[1]: the tool tip") &&
+                           Catch::Contains("is 9.999999999999998e+307 from the box"));
 
   // 1e999 is out of the range of a double: refused at its line and column.
   std::string text = plane_report(0.5, 15, 0.012);
