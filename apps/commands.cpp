@@ -2,6 +2,7 @@
 
 #include "mesh.h"
 #include "mill.h"
+#include "phase.h"
 #include "read_watchdog.h"
 #include "report.h"
 #include "verify.h"
@@ -56,6 +57,10 @@ LoadedModel load_model(const ParsedArgs& args) {
   const std::vector<FaceRange> ranges =
       text ? parse_face_list(*text, command) : std::vector<FaceRange>{};
   CadModel file = [&] {
+    // "out of memory in reading PATH": the name outlives the exception that may leave it.
+    static std::string reading;
+    reading = "reading " + path;
+    const Phase phase(reading.c_str());
     const ReadWatchdog watchdog(path, read_timeout_seconds());
     return read_surface_file(path);
   }();

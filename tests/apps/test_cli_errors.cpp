@@ -79,6 +79,16 @@ TEST_CASE("cli: an input that is an endless stream or over REGIONMILL_MAX_INPUT_
                Catch::Contains("input limit of 4 MiB") || Catch::Contains("not a regular file"));
     fs::remove(link);
   }
+  // Under a memory limit below the input limit: out of memory, naming the file (exit 4).
+  {
+    const std::string link = scratch().file("zero_oom.json");
+    fs::remove(link);
+    fs::create_symlink("/dev/zero", link);
+    const CliResult r = run_cli({"info", link}, "ulimit -v 400000; ");
+    CHECK(r.status == 4);
+    CHECK_THAT(r.err, Catch::Contains("out of memory in reading " + link));
+    fs::remove(link);
+  }
   // A real file over the limit, and a bad value of the variable.
   const std::string big = scratch().write("big.json", std::string((std::size_t{1} << 20) + 7, ' '));
   const CliResult over = run_cli({"info", big}, "REGIONMILL_MAX_INPUT_MB=1 ");

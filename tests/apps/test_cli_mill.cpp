@@ -589,3 +589,39 @@ TEST_CASE("cli: an egg with two thin saddle-shaped sheets attached: mill + verif
   CHECK(s["ratio_to_ball_only"].get<double>() < 0.7);
   verify_flat_share(model, dir + "/report.json", 0.05);
 }
+
+TEST_CASE("cli: a torus with its weights scaled by 1e-300 to 1e300 mills as the plain one",
+          "[apps][mill][limits]") {
+  // The same surface: weights are normalised on construction (kernel/nurbs_surface.h).
+  // Scaling by a power of two is exact; by 1e10 or 1e300 it rounds the weights, so the
+  // outputs agree to rounding, not bit for bit.
+  const CliResult ex = run_cli({"example", "torus"});
+  REQUIRE(ex.status == 0);
+  const nlohmann::json plain = nlohmann::json::parse(ex.out);
+  auto mill = [&](double scale, const std::string& name) {
+    nlohmann::json j = plain;
+    for (auto& s : j["surfaces"])
+      for (auto& row : s["weights"])
+        for (auto& w : row) w = double(w) * scale;
+    const std::string f = scratch().write(name + ".json", j.dump());
+    const std::string dir = scratch().file(name);
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliResult r =
+        run_cli({"mill", f, "--tool-radius", "0.3", "--scallop", "0.02", "--out", dir, "--quiet"});
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20));
+    REQUIRE(r.status == 0);
+    return nlohmann::json::parse(slurp(dir + "/report.json"))["summary"];
+  };
+  const nlohmann::json base = mill(1, "torus-w1");
+  for (const double scale : {0x1p100, 1e10, 1e300, 1e-300}) {
+    INFO(scale);
+    const nlohmann::json s = mill(scale, "torus-w" + std::to_string(std::log10(scale)));
+    CHECK(s["passes"] == base["passes"]);
+    for (const char* k : {"total", "flat", "convex"}) {
+      INFO(k);
+      REQUIRE(s["area"][k].is_number());
+      CHECK(double(s["area"][k]) == Approx(double(base["area"][k])).epsilon(1e-9));
+    }
+    CHECK(double(s["length"]["total"]) == Approx(double(base["length"]["total"])).epsilon(1e-9));
+  }
+}
