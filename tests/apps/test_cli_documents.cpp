@@ -324,3 +324,45 @@ TEST_CASE("cli documents: REGIONMILL_MAX_OUTPUT_MB over an earlier set is exit 2
   CHECK(snapshot(dir) == before);
   fs::remove_all(dir);
 }
+
+TEST_CASE("cli documents: two runs started at once on a new folder leave one complete set",
+          "[apps][documents]") {
+  const std::string surface = scratch().write("docs-race-monge.json", monge_json());
+  // Each run's set, made one after the other in the folder (the documents name it); of
+  // report.json what does not depend on the clock.
+  auto stable = [](std::map<std::string, std::string> m) {
+    if (m.count("report.json")) {
+      const nlohmann::json j = nlohmann::json::parse(m["report.json"]);
+      m["report.json"] = j["flip_normals"].dump() + j["passes"].dump();
+    }
+    return m;
+  };
+  const std::string dir = scratch().file("docs-race");
+  fs::remove_all(dir);
+  REQUIRE(run_cli(mill_args(surface, dir)).status == 0);
+  const auto a = stable(snapshot(dir));
+  REQUIRE(run_cli(with(mill_args(surface, dir), "--flip-normals")).status == 0);
+  const auto b = stable(snapshot(dir));
+  REQUIRE(a != b);
+  for (int k = 0; k < 4; ++k) {
+    INFO("try " << k);
+    fs::remove_all(dir);
+    const std::string la = scratch().file("docs-race-a.log"),
+                      lb = scratch().file("docs-race-b.log");
+    const pid_t pa = spawn_cli(mill_args(surface, dir), la);
+    const pid_t pb = spawn_cli(with(mill_args(surface, dir), "--flip-normals"), lb);
+    const int sa = wait_for(pa), sb = wait_for(pb);
+    REQUIRE((WIFEXITED(sa) && WIFEXITED(sb)));
+    const int ea = WEXITSTATUS(sa), eb = WEXITSTATUS(sb);
+    CHECK(((ea == 0 || ea == 2) && (eb == 0 || eb == 2) && (ea == 0 || eb == 0)));
+    if (ea == 2) CHECK_THAT(slurp(la), Catch::Contains("is in use by another regionmill run"));
+    if (eb == 2) CHECK_THAT(slurp(lb), Catch::Contains("is in use by another regionmill run"));
+    // The folder holds one run's documents, all of them, and nothing else.
+    const auto now = stable(snapshot(dir));
+    CHECK(now.size() == 4);
+    CHECK((now == a || now == b));
+    if (ea == 0 && eb == 2) CHECK(now == a);
+    if (eb == 0 && ea == 2) CHECK(now == b);
+  }
+  fs::remove_all(dir);
+}

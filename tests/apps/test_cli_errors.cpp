@@ -222,5 +222,14 @@ TEST_CASE("cli: the region map of 10 000 patches takes memory and time linear in
   const nlohmann::json j = nlohmann::json::parse(slurp(out + "/classification.json"));
   CHECK(double(j["regions"]["saddle"]["area"]) > 0.99 * 10000);
   CHECK(j["surfaces"].size() == 10000);
+  CHECK_THAT(r.err, !Catch::Contains("region map"));  // --quiet: no progress
+  // Without --quiet: progress lines, if the run outlasts their first second, end at the
+  // total.
+  const CliResult shown = run_cli({"classify", f, "--out", out});
+  REQUIRE(shown.status == 0);
+  const std::size_t last = shown.err.rfind("regionmill: region map ");
+  if (last != std::string::npos)
+    CHECK(shown.err.substr(last, shown.err.find('\n', last) - last) ==
+          "regionmill: region map 10000/10000");
   std::filesystem::remove_all(out);
 }

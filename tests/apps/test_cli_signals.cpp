@@ -277,6 +277,12 @@ TEST_CASE("cli signals: mill ended by SIGALRM or SIGPIPE leaves the old or the n
   sweep(GENERATE(SIGALRM, SIGPIPE));
 }
 
+TEST_CASE(
+    "cli signals: mill ended by SIGXCPU, SIGVTALRM, SIGPROF or SIGIO leaves the old or the new set",
+    "[apps][signal][documents]") {
+  sweep(GENERATE(SIGXCPU, SIGVTALRM, SIGPROF, SIGIO));
+}
+
 TEST_CASE("cli signals: a shell sees 128 + the signal's number", "[apps][signal]") {
   // Background jobs of sh ignore SIGINT and SIGQUIT; SIGUSR1 (10) is not.
   const fs::path dir = scratch().file("shell_status_out");
