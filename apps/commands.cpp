@@ -72,18 +72,9 @@ LoadedModel load_model(const ParsedArgs& args) {
   }();
   // Tolerances and tool sizes are fractions of the model's size: a model of (almost) no
   // size has none. `info` still describes it.
-  if (command != "info" && !m.model.surfaces.empty()) {
-    const Box3 box = m.model.control_box();
-    if (!(box.diagonal() >= kMinModelSize)) {
-      std::ostringstream detail;
-      // The extent, not the diagonal: a subnormal box's squared diagonal is 0.
-      detail << "the model's control box is " << (box.hi - box.lo).cwiseAbs().maxCoeff()
-             << " model units across, below the " << kMinModelSize
-             << " that its tolerances need (scale the model, or check that its "
-             << "control points do not all coincide)";
-      throw InputError(path, "", detail.str());
-    }
-  }
+  if (command != "info" && !m.model.surfaces.empty())
+    if (const std::optional<std::string> problem = model_size_problem(m.model))
+      throw InputError(path, "", *problem);
   return m;
 }
 

@@ -32,11 +32,15 @@ struct ModelSurface {
   std::optional<AnalyticForm> analytic;
 };
 
-/// Smallest control-box diagonal the stages work with: their tolerances, mesh sizes and
-/// tool sizes are fractions of it, and below 1e-30 their powers (curvature numerators,
-/// squared distances) reach the subnormal range. A model of every control point at one
-/// place has size 0. (Coordinates are bounded above by kMaxCoordinate.)
+/// The range of model sizes the toolpath stages and the CLI work in: the smallest
+/// control-box diagonal (tolerances, mesh and tool sizes are fractions of it; a model of
+/// every control point at one place has size 0) and the largest coordinate magnitude
+/// (areas, squared distances and the planner's curvature bounds, products of up to eight
+/// coordinates, leave the double range beyond: a part 1e150 across had null areas, one
+/// 1e50 across planned without end). Point labels and the region map are certified at any
+/// scale (exact fallback); only their areas overflow beyond about 1e75.
 constexpr double kMinModelSize = 1e-30;
+constexpr double kMaxModelCoordinate = 1e30;
 
 struct Model {
   std::string units = "mm";
@@ -49,5 +53,9 @@ struct Model {
   /// @throws ArgumentError when there are no surfaces
   Box3 control_box() const;
 };
+
+/// Is the model within [kMinModelSize, kMaxModelCoordinate]? Else what is wrong, in words.
+/// @pre the model has surfaces
+std::optional<std::string> model_size_problem(const Model& model);
 
 }  // namespace regionmill

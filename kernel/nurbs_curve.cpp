@@ -52,9 +52,6 @@ NurbsCurve::NurbsCurve(KnotVector knots, std::vector<Vec3> points, std::vector<d
   for (int i = 0; i < n; ++i) {
     if (!points_[i].allFinite())
       throw NurbsError(NurbsRule::NonFinite, "control point " + std::to_string(i));
-    if (points_[i].cwiseAbs().maxCoeff() > kMaxCoordinate)
-      throw NurbsError(NurbsRule::Magnitude, "control point " + std::to_string(i) +
-                                                 " has a coordinate beyond 1e30 (scale the model)");
     if (!std::isfinite(weights_[i]))
       throw NurbsError(NurbsRule::NonFinite, "weight " + std::to_string(i));
     if (!(weights_[i] > 0))

@@ -13,12 +13,6 @@ namespace regionmill {
 /// 320 MB with weights), and the bound keeps every index i * count_v + j within an int.
 constexpr long long kMaxControlPoints = 10'000'000;
 
-/// Largest magnitude of a control point coordinate. Curvature numerators are products of
-/// up to eight coordinate differences: beyond 1e30 (a part 10^27 km across) they leave
-/// the double range and every certificate would fail, so such a model is refused rather
-/// than classified as undecided. Scale the model (units) instead.
-constexpr double kMaxCoordinate = 1e30;
-
 /// Largest magnitude of a knot: a parameter of 1e15 still resolves spans of 1e-1; beyond
 /// it a span's own width is lost in rounding (knots spanning +-1e308 made NaN parameters).
 constexpr double kMaxKnot = 1e15;
@@ -34,7 +28,7 @@ enum class NurbsRule {
   Weight,            ///< a weight is <= 0
   Parameter,         ///< a parameter lies outside the domain
   Size,              ///< more than kMaxControlPoints control points
-  Magnitude,         ///< a coordinate beyond kMaxCoordinate or a knot beyond kMaxKnot
+  Magnitude,         ///< a knot beyond kMaxKnot
 };
 
 const char* to_string(NurbsRule rule);

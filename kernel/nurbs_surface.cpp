@@ -77,12 +77,6 @@ NurbsSurface::NurbsSurface(KnotVector knots_u, KnotVector knots_v, std::vector<V
     const int i = static_cast<int>(k) / nv, j = static_cast<int>(k) % nv;
     if (!points_[k].allFinite())
       throw NurbsError(NurbsRule::NonFinite, "control point " + where(i, j));
-    if (points_[k].cwiseAbs().maxCoeff() > kMaxCoordinate) {
-      std::ostringstream m;
-      m << "control point " << where(i, j) << " has a coordinate of magnitude "
-        << points_[k].cwiseAbs().maxCoeff() << " (at most 1e30: scale the model)";
-      throw NurbsError(NurbsRule::Magnitude, m.str());
-    }
     if (!std::isfinite(weights_[k]))
       throw NurbsError(NurbsRule::NonFinite, "weight " + where(i, j));
     if (!(weights_[k] > 0)) {

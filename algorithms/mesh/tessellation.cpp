@@ -1161,9 +1161,8 @@ MeshSoup tessellate_surfaces(const Model& model, const TessellationOptions& o, T
     throw ArgumentError("tessellate: option out of range");
   }
   const double diag = model.control_box().diagonal();
-  if (!(diag >= kMinModelSize))
-    throw ArgumentError("tessellate: the model's control box diagonal is " + std::to_string(diag) +
-                        ", below kMinModelSize (do its control points all coincide?)");
+  if (!(diag > 0))
+    throw ArgumentError("tessellate: the model has size 0 (do its control points all coincide?)");
   const double tol = o.chordal > 0 ? o.chordal : o.chordal_relative * diag;
   out.chordal = tol;
   MeshSoup b;

@@ -911,6 +911,8 @@ MillResult Planner::run() {
 
 void Planner::check_inputs() {
   if (model_.surfaces.empty()) throw ArgumentError("plan_toolpath: empty model");
+  if (const std::optional<std::string> problem = model_size_problem(model_))
+    throw ArgumentError("plan_toolpath: " + *problem);
   check_mill_options(o_);
   if (!index_.empty() && index_.size() != model_.surfaces.size())
     throw ArgumentError("plan_toolpath: one file index per surface");

@@ -53,11 +53,10 @@ TEST_CASE("NurbsSurface validates counts, finiteness and weights", "[kernel][sur
           NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, nan, 0}, {1, 0, 0}, {1, 1, 1}});
         }) == NurbsRule::NonFinite);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, 1, 0, 1}); }) == NurbsRule::Weight);
-  // Beyond 1e30 the curvature numerators leave the double range: refused, not undecided.
-  CHECK(rule_of([&] {
-          NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, -2e30}});
-        }) == NurbsRule::Magnitude);
-  CHECK_NOTHROW(NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1e30, 0}, {1e30, 0, 0}, {1, 1, -1e30}}));
+  // Any finite coordinate: point labels are certified at any scale (the toolpath stages
+  // bound the model's size: model_size_problem).
+  CHECK_NOTHROW(
+      NurbsSurface(1, 1, k, k, {{0, 0, 0}, {0, 1e300, 0}, {1e300, 0, 0}, {1, 1, -1e300}}));
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, -2, 1, 1}); }) == NurbsRule::Weight);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, k, pts, {1, nan, 1, 1}); }) == NurbsRule::NonFinite);
   CHECK(rule_of([&] { NurbsSurface(1, 1, k, {0, 0, 2, 1}, pts); }) == NurbsRule::KnotOrder);
@@ -409,4 +408,28 @@ TEST_CASE("Weights scaled uniformly give the same surface: normalised on constru
                        std::vector<double>(p.points().size(), 1e200));
   CHECK(!q.rational());
   CHECK(q.weights() == p.weights());
+}
+
+TEST_CASE("model_size_problem: the toolpath stages' range of model sizes", "[kernel][model]") {
+  auto model = [](double s, double offset = 0) {
+    Model m;
+    const std::vector<double> k = {0, 0, 1, 1};
+    m.surfaces.push_back(ModelSurface{
+        "s",
+        NurbsSurface(1, 1, k, k,
+                     {{offset, 0, 0}, {offset, s, 0}, {offset + s, 0, 0}, {offset + s, s, s}}),
+        false,
+        {},
+        ""});
+    return m;
+  };
+  for (const double s : {1e-29, 1e-6, 1.0, 1e6, 1e29}) {
+    INFO(s);
+    CHECK_FALSE(model_size_problem(model(s)));
+  }
+  CHECK_THAT(*model_size_problem(model(0)), Catch::Contains("0 model units across"));
+  CHECK_THAT(*model_size_problem(model(1e-31)), Catch::Contains("below the 1e-30"));
+  CHECK_THAT(*model_size_problem(model(2e30)), Catch::Contains("magnitude 2e+30"));
+  // A small part far from the origin: its coordinates decide.
+  CHECK_THAT(*model_size_problem(model(1, 5e30)), Catch::Contains("beyond the 1e+30"));
 }
