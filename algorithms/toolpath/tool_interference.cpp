@@ -33,6 +33,7 @@
 #include <string>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <regionmill/kernel/error.h>
 #include <regionmill/kernel/number_text.h>
@@ -83,10 +84,17 @@ bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a,
   };
   P3 poly[8], tmp[8];
   int n = 3;
+  Vec3 d[3];
   for (int i = 0; i < 3; ++i) {
-    const Vec3 d = vec(t.vertex(i)) - tip;
-    poly[i] = {d.dot(a), d.dot(e1), d.dot(e2)};
+    d[i] = vec(t.vertex(i)) - tip;
+    poly[i].s = d[i].dot(a);
   }
+  // Wholly on one side of the slab (most candidates: the milled surface under the face):
+  // the clipping below would leave nothing.
+  if (std::max({poly[0].s, poly[1].s, poly[2].s}) <= s0 ||
+      std::min({poly[0].s, poly[1].s, poly[2].s}) >= s1)
+    return false;
+  for (int i = 0; i < 3; ++i) poly[i].x = d[i].dot(e1), poly[i].y = d[i].dot(e2);
   auto clip = [&](double level, bool keep_above) {
     int m = 0;
     for (int i = 0; i < n; ++i) {
@@ -129,7 +137,7 @@ bool triangle_meets_cylinder(const Triangle3& t, const Vec3& tip, const Vec3& a,
 /// diagonal (for the round test), and either two children (the left one next in the
 /// array, the right one at `right`) or `count` triangles from `first` (in the top tree
 /// over the patches, count -1: the patch `right_or_first`). 64 bytes.
-struct BvhNode {
+struct alignas(64) BvhNode {
   double lo[3], hi[3];
   double half;  ///< |hi - lo| / 2
   int right_or_first;
@@ -185,6 +193,32 @@ struct ToolSolid {
     // sum l_i |v_i - x|^2 >= min g(v_i) - R^2, R <= diam / sqrt(3) the radius of the
     // vertices' enclosing circle (Jung). The margin covers the rounding of the sums.
     if (near2 - diam2 / 3 >= rad * rad * (1 + 1e-12) + 1e-300) return false;
+    // Cheap inclusion (most hits: a vertex inside the solid). near2 is a vertex's
+    // distance from a point of the segment, so the triangle's from the segment is no
+    // larger; the relative margin 1e-9 is far above the rounding of either computation.
+    if (near2 < rad * rad * (1 - 1e-9)) return true;
+    // Cheap exclusion for large triangles (where R above is too large): the points of
+    // the segment that decide below (p, q, or the whole segment) farther from the
+    // triangle's plane than rad, on one side. The margins: the cross and dot products'
+    // rounding (1e-12 relative to their factors' lengths), and a relative 1e-9 above rad,
+    // far above the rounding of the exact test.
+    {
+      const Vec3 e1 = v[1] - v[0], e2 = v[2] - v[0];
+      const Vec3 nv = e1.cross(e2);
+      const double scale = std::sqrt(e1.squaredNorm() * e2.squaredNorm());
+      const double need = rad * (1 + 1e-9) * (nv.norm() + 1e-12 * scale);
+      // |nv . (x - v0)| less its rounding: the plane distance of x times |nv|, or less.
+      auto off_plane = [&](const Vec3& x, double& side) {
+        const Vec3 w = x - v[0];
+        side = nv.dot(w);
+        return std::fabs(side) - 1e-12 * scale * w.norm() > need;
+      };
+      double sp = 0, sq = 0;
+      if (hi_s <= 0      ? off_plane(p, sp)
+          : lo_s >= len2 ? off_plane(q, sq)
+                         : off_plane(p, sp) && off_plane(q, sq) && (sp > 0) == (sq > 0))
+        return false;
+    }
     if (hi_s <= 0) return CGAL::squared_distance(cgal(p), t) < rad * rad;
     if (lo_s >= len2) return CGAL::squared_distance(cgal(q), t) < rad * rad;
     return squared_segment_triangle(Segment3(cgal(p), cgal(q)), t) < rad * rad;
@@ -192,7 +226,8 @@ struct ToolSolid {
 
   /// May the node's box hold a point of the solid? False only when it provably does
   /// not; the relative margins 1e-12 cover the rounding of these few operations.
-  bool may_meet(const BvhNode& n) const {
+  /// Inlined into the traversal loops: the query's constants stay in registers.
+  [[gnu::always_inline]] inline bool may_meet(const BvhNode& n) const {
     if (len2 == 0) {
       // The ball alone: its centre's exact distance from the box.
       double d2 = 0;
@@ -218,7 +253,8 @@ struct ToolSolid {
       const double ext =
           0.5 * ((n.hi[0] - n.lo[0]) * std::fabs(d.x()) + (n.hi[1] - n.lo[1]) * std::fabs(d.y()) +
                  (n.hi[2] - n.lo[2]) * std::fabs(d.z()));
-      if (cs + ext + 1e-9 * ((c - p).norm() + n.half) * len <= 0) return false;
+      // (The margin's square root only where the box may be below.)
+      if (cs + ext <= 0 && cs + ext + 1e-9 * ((c - p).norm() + n.half) * len <= 0) return false;
     }
     if (flat) {
       // The box's extent along the axis: wholly at s <= s0 (the milled surface under the
@@ -263,6 +299,8 @@ struct PatchGrid {
 struct PatchTree {
   std::vector<BvhNode> nodes;
   std::vector<Triangle3> tris;
+  /// Per inner node, the first triangle of its right subtree (Bvh::any()'s hint).
+  std::vector<int> split;
 };
 
 /// Bounding-volume hierarchy over the check mesh, built from the mesh's structure
@@ -294,9 +332,27 @@ class Bvh {
       }
     parts.clear();
     if (parts_.empty()) return;
+    for (PatchTree& p : parts_) {
+      // Children follow their parent: backwards, each node's first triangle is known
+      // from its left child's (the next node).
+      std::vector<int> first(p.nodes.size());
+      p.split.assign(p.nodes.size(), 0);
+      for (std::size_t k = p.nodes.size(); k-- > 0;) {
+        const BvhNode& n = p.nodes[k];
+        if (n.count > 0) {
+          first[k] = n.right_or_first;
+        } else {
+          first[k] = first[k + 1];
+          p.split[k] = first[static_cast<std::size_t>(n.right_or_first)];
+        }
+      }
+    }
+    patch_at_.assign(parts_.size(), 0);
+    leaves_ = 0;
     std::vector<int> ids(parts_.size());
     for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<int>(k);
     top_.reserve(2 * ids.size());
+    top_split_.reserve(2 * ids.size());
     top(ids, 0, static_cast<int>(ids.size()));
   }
 
@@ -311,8 +367,14 @@ class Bvh {
   }
 
   /// A triangle that meets the solid (the first found); patch -1 when none does.
-  Ref any(const ToolSolid& s) const {
+  /// `hint` (any value; an invalid one is ignored) only orders the search: the path to
+  /// its triangle first, then outwards from there (the subtrees met backing up are ever
+  /// larger neighbourhoods of it), so that a triangle near one that met a similar solid
+  /// is found first. Where none meets the solid, every admitted node is visited anyway.
+  Ref any(const ToolSolid& s, Ref hint) const {
     if (top_.empty()) return {};
+    const bool hinted = valid(hint);
+    const int hint_at = hinted ? patch_at_[static_cast<std::size_t>(hint.patch)] : -1;
     // Depth <= log2(patches) + 1 here, <= log2(nu) + log2(nv) + 2 <= 26 in a patch.
     int stack[64];
     int top = 0, i = 0;
@@ -320,11 +382,17 @@ class Bvh {
       const BvhNode& n = top_[static_cast<std::size_t>(i)];
       if (n.count < 0) {
         // A patch: its own tree (its root is this node's box).
-        const int t = any(parts_[static_cast<std::size_t>(n.right_or_first)], s);
+        const PatchTree& p = parts_[static_cast<std::size_t>(n.right_or_first)];
+        const int t = any(p, s, hinted && n.right_or_first == hint.patch ? hint.tri : -1);
         if (t >= 0) return {n.right_or_first, t};
       } else if (s.may_meet(n)) {
-        stack[top++] = n.right_or_first;
-        ++i;
+        if (hint_at >= top_split_[static_cast<std::size_t>(i)]) {
+          stack[top++] = i + 1;
+          i = n.right_or_first;
+        } else {
+          stack[top++] = n.right_or_first;
+          ++i;
+        }
         continue;
       }
       if (top == 0) return {};
@@ -359,18 +427,28 @@ class Bvh {
  private:
   std::vector<BvhNode> top_;  ///< leaves: count -1, right_or_first the patch
   std::vector<PatchTree> parts_;
+  /// Per node of top_, the first place (in the leaves' order) of its right subtree; per
+  /// patch, its place: any() follows a hint's path with them.
+  std::vector<int> top_split_, patch_at_;
+  int leaves_ = 0;
   long size_ = 0;
 
   /// One patch's tree: the index of a triangle that meets the solid, or -1.
-  static int any(const PatchTree& p, const ToolSolid& s) {
+  /// `hint`: a triangle of the patch to search near first, or -1.
+  static int any(const PatchTree& p, const ToolSolid& s, int hint) {
     int stack[64];
     int top = 0, i = 0;
     for (;;) {
       const BvhNode& n = p.nodes[static_cast<std::size_t>(i)];
       if (s.may_meet(n)) {
         if (n.count == 0) {
-          stack[top++] = n.right_or_first;
-          ++i;
+          if (hint >= p.split[static_cast<std::size_t>(i)]) {
+            stack[top++] = i + 1;
+            i = n.right_or_first;
+          } else {
+            stack[top++] = n.right_or_first;
+            ++i;
+          }
           continue;
         }
         for (int k = n.right_or_first; k < n.right_or_first + n.count; ++k)
@@ -391,6 +469,8 @@ class Bvh {
       b.right_or_first = k;
       b.count = -1;
       top_.push_back(b);
+      top_split_.push_back(0);
+      patch_at_[static_cast<std::size_t>(k)] = leaves_++;
       return at;
     }
     auto centre = [&](int k, int axis) {
@@ -410,7 +490,9 @@ class Bvh {
     std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
                      [&](int x, int y) { return centre(x, axis) < centre(y, axis); });
     top_.emplace_back();
+    top_split_.emplace_back();
     top(ids, begin, mid);
+    top_split_[static_cast<std::size_t>(at)] = leaves_;
     const int right = top(ids, mid, end);
     BvhNode b = join(top_[static_cast<std::size_t>(at + 1)], top_[static_cast<std::size_t>(right)]);
     b.right_or_first = right;
@@ -653,11 +735,16 @@ struct InterferenceChecker::Impl {
     tree.assemble(std::move(parts));
   }
 
+  /// How far beyond the box grown by the radius the solids run: 1 model unit, or the
+  /// mesh box's diagonal where that is smaller. (A fixed 1 made a part 1e-12 across
+  /// check a holder 1e12 times its size, whose top sweeps the model at every turn.)
+  double margin() const { return std::min(1.0, (hi - lo).norm()); }
+
   /// The top of the holder axis starting at p along a, for a holder of radius `rad`:
   /// where the axis leaves the mesh's box grown by rad (the holder's side still sweeps
   /// the box after its axis has left the box itself).
   double reach(const Vec3& p, const Vec3& a, double below, double rad) const {
-    const double grow = rad + 1.0;
+    const double grow = rad + margin();
     double r = exit_distance(p, a, lo.array() - grow, hi.array() + grow);
     if (o.tool_length > 0) r = std::min(r, std::max(0.0, o.tool_length - below));
     return r;
@@ -685,7 +772,9 @@ struct InterferenceChecker::Impl {
         if (slot) *slot = {recent[0].patch, recent[0].tri};
         return true;
       }
-    const Bvh::Ref hit = tree.any(h);
+    // The search starts next to the slot's (or the last) blocker, which missed: a triangle
+    // next to it mostly meets the solid (the blocker's slot at the next position).
+    const Bvh::Ref hit = tree.any(h, slot ? Bvh::Ref{slot->patch, slot->triangle} : recent[0]);
     if (hit.patch < 0) return false;
     std::rotate(recent.begin(), recent.end() - 1, recent.end());
     recent[0] = hit;
@@ -769,8 +858,8 @@ bool InterferenceChecker::cylinder_collides(const Vec3& base, const Vec3& axis, 
 
 double InterferenceChecker::max_reach(const Vec3& tip, double radius) const {
   const Impl& m = *impl_;
-  // The solids run to the box grown by radius + 1 (Impl::reach): its farthest corner.
-  const double grow = radius + 1.0;
+  // The solids run to the box grown by radius + margin (Impl::reach): its farthest corner.
+  const double grow = radius + m.margin();
   double far2 = 0;
   for (int c = 0; c < 8; ++c) {
     Vec3 corner;
@@ -787,14 +876,49 @@ bool InterferenceChecker::sphere_collides(const Vec3& centre, double radius) con
 
 namespace {
 
+/// The cosines and sines of the cone's tilts and azimuths (clear_axis()), computed once
+/// per thread and options: the same values as computed in place.
+struct ConeTable {
+  int tilt_steps = 0, azimuths = 0;
+  double max_tilt = -1;
+  std::vector<double> cos_th, sin_th;  ///< [k], tilt k
+  std::vector<double> cos_ph, sin_ph;  ///< [s + azimuths], azimuth s in [-azimuths, azimuths]
+
+  static const ConeTable& of(const InterferenceOptions& o) {
+    thread_local ConeTable t;
+    if (t.tilt_steps != o.tilt_steps || t.azimuths != o.azimuths || !(t.max_tilt == o.max_tilt)) {
+      const double pi = 3.14159265358979323846;
+      t.tilt_steps = o.tilt_steps, t.azimuths = o.azimuths, t.max_tilt = o.max_tilt;
+      t.cos_th.assign(static_cast<std::size_t>(o.tilt_steps + 1), 0.0);
+      t.sin_th = t.cos_th;
+      for (int k = 1; k <= o.tilt_steps; ++k) {
+        const double th = o.max_tilt * k / o.tilt_steps;
+        t.cos_th[static_cast<std::size_t>(k)] = std::cos(th);
+        t.sin_th[static_cast<std::size_t>(k)] = std::sin(th);
+      }
+      t.cos_ph.assign(static_cast<std::size_t>(2 * o.azimuths + 1), 0.0);
+      t.sin_ph = t.cos_ph;
+      for (int s = -o.azimuths; s <= o.azimuths; ++s) {
+        const double ph = 2 * pi * s / o.azimuths;
+        t.cos_ph[static_cast<std::size_t>(s + o.azimuths)] = std::cos(ph);
+        t.sin_ph[static_cast<std::size_t>(s + o.azimuths)] = std::sin(ph);
+      }
+    }
+    return t;
+  }
+};
+
 /// clear_ball_axis() over tests with the checker's answers (`ball(c, a)`: ball and
 /// holder along a collide; `sphere(c)`: the ball alone does; `holder(c, a, slot)`:
 /// ball(c, a) where sphere(c) is false, `slot` the axis's place in the search, 0 the
 /// hint, 1 + (k - 1) * azimuths + j the cone's tilt k and azimuth j), so that the
-/// resolver can answer repeated positions from its memo and keep each slot's blocker.
-template <class Ball, class Sphere, class Holder>
+/// resolver can answer repeated positions from its memo and keep each slot's blocker;
+/// `cone_blocked(start, record)`: with record false, is every axis of the cone searched
+/// from azimuth `start` known blocked here (false: unknown); true records that it is.
+template <class Ball, class Sphere, class Holder, class ConeMemo>
 std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre, const Vec3& normal,
-                               const Vec3& hint, Ball&& ball, Sphere&& sphere, Holder&& holder) {
+                               const Vec3& hint, Ball&& ball, Sphere&& sphere, Holder&& holder,
+                               ConeMemo&& cone_blocked) {
   // The capsule along the normal first: clear (the common case), it answers alone; the
   // ball alone is tested only when it is not (the capsule contains the ball).
   if (!ball(centre, normal)) return normal;
@@ -814,17 +938,23 @@ std::optional<Vec3> clear_axis(const InterferenceOptions& o, const Vec3& centre,
   const double pi = 3.14159265358979323846;
   const double hint_phase = hp.norm() > 1e-9 ? std::atan2(hp.dot(e2), hp.dot(e1)) : 0.0;
   const int start = static_cast<int>(std::lround(hint_phase / (2 * pi) * o.azimuths));
+  // Asked again where every axis of this cone was blocked (the same centre, normal and
+  // start: the same axes, bit for bit): blocked again.
+  if (cone_blocked(start, false)) return std::nullopt;
+  const ConeTable& tab = ConeTable::of(o);
   for (int k = 1; k <= o.tilt_steps; ++k) {
-    const double th = o.max_tilt * k / o.tilt_steps;
+    const double cos_th = tab.cos_th[static_cast<std::size_t>(k)];
+    const double sin_th = tab.sin_th[static_cast<std::size_t>(k)];
     for (int j = 0; j < o.azimuths; ++j) {
       // start, start + 1, start - 1, start + 2, ...
       const int s = start + (j + 1) / 2 * (j % 2 == 1 ? 1 : -1);
-      const double ph = 2 * pi * s / o.azimuths;
-      const Vec3 a = std::cos(th) * normal + std::sin(th) * (std::cos(ph) * e1 + std::sin(ph) * e2);
+      const std::size_t ts = static_cast<std::size_t>(s + o.azimuths);
+      const Vec3 a = cos_th * normal + sin_th * (tab.cos_ph[ts] * e1 + tab.sin_ph[ts] * e2);
       const int slot = 1 + (k - 1) * o.azimuths + ((s % o.azimuths) + o.azimuths) % o.azimuths;
       if (!holder(centre, a, slot)) return a;
     }
   }
+  cone_blocked(start, true);
   return std::nullopt;
 }
 
@@ -837,7 +967,8 @@ std::optional<Vec3> InterferenceChecker::clear_ball_axis(const Vec3& centre, dou
       impl_->o, centre, normal, hint,
       [&](const Vec3& c, const Vec3& a) { return ball_collides(c, a, radius); },
       [&](const Vec3& c) { return sphere_collides(c, radius); },
-      [&](const Vec3& c, const Vec3& a, int) { return holder_collides(c, a, radius); });
+      [&](const Vec3& c, const Vec3& a, int) { return holder_collides(c, a, radius); },
+      [](int, bool) { return false; });
 }
 
 const InterferenceOptions& InterferenceChecker::options() const {
@@ -885,7 +1016,7 @@ struct Resolver {
   /// at the same centres by the accessibility refinement and by clear_axis(). A memo
   /// returns the same answers without the queries.
   struct Key {
-    std::array<double, 6> x;
+    std::array<double, 7> x;  ///< centre, axis, and for the cone the first azimuth
     bool operator==(const Key& o) const { return x == o.x; }
   };
   struct KeyHash {
@@ -901,6 +1032,9 @@ struct Resolver {
     }
   };
   std::unordered_map<Key, bool, KeyHash> holder_memo, sphere_memo;
+  /// Positions (centre, normal) where every axis of the cone was found blocked, searched
+  /// from the first azimuth `start` (the azimuths' directions are computed from it).
+  std::unordered_set<Key, KeyHash> blocked_cones;
   /// Per slot of the axis search (clear_axis()), the triangle that blocked it last.
   std::vector<InterferenceChecker::Blocker> blockers;
 
@@ -941,7 +1075,13 @@ struct Resolver {
         ck.options(), centre, normal, hint,
         [&](const Vec3& c, const Vec3& a) { return holder_collides(c, a); },
         [&](const Vec3& c) { return ball_alone_collides(c); },
-        [&](const Vec3& c, const Vec3& a, int slot) { return holder_collides(c, a, true, slot); });
+        [&](const Vec3& c, const Vec3& a, int slot) { return holder_collides(c, a, true, slot); },
+        [&](int start, bool record) {
+          const Key k{{centre.x(), centre.y(), centre.z(), normal.x(), normal.y(), normal.z(),
+                       static_cast<double>(start)}};
+          if (record) return blocked_cones.insert(k).second;
+          return blocked_cones.count(k) > 0;
+        });
   }
 
   /// The ball-end position at a sample of a pass (ball CL from the planner, or a flat
@@ -1453,6 +1593,7 @@ struct Resolver {
     // Nothing repeats across passes: free the memo (every pass has its resolver).
     holder_memo = {};
     sphere_memo = {};
+    blocked_cones = {};
   }
 
   void resolve_pass(const Pass& p) {
@@ -1614,6 +1755,7 @@ InterferenceResult resolve_interference(std::vector<Pass> passes, const Tool& fl
                                 0,
                                 0,
                                 0,
+                                {},
                                 {},
                                 {},
                                 {},

@@ -144,7 +144,7 @@ double piece_entry(const Piece& p, const Vec3& x, const Vec3& d, double tmax) {
   if (t == 0) return 0;
   const Vec3 e = p.p1 - p.p0;
   const double l = e.norm();
-  if (l > 1e-15 * (1 + p.radius))
+  if (l > 1e-15 * p.radius)  // relative: a part 1e-14 across has capsules that short
     t = std::min(t, cylinder_entry(x, d, p.p0, e / l, p.radius, l, tmax));
   return t;
 }

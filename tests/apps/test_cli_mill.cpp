@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -623,5 +624,54 @@ TEST_CASE("cli: a torus with its weights scaled by 1e-300 to 1e300 mills as the 
       CHECK(double(s["area"][k]) == Approx(double(base["area"][k])).epsilon(1e-9));
     }
     CHECK(double(s["length"]["total"]) == Approx(double(base["length"]["total"])).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("cli: mill and verify give the same toolpath, scaled, for parts 1e-20 to 1e25 across",
+          "[apps][mill][verify][limits]") {
+  // A biquadratic saddle scaled by s, tool and scallop with it. A fixed length (1 model
+  // unit) once grew the holder of a 1e-12 part to 1e12 times its size (10 s of checking),
+  // and verify dropped the cylinders of capsules shorter than 1e-15 (FAIL below 1e-13).
+  auto part = [](double s) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (int x = 0; x < 3; ++x) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int y = 0; y < 3; ++y)
+        row.push_back(
+            {x * s / 2, y * s / 2, ((x - 1) * (x - 1) - (y - 1) * (y - 1) + 0.5 * x * y) * s / 4});
+      pts.push_back(row);
+    }
+    return nlohmann::json{{"format", "regionmill-surfaces"},
+                          {"version", 1},
+                          {"surfaces",
+                           {{{"degree", {2, 2}},
+                             {"knots_u", {0, 0, 0, 1, 1, 1}},
+                             {"knots_v", {0, 0, 0, 1, 1, 1}},
+                             {"control_points", pts}}}}}
+        .dump();
+  };
+  std::size_t cl_points = 0;
+  for (const double s : {1.0, 1e-20, 1e-12, 1e25}) {
+    INFO(s);
+    const std::string f = scratch().write("scaled_saddle.json", part(s));
+    const std::string dir = scratch().file("scaled_saddle");
+    std::ostringstream r, h;
+    r.precision(17);
+    h.precision(17);
+    r << 0.015 * s;
+    h << 7.5e-4 * s;
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliResult m = run_cli(
+        {"mill", f, "--tool-radius", r.str(), "--scallop", h.str(), "--out", dir, "--quiet"});
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
+    REQUIRE(m.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/report.json"));
+    std::size_t n = 0;
+    for (const auto& p : j["passes"]) n += p["cl"].size();
+    if (s == 1.0) cl_points = n;
+    CHECK(n == cl_points);
+    const CliResult v = run_cli({"verify", f, "--toolpath", dir + "/report.json", "--quiet"});
+    CHECK(v.status == 0);
+    CHECK_THAT(v.out, Catch::StartsWith("PASS"));
   }
 }
