@@ -109,10 +109,7 @@ int run_region_map(const ParsedArgs& args, std::ostream& out, std::ostream& err)
   if (const std::string* dir = args.value("--out"))
     documents.emplace(*dir, std::vector<std::string>{"classification.json", "regions.svg",
                                                      "parabolic.obj", "report.html"});
-  const LoadedModel m = [&] {
-    const Phase phase("reading the surface file");
-    return load_model(args);
-  }();
+  const LoadedModel m = load_model(args);  // names its own phase, with the file
   const Model& model = m.model;
   long patches = 0;
   for (const ModelSurface& s : model.surfaces) patches += s.surface.patch_count();

@@ -203,7 +203,7 @@ const std::vector<Command>& commands() {
           "more than about N tool positions (default 5000000; 0: no bound)"},
          {"--max-cl-points", "N",
           "refuse (exit 2) a toolpath of more than about N CL points, estimated\n"
-          "before planning (default 20000000; 0: no bound)"},
+          "before planning (default 5000000; 0: no bound)"},
          faces_option()},
         "toolpath: flat end on convex regions, ball end elsewhere",
         "Plans adaptive iso-parametric passes with scallop height <= H, splits them at the\n"

@@ -239,10 +239,7 @@ int run_mesh(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   if (const std::string* dir = args.value("--out"))
     documents.emplace(*dir, std::vector<std::string>{"mesh.ply", "mesh.off", "mesh.obj",
                                                      "parabolic.obj", "mesh.json"});
-  const LoadedModel loaded = [&] {
-    const Phase phase("reading the surface file");
-    return load_model(args);
-  }();
+  const LoadedModel loaded = load_model(args);  // names its own phase, with the file
   const Model& model = loaded.model;
   const TaggedMesh tm = [&] {
     const Phase phase("the mesh");

@@ -185,9 +185,11 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   job.gcode.ac.a_axis = pair_option(args, "--a-axis", job.gcode.ac.a_axis);
   const Vec2 limits = pair_option(args, "--a-limits", Vec2(job.gcode.ac.a_min, job.gcode.ac.a_max));
   job.gcode.ac.a_min = limits.x(), job.gcode.ac.a_max = limits.y();
-  if (!(limits.x() < limits.y() && limits.x() >= -360 && limits.y() <= 360))
-    throw UsageError("--a-limits must be MIN,MAX degrees with -360 <= MIN < MAX <= 360", "mill");
-  check_gcode_options(job.gcode);
+  try {
+    check_gcode_options(job.gcode);  // the machine's rules, before any work
+  } catch (const ArgumentError& e) {
+    throw UsageError(std::string(e.what()) + " (--a-limits, --a-axis, --c-axis)", "mill");
+  }
   const std::string* dir = args.value("--out");
   job.documents = dir != nullptr;
   job.report_html = report_requested(args, "mill");
@@ -197,10 +199,7 @@ int run_mill(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
   // The output folder is checked and locked before any work.
   std::optional<DocumentSet> documents;
   if (dir) documents.emplace(*dir, mill_document_names());
-  const LoadedModel m = [&] {
-    const Phase phase("reading the surface file");
-    return load_model(args);
-  }();
+  const LoadedModel m = load_model(args);  // names its own phase, with the file
   if (!quiet) err << "mill: planning " << m.model.surfaces.size() << " surface(s)\n";
   ProgressPrinter progress(err);
   if (!quiet) job.plan.progress = progress.fn();

@@ -95,10 +95,7 @@ int run_report(const ParsedArgs& args, std::ostream& out, std::ostream& err) {
 
   // The output folder is checked and locked before any work.
   DocumentSet documents(*dir, {"report.html"});
-  const LoadedModel m = [&] {
-    const Phase phase("reading the surface file");
-    return load_model(args);
-  }();
+  const LoadedModel m = load_model(args);  // names its own phase, with the file
   const Model& model = m.model;
   if (!quiet) err << "report: classifying " << model.surfaces.size() << " surface(s)\n";
   const Phase phase("the region map");
